@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.18)
+project(microga VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MICROGA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MICROGA_TESTS "Build the test suite" ON)
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+
+add_compile_options(-Wall -Wextra -Werror)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(MICROGA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# every module in src/ except the entry point forms the core library
+file(GLOB MICROGA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
+add_library(microga_core STATIC ${MICROGA_SOURCES})
+target_include_directories(microga_core PUBLIC ${CMAKE_SOURCE_DIR}/include
+                                        PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(microga_core PRIVATE
+  MICROGA_VERSION="${PROJECT_VERSION}"
+  MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"
+  MICROGA_INSTALL_WORLDS="${CMAKE_INSTALL_FULL_DATADIR}/microga/worlds")
+target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::OSMESA
+                                          PkgConfig::XML2 PkgConfig::PNG m)
+
+add_executable(microga src/main.c)
+target_include_directories(microga PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(microga PRIVATE microga_core)
+target_compile_definitions(microga PRIVATE MICROGA_VERSION="${PROJECT_VERSION}")
+
+install(TARGETS microga RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/microga/worlds)
+
+if(MICROGA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,81 @@
+/* Plans (turn / advance command sequences) and the chromosomes that encode them.
+ *
+ * Chromosome layout (DESIGN.md section 4), for the default codec:
+ *
+ *   bit 0                                                         bit 143
+ *   | turn 14 | adv 10 | turn 14 | adv 10 | ... 6 moves ... | turn 14 | adv 10 |
+ *
+ * A gene's first bit is its least significant. Decoding is linear:
+ *   turn_deg   = turn_min + v * (turn_max - turn_min) / (2^turn_bits - 1)
+ *   advance_cm = adv_min  + v * (adv_max  - adv_min)  / (2^adv_bits  - 1)
+ *
+ * Chromosome file: the bits as '0'/'1' characters; commas and white space
+ * are ignored, so the paper's "0, 1, 1, ..." form reads too.
+ * Plan file: one command a line, "turn <degrees>" or "advance <centimetres>";
+ * '#' starts a comment; blank lines are ignored. Positive turn = +yaw (CCW). */
+#ifndef MICROGA_PLAN_H
+#define MICROGA_PLAN_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "microga/common.h"
+
+#define MG_PLAN_MAX 512   /* commands in one plan */
+#define MG_CHROM_MAX 2048 /* bits in one chromosome */
+
+typedef enum mgCommandType { MG_CMD_TURN, MG_CMD_ADVANCE } mgCommandType;
+
+typedef struct mgCommand {
+  mgCommandType type;
+  double value; /* turn: degrees (+ = CCW); advance: centimetres (>= 0) */
+} mgCommand;
+
+typedef struct mgPlan {
+  int n;
+  mgCommand cmd[MG_PLAN_MAX];
+} mgPlan;
+
+typedef struct mgChromosome {
+  int nbits;
+  uint8_t bit[MG_CHROM_MAX]; /* 0 or 1 */
+} mgChromosome;
+
+typedef struct mgCodec {
+  int moves;            /* turn/advance pairs */
+  int turn_bits;        /* bits of a turn gene */
+  int advance_bits;     /* bits of an advance gene */
+  double turn_min_deg, turn_max_deg;
+  double advance_min_cm, advance_max_cm;
+} mgCodec;
+
+/* the paper's codec: 6 moves, 14 + 10 bits, -360..360 deg, 0..50 cm */
+mgCodec mgCodec_default(void);
+/* bits per chromosome (moves * (turn_bits + advance_bits)) */
+int mgCodec_bits(const mgCodec *codec);
+/* checks bit widths (1..30), ranges and total size; MG_EXIT_USAGE on error */
+int mgCodec_validate(const mgCodec *codec, mgError *err);
+/* decodes into alternating turn / advance commands; chromosome must have
+ * mgCodec_bits(codec) bits */
+void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan);
+/* the unsigned value of nbits bits starting at bit first (first = LSB) */
+uint32_t mgChromosome_gene(const mgChromosome *c, int first, int nbits);
+
+/* parses the text forms above; src names the input in messages ("file:line:") */
+int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err);
+int mgChromosome_read(const char *path, mgChromosome *c, mgError *err);
+/* writes the bits as one line of '0'/'1' and a newline */
+void mgChromosome_write(const mgChromosome *c, FILE *fp);
+/* the bits as a NUL-terminated string; buf needs nbits + 1 bytes */
+void mgChromosome_format(const mgChromosome *c, char *buf);
+
+/* parses plan text; commands are separated by newlines or ';' */
+int mgPlan_parse(const char *text, const char *src, mgPlan *plan, mgError *err);
+int mgPlan_read(const char *path, mgPlan *plan, mgError *err);
+/* writes the plan file form, one command a line, %.17g so it reads back exactly */
+void mgPlan_write(const mgPlan *plan, FILE *fp);
+/* total planned distance (cm) and absolute turning (deg) */
+double mgPlan_advanceCm(const mgPlan *plan);
+double mgPlan_turnDeg(const mgPlan *plan);
+
+#endif

@@ -1,0 +1,29 @@
+/* ODE simulation of the robot running a plan in a world.
+ *
+ * One call = build an ODE world from the immutable mgWorld, run the plan
+ * through closed-loop turn / advance primitives, destroy everything. The
+ * same (world, plan, def) gives a bit-identical result in any process and
+ * in any order: ODE's RNG is reseeded at the start of every run. */
+#ifndef MICROGA_SIM_H
+#define MICROGA_SIM_H
+
+#include "microga/common.h"
+#include "microga/plan.h"
+#include "microga/statelog.h"
+#include "microga/world.h"
+
+typedef struct mgSimDef {
+  double step_s;        /* physics step (s); 0 = the world's */
+  int stop_at_contact;  /* optimiser mode: end at first robot-obstacle contact */
+  int record_period;    /* log a record every N steps (>= 1) when a writer is given */
+} mgSimDef;
+
+/* defaults: world's step, run the whole plan, record every 10th step */
+mgSimDef mgSim_defaultDef(void);
+
+/* runs plan in world; writes the log to log when not NULL (the final record
+ * included); fills res. Fails only for resources or an invalid model. */
+int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+              mgStatelogWriter *log, mgSimResult *res, mgError *err);
+
+#endif

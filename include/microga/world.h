@@ -1,0 +1,149 @@
+/* The immutable world model: what a world file (SDF 1.6 subset) describes.
+ *
+ * mgWorld_load parses the file once with libxml2 and resolves the robot
+ * include (model://tuktuk -> worlds/models/tuktuk/model.sdf). Everything
+ * after loading only reads the model; the simulation keeps its own state
+ * (mjModel / mjData split). Forked children inherit it and never re-parse.
+ *
+ * Frames: obstacle poses are world-frame (model -> link -> collision already
+ * composed). Robot link poses are in the robot model frame, collision and
+ * inertial poses in their link frame, exactly as SDF nests them; the start
+ * pose places the robot model frame in the world. */
+#ifndef MICROGA_WORLD_H
+#define MICROGA_WORLD_H
+
+#include "microga/common.h"
+
+#define MG_NAME_MAX 64
+
+/* a rigid transform: p_parent = rot * p_local + pos */
+typedef struct mgPose {
+  double pos[3]; /* m */
+  double rot[9]; /* row-major rotation matrix */
+} mgPose;
+
+/* identity transform */
+mgPose mgPose_identity(void);
+/* SDF <pose>x y z roll pitch yaw</pose> (m, rad; R = Rz(yaw) Ry(pitch) Rx(roll)) */
+mgPose mgPose_fromXyzRpy(const double xyzrpy[6]);
+/* roll, pitch, yaw (rad) of a pose's rotation */
+void mgPose_rpy(const mgPose *pose, double rpy[3]);
+/* parent * child: child expressed in parent's frame -> in the grandparent frame */
+mgPose mgPose_compose(const mgPose *parent, const mgPose *child);
+/* out = pose applied to point p */
+void mgPose_apply(const mgPose *pose, const double p[3], double out[3]);
+
+typedef enum mgShapeType { MG_SHAPE_BOX, MG_SHAPE_CYLINDER, MG_SHAPE_SPHERE, MG_SHAPE_PLANE } mgShapeType;
+
+/* one collision geometry */
+typedef struct mgGeom {
+  mgShapeType type;
+  double size[3];            /* box: full extents along local x, y, z (m) */
+  double radius;             /* cylinder, sphere (m) */
+  double length;             /* cylinder, along local z (m) */
+  double normal[3];          /* plane, unit normal in the geom frame */
+  mgPose pose;               /* obstacles: world frame; robot: link frame */
+  unsigned collide_bitmask;  /* surface/contact/collide_bitmask, default 0xffff */
+  char model[MG_NAME_MAX];   /* owning model's name */
+  char name[MG_NAME_MAX];    /* collision element's name */
+  int line;                  /* line of the <collision> element in its file */
+} mgGeom;
+
+typedef struct mgLink {
+  char name[MG_NAME_MAX];
+  mgPose pose;           /* link frame in the robot model frame */
+  double mass_kg;
+  mgPose inertial_pose;  /* centre of mass frame in the link frame */
+  double inertia[6];     /* ixx ixy ixz iyy iyz izz about the COM (kg m^2) */
+  int ngeoms;
+  mgGeom *geoms;         /* ngeoms collision geometries, poses in the link frame */
+} mgLink;
+
+typedef struct mgJoint {
+  char name[MG_NAME_MAX];
+  char parent[MG_NAME_MAX]; /* link name */
+  char child[MG_NAME_MAX];  /* link name */
+  mgPose pose;              /* joint frame in the child link frame */
+  double axis[3];           /* unit axis in the joint frame (SDF 1.6 <axis><xyz>) */
+} mgJoint;
+
+/* differential-drive <plugin>: joints by name, every numeric child element
+ * (wheelSeparation, wheelDiameter, wheelTorque, ... and any controller
+ * parameter the model adds) kept by its element name, SI units as written */
+#define MG_DRIVE_PARAMS_MAX 48
+typedef struct mgDriveParam {
+  char key[MG_NAME_MAX];
+  double value;
+} mgDriveParam;
+
+typedef struct mgDrive {
+  char left_joint[MG_NAME_MAX];
+  char right_joint[MG_NAME_MAX];
+  int nparams;
+  mgDriveParam params[MG_DRIVE_PARAMS_MAX];
+} mgDrive;
+
+/* value of a drive parameter, or fallback when the model does not set it */
+double mgDrive_param(const mgDrive *drive, const char *key, double fallback);
+
+typedef struct mgRobotModel {
+  char name[MG_NAME_MAX];
+  char path[4096];           /* the model.sdf it came from */
+  int nlinks;
+  mgLink *links;
+  int njoints;
+  mgJoint *joints;
+  mgDrive drive;
+  double bounding_radius_m;  /* max horizontal distance of any collision geometry
+                                from the model origin (for the collision penalty) */
+} mgRobotModel;
+
+typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
+
+/* microga's physics defaults when a world file has no <physics> */
+#define MG_DEFAULT_STEP_S 0.002
+#define MG_DEFAULT_SOLVER MG_SOLVER_WORLD
+#define MG_DEFAULT_ITERS 50
+
+typedef struct mgPhysics {
+  double step_s;       /* <max_step_size> (s) */
+  mgSolver solver;     /* <ode><solver><type> world|quick */
+  int iters;           /* <ode><solver><iters> (QuickStep only) */
+  double gravity[3];   /* m/s^2, default 0 0 -9.8 */
+} mgPhysics;
+
+typedef struct mgWorld {
+  char name[MG_NAME_MAX];
+  char path[4096];        /* the world file as opened */
+  mgPhysics physics;
+  int has_ground;         /* model://ground_plane or a static <plane> model */
+  mgGeom ground;          /* the ground plane (world frame) when has_ground */
+  int nobstacles;
+  mgGeom *obstacles;      /* static collision geometry other than the ground, world frame */
+  mgRobotModel robot;
+  mgPose start;           /* robot model frame in the world at t = 0 */
+  double start_xyzrpy[6]; /* the include's pose as written (m, rad) */
+  double goal[2];         /* goal centre in the ground plane (m) */
+  double goal_tolerance_m;/* goal visual cylinder radius (m) */
+} mgWorld;
+
+/* loads and validates a world file; on error returns -1 with err set to
+ * "file:line: message" and status MG_EXIT_INPUT. *out is NULL on error. */
+int mgWorld_load(const char *path, mgWorld **out, mgError *err);
+/* parses a world from memory; name is used in messages and to resolve
+ * relative paths (pass a path in the directory the XML belongs to) */
+int mgWorld_loadString(const char *xml, size_t len, const char *name, mgWorld **out, mgError *err);
+void mgWorld_free(mgWorld *world);
+
+/* finds a world given on the command line: as written / in the current
+ * directory, then each MICROGA_WORLD_PATH directory, then the bundled
+ * worlds/ directory (source tree, then installed). Writes the path found. */
+int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err);
+
+/* the bundled worlds/ directory (for models and shipped worlds), or NULL */
+const char *mgWorld_bundledDir(void);
+
+/* human-readable dump used by `microga world` */
+void mgWorld_print(const mgWorld *world, FILE *fp);
+
+#endif

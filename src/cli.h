@@ -1,0 +1,33 @@
+/* The command line: one entry point per subcommand, each in its own
+ * cli_<command>.c. Each takes the arguments after the subcommand name
+ * (argv[0] is the subcommand, or "microga" for the optimiser run) and
+ * returns the process exit status; only main() calls exit(). */
+#ifndef MICROGA_CLI_H
+#define MICROGA_CLI_H
+
+#include "microga/common.h"
+#include "microga/world.h"
+
+int mgCli_run(int argc, char **argv);    /* microga --world FILE ... (cli_run.c) */
+int mgCli_world(int argc, char **argv);  /* microga world --world FILE (cli_world.c) */
+int mgCli_replay(int argc, char **argv); /* microga replay ... (cli_replay.c) */
+int mgCli_eval(int argc, char **argv);   /* microga eval ... (cli_eval.c) */
+int mgCli_export(int argc, char **argv); /* microga export ... (cli_export.c) */
+int mgCli_render(int argc, char **argv); /* microga render ... (cli_render.c) */
+
+/* shared helpers (cli_common.c); each prints "microga: <message>" to stderr
+ * on failure and returns -1, so callers return MG_EXIT_USAGE */
+int mgCli_parseLong(const char *flag, const char *text, long min, long max, long *out);
+int mgCli_parseDouble(const char *flag, const char *text, double min, double max, double *out);
+/* "X,Y" */
+int mgCli_parseXY(const char *flag, const char *text, double xy[2]);
+/* the value after a flag, or an error when argv[i+1] is missing */
+int mgCli_value(int argc, char **argv, int *i, const char **value);
+/* prints err as "microga: <msg>" and returns its status (MG_EXIT_RUNTIME if unset) */
+int mgCli_fail(const mgError *err);
+/* resolves and loads --world; prints the error and returns its status, 0 on success */
+int mgCli_loadWorld(const char *name, mgWorld **world);
+/* usage text for --help */
+void mgCli_usage(FILE *fp);
+
+#endif

@@ -1,0 +1,125 @@
+/* Error reporting and atomic file output (see include/microga/common.h). */
+#include "microga/common.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int mgError_set(mgError *err, int status, const char *fmt, ...) {
+  if (err) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    err->status = status;
+  }
+  return -1;
+}
+
+int mgAtomicFile_open(mgAtomicFile *af, const char *path, mgError *err) {
+  memset(af, 0, sizeof *af);
+  if (strlen(path) >= sizeof af->path)
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: path too long", path);
+  snprintf(af->path, sizeof af->path, "%s", path);
+  snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
+  af->fp = fopen(af->tmp, "w");
+  if (!af->fp) {
+    int e = errno;
+    af->tmp[0] = '\0';
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot write: %s", path, strerror(e));
+  }
+  return 0;
+}
+
+int mgAtomicFile_commit(mgAtomicFile *af, mgError *err) {
+  if (!af->fp) return mgError_set(err, MG_EXIT_RUNTIME, "%s: not open", af->path);
+  int failed = fflush(af->fp) != 0 || ferror(af->fp) || fsync(fileno(af->fp)) != 0;
+  int e = errno;
+  if (fclose(af->fp) != 0 && !failed) {
+    failed = 1;
+    e = errno;
+  }
+  af->fp = NULL;
+  if (!failed && rename(af->tmp, af->path) != 0) {
+    failed = 1;
+    e = errno;
+  }
+  if (failed) {
+    unlink(af->tmp);
+    af->tmp[0] = '\0';
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: write failed: %s", af->path, strerror(e));
+  }
+  af->tmp[0] = '\0';
+  return 0;
+}
+
+void mgAtomicFile_abort(mgAtomicFile *af) {
+  if (af->fp) fclose(af->fp);
+  af->fp = NULL;
+  if (af->tmp[0]) unlink(af->tmp);
+  af->tmp[0] = '\0';
+}
+
+int mgFile_writeAtomic(const char *path, const void *data, size_t len, mgError *err) {
+  mgAtomicFile af;
+  if (mgAtomicFile_open(&af, path, err) != 0) return -1;
+  if (len && fwrite(data, 1, len, af.fp) != len) {
+    mgAtomicFile_abort(&af);
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: write failed", path);
+  }
+  return mgAtomicFile_commit(&af, err);
+}
+
+int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgError *err) {
+  *out = NULL;
+  if (len) *len = 0;
+  struct stat st;
+  if (stat(path, &st) != 0)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+  if (S_ISDIR(st.st_mode)) return mgError_set(err, MG_EXIT_INPUT, "%s: is a directory", path);
+  if (S_ISREG(st.st_mode) && (unsigned long long)st.st_size > max_bytes)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: file too large (%lld bytes, limit %zu)", path,
+                       (long long)st.st_size, max_bytes);
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap + 1);
+  if (!buf) {
+    fclose(fp);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  }
+  for (;;) {
+    if (n == cap) {
+      if (cap >= max_bytes) {
+        free(buf);
+        fclose(fp);
+        return mgError_set(err, MG_EXIT_INPUT, "%s: file too large (limit %zu bytes)", path,
+                           max_bytes);
+      }
+      cap = cap * 2 > max_bytes ? max_bytes : cap * 2;
+      char *nb = realloc(buf, cap + 1);
+      if (!nb) {
+        free(buf);
+        fclose(fp);
+        return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+      }
+      buf = nb;
+    }
+    size_t got = fread(buf + n, 1, cap - n, fp);
+    n += got;
+    if (got == 0) break;
+  }
+  int bad = ferror(fp);
+  fclose(fp);
+  if (bad) {
+    free(buf);
+    return mgError_set(err, MG_EXIT_INPUT, "%s: read error", path);
+  }
+  buf[n] = '\0';
+  *out = buf;
+  if (len) *len = n;
+  return 0;
+}

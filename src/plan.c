@@ -1,0 +1,220 @@
+/* Chromosome decoding and the chromosome / plan text formats
+ * (layout and formats drawn at the top of include/microga/plan.h). */
+#include "microga/plan.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* files we read are tiny; anything larger is not a plan or a chromosome */
+#define MG_PLAN_FILE_MAX (1u << 20)
+/* sanity bounds on one command, far beyond anything a robot does */
+#define MG_TURN_LIMIT_DEG 36000.0
+#define MG_ADVANCE_LIMIT_CM 100000.0
+
+mgCodec mgCodec_default(void) {
+  mgCodec c = {.moves = 6,
+               .turn_bits = 14,
+               .advance_bits = 10,
+               .turn_min_deg = -360.0,
+               .turn_max_deg = 360.0,
+               .advance_min_cm = 0.0,
+               .advance_max_cm = 50.0};
+  return c;
+}
+
+int mgCodec_bits(const mgCodec *codec) {
+  return codec->moves * (codec->turn_bits + codec->advance_bits);
+}
+
+int mgCodec_validate(const mgCodec *codec, mgError *err) {
+  if (codec->moves < 1 || 2 * codec->moves > MG_PLAN_MAX)
+    return mgError_set(err, MG_EXIT_USAGE, "moves must be between 1 and %d", MG_PLAN_MAX / 2);
+  if (codec->turn_bits < 1 || codec->turn_bits > 30 || codec->advance_bits < 1 ||
+      codec->advance_bits > 30)
+    return mgError_set(err, MG_EXIT_USAGE, "gene widths must be between 1 and 30 bits");
+  if (mgCodec_bits(codec) > MG_CHROM_MAX)
+    return mgError_set(err, MG_EXIT_USAGE, "a chromosome of %d bits exceeds %d",
+                       mgCodec_bits(codec), MG_CHROM_MAX);
+  if (!(codec->turn_max_deg > codec->turn_min_deg) ||
+      !(codec->advance_max_cm > codec->advance_min_cm) || codec->advance_min_cm < 0)
+    return mgError_set(err, MG_EXIT_USAGE, "gene ranges must be increasing, advances >= 0");
+  return 0;
+}
+
+uint32_t mgChromosome_gene(const mgChromosome *c, int first, int nbits) {
+  uint32_t v = 0;
+  for (int i = 0; i < nbits; i++) v |= (uint32_t)(c->bit[first + i] & 1u) << i;
+  return v;
+}
+
+static double decodeLinear(uint32_t v, int nbits, double lo, double hi) {
+  double vmax = (double)((1u << nbits) - 1u);
+  return lo + (double)v * (hi - lo) / vmax;
+}
+
+void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan) {
+  int at = 0;
+  plan->n = 0;
+  for (int m = 0; m < codec->moves; m++) {
+    uint32_t t = mgChromosome_gene(c, at, codec->turn_bits);
+    at += codec->turn_bits;
+    uint32_t a = mgChromosome_gene(c, at, codec->advance_bits);
+    at += codec->advance_bits;
+    plan->cmd[plan->n++] = (mgCommand){MG_CMD_TURN, decodeLinear(t, codec->turn_bits,
+                                                                 codec->turn_min_deg,
+                                                                 codec->turn_max_deg)};
+    plan->cmd[plan->n++] = (mgCommand){MG_CMD_ADVANCE,
+                                       decodeLinear(a, codec->advance_bits,
+                                                    codec->advance_min_cm,
+                                                    codec->advance_max_cm)};
+  }
+}
+
+int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err) {
+  int line = 1;
+  c->nbits = 0;
+  for (const char *p = text; *p; p++) {
+    if (*p == '0' || *p == '1') {
+      if (c->nbits >= MG_CHROM_MAX)
+        return mgError_set(err, MG_EXIT_INPUT, "%s:%d: more than %d bits", src, line,
+                           MG_CHROM_MAX);
+      c->bit[c->nbits++] = (uint8_t)(*p - '0');
+    } else if (*p == '\n') {
+      line++;
+    } else if (*p != ',' && !isspace((unsigned char)*p)) {
+      return mgError_set(err, MG_EXIT_INPUT,
+                         "%s:%d: unexpected character '%c' in a chromosome (only 0, 1, "
+                         "commas and spaces)",
+                         src, line, isprint((unsigned char)*p) ? *p : '?');
+    }
+  }
+  if (c->nbits == 0) return mgError_set(err, MG_EXIT_INPUT, "%s:1: no chromosome bits", src);
+  return 0;
+}
+
+int mgChromosome_read(const char *path, mgChromosome *c, mgError *err) {
+  char *text;
+  if (mgFile_read(path, MG_PLAN_FILE_MAX, &text, NULL, err) != 0) return -1;
+  int rc = mgChromosome_parse(text, path, c, err);
+  free(text);
+  return rc;
+}
+
+void mgChromosome_format(const mgChromosome *c, char *buf) {
+  for (int i = 0; i < c->nbits; i++) buf[i] = (char)('0' + c->bit[i]);
+  buf[c->nbits] = '\0';
+}
+
+void mgChromosome_write(const mgChromosome *c, FILE *fp) {
+  for (int i = 0; i < c->nbits; i++) fputc('0' + c->bit[i], fp);
+  fputc('\n', fp);
+}
+
+/* parses one command "turn 10" / "advance 5.5" held in [s, e) */
+static int parseCommand(const char *s, const char *e, const char *src, int line, mgCommand *cmd,
+                        mgError *err) {
+  const char *start = s;
+  char word[16];
+  size_t wl = 0;
+  while (s < e && isalpha((unsigned char)*s)) {
+    if (wl + 1 < sizeof word) word[wl++] = (char)tolower((unsigned char)*s);
+    s++;
+  }
+  word[wl] = '\0';
+  if (strcmp(word, "turn") == 0) {
+    cmd->type = MG_CMD_TURN;
+  } else if (strcmp(word, "advance") == 0) {
+    cmd->type = MG_CMD_ADVANCE;
+  } else {
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: unknown command '%.*s' (expected 'turn <deg>' or "
+                       "'advance <cm>')",
+                       src, line, e - start > 40 ? 40 : (int)(e - start), start);
+  }
+  char num[64];
+  while (s < e && isspace((unsigned char)*s)) s++;
+  size_t nl = (size_t)(e - s);
+  while (nl > 0 && isspace((unsigned char)s[nl - 1])) nl--;
+  if (nl == 0 || nl >= sizeof num)
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: '%s' needs one number", src, line, word);
+  memcpy(num, s, nl);
+  num[nl] = '\0';
+  char *end;
+  errno = 0;
+  double v = strtod(num, &end);
+  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: '%s' is not a finite number", src, line,
+                       num);
+  if (cmd->type == MG_CMD_TURN && fabs(v) > MG_TURN_LIMIT_DEG)
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: turn of %g degrees is out of range (|turn| <= %g)",
+                       src, line, v, MG_TURN_LIMIT_DEG);
+  if (cmd->type == MG_CMD_ADVANCE && (v < 0 || v > MG_ADVANCE_LIMIT_CM))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: advance of %g cm is out of range (0 to %g; the robot does not "
+                       "reverse)",
+                       src, line, v, MG_ADVANCE_LIMIT_CM);
+  cmd->value = v;
+  return 0;
+}
+
+int mgPlan_parse(const char *text, const char *src, mgPlan *plan, mgError *err) {
+  int line = 1;
+  plan->n = 0;
+  const char *p = text;
+  while (*p) {
+    /* one segment: up to newline, ';' or '#' */
+    const char *s = p;
+    while (*p && *p != '\n' && *p != ';' && *p != '#') p++;
+    const char *e = p;
+    while (s < e && isspace((unsigned char)*s)) s++;
+    if (s < e) {
+      if (plan->n >= MG_PLAN_MAX)
+        return mgError_set(err, MG_EXIT_INPUT, "%s:%d: more than %d commands", src, line,
+                           MG_PLAN_MAX);
+      if (parseCommand(s, e, src, line, &plan->cmd[plan->n], err) != 0) return -1;
+      plan->n++;
+    }
+    if (*p == '#')
+      while (*p && *p != '\n') p++;
+    if (*p == '\n') line++;
+    if (*p) p++;
+  }
+  if (plan->n == 0) return mgError_set(err, MG_EXIT_INPUT, "%s:1: the plan has no commands", src);
+  return 0;
+}
+
+int mgPlan_read(const char *path, mgPlan *plan, mgError *err) {
+  char *text;
+  size_t len;
+  if (mgFile_read(path, MG_PLAN_FILE_MAX, &text, &len, err) != 0) return -1;
+  if (strlen(text) != len) {
+    free(text);
+    return mgError_set(err, MG_EXIT_INPUT, "%s:1: not a text file", path);
+  }
+  int rc = mgPlan_parse(text, path, plan, err);
+  free(text);
+  return rc;
+}
+
+void mgPlan_write(const mgPlan *plan, FILE *fp) {
+  for (int i = 0; i < plan->n; i++)
+    fprintf(fp, "%s %.17g\n", plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance",
+            plan->cmd[i].value);
+}
+
+double mgPlan_advanceCm(const mgPlan *plan) {
+  double sum = 0;
+  for (int i = 0; i < plan->n; i++)
+    if (plan->cmd[i].type == MG_CMD_ADVANCE) sum += plan->cmd[i].value;
+  return sum;
+}
+
+double mgPlan_turnDeg(const mgPlan *plan) {
+  double sum = 0;
+  for (int i = 0; i < plan->n; i++)
+    if (plan->cmd[i].type == MG_CMD_TURN) sum += fabs(plan->cmd[i].value);
+  return sum;
+}
