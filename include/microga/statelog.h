@@ -46,9 +46,12 @@ typedef struct mgLogHeader {
 typedef struct mgStatelogWriter {
   FILE *fp;
   int records;
+  int begun; /* the header has been written (set by mgStatelog_begin) */
 } mgStatelogWriter;
 
-/* writes the header lines to fp (which the caller owns) */
+/* writes the header lines to fp (which the caller owns). mgSim_run calls it
+ * itself when handed a writer that has fp set but has not begun
+ * (mgStatelogWriter w = {.fp = fp}), so callers need not build a header */
 int mgStatelog_begin(mgStatelogWriter *w, FILE *fp, const mgLogHeader *h, mgError *err);
 int mgStatelog_record(mgStatelogWriter *w, const mgLogRecord *r, mgError *err);
 /* a contact event (first contact and later ones) */
