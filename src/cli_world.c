@@ -1,11 +1,47 @@
-/* placeholder until the subcommand lands; replaced by its implementation */
+/* `microga world --world FILE`: loads a world file the way every other
+ * subcommand does and prints what microga understood of it (obstacles in
+ * world coordinates, start, goal, physics, robot), one line per item, so a
+ * world can be checked before an optimisation is spent on it. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 
+static void usage(FILE *fp) {
+  fputs("usage: microga world --world FILE\n"
+        "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
+        "and prints its obstacles, start, goal, physics and robot.\n"
+        "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
+        fp);
+}
+
 int mgCli_world(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "microga: 'world' is not implemented yet\n");
-  return MG_EXIT_RUNTIME;
+  const char *name = NULL;
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
+      return MG_EXIT_OK;
+    } else if (strcmp(argv[i], "--world") == 0) {
+      if (mgCli_value(argc, argv, &i, &name) != 0) return MG_EXIT_USAGE;
+    } else {
+      fprintf(stderr, "microga: world: unknown argument '%s'\n", argv[i]);
+      usage(stderr);
+      return MG_EXIT_USAGE;
+    }
+  }
+  if (!name) {
+    fprintf(stderr, "microga: world: --world FILE is required\n");
+    usage(stderr);
+    return MG_EXIT_USAGE;
+  }
+  mgWorld *world;
+  int status = mgCli_loadWorld(name, &world);
+  if (status != 0) return status;
+  mgWorld_print(world, stdout);
+  mgWorld_free(world);
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "microga: world: cannot write the output\n");
+    return MG_EXIT_RUNTIME;
+  }
+  return MG_EXIT_OK;
 }

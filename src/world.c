@@ -1,11 +1,510 @@
-/* placeholder until the world loader lands */
-#include "microga/world.h"
+/* The world loader: an SDF 1.6 world file -> the immutable mgWorld.
+ *
+ *   <sdf version="1.6">
+ *     <world name="maze2">
+ *       <physics type="ode">                 optional; defaults in world.h
+ *         <max_step_size>0.002</max_step_size>
+ *         <ode><solver><type>world</type><iters>50</iters></solver></ode>
+ *       </physics>
+ *       <gravity>0 0 -9.8</gravity>          optional
+ *       <include><uri>model://ground_plane</uri></include>   built in: z = 0
+ *       <model name="wall_north">            static: every collision is an
+ *         <static>true</static>              obstacle, pose composed
+ *         <pose/><link><pose/><collision><pose/><geometry/></collision></link>
+ *       </model>                             world <- model <- link <- collision
+ *       <include><uri>model://tuktuk</uri><pose>0 0 0 0 0 0</pose></include>
+ *       <model name="goal">                  static, no collision; its visual
+ *         <static>true</static><pose>2 0 0 0 0 0</pose>     cylinder radius
+ *         <link><visual><geometry><cylinder><radius>0.2</radius>  is the
+ *       </model>                                          goal tolerance
+ *     </world>
+ *   </sdf>
+ *
+ * The robot is the one non-static model (inline or included) that carries
+ * a differential-drive plugin; it goes into mgRobotModel (robot.c), never
+ * into the obstacles. An <include>'s pose replaces the included model's own
+ * pose and its <name> renames it, as in Gazebo. Unknown elements are
+ * ignored; geometry microga cannot collide with is an error. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sdf.h"
+
+/* includes nest at most this deep (a model including itself stops here) */
+#define MG_INCLUDE_DEPTH_MAX 8
+/* physics steps beyond this are not a simulation of a 200 g robot */
+#define MG_STEP_MAX_S 0.1
+#define MG_ITERS_MAX 100000
+
+typedef struct Loader {
+  mgWorld *w;
+  int cap;              /* obstacles allocated */
+  int has_robot, has_goal;
+  char robot_at[4200];  /* "file:line" of the robot, for a duplicate's message */
+  char goal_at[4200];
+} Loader;
+
+static int addObstacle(Loader *L, const mgGeom *g, mgError *err) {
+  mgWorld *w = L->w;
+  if (w->nobstacles == L->cap) {
+    int cap = L->cap ? 2 * L->cap : 16;
+    mgGeom *grown = realloc(w->obstacles, (size_t)cap * sizeof *grown);
+    if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+    w->obstacles = grown;
+    L->cap = cap;
+  }
+  w->obstacles[w->nobstacles++] = *g;
+  return 0;
+}
+
+/* a static plane is the ground when it is the first one; any other
+ * geometry (and any further plane) is an obstacle */
+static int addStatic(Loader *L, const mgGeom *g, mgError *err) {
+  if (g->type == MG_SHAPE_PLANE && !L->w->has_ground) {
+    L->w->has_ground = 1;
+    L->w->ground = *g;
+    return 0;
+  }
+  return addObstacle(L, g, err);
+}
+
+static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph, mgError *err) {
+  ph->step_s = MG_DEFAULT_STEP_S;
+  ph->solver = MG_DEFAULT_SOLVER;
+  ph->iters = MG_DEFAULT_ITERS;
+  ph->gravity[0] = 0, ph->gravity[1] = 0, ph->gravity[2] = -9.8;
+  xmlNode *p = mgSdf_child(world, "physics");
+  if (p) {
+    char type[32];
+    if (mgSdf_attr(doc, p, "type", type, sizeof type, err) != 0) return -1;
+    if (type[0] && strcmp(type, "ode") != 0)
+      return mgSdf_fail(doc, p, err, "<physics type='%s'> is not supported (ode is)", type);
+    if (mgSdf_childPositive(doc, p, "max_step_size", MG_DEFAULT_STEP_S, &ph->step_s, err) != 0)
+      return -1;
+    if (ph->step_s > MG_STEP_MAX_S)
+      return mgSdf_fail(doc, mgSdf_child(p, "max_step_size"), err,
+                        "<max_step_size> %g s is too coarse (limit %g s)", ph->step_s,
+                        MG_STEP_MAX_S);
+    xmlNode *solver = mgSdf_child(mgSdf_child(p, "ode"), "solver");
+    xmlNode *t = mgSdf_child(solver, "type");
+    if (t) {
+      char s[32];
+      if (mgSdf_text(doc, t, s, sizeof s, err) != 0) return -1;
+      if (strcmp(s, "world") == 0)
+        ph->solver = MG_SOLVER_WORLD;
+      else if (strcmp(s, "quick") == 0)
+        ph->solver = MG_SOLVER_QUICK;
+      else
+        return mgSdf_fail(doc, t, err, "solver <type> must be world or quick, not '%s'", s);
+    }
+    xmlNode *it = mgSdf_child(solver, "iters");
+    if (it) {
+      double v;
+      if (mgSdf_numbers(doc, it, 1, &v, err) != 0) return -1;
+      if (v != floor(v) || v < 1 || v > MG_ITERS_MAX)
+        return mgSdf_fail(doc, it, err, "<iters> must be a whole number from 1 to %d, not %g",
+                          MG_ITERS_MAX, v);
+      ph->iters = (int)v;
+    }
+    /* real_time_factor and real_time_update_rate: microga runs flat out */
+  }
+  /* SDF 1.6 puts gravity in <world>; older files had it in <physics> */
+  xmlNode *g = mgSdf_child(world, "gravity");
+  if (!g) g = mgSdf_child(p, "gravity");
+  if (g && mgSdf_numbers(doc, g, 3, ph->gravity, err) != 0) return -1;
+  return 0;
+}
+
+static void where(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t size) {
+  snprintf(buf, size, "%s:%d", doc->path, mgSdf_line(node));
+}
+
+static int loadGoal(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const mgPose *frame,
+                    mgError *err) {
+  if (L->has_goal)
+    return mgSdf_fail(doc, model, err, "a second goal model (the first is at %s)", L->goal_at);
+  xmlNode *found = NULL;
+  mgPose at = *frame;
+  for (xmlNode *l = mgSdf_child(model, "link"); l; l = mgSdf_next(l, "link")) {
+    if (mgSdf_child(l, "collision"))
+      return mgSdf_fail(doc, mgSdf_child(l, "collision"), err,
+                        "the goal must have no <collision> (it is a target, not an obstacle)");
+    for (xmlNode *v = mgSdf_child(l, "visual"); v && !found; v = mgSdf_next(v, "visual")) {
+      xmlNode *cyl = mgSdf_child(mgSdf_child(v, "geometry"), "cylinder");
+      if (!cyl) continue;
+      mgPose lp, vp;
+      if (mgSdf_pose(doc, l, &lp, NULL, NULL, err) != 0 ||
+          mgSdf_pose(doc, v, &vp, NULL, NULL, err) != 0 ||
+          mgSdf_childPositive(doc, cyl, "radius", 0.0, &L->w->goal_tolerance_m, err) != 0)
+        return -1;
+      mgPose lw = mgPose_compose(frame, &lp);
+      at = mgPose_compose(&lw, &vp);
+      found = v;
+    }
+  }
+  if (!found)
+    return mgSdf_fail(doc, model, err,
+                      "the goal needs a <visual> with <cylinder> geometry (its radius is the "
+                      "goal tolerance)");
+  L->w->goal[0] = at.pos[0];
+  L->w->goal[1] = at.pos[1];
+  L->has_goal = 1;
+  where(doc, model, L->goal_at, sizeof L->goal_at);
+  return 0;
+}
+
+static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *parent,
+                       int parent_static, int depth, mgError *err);
+
+static int isIdentity(const mgPose *p) {
+  mgPose id = mgPose_identity();
+  return memcmp(p, &id, sizeof id) == 0;
+}
+
+/* one <model>: the goal, the robot, or static geometry (with nested models).
+ * rename / include_pose / include_static come from an enclosing <include>
+ * (NULL / NULL / -1 when there is none). */
+static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const mgPose *parent,
+                     int parent_static, const char *rename, const double *include_pose,
+                     int include_static, int depth, mgError *err) {
+  char name[MG_NAME_MAX];
+  if (mgSdf_attr(doc, model, "name", name, sizeof name, err) != 0) return -1;
+  if (rename && rename[0]) snprintf(name, sizeof name, "%s", rename);
+  if (!name[0]) return mgSdf_fail(doc, model, err, "<model> needs a name");
+  int is_static = parent_static;
+  xmlNode *st = mgSdf_child(model, "static");
+  if (st && mgSdf_bool(doc, st, &is_static, err) != 0) return -1;
+  if (include_static >= 0) is_static = include_static;
+  double xyzrpy[6];
+  mgPose local;
+  if (include_pose) {
+    memcpy(xyzrpy, include_pose, sizeof xyzrpy);
+    local = mgPose_fromXyzRpy(xyzrpy);
+  } else if (mgSdf_pose(doc, model, &local, xyzrpy, NULL, err) != 0) {
+    return -1;
+  }
+  mgPose frame = mgPose_compose(parent, &local);
+
+  if (strcmp(name, "goal") == 0) {
+    if (!is_static) return mgSdf_fail(doc, model, err, "the goal model must be <static>");
+    return loadGoal(L, doc, model, &frame, err);
+  }
+  if (!is_static) {
+    if (!mgRobot_hasDrive(model))
+      return mgSdf_fail(doc, model, err,
+                        "model '%s' is neither static nor a robot with a drive plugin (microga "
+                        "simulates only the robot)", name);
+    if (L->has_robot)
+      return mgSdf_fail(doc, model, err, "a second robot '%s' (the first is at %s)", name,
+                        L->robot_at);
+    if (mgRobot_parse(doc, model, &L->w->robot, err) != 0) return -1;
+    L->has_robot = 1;
+    snprintf(L->w->robot.name, sizeof L->w->robot.name, "%s", name);
+    where(doc, model, L->robot_at, sizeof L->robot_at);
+    L->w->start = frame;
+    if (isIdentity(parent)) {
+      memcpy(L->w->start_xyzrpy, xyzrpy, sizeof xyzrpy);
+    } else { /* nested: the written pose is not the world pose */
+      memcpy(L->w->start_xyzrpy, frame.pos, sizeof frame.pos);
+      mgPose_rpy(&frame, L->w->start_xyzrpy + 3);
+    }
+    return 0;
+  }
+
+  for (xmlNode *l = mgSdf_child(model, "link"); l; l = mgSdf_next(l, "link")) {
+    mgPose lp;
+    if (mgSdf_pose(doc, l, &lp, NULL, NULL, err) != 0) return -1;
+    mgPose lw = mgPose_compose(&frame, &lp);
+    for (xmlNode *c = mgSdf_child(l, "collision"); c; c = mgSdf_next(c, "collision")) {
+      mgGeom g = {0};
+      mgPose cp;
+      if (mgSdf_attr(doc, c, "name", g.name, sizeof g.name, err) != 0 ||
+          mgSdf_pose(doc, c, &cp, NULL, NULL, err) != 0 || mgSdf_geometry(doc, c, &g, err) != 0)
+        return -1;
+      snprintf(g.model, sizeof g.model, "%s", name);
+      g.pose = mgPose_compose(&lw, &cp);
+      g.line = mgSdf_line(c);
+      g.collide_bitmask = 0xffffu; /* SDF's default; walls collide with everything */
+      if (addStatic(L, &g, err) != 0) return -1;
+    }
+  }
+  for (xmlNode *m = mgSdf_child(model, "model"); m; m = mgSdf_next(m, "model"))
+    if (loadModel(L, doc, m, &frame, is_static, NULL, NULL, -1, depth + 1, err) != 0) return -1;
+  for (xmlNode *i = mgSdf_child(model, "include"); i; i = mgSdf_next(i, "include"))
+    if (loadInclude(L, doc, i, &frame, is_static, depth + 1, err) != 0) return -1;
+  return 0;
+}
+
+/* model://ground_plane needs no files: a plane z = 0 with normal +z */
+static int builtinGround(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *frame,
+                         const char *rename, mgError *err) {
+  mgGeom g = {0};
+  g.type = MG_SHAPE_PLANE;
+  g.normal[2] = 1.0;
+  g.pose = *frame;
+  g.collide_bitmask = 0xffffu;
+  g.line = mgSdf_line(inc);
+  snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
+  snprintf(g.name, sizeof g.name, "collision");
+  (void)doc;
+  return addStatic(L, &g, err);
+}
+
+static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *parent,
+                       int parent_static, int depth, mgError *err) {
+  char uri[1024], rename[MG_NAME_MAX] = "";
+  xmlNode *u = mgSdf_child(inc, "uri"), *n = mgSdf_child(inc, "name"), *s = mgSdf_child(inc, "static");
+  if (!u) return mgSdf_fail(doc, inc, err, "<include> needs a <uri>");
+  if (mgSdf_text(doc, u, uri, sizeof uri, err) != 0) return -1;
+  if (n && mgSdf_text(doc, n, rename, sizeof rename, err) != 0) return -1;
+  int include_static = -1;
+  if (s && mgSdf_bool(doc, s, &include_static, err) != 0) return -1;
+  double xyzrpy[6];
+  mgPose local;
+  int has_pose;
+  if (mgSdf_pose(doc, inc, &local, xyzrpy, &has_pose, err) != 0) return -1;
+  if (strcmp(uri, "model://ground_plane") == 0) {
+    mgPose frame = mgPose_compose(parent, &local);
+    return builtinGround(L, doc, inc, &frame, rename, err);
+  }
+  if (depth >= MG_INCLUDE_DEPTH_MAX)
+    return mgSdf_fail(doc, inc, err, "includes nest deeper than %d (a model including itself?)",
+                      MG_INCLUDE_DEPTH_MAX);
+  char path[4096];
+  if (mgSdf_findModel(doc, u, uri, path, sizeof path, err) != 0) return -1;
+  mgSdfDoc sub;
+  if (mgSdf_read(path, &sub, err) != 0) return -1;
+  xmlNode *root = xmlDocGetRootElement(sub.doc);
+  xmlNode *model = strcmp((const char *)root->name, "sdf") == 0 ? mgSdf_child(root, "model")
+                   : strcmp((const char *)root->name, "model") == 0 ? root
+                                                                     : NULL;
+  int rc;
+  if (!model)
+    rc = mgSdf_fail(&sub, root, err, "no <model> in this file (included from %s:%d)", doc->path,
+                    mgSdf_line(inc));
+  else
+    rc = loadModel(L, &sub, model, parent, parent_static, rename, has_pose ? xyzrpy : NULL,
+                   include_static, depth + 1, err);
+  mgSdf_free(&sub);
+  return rc;
+}
+
+static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
+  mgWorld *w = L->w;
+  xmlNode *root = xmlDocGetRootElement(doc->doc);
+  if (strcmp((const char *)root->name, "sdf") != 0)
+    return mgSdf_fail(doc, root, err, "the root element is <%s>, not <sdf>",
+                      (const char *)root->name);
+  char version[16];
+  if (mgSdf_attr(doc, root, "version", version, sizeof version, err) != 0) return -1;
+  if (strcmp(version, "1.6") != 0 && strcmp(version, "1.5") != 0 && strcmp(version, "1.4") != 0)
+    return mgSdf_fail(doc, root, err, "<sdf version='%s'> is not supported (1.4 to 1.6 are)",
+                      version);
+  xmlNode *world = mgSdf_child(root, "world");
+  if (!world) return mgSdf_fail(doc, root, err, "no <world> in <sdf>");
+  if (mgSdf_next(world, "world")) return mgSdf_fail(doc, mgSdf_next(world, "world"), err,
+                                                    "more than one <world>");
+  if (mgSdf_attr(doc, world, "name", w->name, sizeof w->name, err) != 0) return -1;
+  if (!w->name[0]) return mgSdf_fail(doc, world, err, "<world> needs a name");
+  if (parsePhysics(doc, world, &w->physics, err) != 0) return -1;
+  mgPose origin = mgPose_identity();
+  /* in file order, so a duplicate is reported at the second one */
+  for (xmlNode *e = mgSdf_child(world, NULL); e; e = mgSdf_next(e, NULL)) {
+    int rc = 0;
+    if (strcmp((const char *)e->name, "model") == 0)
+      rc = loadModel(L, doc, e, &origin, 0, NULL, NULL, -1, 0, err);
+    else if (strcmp((const char *)e->name, "include") == 0)
+      rc = loadInclude(L, doc, e, &origin, 0, 0, err);
+    if (rc != 0) return -1;
+  }
+  if (!L->has_robot)
+    return mgSdf_fail(doc, world, err,
+                      "no robot: include one, e.g. <include><uri>model://tuktuk</uri></include>");
+  if (!L->has_goal)
+    return mgSdf_fail(doc, world, err,
+                      "no goal: add a static model named 'goal' with a visual cylinder");
+  return 0;
+}
+
+static int loadDoc(const mgSdfDoc *doc, mgWorld **out, mgError *err) {
+  mgWorld *w = calloc(1, sizeof *w);
+  if (!w) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  snprintf(w->path, sizeof w->path, "%s", doc->path);
+  w->start = mgPose_identity();
+  Loader L = {.w = w};
+  if (loadWorld(&L, doc, err) != 0) {
+    mgWorld_free(w);
+    return -1;
+  }
+  *out = w;
+  return 0;
+}
+
+int mgWorld_load(const char *path, mgWorld **out, mgError *err) {
+  mgSdfDoc doc;
+  *out = NULL;
+  if (mgSdf_read(path, &doc, err) != 0) return -1;
+  int rc = loadDoc(&doc, out, err);
+  mgSdf_free(&doc);
+  return rc;
+}
+
+int mgWorld_loadString(const char *xml, size_t len, const char *name, mgWorld **out,
+                       mgError *err) {
+  mgSdfDoc doc;
+  *out = NULL;
+  if (mgSdf_parse(xml, len, name, &doc, err) != 0) return -1;
+  int rc = loadDoc(&doc, out, err);
+  mgSdf_free(&doc);
+  return rc;
+}
+
+void mgWorld_free(mgWorld *world) {
+  if (!world) return;
+  free(world->obstacles);
+  mgRobot_free(&world->robot);
+  free(world);
+}
+
+/* ---- finding world files ---- */
+
+const char *mgWorld_bundledDir(void) {
+  /* only the compiled-in directories: a pointer must outlive the call and
+   * there is no global buffer; the loader also tries the relocated one */
+  char buf[4096];
+  if (mgSdf_bundledDir(buf, sizeof buf) != 0) return NULL;
+#ifdef MICROGA_SOURCE_WORLDS
+  if (strcmp(buf, MICROGA_SOURCE_WORLDS) == 0) return MICROGA_SOURCE_WORLDS;
+#endif
+#ifdef MICROGA_INSTALL_WORLDS
+  if (strcmp(buf, MICROGA_INSTALL_WORLDS) == 0) return MICROGA_INSTALL_WORLDS;
+#endif
+  return NULL;
+}
+
+static int tryPath(const char *dir, size_t dirlen, const char *name, char *path, size_t size) {
+  char candidate[8192];
+  if (dirlen > 4096 || (size_t)snprintf(candidate, sizeof candidate, "%.*s/%s", (int)dirlen, dir,
+                                        name) >= size)
+    return 0;
+  if (access(candidate, F_OK) != 0) return 0;
+  snprintf(path, size, "%s", candidate);
+  return 1;
+}
 
 int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err) {
-  (void)name; (void)path; (void)path_size;
-  return mgError_set(err, MG_EXIT_RUNTIME, "world loading is not implemented yet");
+  if (!name || !name[0]) return mgError_set(err, MG_EXIT_INPUT, "no world file given");
+  if (access(name, F_OK) == 0) {
+    if (strlen(name) >= path_size) return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", name);
+    snprintf(path, path_size, "%s", name);
+    return 0;
+  }
+  char looked[700] = "the current directory";
+  if (name[0] != '/') {
+    const char *list = getenv("MICROGA_WORLD_PATH");
+    while (list && *list) {
+      size_t n = strcspn(list, ":");
+      if (n > 0 && tryPath(list, n, name, path, path_size)) return 0;
+      size_t used = strlen(looked);
+      if (n > 0 && used + n + 8 < sizeof looked)
+        snprintf(looked + used, sizeof looked - used, ", %.*s", (int)n, list);
+      list += n;
+      if (*list == ':') list++;
+    }
+    char bundled[4096];
+    if (mgSdf_bundledDir(bundled, sizeof bundled) == 0) {
+      if (tryPath(bundled, strlen(bundled), name, path, path_size)) return 0;
+      size_t used = strlen(looked);
+      snprintf(looked + used, sizeof looked - used, ", %s", bundled);
+    }
+  }
+  return mgError_set(err, MG_EXIT_INPUT, "%s: world file not found (looked in %s)", name,
+                     name[0] == '/' ? "that path" : looked);
 }
-int mgWorld_load(const char *path, mgWorld **out, mgError *err) {
-  (void)path; *out = NULL;
-  return mgError_set(err, MG_EXIT_RUNTIME, "world loading is not implemented yet");
+
+/* ---- printing ---- */
+
+/* rounds away float dust (1e-17 from a rotation) and the sign of -0 */
+static double clean(double v) {
+  double r = round(v * 1e9) / 1e9;
+  return r == 0.0 ? 0.0 : r;
+}
+
+static void printShape(const mgGeom *g, FILE *fp) {
+  switch (g->type) {
+  case MG_SHAPE_BOX:
+    fprintf(fp, "box size %g %g %g", clean(g->size[0]), clean(g->size[1]), clean(g->size[2]));
+    break;
+  case MG_SHAPE_CYLINDER:
+    fprintf(fp, "cylinder radius %g length %g", clean(g->radius), clean(g->length));
+    break;
+  case MG_SHAPE_SPHERE:
+    fprintf(fp, "sphere radius %g", clean(g->radius));
+    break;
+  case MG_SHAPE_PLANE:
+    fprintf(fp, "plane normal %g %g %g", clean(g->normal[0]), clean(g->normal[1]),
+            clean(g->normal[2]));
+    break;
+  }
+}
+
+static void printPose(const mgPose *p, FILE *fp) {
+  double rpy[3];
+  mgPose_rpy(p, rpy);
+  fprintf(fp, "at %g %g %g rpy %g %g %g", clean(p->pos[0]), clean(p->pos[1]), clean(p->pos[2]),
+          clean(rpy[0]), clean(rpy[1]), clean(rpy[2]));
+}
+
+void mgWorld_print(const mgWorld *w, FILE *fp) {
+  const mgPhysics *ph = &w->physics;
+  fprintf(fp, "world %s (%s)\n", w->name, w->path);
+  fprintf(fp, "physics step %g s, solver %s, iters %d, gravity %g %g %g m/s^2\n", ph->step_s,
+          ph->solver == MG_SOLVER_QUICK ? "quick" : "world", ph->iters, clean(ph->gravity[0]),
+          clean(ph->gravity[1]), clean(ph->gravity[2]));
+  if (w->has_ground) {
+    fprintf(fp, "ground %s/%s ", w->ground.model, w->ground.name);
+    printShape(&w->ground, fp);
+    fputc(' ', fp);
+    printPose(&w->ground.pose, fp);
+    fputc('\n', fp);
+  } else {
+    fprintf(fp, "ground none\n");
+  }
+  fprintf(fp, "obstacles %d\n", w->nobstacles);
+  for (int i = 0; i < w->nobstacles; i++) {
+    const mgGeom *g = &w->obstacles[i];
+    fprintf(fp, "obstacle %s/%s ", g->model, g->name);
+    printShape(g, fp);
+    fputc(' ', fp);
+    printPose(&g->pose, fp);
+    fputc('\n', fp);
+  }
+  const double *s = w->start_xyzrpy;
+  fprintf(fp, "start %g %g %g rpy %g %g %g\n", clean(s[0]), clean(s[1]), clean(s[2]), clean(s[3]),
+          clean(s[4]), clean(s[5]));
+  fprintf(fp, "goal %g %g tolerance %g m\n", clean(w->goal[0]), clean(w->goal[1]),
+          clean(w->goal_tolerance_m));
+  const mgRobotModel *r = &w->robot;
+  double mass = 0.0;
+  int ngeoms = 0;
+  for (int i = 0; i < r->nlinks; i++) mass += r->links[i].mass_kg, ngeoms += r->links[i].ngeoms;
+  fprintf(fp, "robot %s: %d links, %d joints, %d collisions, mass %g kg, bounding radius %.4f m (%s)\n",
+          r->name, r->nlinks, r->njoints, ngeoms, clean(mass), r->bounding_radius_m, r->path);
+  for (int i = 0; i < r->nlinks; i++) {
+    const mgLink *l = &r->links[i];
+    fprintf(fp, "robot link %s mass %g kg, %d collisions, ", l->name, clean(l->mass_kg), l->ngeoms);
+    printPose(&l->pose, fp);
+    fputc('\n', fp);
+  }
+  for (int i = 0; i < r->njoints; i++) {
+    const mgJoint *j = &r->joints[i];
+    fprintf(fp, "robot joint %s %s -> %s axis %g %g %g\n", j->name, j->parent, j->child,
+            clean(j->axis[0]), clean(j->axis[1]), clean(j->axis[2]));
+  }
+  fprintf(fp, "robot drive left %s right %s, %d parameters\n", r->drive.left_joint,
+          r->drive.right_joint, r->drive.nparams);
+  for (int i = 0; i < r->drive.nparams; i++)
+    fprintf(fp, "robot drive %s %g\n", r->drive.params[i].key, r->drive.params[i].value);
 }

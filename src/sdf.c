@@ -1,0 +1,505 @@
+/* SDF reading toolkit (see sdf.h): guarded XML parsing, typed values,
+ * collision geometry, model:// resolution and the rigid-transform math of
+ * world.h.
+ *
+ * XML hardening: a world file is untrusted input. It is read with a size
+ * limit checked by stat() before reading; libxml2 runs without network,
+ * without loading external DTDs and without entity substitution, and any
+ * <!DOCTYPE> stops the parser at once, so neither entity expansion
+ * ("billion laughs") nor external entities (local file disclosure) can
+ * happen. libxml2's own depth limit (256) bounds nesting. libxml2 reports
+ * through a structured handler on the parser context, never to stderr. */
+#include "sdf.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <libxml/SAX2.h>
+#include <libxml/parser.h>
+#include <libxml/parserInternals.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---- rigid transforms (world.h) ---- */
+
+mgPose mgPose_identity(void) {
+  mgPose p = {{0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  return p;
+}
+
+mgPose mgPose_fromXyzRpy(const double v[6]) {
+  double cr = cos(v[3]), sr = sin(v[3]), cp = cos(v[4]), sp = sin(v[4]);
+  double cy = cos(v[5]), sy = sin(v[5]);
+  /* R = Rz(yaw) Ry(pitch) Rx(roll), as SDF defines the pose angles */
+  mgPose p = {{v[0], v[1], v[2]},
+              {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+               sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+               -sp, cp * sr, cp * cr}};
+  return p;
+}
+
+void mgPose_rpy(const mgPose *pose, double rpy[3]) {
+  const double *r = pose->rot;
+  double c = sqrt(r[0] * r[0] + r[3] * r[3]); /* |cos(pitch)| */
+  rpy[1] = atan2(-r[6], c);
+  /* gimbal lock: roll and yaw share one axis; put it all in yaw */
+  if (c < 1e-12) {
+    rpy[0] = 0.0;
+    rpy[2] = atan2(-r[1], r[4]);
+  } else {
+    rpy[0] = atan2(r[7], r[8]);
+    rpy[2] = atan2(r[3], r[0]);
+  }
+}
+
+mgPose mgPose_compose(const mgPose *a, const mgPose *b) {
+  mgPose out;
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++)
+      out.rot[3 * i + j] = a->rot[3 * i] * b->rot[j] + a->rot[3 * i + 1] * b->rot[3 + j] +
+                           a->rot[3 * i + 2] * b->rot[6 + j];
+    out.pos[i] = a->rot[3 * i] * b->pos[0] + a->rot[3 * i + 1] * b->pos[1] +
+                 a->rot[3 * i + 2] * b->pos[2] + a->pos[i];
+  }
+  return out;
+}
+
+void mgPose_apply(const mgPose *pose, const double p[3], double out[3]) {
+  double q[3];
+  for (int i = 0; i < 3; i++)
+    q[i] = pose->rot[3 * i] * p[0] + pose->rot[3 * i + 1] * p[1] + pose->rot[3 * i + 2] * p[2] +
+           pose->pos[i];
+  memcpy(out, q, sizeof q);
+}
+
+/* ---- parsing ---- */
+
+typedef struct ParseState {
+  int failed;
+  int line;
+  char msg[512];
+} ParseState;
+
+static void setParseError(ParseState *st, int line, const char *msg) {
+  if (st->failed) return; /* the first error is the one worth reading */
+  st->failed = 1;
+  st->line = line;
+  snprintf(st->msg, sizeof st->msg, "%s", msg);
+  size_t n = strlen(st->msg);
+  while (n > 0 && isspace((unsigned char)st->msg[n - 1])) st->msg[--n] = '\0';
+}
+
+static void onXmlError(void *ctx, xmlErrorPtr e) {
+  xmlParserCtxtPtr ctxt = ctx;
+  if (!ctxt || !e || e->level == XML_ERR_WARNING) return;
+  setParseError(ctxt->_private, e->line, e->message ? e->message : "XML error");
+}
+
+/* any DOCTYPE: the only way to declare entities, so refuse it before any
+ * declaration inside is read */
+static void onDoctype(void *ctx, const xmlChar *name, const xmlChar *ext_id,
+                      const xmlChar *sys_id) {
+  (void)name, (void)ext_id, (void)sys_id;
+  xmlParserCtxtPtr ctxt = ctx;
+  setParseError(ctxt->_private, xmlSAX2GetLineNumber(ctx),
+                "<!DOCTYPE> is not allowed (SDF uses no DTD; entities are refused)");
+  xmlStopParser(ctxt);
+}
+
+static void onEntityDecl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
+                         const xmlChar *system_id, xmlChar *content) {
+  (void)type, (void)public_id, (void)system_id, (void)content;
+  xmlParserCtxtPtr ctxt = ctx;
+  char msg[200];
+  snprintf(msg, sizeof msg, "entity declaration '%.64s' is not allowed", (const char *)name);
+  setParseError(ctxt->_private, xmlSAX2GetLineNumber(ctx), msg);
+  xmlStopParser(ctxt);
+}
+
+int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mgError *err) {
+  memset(doc, 0, sizeof *doc);
+  if (strlen(name) >= sizeof doc->path)
+    return mgError_set(err, MG_EXIT_INPUT, "%.200s...: path too long", name);
+  snprintf(doc->path, sizeof doc->path, "%s", name);
+  if (len == 0) return mgError_set(err, MG_EXIT_INPUT, "%s:1: file is empty", name);
+  if (len > MG_SDF_FILE_MAX || len > INT_MAX)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: too large (%zu bytes, limit %u)", name, len,
+                       MG_SDF_FILE_MAX);
+  xmlParserCtxtPtr ctxt = xmlCreateMemoryParserCtxt(xml, (int)len);
+  if (!ctxt) return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot create an XML parser", name);
+  ParseState st = {0};
+  ctxt->_private = &st;
+  ctxt->sax->serror = onXmlError;
+  ctxt->sax->internalSubset = onDoctype;
+  ctxt->sax->externalSubset = onDoctype;
+  ctxt->sax->entityDecl = onEntityDecl;
+  /* no XML_PARSE_NOENT, no XML_PARSE_DTDLOAD, no XML_PARSE_HUGE: on purpose */
+  xmlCtxtUseOptions(ctxt, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
+  xmlParseDocument(ctxt);
+  xmlDocPtr parsed = ctxt->myDoc;
+  int ok = ctxt->wellFormed && !st.failed && parsed && xmlDocGetRootElement(parsed);
+  if (!ok && !st.failed) setParseError(&st, ctxt->input ? ctxt->input->line : 0, "not XML");
+  xmlFreeParserCtxt(ctxt);
+  if (!ok) {
+    if (parsed) xmlFreeDoc(parsed);
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: invalid XML: %s", name,
+                       st.line > 0 ? st.line : 1, st.msg);
+  }
+  doc->doc = parsed;
+  return 0;
+}
+
+int mgSdf_read(const char *path, mgSdfDoc *doc, mgError *err) {
+  char *buf;
+  size_t len;
+  memset(doc, 0, sizeof *doc);
+  if (mgFile_read(path, MG_SDF_FILE_MAX, &buf, &len, err) != 0) return -1;
+  int rc = mgSdf_parse(buf, len, path, doc, err);
+  free(buf);
+  return rc;
+}
+
+void mgSdf_free(mgSdfDoc *doc) {
+  if (doc->doc) xmlFreeDoc(doc->doc);
+  doc->doc = NULL;
+}
+
+/* ---- element access ---- */
+
+static int isNamed(const xmlNode *n, const char *name) {
+  return n->type == XML_ELEMENT_NODE && (!name || strcmp((const char *)n->name, name) == 0);
+}
+
+xmlNode *mgSdf_child(const xmlNode *parent, const char *name) {
+  for (xmlNode *n = parent ? parent->children : NULL; n; n = n->next)
+    if (isNamed(n, name)) return n;
+  return NULL;
+}
+
+xmlNode *mgSdf_next(const xmlNode *node, const char *name) {
+  for (xmlNode *n = node->next; n; n = n->next)
+    if (isNamed(n, name)) return n;
+  return NULL;
+}
+
+int mgSdf_line(const xmlNode *node) {
+  long line = node ? xmlGetLineNo(node) : 0;
+  return line > 0 && line < INT_MAX ? (int)line : 1;
+}
+
+int mgSdf_fail(const mgSdfDoc *doc, const xmlNode *node, mgError *err, const char *fmt, ...) {
+  char msg[800];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return mgError_set(err, MG_EXIT_INPUT, "%s:%d: %s", doc->path, mgSdf_line(node), msg);
+}
+
+int mgSdf_text(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t size, mgError *err) {
+  xmlChar *content = xmlNodeGetContent(node);
+  const char *s = content ? (const char *)content : "";
+  while (isspace((unsigned char)*s)) s++;
+  size_t n = strlen(s);
+  while (n > 0 && isspace((unsigned char)s[n - 1])) n--;
+  int rc = 0;
+  if (n >= size)
+    rc = mgSdf_fail(doc, node, err, "<%s> text is too long (limit %zu characters)",
+                    (const char *)node->name, size - 1);
+  else {
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+  }
+  xmlFree(content);
+  return rc;
+}
+
+int mgSdf_attr(const mgSdfDoc *doc, const xmlNode *node, const char *name, char *buf,
+               size_t size, mgError *err) {
+  xmlChar *v = xmlGetProp(node, (const xmlChar *)name);
+  int rc = 0;
+  buf[0] = '\0';
+  if (v && strlen((const char *)v) >= size)
+    rc = mgSdf_fail(doc, node, err, "<%s %s=...> is too long (limit %zu characters)",
+                    (const char *)node->name, name, size - 1);
+  else if (v)
+    snprintf(buf, size, "%s", (const char *)v);
+  xmlFree(v);
+  return rc;
+}
+
+int mgSdf_numbers(const mgSdfDoc *doc, const xmlNode *node, int n, double *out, mgError *err) {
+  xmlChar *content = xmlNodeGetContent(node);
+  const char *s = content ? (const char *)content : "";
+  const char *elem = (const char *)node->name;
+  int count = 0, rc = 0;
+  while (rc == 0) {
+    while (isspace((unsigned char)*s)) s++;
+    if (!*s) break;
+    const char *end = s;
+    while (*end && !isspace((unsigned char)*end)) end++;
+    char tok[64];
+    size_t len = (size_t)(end - s);
+    if (count >= n) {
+      rc = mgSdf_fail(doc, node, err, "<%s> has more than %d value%s", elem, n, n == 1 ? "" : "s");
+      break;
+    }
+    if (len >= sizeof tok) {
+      rc = mgSdf_fail(doc, node, err, "<%s>: '%.20s...' is not a number", elem, s);
+      break;
+    }
+    memcpy(tok, s, len);
+    tok[len] = '\0';
+    char *stop;
+    errno = 0;
+    double v = strtod(tok, &stop);
+    if (stop != tok + len || stop == tok)
+      rc = mgSdf_fail(doc, node, err, "<%s>: '%s' is not a number", elem, tok);
+    else if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1.0))
+      rc = mgSdf_fail(doc, node, err, "<%s>: '%s' is not a finite number", elem, tok);
+    else if (fabs(v) > MG_SDF_VALUE_LIMIT)
+      rc = mgSdf_fail(doc, node, err, "<%s>: %s is out of range (limit %g)", elem, tok,
+                      MG_SDF_VALUE_LIMIT);
+    else
+      out[count++] = v;
+    s = end;
+  }
+  if (rc == 0 && count != n)
+    rc = mgSdf_fail(doc, node, err, "<%s> needs %d value%s, found %d", elem, n, n == 1 ? "" : "s",
+                    count);
+  xmlFree(content);
+  return rc;
+}
+
+int mgSdf_childNumber(const mgSdfDoc *doc, const xmlNode *parent, const char *name,
+                      double fallback, double *out, mgError *err) {
+  xmlNode *n = mgSdf_child(parent, name);
+  if (!n) {
+    *out = fallback;
+    return 0;
+  }
+  return mgSdf_numbers(doc, n, 1, out, err);
+}
+
+int mgSdf_childPositive(const mgSdfDoc *doc, const xmlNode *parent, const char *name,
+                        double fallback, double *out, mgError *err) {
+  if (mgSdf_childNumber(doc, parent, name, fallback, out, err) != 0) return -1;
+  if (!(*out > 0.0))
+    return mgSdf_fail(doc, mgSdf_child(parent, name) ? mgSdf_child(parent, name) : parent, err,
+                      "<%s> must be positive, not %g", name, *out);
+  return 0;
+}
+
+int mgSdf_bool(const mgSdfDoc *doc, const xmlNode *node, int *out, mgError *err) {
+  char s[16];
+  if (mgSdf_text(doc, node, s, sizeof s, err) != 0) return -1;
+  if (strcmp(s, "true") == 0 || strcmp(s, "1") == 0)
+    *out = 1;
+  else if (strcmp(s, "false") == 0 || strcmp(s, "0") == 0)
+    *out = 0;
+  else
+    return mgSdf_fail(doc, node, err, "<%s> must be true or false, not '%s'",
+                      (const char *)node->name, s);
+  return 0;
+}
+
+int mgSdf_pose(const mgSdfDoc *doc, const xmlNode *parent, mgPose *pose, double xyzrpy[6],
+               int *present, mgError *err) {
+  double v[6] = {0, 0, 0, 0, 0, 0};
+  xmlNode *n = mgSdf_child(parent, "pose");
+  if (present) *present = n != NULL;
+  if (n) {
+    char frame[MG_NAME_MAX];
+    if (mgSdf_attr(doc, n, "frame", frame, sizeof frame, err) != 0) return -1;
+    /* SDF 1.6 frame semantics are not implemented: a pose relative to some
+     * other frame would silently land in the wrong place */
+    if (frame[0])
+      return mgSdf_fail(doc, n, err, "<pose frame='%s'> is not supported (poses are relative "
+                        "to the parent element)", frame);
+    if (mgSdf_numbers(doc, n, 6, v, err) != 0) return -1;
+  }
+  *pose = mgPose_fromXyzRpy(v);
+  if (xyzrpy) memcpy(xyzrpy, v, sizeof v);
+  return 0;
+}
+
+/* ---- geometry ---- */
+
+static int requirePositive(const mgSdfDoc *doc, const xmlNode *shape, const char *name,
+                           double *out, mgError *err) {
+  xmlNode *n = mgSdf_child(shape, name);
+  if (!n)
+    return mgSdf_fail(doc, shape, err, "<%s> needs <%s>", (const char *)shape->name, name);
+  if (mgSdf_numbers(doc, n, 1, out, err) != 0) return -1;
+  if (!(*out > 0.0))
+    return mgSdf_fail(doc, n, err, "<%s><%s> must be positive, not %g", (const char *)shape->name,
+                      name, *out);
+  return 0;
+}
+
+int mgSdf_geometry(const mgSdfDoc *doc, const xmlNode *owner, mgGeom *geom, mgError *err) {
+  xmlNode *g = mgSdf_child(owner, "geometry");
+  if (!g) return mgSdf_fail(doc, owner, err, "<%s> has no <geometry>", (const char *)owner->name);
+  xmlNode *shape = mgSdf_child(g, NULL);
+  if (!shape) return mgSdf_fail(doc, g, err, "<geometry> is empty");
+  const char *kind = (const char *)shape->name;
+  if (strcmp(kind, "box") == 0) {
+    geom->type = MG_SHAPE_BOX;
+    xmlNode *size = mgSdf_child(shape, "size");
+    if (!size) return mgSdf_fail(doc, shape, err, "<box> needs <size>");
+    if (mgSdf_numbers(doc, size, 3, geom->size, err) != 0) return -1;
+    for (int i = 0; i < 3; i++)
+      if (!(geom->size[i] > 0.0))
+        return mgSdf_fail(doc, size, err, "<box><size> must be positive, not %g %g %g",
+                          geom->size[0], geom->size[1], geom->size[2]);
+  } else if (strcmp(kind, "cylinder") == 0) {
+    geom->type = MG_SHAPE_CYLINDER;
+    if (requirePositive(doc, shape, "radius", &geom->radius, err) != 0 ||
+        requirePositive(doc, shape, "length", &geom->length, err) != 0)
+      return -1;
+  } else if (strcmp(kind, "sphere") == 0) {
+    geom->type = MG_SHAPE_SPHERE;
+    if (requirePositive(doc, shape, "radius", &geom->radius, err) != 0) return -1;
+  } else if (strcmp(kind, "plane") == 0) {
+    geom->type = MG_SHAPE_PLANE;
+    double nv[3] = {0, 0, 1}; /* SDF's default normal */
+    xmlNode *normal = mgSdf_child(shape, "normal");
+    if (normal && mgSdf_numbers(doc, normal, 3, nv, err) != 0) return -1;
+    double len = sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    if (!(len > 1e-9)) return mgSdf_fail(doc, normal, err, "<plane><normal> is zero");
+    for (int i = 0; i < 3; i++) geom->normal[i] = nv[i] / len;
+  } else {
+    return mgSdf_fail(doc, shape, err,
+                      "unsupported geometry <%s> (box, cylinder, sphere and plane are)", kind);
+  }
+  return 0;
+}
+
+/* ---- model resolution ---- */
+
+static int isDir(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* the SDF file of a model directory, from its model.config */
+static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
+  char config[4096], file[1024] = "model.sdf";
+  if ((size_t)snprintf(config, sizeof config, "%s/model.config", dir) >= sizeof config)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", dir);
+  if (access(config, F_OK) == 0) {
+    mgSdfDoc cfg;
+    if (mgSdf_read(config, &cfg, err) != 0) return -1;
+    xmlNode *root = xmlDocGetRootElement(cfg.doc), *pick = NULL;
+    for (xmlNode *s = mgSdf_child(root, "sdf"); s; s = mgSdf_next(s, "sdf")) {
+      xmlChar *v = xmlGetProp(s, (const xmlChar *)"version");
+      int is16 = v && strcmp((const char *)v, "1.6") == 0;
+      xmlFree(v);
+      if (!pick || is16) pick = s;
+      if (is16) break;
+    }
+    int rc = pick ? mgSdf_text(&cfg, pick, file, sizeof file, err) : 0;
+    if (rc == 0 && pick && (!file[0] || file[0] == '/'))
+      rc = mgSdf_fail(&cfg, pick, err, "<sdf> must name a file inside the model directory");
+    mgSdf_free(&cfg);
+    if (rc != 0) return -1;
+  }
+  if ((size_t)snprintf(path, size, "%s/%s", dir, file) >= size)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", dir);
+  return 0;
+}
+
+int mgSdf_bundledDir(char *buf, size_t size) {
+  const char *fixed[] = {
+#ifdef MICROGA_SOURCE_WORLDS
+      MICROGA_SOURCE_WORLDS,
+#endif
+#ifdef MICROGA_INSTALL_WORLDS
+      MICROGA_INSTALL_WORLDS,
+#endif
+      NULL};
+  for (int i = 0; fixed[i]; i++)
+    if (isDir(fixed[i]) && strlen(fixed[i]) < size) {
+      snprintf(buf, size, "%s", fixed[i]);
+      return 0;
+    }
+  /* a relocated install: <prefix>/bin/microga beside <prefix>/share/microga/worlds */
+  char exe[4096];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return -1;
+  exe[n] = '\0';
+  char *slash = strrchr(exe, '/');
+  if (!slash) return -1;
+  *slash = '\0';
+  if ((size_t)snprintf(buf, size, "%s/../share/microga/worlds", exe) >= size || !isDir(buf))
+    return -1;
+  return 0;
+}
+
+/* appends dir to the "looked in" list of a not-found message */
+static void noteLooked(char *looked, size_t size, const char *dir) {
+  size_t n = strlen(looked), d = strlen(dir);
+  if (n + d + 3 > size) return; /* the message has enough places already */
+  if (n) memcpy(looked + n, ", ", 2), n += 2;
+  memcpy(looked + n, dir, d + 1);
+}
+
+int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, char *path,
+                    size_t path_size, mgError *err) {
+  char candidate[4096], looked[600] = "";
+  if (strncmp(uri, "file://", 7) == 0) {
+    const char *p = uri + 7;
+    if (p[0] == '/')
+      snprintf(candidate, sizeof candidate, "%s", p);
+    else {
+      const char *slash = strrchr(doc->path, '/');
+      int dirlen = slash ? (int)(slash - doc->path) : 1;
+      snprintf(candidate, sizeof candidate, "%.*s/%s", dirlen, slash ? doc->path : ".", p);
+    }
+    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+    if (access(candidate, R_OK) == 0 && strlen(candidate) < path_size) {
+      snprintf(path, path_size, "%s", candidate);
+      return 0;
+    }
+    return mgSdf_fail(doc, node, err, "cannot find %s (%s)", uri, candidate);
+  }
+  if (strncmp(uri, "model://", 8) != 0)
+    return mgSdf_fail(doc, node, err, "unsupported URI '%s' (model:// or file:// expected)", uri);
+  char name[MG_NAME_MAX];
+  size_t len = strcspn(uri + 8, "/");
+  if (len == 0 || len >= sizeof name)
+    return mgSdf_fail(doc, node, err, "bad model URI '%s'", uri);
+  memcpy(name, uri + 8, len);
+  name[len] = '\0';
+  if (strcmp(name, "..") == 0 || strcmp(name, ".") == 0)
+    return mgSdf_fail(doc, node, err, "bad model URI '%s'", uri);
+  const char *vars[] = {"MICROGA_MODEL_PATH", "GAZEBO_MODEL_PATH"};
+  for (int v = 0; v < 2; v++) {
+    const char *list = getenv(vars[v]);
+    while (list && *list) {
+      size_t dlen = strcspn(list, ":");
+      if (dlen > 0 && dlen < 3000) {
+        snprintf(candidate, sizeof candidate, "%.*s/%s", (int)dlen, list, name);
+        if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+        char dir[3001];
+        snprintf(dir, sizeof dir, "%.*s", (int)dlen, list);
+        noteLooked(looked, sizeof looked, dir);
+      }
+      list += dlen;
+      if (*list == ':') list++;
+    }
+  }
+  char bundled[3000];
+  if (mgSdf_bundledDir(bundled, sizeof bundled) == 0) {
+    snprintf(candidate, sizeof candidate, "%s/models/%s", bundled, name);
+    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+    snprintf(candidate, sizeof candidate, "%s/models", bundled);
+    noteLooked(looked, sizeof looked, candidate);
+  }
+  return mgSdf_fail(doc, node, err, "cannot find %s (looked in %s)", uri,
+                    looked[0] ? looked : "no model directory");
+}
