@@ -1,0 +1,372 @@
+/* Off-screen rendering of a world and a trajectory with OSMesa and legacy
+ * fixed-function OpenGL (see include/microga/render.h for what is drawn).
+ *
+ * One call = one OSMesa context rendering into a malloc'd RGBA buffer, read
+ * back as an mgImage (GL's rows run bottom-up, an mgImage's top-down, so the
+ * rows are flipped), context destroyed. Nothing needs a display.
+ *
+ * Layers in the top view stack by height (depth test, less-or-equal):
+ *
+ *   z (m)  0      ground          0.001  grid lines      0.002  goal disc
+ *          0.003  goal outline    0.004  start marker    0.010  trajectory
+ *          0.012  contacts        real   obstacles, robot; heading arrow last */
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "microga/render.h"
+#include "render_int.h"
+
+#define Z_GRID_M 0.001
+#define Z_GOAL_M 0.002
+#define Z_GOAL_EDGE_M 0.003
+#define Z_START_M 0.004
+#define Z_PATH_M 0.010
+#define Z_CONTACT_M 0.012
+#define START_MARKER_LENGTH_M 0.12
+#define START_MARKER_WIDTH_M 0.08
+#define HEADING_MIN_LENGTH_M 0.08
+#define GRID_FINE_SPACING_M 0.1
+#define GRID_FINE_MIN_PX 6.0 /* 10 cm lines only when at least this far apart */
+#define ROUND_SEGMENTS 48    /* discs and cylinders */
+#define SPHERE_STACKS 16
+
+static const double kPi = 3.14159265358979323846;
+
+static void color(unsigned rgb) {
+  glColor3ub((GLubyte)(rgb >> 16), (GLubyte)(rgb >> 8 & 0xff), (GLubyte)(rgb & 0xff));
+}
+
+/* multiplies the modelview by an mgPose (row-major rotation + translation) */
+static void multPose(const mgPose *p) {
+  GLdouble m[16] = {p->rot[0], p->rot[3], p->rot[6], 0, p->rot[1], p->rot[4], p->rot[7], 0,
+                    p->rot[2], p->rot[5], p->rot[8], 0, p->pos[0], p->pos[1], p->pos[2], 1};
+  glMultMatrixd(m);
+}
+
+/* a box of full extents size, centred on the origin, with face normals */
+static void drawBox(const double size[3]) {
+  double x = size[0] / 2, y = size[1] / 2, z = size[2] / 2;
+  static const int faces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
+                                  {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+  static const double normals[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
+                                       {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  glBegin(GL_QUADS);
+  for (int f = 0; f < 6; f++) {
+    glNormal3dv(normals[f]);
+    for (int k = 0; k < 4; k++) {
+      int v = faces[f][k]; /* bit 0: +x, bit 1: +y, bit 2: +z */
+      glVertex3d(v & 1 ? x : -x, v & 2 ? y : -y, v & 4 ? z : -z);
+    }
+  }
+  glEnd();
+}
+
+/* a cylinder along local z, centred on the origin */
+static void drawCylinder(double r, double len) {
+  double h = len / 2;
+  glBegin(GL_QUAD_STRIP);
+  for (int i = 0; i <= ROUND_SEGMENTS; i++) {
+    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    glNormal3d(cos(a), sin(a), 0);
+    glVertex3d(r * cos(a), r * sin(a), h);
+    glVertex3d(r * cos(a), r * sin(a), -h);
+  }
+  glEnd();
+  for (int cap = -1; cap <= 1; cap += 2) {
+    glBegin(GL_TRIANGLE_FAN);
+    glNormal3d(0, 0, cap);
+    glVertex3d(0, 0, cap * h);
+    for (int i = 0; i <= ROUND_SEGMENTS; i++) {
+      double a = 2 * kPi * i / ROUND_SEGMENTS * cap;
+      glVertex3d(r * cos(a), r * sin(a), cap * h);
+    }
+    glEnd();
+  }
+}
+
+static void drawSphere(double r) {
+  for (int s = 0; s < SPHERE_STACKS; s++) {
+    double a0 = kPi * s / SPHERE_STACKS - kPi / 2, a1 = kPi * (s + 1) / SPHERE_STACKS - kPi / 2;
+    glBegin(GL_QUAD_STRIP);
+    for (int i = 0; i <= ROUND_SEGMENTS; i++) {
+      double b = 2 * kPi * i / ROUND_SEGMENTS;
+      glNormal3d(cos(a1) * cos(b), cos(a1) * sin(b), sin(a1));
+      glVertex3d(r * cos(a1) * cos(b), r * cos(a1) * sin(b), r * sin(a1));
+      glNormal3d(cos(a0) * cos(b), cos(a0) * sin(b), sin(a0));
+      glVertex3d(r * cos(a0) * cos(b), r * cos(a0) * sin(b), r * sin(a0));
+    }
+    glEnd();
+  }
+}
+
+/* one geometry in the current frame; planes are not drawn */
+static void drawGeom(const mgGeom *g) {
+  glPushMatrix();
+  multPose(&g->pose);
+  if (g->type == MG_SHAPE_BOX) drawBox(g->size);
+  if (g->type == MG_SHAPE_CYLINDER) drawCylinder(g->radius, g->length);
+  if (g->type == MG_SHAPE_SPHERE) drawSphere(g->radius);
+  glPopMatrix();
+}
+
+static void drawDisc(double cx, double cy, double z, double r) {
+  glBegin(GL_TRIANGLE_FAN);
+  glVertex3d(cx, cy, z);
+  for (int i = 0; i <= ROUND_SEGMENTS; i++) {
+    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    glVertex3d(cx + r * cos(a), cy + r * sin(a), z);
+  }
+  glEnd();
+}
+
+static void drawCircle(double cx, double cy, double z, double r) {
+  glBegin(GL_LINE_LOOP);
+  for (int i = 0; i < ROUND_SEGMENTS; i++) {
+    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    glVertex3d(cx + r * cos(a), cy + r * sin(a), z);
+  }
+  glEnd();
+}
+
+/* ground quad and grid over [x0, x1] x [y0, y1]; px_per_m decides the fine grid */
+static void drawGround(const double area[4], double px_per_m, double line_px) {
+  color(MG_COLOR_GROUND);
+  glBegin(GL_QUADS);
+  glVertex3d(area[0], area[1], 0);
+  glVertex3d(area[2], area[1], 0);
+  glVertex3d(area[2], area[3], 0);
+  glVertex3d(area[0], area[3], 0);
+  glEnd();
+  glLineWidth((GLfloat)line_px);
+  for (int pass = 0; pass < 2; pass++) {
+    double step = pass == 0 ? GRID_FINE_SPACING_M : 1.0;
+    if (pass == 0 && step * px_per_m < GRID_FINE_MIN_PX) continue;
+    color(pass == 0 ? MG_COLOR_GRID_FINE : MG_COLOR_GRID);
+    /* integer multiples of step, counted so the lines never drift */
+    long i0 = (long)ceil(area[0] / step), i1 = (long)floor(area[2] / step);
+    long j0 = (long)ceil(area[1] / step), j1 = (long)floor(area[3] / step);
+    glBegin(GL_LINES);
+    for (long i = i0; i <= i1; i++) {
+      glVertex3d(i * step, area[1], Z_GRID_M);
+      glVertex3d(i * step, area[3], Z_GRID_M);
+    }
+    for (long j = j0; j <= j1; j++) {
+      glVertex3d(area[0], j * step, Z_GRID_M);
+      glVertex3d(area[2], j * step, Z_GRID_M);
+    }
+    glEnd();
+  }
+}
+
+/* a flat triangle at (x, y, z) pointing along yaw */
+static void drawArrow(double x, double y, double z, double yaw, double length, double width) {
+  double c = cos(yaw), s = sin(yaw);
+  double tip[2] = {x + c * length * 2 / 3, y + s * length * 2 / 3};
+  double back[2] = {x - c * length / 3, y - s * length / 3};
+  glBegin(GL_TRIANGLES);
+  glVertex3d(tip[0], tip[1], z);
+  glVertex3d(back[0] - s * width / 2, back[1] + c * width / 2, z);
+  glVertex3d(back[0] + s * width / 2, back[1] - c * width / 2, z);
+  glEnd();
+}
+
+/* the robot's collision geometry at its drawn pose */
+static void drawRobot(const mgWorld *world, const mgLog *log) {
+  glPushMatrix();
+  if (log) {
+    /* R = Rz(yaw) Ry(pitch) Rx(roll), as SDF and the log define it */
+    const double *p = log->result.final_pos, *rpy = log->result.final_rpy;
+    glTranslated(p[0], p[1], p[2]);
+    glRotated(rpy[2] * 180 / kPi, 0, 0, 1);
+    glRotated(rpy[1] * 180 / kPi, 0, 1, 0);
+    glRotated(rpy[0] * 180 / kPi, 1, 0, 0);
+  } else {
+    multPose(&world->start);
+  }
+  color(MG_COLOR_ROBOT);
+  for (int l = 0; l < world->robot.nlinks; l++) {
+    const mgLink *link = &world->robot.links[l];
+    glPushMatrix();
+    multPose(&link->pose);
+    for (int g = 0; g < link->ngeoms; g++) drawGeom(&link->geoms[g]);
+    glPopMatrix();
+  }
+  glPopMatrix();
+}
+
+static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *cam) {
+  int top = cam->view == MG_VIEW_TOP;
+  /* pixels per metre at the ground (top view), to size lines and markers */
+  double px_per_m = top ? cam->proj[0] * cam->width_px / 2 : 0;
+  double scale_px = cam->width_px / 1024.0; /* perspective: lines grow with the picture */
+  if (scale_px < 1) scale_px = 1;
+  if (world->has_ground) {
+    double area[4];
+    if (top) {
+      /* exactly the visible rectangle: invert the ortho matrix */
+      double sx = cam->proj[0], sy = cam->proj[5], tx = cam->proj[12], ty = cam->proj[13];
+      area[0] = (-1 - tx) / sx;
+      area[2] = (1 - tx) / sx;
+      area[1] = (-1 - ty) / sy;
+      area[3] = (1 - ty) / sy;
+    } else {
+      /* a generous floor around the extent, to the horizon of the far plane */
+      double w = cam->extent[2] - cam->extent[0], h = cam->extent[3] - cam->extent[1];
+      double pad = 1.5 * (w > h ? w : h) + 1;
+      area[0] = cam->extent[0] - pad;
+      area[1] = cam->extent[1] - pad;
+      area[2] = cam->extent[2] + pad;
+      area[3] = cam->extent[3] + pad;
+    }
+    drawGround(area, px_per_m, top ? 1 : scale_px); /* perspective: no 10 cm lines */
+  }
+
+  color(MG_COLOR_GOAL);
+  drawDisc(world->goal[0], world->goal[1], Z_GOAL_M, world->goal_tolerance_m);
+  color(MG_COLOR_GOAL_EDGE);
+  glLineWidth((GLfloat)(2 * scale_px));
+  drawCircle(world->goal[0], world->goal[1], Z_GOAL_EDGE_M, world->goal_tolerance_m);
+
+  color(MG_COLOR_START);
+  double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
+  drawArrow(world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, START_MARKER_LENGTH_M,
+            START_MARKER_WIDTH_M);
+
+  if (log) {
+    color(MG_COLOR_PATH);
+    glLineWidth((GLfloat)(3 * scale_px));
+    glBegin(GL_LINE_STRIP);
+    for (int i = 0; i < log->nrecords; i++)
+      glVertex3d(log->records[i].pos[0], log->records[i].pos[1], Z_PATH_M);
+    glVertex3d(log->result.final_pos[0], log->result.final_pos[1], Z_PATH_M);
+    glEnd();
+    color(MG_COLOR_CONTACT);
+    glPointSize((GLfloat)(9 * scale_px));
+    glBegin(GL_POINTS);
+    for (int i = 0; i < log->ncontacts; i++)
+      glVertex3d(log->contacts[i][1], log->contacts[i][2], Z_CONTACT_M);
+    if (log->result.collided)
+      glVertex3d(log->result.contact_pos[0], log->result.contact_pos[1], Z_CONTACT_M);
+    glEnd();
+  }
+
+  if (!top) {
+    glEnable(GL_LIGHTING);
+    glEnable(GL_NORMALIZE); /* poses are rotations, but be safe with scaled normals */
+  }
+  color(MG_COLOR_WALL);
+  for (int i = 0; i < world->nobstacles; i++)
+    if (world->obstacles[i].type != MG_SHAPE_PLANE) drawGeom(&world->obstacles[i]);
+  drawRobot(world, log);
+  glDisable(GL_LIGHTING);
+
+  /* the heading arrow stays visible on top of the robot */
+  glDisable(GL_DEPTH_TEST);
+  double pos[3], yaw;
+  mgRender_robotPose(world, log, pos, &yaw);
+  double len = world->robot.bounding_radius_m * 1.5;
+  if (len < HEADING_MIN_LENGTH_M) len = HEADING_MIN_LENGTH_M;
+  color(MG_COLOR_HEADING);
+  drawArrow(pos[0], pos[1], pos[2] + 2 * world->robot.bounding_radius_m, yaw, len, len / 2);
+  glEnable(GL_DEPTH_TEST);
+}
+
+static void setUpGl(const mgCamera *cam) {
+  glViewport(0, 0, cam->width_px, cam->height_px);
+  glClearColor(1, 1, 1, 1); /* MG_COLOR_BACKGROUND */
+  glClearDepth(1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  /* exact flat colours: nothing may blend, smooth or dither them */
+  glDisable(GL_DITHER);
+  glDisable(GL_BLEND);
+  glDisable(GL_LINE_SMOOTH);
+  glDisable(GL_POINT_SMOOTH);
+  glDisable(GL_POLYGON_SMOOTH);
+  glDisable(GL_CULL_FACE);
+  glShadeModel(GL_FLAT);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(cam->proj);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(cam->modelview);
+  if (cam->view == MG_VIEW_PERSPECTIVE) {
+    glShadeModel(GL_SMOOTH);
+    /* a directional light from above and behind the camera's left; set while
+     * the modelview holds the view, so the direction is in world frame */
+    GLfloat dir[4] = {-0.4f, -0.3f, 1.0f, 0.0f};
+    GLfloat ambient[4] = {0.45f, 0.45f, 0.45f, 1}, diffuse[4] = {0.65f, 0.65f, 0.65f, 1};
+    glLightfv(GL_LIGHT0, GL_POSITION, dir);
+    glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    glEnable(GL_LIGHT0);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    glEnable(GL_COLOR_MATERIAL);
+  }
+}
+
+int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
+                   mgError *err) {
+  memset(img, 0, sizeof *img);
+  if (def->width_px < MG_RENDER_SIZE_MIN || def->width_px > MG_RENDER_SIZE_MAX ||
+      def->height_px < MG_RENDER_SIZE_MIN || def->height_px > MG_RENDER_SIZE_MAX)
+    return mgError_set(err, MG_EXIT_USAGE, "image size %dx%d is outside %d..%d", def->width_px,
+                       def->height_px, MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX);
+  mgCamera cam;
+  mgRender_camera(world, log, def, &cam);
+
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
+                         OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
+                         OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, NULL);
+  if (!ctx) return mgError_set(err, MG_EXIT_RUNTIME, "cannot create an OSMesa rendering context");
+  size_t w = (size_t)def->width_px, h = (size_t)def->height_px;
+  unsigned char *rgba = malloc(w * h * 4);
+  unsigned char *rgb = malloc(w * h * 3);
+  if (!rgba || !rgb) {
+    free(rgba);
+    free(rgb);
+    OSMesaDestroyContext(ctx);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for a %zux%zu image", w, h);
+  }
+  if (!OSMesaMakeCurrent(ctx, rgba, GL_UNSIGNED_BYTE, def->width_px, def->height_px)) {
+    free(rgba);
+    free(rgb);
+    OSMesaDestroyContext(ctx);
+    return mgError_set(err, MG_EXIT_RUNTIME, "cannot bind a %zux%zu OSMesa buffer", w, h);
+  }
+  setUpGl(&cam);
+  drawScene(world, log, &cam);
+  glFinish();
+  GLenum gl_err = glGetError();
+  OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+  OSMesaDestroyContext(ctx);
+  if (gl_err != GL_NO_ERROR) {
+    free(rgba);
+    free(rgb);
+    return mgError_set(err, MG_EXIT_RUNTIME, "OpenGL error 0x%x while rendering", (unsigned)gl_err);
+  }
+  /* OSMesa's row 0 is the bottom one */
+  for (size_t row = 0; row < h; row++) {
+    const unsigned char *src = rgba + (h - 1 - row) * w * 4;
+    unsigned char *dst = rgb + row * w * 3;
+    for (size_t x = 0; x < w; x++) memcpy(dst + x * 3, src + x * 4, 3);
+  }
+  free(rgba);
+  img->width_px = def->width_px;
+  img->height_px = def->height_px;
+  img->rgb = rgb;
+  return 0;
+}
+
+int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def, const char *path,
+                 mgError *err) {
+  mgImage img;
+  if (mgRender_image(world, log, def, &img, err) != 0) return -1;
+  int rc = mgPng_write(path, &img, err);
+  mgImage_free(&img);
+  return rc;
+}

@@ -1,0 +1,6 @@
+# Render module: pictures of worlds and trajectories (OSMesa -> PNG), the
+# `microga render` command, and the convergence plot script.
+microga_unit_test(test_render test_render.c)
+
+microga_script_test(render_plot render_plot.sh)
+set_tests_properties(render_plot PROPERTIES SKIP_RETURN_CODE 77)
