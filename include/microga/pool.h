@@ -1,0 +1,63 @@
+/* Evaluation pool: runs simulations in forked children (DESIGN.md section 7).
+ *
+ * The parent forks one child per simulation, at most `jobs` at once. A child
+ * inherits the immutable world, runs mgSim_run in optimiser mode, writes the
+ * result as a state log (header + final record) into the pool's private
+ * scratch directory and _exits; the parent reads the final record back with
+ * mgStatelog_readResult and removes the file. Results are stored by input
+ * index, so they never depend on jobs or on completion order.
+ *
+ * A child that crashes, exits non-zero, runs past its time limit (then it
+ * is killed with SIGKILL), reports a non-finite pose, or leaves a missing
+ * or broken log is reaped; its candidate gets MG_FITNESS_FAILED and the
+ * failure is counted by kind. Every child is waited for; no scratch file
+ * outlives mgPool_free, on error paths too. */
+#ifndef MICROGA_POOL_H
+#define MICROGA_POOL_H
+
+#include "microga/common.h"
+#include "microga/fitness.h"
+#include "microga/plan.h"
+#include "microga/sim.h"
+#include "microga/world.h"
+
+#define MG_POOL_JOBS_MAX 256
+
+typedef struct mgPoolDef {
+  int jobs;                   /* children at once, 1..MG_POOL_JOBS_MAX; 0 = online CPUs */
+  mgSimDef sim;               /* simulation settings (stop_at_contact = 1: optimiser mode) */
+  double time_limit_s;        /* wall-clock limit per simulation (s); 0 = mgPool_timeLimit */
+  const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
+  const char *faults;         /* test-only fault spec (see src/pool.c), NULL in normal use */
+} mgPoolDef;
+
+/* jobs 0 (online CPUs), optimiser-mode simulation, limit from the plan */
+mgPoolDef mgPool_defaultDef(void);
+
+/* the default wall-clock limit for one simulation of plan (s): a generous
+ * multiple of the plan's duration bound, so only a hung child reaches it */
+double mgPool_timeLimit(const mgPlan *plan);
+
+typedef struct mgPoolStats {
+  long simulations;                   /* children forked */
+  long failed[MG_EVAL_FAILURE_KINDS]; /* by kind; failed[MG_EVAL_OK] stays 0 */
+  long failed_total;
+} mgPoolStats;
+
+typedef struct mgPool mgPool;
+
+/* makes the scratch directory; world and fit must outlive the pool */
+int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef *def,
+                  mgPool **out, mgError *err);
+/* kills and reaps any child still running, removes the scratch directory */
+void mgPool_free(mgPool *pool);
+/* simulates plans[0..n-1] and scores them into out[0..n-1] (input order).
+ * Failed simulations are results, not errors; -1 only when the pool itself
+ * cannot work (fork, pipe or scratch I/O failing), with every child reaped */
+int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err);
+const mgPoolStats *mgPool_stats(const mgPool *pool);
+int mgPool_jobs(const mgPool *pool);
+/* the scratch directory (for tests) */
+const char *mgPool_scratchDir(const mgPool *pool);
+
+#endif

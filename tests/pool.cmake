@@ -1,0 +1,2 @@
+# forked evaluation pool: ordering, jobs independence, fault injection, clean-up
+microga_unit_test(test_pool test_pool.c)

@@ -1,0 +1,132 @@
+/* pool: forked simulations of maze2 plans. Results come back in input order
+ * and are identical with 1 and 2 jobs; injected faults (crash, hang, abort,
+ * garbage and truncated logs, NaN pose, kill, non-zero exit) become failed
+ * evaluations of the right kind while the other candidates still score; no
+ * child is left unreaped and no scratch file survives. */
+#include <dirent.h>
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include "ensure.h"
+#include "microga/pool.h"
+#include "microga/rng.h"
+
+#define NPLANS 10
+
+static int entries(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  int n = 0;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL)
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+  closedir(d);
+  return n;
+}
+
+static void noChildren(void) {
+  int status;
+  errno = 0;
+  ENSURE(waitpid(-1, &status, WNOHANG) == -1 && errno == ECHILD);
+}
+
+int main(void) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  ENSURE(src != NULL);
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/maze2.world", src);
+  mgError err = {0};
+  mgWorld *world = NULL;
+  if (mgWorld_load(path, &world, &err) != 0) {
+    fprintf(stderr, "cannot load %s: %s\n", path, err.msg);
+    return 1;
+  }
+  mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m, 3.0,
+                                   world->robot.bounding_radius_m);
+  /* random chromosomes, and a plan that does nothing (ends at the start) */
+  mgCodec codec = mgCodec_default();
+  static mgPlan plans[NPLANS];
+  mgRng rng;
+  mgRng_seed(&rng, 31);
+  for (int i = 0; i < NPLANS; i++) {
+    mgChromosome c;
+    c.nbits = mgCodec_bits(&codec);
+    for (int k = 0; k < c.nbits; k++) c.bit[k] = (uint8_t)(mgRng_next(&rng) >> 63);
+    mgCodec_decode(&codec, &c, &plans[i]);
+  }
+  mgError perr = {0};
+  ENSURE(mgPlan_parse("turn 0; advance 0", "still", &plans[0], &perr) == 0);
+
+  static mgEvaluation one[NPLANS], two[NPLANS], bad[NPLANS];
+  mgPoolDef def = mgPool_defaultDef();
+  mgPool *pool;
+  def.jobs = 1;
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, one, &err) == 0);
+  ENSURE(mgPool_stats(pool)->simulations == NPLANS && mgPool_stats(pool)->failed_total == 0);
+  ENSURE(entries(mgPool_scratchDir(pool)) == 0);
+  char scratch[4096];
+  snprintf(scratch, sizeof scratch, "%s", mgPool_scratchDir(pool));
+  mgPool_free(pool);
+  struct stat st;
+  ENSURE(stat(scratch, &st) != 0); /* scratch directory removed */
+  noChildren();
+  for (int i = 0; i < NPLANS; i++) {
+    ENSURE(one[i].failure == MG_EVAL_OK);
+    ENSURE(one[i].fitness >= 0 && one[i].fitness < 10.0);
+  }
+  /* the empty plan stays at the start (0, 0): 2 m from the goal (2, 0) */
+  ENSURE_NEAR(one[0].distance_m, 2.0, 0.01);
+  ENSURE(!one[0].collided);
+
+  /* two jobs: the same bytes, in input order */
+  def.jobs = 2;
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_jobs(pool) == 2);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, two, &err) == 0);
+  mgPool_free(pool);
+  noChildren();
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
+
+  /* faults: simulation N is the Nth launched, in input order */
+  def.faults = "crash:2,hang:3,abort:4,garbage:5,truncate:6,nan:7,kill:8,exit:9,limit:3";
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
+  const mgEvalFailure want[NPLANS] = {MG_EVAL_OK,  MG_EVAL_CRASH, MG_EVAL_TIMEOUT, MG_EVAL_CRASH,
+                                      MG_EVAL_LOG, MG_EVAL_LOG,   MG_EVAL_NAN,     MG_EVAL_CRASH,
+                                      MG_EVAL_EXIT, MG_EVAL_OK};
+  for (int i = 0; i < NPLANS; i++) {
+    ENSURE(bad[i].failure == want[i]);
+    if (want[i] == MG_EVAL_OK)
+      ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+    else
+      ENSURE(bad[i].fitness == MG_FITNESS_FAILED);
+  }
+  const mgPoolStats *s = mgPool_stats(pool);
+  ENSURE(s->simulations == NPLANS && s->failed_total == 8);
+  ENSURE(s->failed[MG_EVAL_CRASH] == 3 && s->failed[MG_EVAL_TIMEOUT] == 1 &&
+         s->failed[MG_EVAL_LOG] == 2 && s->failed[MG_EVAL_NAN] == 1 &&
+         s->failed[MG_EVAL_EXIT] == 1);
+  ENSURE(entries(mgPool_scratchDir(pool)) == 0);
+  noChildren();
+  /* the counter goes on across batches: no fault is numbered 11..20 */
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+  mgPool_free(pool);
+  noChildren();
+
+  /* a malformed fault spec is refused */
+  def.faults = "explode:1";
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == -1 && err.status == MG_EXIT_USAGE);
+  def.faults = NULL;
+  /* an unusable scratch parent is an error, not a crash */
+  def.scratch_parent = "/nonexistent/dir";
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == -1 && err.status == MG_EXIT_RUNTIME);
+  /* the default limit grows with the plan and is generous */
+  ENSURE(mgPool_timeLimit(&plans[0]) >= 10.0 && mgPool_timeLimit(&plans[1]) > mgPool_timeLimit(&plans[0]));
+  mgWorld_free(world);
+  return 0;
+}
