@@ -150,7 +150,7 @@ static int parseHeader(const mgLogParser *p, const char *line, mgLogHeader *h) {
     if (parseNumber(p, v, &h->step_s) != 0) return -1;
     if (!(h->step_s > 0)) return parseFail(p, "step_s must be positive");
   } else if (strncmp(line, "# record_period ", 16) == 0) {
-    double d;
+    double d = 0;
     v = line + 16;
     if (parseNumber(p, v, &d) != 0) return -1;
     if (d < 1 || d > 1e9 || d != floor(d)) return parseFail(p, "record_period must be a whole number >= 1");
@@ -227,7 +227,7 @@ static int parseLog(char *text, size_t len, const char *path, int keep, mgLog *l
     if (have_final) return parseFail(&p, "text after the final record");
     if (p.line == 1) {
       size_t m = strlen(MG_STATELOG_MAGIC);
-      double v;
+      double v = 0;
       if (strncmp(line, MG_STATELOG_MAGIC, m) != 0)
         return parseFail(&p, "not a microga state log (no '" MG_STATELOG_MAGIC "N' line)");
       if (parseNumber(&p, line + m, &v) != 0) return -1;
