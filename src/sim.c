@@ -1,13 +1,485 @@
-/* placeholder until the ODE simulation lands */
+/* ODE simulation of the robot running a plan (see include/microga/sim.h).
+ *
+ * One run builds everything from the immutable mgWorld and tears it down:
+ *
+ *   mgWorld (const) ──build──> mgSimData: ODE world, two collision spaces
+ *                                 static space: ground plane + obstacles
+ *                                 robot space:  one geom per robot collision,
+ *                                               attached to its link's body
+ *                              bodies: one per link, body frame = COM frame
+ *                              hinges: one per revolute joint; the drive's
+ *                                      two have velocity motors
+ *
+ *   per step: sense (axle midpoint, heading) -> drive primitive -> hinge
+ *   speeds -> robot-vs-static collision (dSpaceCollide2) -> dWorldStep
+ *
+ * Contacts: a robot geom touches a static geom when their collide_bitmasks
+ * share a bit of that static geom's layer (the drive plugin's groundBitmask
+ * for the ground, obstacleBitmask for obstacles), so the wheel spheres roll
+ * on the ground and the true-width wheel cylinders meet the walls. Friction
+ * comes from the drive plugin (wheelMu, skidMu, obstacleMu). The first
+ * robot-obstacle contact is recorded with the robot's pose at that moment;
+ * in optimiser mode (stop_at_contact) the run ends there, before the step.
+ *
+ * ODE keeps process-wide collider tables: each run calls dInitODE2 and
+ * dCloseODE itself, so nothing outlives a run and runs do not depend on
+ * each other. microga runs simulations from one thread per process. */
 #include "microga/sim.h"
 
+#include <math.h>
+#include <ode/ode.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "drive.h"
+
+#define MG_PI 3.14159265358979323846
+/* solver constants of microga's physics (not robot numbers) */
+#define MG_SIM_ERP 0.2                  /* error reduction per step */
+#define MG_SIM_CFM 1e-6                 /* constraint force mixing */
+#define MG_SIM_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
+#define MG_SIM_MAX_CORRECT_MPS 1.0      /* contact depenetration speed limit */
+#define MG_SIM_CONTACTS_PER_PAIR 8
+#define MG_SIM_TIPPED_RAD (45.0 * MG_PI / 180.0)
+
+typedef enum mgPartKind { MG_PART_ROBOT, MG_PART_GROUND, MG_PART_OBSTACLE } mgPartKind;
+
+/* what a geom is, stored as its ODE user data */
+typedef struct mgGeomTag {
+  mgPartKind kind;
+  unsigned mask; /* collide_bitmask */
+  int wheel;     /* robot geom on a drive wheel link */
+} mgGeomTag;
+
+/* the mutable side of one run (the world model stays const) */
+typedef struct mgSimData {
+  const mgWorld *model;
+  const mgDriveDef *drive;
+  dWorldID world;
+  dSpaceID robot_space, static_space;
+  dJointGroupID contact_group;
+  int nbodies;
+  dBodyID *bodies;     /* one per robot link */
+  int ntags;
+  mgGeomTag *tags;     /* one per geom, robot and static */
+  dJointID hinge[2];   /* left, right drive hinges */
+  dBodyID wheel[2];    /* their wheel bodies */
+  dBodyID canonical;   /* the first link's body: it carries the model frame */
+  mgPose model_in_body;/* model frame in the canonical body's frame */
+  int touching;        /* a robot-obstacle contact in this step's collision pass */
+} mgSimData;
+
+/* ----------------------------------------------------------- pose algebra */
+
+static void rotMul(const double a[9], const double b[9], double out[9]) {
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+static void rotApply(const double r[9], const double v[3], double out[3]) {
+  for (int i = 0; i < 3; i++) out[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2];
+}
+
+static mgPose poseMul(const mgPose *a, const mgPose *b) {
+  mgPose p;
+  rotMul(a->rot, b->rot, p.rot);
+  rotApply(a->rot, b->pos, p.pos);
+  for (int i = 0; i < 3; i++) p.pos[i] += a->pos[i];
+  return p;
+}
+
+static mgPose poseInv(const mgPose *a) {
+  mgPose p;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) p.rot[3 * i + j] = a->rot[3 * j + i];
+  rotApply(p.rot, a->pos, p.pos);
+  for (int i = 0; i < 3; i++) p.pos[i] = -p.pos[i];
+  return p;
+}
+
+static void toOde(const double r[9], dMatrix3 R) {
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++) R[4 * i + j] = r[3 * i + j];
+    R[4 * i + 3] = 0;
+  }
+}
+
+static mgPose bodyPose(dBodyID b) {
+  mgPose p;
+  const dReal *pos = dBodyGetPosition(b), *R = dBodyGetRotation(b);
+  for (int i = 0; i < 3; i++) {
+    p.pos[i] = pos[i];
+    for (int j = 0; j < 3; j++) p.rot[3 * i + j] = R[4 * i + j];
+  }
+  return p;
+}
+
+/* roll pitch yaw of R = Rz(yaw) Ry(pitch) Rx(roll), as SDF poses use */
+static void rotRpy(const double r[9], double rpy[3]) {
+  double s = -r[6];
+  rpy[0] = atan2(r[7], r[8]);
+  rpy[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s);
+  rpy[2] = atan2(r[3], r[0]);
+}
+
+/* ---------------------------------------------------------------- build */
+
+static mgGeomTag *newTag(mgSimData *sd, mgPartKind kind, unsigned mask, int wheel) {
+  mgGeomTag *t = &sd->tags[sd->ntags++];
+  t->kind = kind;
+  t->mask = mask;
+  t->wheel = wheel;
+  return t;
+}
+
+/* an ODE geom for g in space (not placed yet); NULL for a plane, made by the caller */
+static dGeomID makeShape(dSpaceID space, const mgGeom *g) {
+  switch (g->type) {
+    case MG_SHAPE_BOX: return dCreateBox(space, g->size[0], g->size[1], g->size[2]);
+    case MG_SHAPE_CYLINDER: return dCreateCylinder(space, g->radius, g->length);
+    case MG_SHAPE_SPHERE: return dCreateSphere(space, g->radius);
+    case MG_SHAPE_PLANE: break;
+  }
+  return NULL;
+}
+
+static void addStatic(mgSimData *sd, const mgGeom *g, mgPartKind kind) {
+  dGeomID geom;
+  if (g->type == MG_SHAPE_PLANE) {
+    double n[3];
+    rotApply(g->pose.rot, g->normal, n);
+    double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int i = 0; i < 3; i++) n[i] /= len;
+    geom = dCreatePlane(sd->static_space, n[0], n[1], n[2],
+                        n[0] * g->pose.pos[0] + n[1] * g->pose.pos[1] + n[2] * g->pose.pos[2]);
+  } else {
+    dMatrix3 R;
+    geom = makeShape(sd->static_space, g);
+    toOde(g->pose.rot, R);
+    dGeomSetPosition(geom, g->pose.pos[0], g->pose.pos[1], g->pose.pos[2]);
+    dGeomSetRotation(geom, R);
+  }
+  dGeomSetData(geom, newTag(sd, kind, g->collide_bitmask, 0));
+}
+
+static int linkIndex(const mgRobotModel *r, const char *name) {
+  for (int i = 0; i < r->nlinks; i++)
+    if (strcmp(r->links[i].name, name) == 0) return i;
+  return -1;
+}
+
+static int jointIndex(const mgRobotModel *r, const char *name) {
+  for (int i = 0; i < r->njoints; i++)
+    if (strcmp(r->joints[i].name, name) == 0) return i;
+  return -1;
+}
+
+static int buildRobot(mgSimData *sd, mgError *err) {
+  const mgRobotModel *r = &sd->model->robot;
+  const mgPose *start = &sd->model->start;
+  if (r->nlinks < 1) return mgError_set(err, MG_EXIT_INPUT, "%s: robot has no links", r->path);
+  int drive_joint[2] = {jointIndex(r, sd->model->robot.drive.left_joint),
+                        jointIndex(r, sd->model->robot.drive.right_joint)};
+  for (int k = 0; k < 2; k++)
+    if (drive_joint[k] < 0)
+      return mgError_set(err, MG_EXIT_INPUT, "%s: drive plugin joint '%s' is not a joint of the model",
+                         r->path, k ? r->drive.right_joint : r->drive.left_joint);
+  int wheel_link[2] = {linkIndex(r, r->joints[drive_joint[0]].child),
+                       linkIndex(r, r->joints[drive_joint[1]].child)};
+
+  for (int i = 0; i < r->nlinks; i++) {
+    const mgLink *l = &r->links[i];
+    dMass m;
+    dMassSetParameters(&m, l->mass_kg, 0, 0, 0, l->inertia[0], l->inertia[3], l->inertia[5],
+                       l->inertia[1], l->inertia[2], l->inertia[4]);
+    if (!(l->mass_kg > 0) || !dMassCheck(&m))
+      return mgError_set(err, MG_EXIT_INPUT, "%s: link '%s': mass and inertia are not physical",
+                         r->path, l->name);
+    mgPose link_w = poseMul(start, &l->pose);
+    mgPose com_w = poseMul(&link_w, &l->inertial_pose);
+    dMatrix3 R;
+    dBodyID b = dBodyCreate(sd->world);
+    dBodySetMass(b, &m);
+    dBodySetPosition(b, com_w.pos[0], com_w.pos[1], com_w.pos[2]);
+    toOde(com_w.rot, R);
+    dBodySetRotation(b, R);
+    sd->bodies[i] = b;
+    if (i == 0) {
+      mgPose com_model = poseMul(&l->pose, &l->inertial_pose);
+      sd->canonical = b;
+      sd->model_in_body = poseInv(&com_model);
+    }
+    mgPose body_from_link = poseInv(&l->inertial_pose);
+    int wheel = i == wheel_link[0] || i == wheel_link[1];
+    for (int g = 0; g < l->ngeoms; g++) {
+      const mgGeom *geom = &l->geoms[g];
+      if (geom->type == MG_SHAPE_PLANE)
+        return mgError_set(err, MG_EXIT_INPUT, "%s:%d: a robot link cannot have plane geometry",
+                           r->path, geom->line);
+      dGeomID gid = makeShape(sd->robot_space, geom);
+      mgPose off = poseMul(&body_from_link, &geom->pose);
+      dGeomSetBody(gid, b);
+      dGeomSetOffsetPosition(gid, off.pos[0], off.pos[1], off.pos[2]);
+      toOde(off.rot, R);
+      dGeomSetOffsetRotation(gid, R);
+      dGeomSetData(gid, newTag(sd, MG_PART_ROBOT, geom->collide_bitmask, wheel));
+    }
+  }
+
+  for (int j = 0; j < r->njoints; j++) {
+    const mgJoint *jt = &r->joints[j];
+    int parent = linkIndex(r, jt->parent), child = linkIndex(r, jt->child);
+    if (parent < 0 || child < 0 || parent == child)
+      return mgError_set(err, MG_EXIT_INPUT, "%s: joint '%s' does not join two links of the model",
+                         r->path, jt->name);
+    mgPose child_w = poseMul(start, &r->links[child].pose);
+    mgPose frame_w = poseMul(&child_w, &jt->pose);
+    double axis[3];
+    rotApply(frame_w.rot, jt->axis, axis);
+    dJointID h = dJointCreateHinge(sd->world, 0);
+    dJointAttach(h, sd->bodies[child], sd->bodies[parent]);
+    dJointSetHingeAnchor(h, frame_w.pos[0], frame_w.pos[1], frame_w.pos[2]);
+    dJointSetHingeAxis(h, axis[0], axis[1], axis[2]);
+    for (int k = 0; k < 2; k++) {
+      if (j != drive_joint[k]) continue;
+      sd->hinge[k] = h;
+      sd->wheel[k] = sd->bodies[child];
+      dJointSetHingeParam(h, dParamFMax, sd->drive->torque_nm);
+      dJointSetHingeParam(h, dParamVel, 0);
+    }
+  }
+  if (drive_joint[0] == drive_joint[1])
+    return mgError_set(err, MG_EXIT_INPUT, "%s: leftJoint and rightJoint are the same joint", r->path);
+  return 0;
+}
+
+static void destroySim(mgSimData *sd) {
+  if (sd->contact_group) dJointGroupDestroy(sd->contact_group);
+  if (sd->robot_space) dSpaceDestroy(sd->robot_space);
+  if (sd->static_space) dSpaceDestroy(sd->static_space);
+  if (sd->world) dWorldDestroy(sd->world);
+  free(sd->bodies);
+  free(sd->tags);
+  memset(sd, 0, sizeof *sd);
+}
+
+static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mgError *err) {
+  memset(sd, 0, sizeof *sd);
+  sd->model = w;
+  sd->drive = drive;
+  int ngeoms = w->nobstacles + 1;
+  for (int i = 0; i < w->robot.nlinks; i++) ngeoms += w->robot.links[i].ngeoms;
+  sd->bodies = calloc((size_t)(w->robot.nlinks > 0 ? w->robot.nlinks : 1), sizeof *sd->bodies);
+  sd->tags = calloc((size_t)ngeoms, sizeof *sd->tags);
+  if (!sd->bodies || !sd->tags) {
+    destroySim(sd);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  }
+  sd->world = dWorldCreate();
+  dWorldSetGravity(sd->world, w->physics.gravity[0], w->physics.gravity[1], w->physics.gravity[2]);
+  dWorldSetERP(sd->world, MG_SIM_ERP);
+  dWorldSetCFM(sd->world, MG_SIM_CFM);
+  dWorldSetContactSurfaceLayer(sd->world, MG_SIM_SURFACE_LAYER_M);
+  dWorldSetContactMaxCorrectingVel(sd->world, MG_SIM_MAX_CORRECT_MPS);
+  if (w->physics.solver == MG_SOLVER_QUICK)
+    dWorldSetQuickStepNumIterations(sd->world, w->physics.iters > 0 ? w->physics.iters : MG_DEFAULT_ITERS);
+  /* a handful of geoms a side: simple spaces beat hashing (DESIGN.md section 6) */
+  sd->robot_space = dSimpleSpaceCreate(0);
+  sd->static_space = dSimpleSpaceCreate(0);
+  sd->contact_group = dJointGroupCreate(0);
+  if (w->has_ground) addStatic(sd, &w->ground, MG_PART_GROUND);
+  for (int i = 0; i < w->nobstacles; i++) addStatic(sd, &w->obstacles[i], MG_PART_OBSTACLE);
+  if (buildRobot(sd, err) != 0) {
+    destroySim(sd);
+    return -1;
+  }
+  return 0;
+}
+
+/* ------------------------------------------------------------- per step */
+
+static void nearCallback(void *data, dGeomID a, dGeomID b) {
+  mgSimData *sd = data;
+  const mgGeomTag *ta = dGeomGetData(a), *tb = dGeomGetData(b);
+  if (ta->kind != MG_PART_ROBOT) {
+    dGeomID g = a;
+    const mgGeomTag *t = ta;
+    a = b, ta = tb, b = g, tb = t;
+  }
+  if (ta->kind != MG_PART_ROBOT || tb->kind == MG_PART_ROBOT) return;
+  unsigned layer = tb->kind == MG_PART_GROUND ? sd->drive->ground_layer : sd->drive->obstacle_layer;
+  if (!(ta->mask & tb->mask & layer)) return;
+  dContactGeom cg[MG_SIM_CONTACTS_PER_PAIR];
+  int n = dCollide(a, b, MG_SIM_CONTACTS_PER_PAIR, cg, sizeof cg[0]);
+  if (n <= 0) return;
+  double mu = tb->kind == MG_PART_OBSTACLE ? sd->drive->obstacle_mu
+              : ta->wheel                  ? sd->drive->wheel_mu
+                                           : sd->drive->skid_mu;
+  if (tb->kind == MG_PART_OBSTACLE) sd->touching = 1;
+  for (int i = 0; i < n; i++) {
+    dContact c;
+    memset(&c, 0, sizeof c);
+    c.surface.mode = dContactApprox1;
+    c.surface.mu = mu;
+    c.geom = cg[i];
+    dJointID j = dJointCreateContact(sd->world, sd->contact_group, &c);
+    dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+  }
+}
+
+static mgPose modelPose(const mgSimData *sd) {
+  mgPose b = bodyPose(sd->canonical);
+  return poseMul(&b, &sd->model_in_body);
+}
+
+static void sense(const mgSimData *sd, mgDriveSense *s) {
+  dVector3 l, r, vl, vr;
+  dJointGetHingeAnchor(sd->hinge[0], l);
+  dJointGetHingeAnchor(sd->hinge[1], r);
+  dBodyGetPointVel(sd->wheel[0], l[0], l[1], l[2], vl);
+  dBodyGetPointVel(sd->wheel[1], r[0], r[1], r[2], vr);
+  s->axle[0] = (l[0] + r[0]) / 2;
+  s->axle[1] = (l[1] + r[1]) / 2;
+  /* forward = the axle (right -> left) turned clockwise: pitching does not change it */
+  double ax = l[0] - r[0], ay = l[1] - r[1];
+  s->yaw_rad = atan2(-ax, ay);
+  s->speed_mps = ((vl[0] + vr[0]) * cos(s->yaw_rad) + (vl[1] + vr[1]) * sin(s->yaw_rad)) / 2;
+  s->yaw_rate_radps = dBodyGetAngularVel(sd->canonical)[2];
+}
+
+static void poseRecord(const mgSimData *sd, double t, int contact, mgLogRecord *rec) {
+  mgPose p = modelPose(sd);
+  rec->t_s = t;
+  memcpy(rec->pos, p.pos, sizeof rec->pos);
+  rotRpy(p.rot, rec->rpy);
+  rec->contact = contact;
+}
+
+/* "turn 10; advance 20; ..." for the log header, cut with "..." when too long */
+static void planText(const mgPlan *plan, char *buf, size_t size) {
+  size_t at = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < plan->n; i++) {
+    char one[64];
+    int n = snprintf(one, sizeof one, "%s%s %.17g", i ? "; " : "",
+                     plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance", plan->cmd[i].value);
+    if (at + (size_t)n + 4 >= size) {
+      snprintf(buf + at, size - at, "...");
+      return;
+    }
+    memcpy(buf + at, one, (size_t)n + 1);
+    at += (size_t)n;
+  }
+}
+
 mgSimDef mgSim_defaultDef(void) {
-  mgSimDef d = {0.0, 0, 10};
+  mgSimDef d = {.step_s = 0.0, .stop_at_contact = 0, .record_period = 10};
   return d;
+}
+
+/* the stepping loop over the plan, on a built simulation */
+static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, double dt,
+                   mgStatelogWriter *log, mgSimResult *res, mgError *err) {
+  int period = def->record_period >= 1 ? def->record_period : 1;
+  long steps = 0;
+  double t = 0;
+  int was_touching = 0, stop = 0, recorded_last = 1;
+  mgLogRecord rec;
+  if (log) {
+    poseRecord(sd, t, 0, &rec);
+    if (mgStatelog_record(log, &rec, err) != 0) return -1;
+  }
+  mgDriveState st;
+  mgDrive_init(&st);
+  for (int c = 0; c < plan->n && !stop; c++) {
+    mgDriveSense s;
+    double wheel[2];
+    sense(sd, &s);
+    mgDrive_start(sd->drive, &st, &plan->cmd[c], &s);
+    for (;;) {
+      sense(sd, &s);
+      if (mgDrive_step(sd->drive, &st, &s, dt, wheel)) break;
+      dJointSetHingeParam(sd->hinge[0], dParamVel, wheel[0]);
+      dJointSetHingeParam(sd->hinge[1], dParamVel, wheel[1]);
+
+      sd->touching = 0;
+      dSpaceCollide2((dGeomID)sd->robot_space, (dGeomID)sd->static_space, sd, nearCallback);
+      if (sd->touching && !was_touching) {
+        mgPose p = modelPose(sd);
+        if (!res->collided) {
+          res->collided = 1;
+          res->contact_t_s = t;
+          memcpy(res->contact_pos, p.pos, sizeof res->contact_pos);
+        }
+        if (log && mgStatelog_contact(log, t, p.pos, err) != 0) return -1;
+        if (def->stop_at_contact) {
+          res->stopped_at_contact = 1;
+          stop = 1;
+          dJointGroupEmpty(sd->contact_group);
+          break;
+        }
+      }
+      was_touching = sd->touching;
+
+      if (sd->model->physics.solver == MG_SOLVER_QUICK)
+        dWorldQuickStep(sd->world, dt);
+      else
+        dWorldStep(sd->world, dt);
+      dJointGroupEmpty(sd->contact_group);
+      steps++;
+      t = steps * dt;
+      const dReal *p = dBodyGetPosition(sd->canonical);
+      if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+        return mgError_set(err, MG_EXIT_RUNTIME, "simulation diverged at t = %.3f s", t);
+      recorded_last = 0;
+      if (log && steps % period == 0) {
+        poseRecord(sd, t, sd->touching, &rec);
+        if (mgStatelog_record(log, &rec, err) != 0) return -1;
+        recorded_last = 1;
+      }
+    }
+  }
+  poseRecord(sd, t, 0, &rec);
+  if (log && !recorded_last && mgStatelog_record(log, &rec, err) != 0) return -1;
+  memcpy(res->final_pos, rec.pos, sizeof res->final_pos);
+  memcpy(res->final_rpy, rec.rpy, sizeof res->final_rpy);
+  res->sim_seconds = t;
+  res->tipped = fabs(rec.rpy[0]) > MG_SIM_TIPPED_RAD || fabs(rec.rpy[1]) > MG_SIM_TIPPED_RAD;
+  return 0;
 }
 
 int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
               mgStatelogWriter *log, mgSimResult *res, mgError *err) {
-  (void)world; (void)plan; (void)def; (void)log; (void)res;
-  return mgError_set(err, MG_EXIT_RUNTIME, "simulation is not implemented yet");
+  mgDriveDef drive;
+  mgSimDef d = def ? *def : mgSim_defaultDef();
+  memset(res, 0, sizeof *res);
+  double dt = d.step_s > 0 ? d.step_s : world->physics.step_s > 0 ? world->physics.step_s
+                                                                  : MG_DEFAULT_STEP_S;
+  if (mgDriveDef_fromModel(&world->robot, &drive, err) != 0) return -1;
+  if (log && !log->begun) {
+    mgLogHeader h;
+    memset(&h, 0, sizeof h);
+    h.version = MG_STATELOG_VERSION;
+    snprintf(h.world, sizeof h.world, "%s", world->path);
+    planText(plan, h.plan, sizeof h.plan);
+    h.step_s = dt;
+    h.record_period = d.record_period >= 1 ? d.record_period : 1;
+    if (mgStatelog_begin(log, log->fp, &h, err) != 0) return -1;
+  }
+
+  if (!dInitODE2(0) || !dAllocateODEDataForThread(dAllocateMaskAll)) {
+    dCloseODE();
+    return mgError_set(err, MG_EXIT_RUNTIME, "ODE initialisation failed");
+  }
+  dRandSetSeed(0);
+  mgSimData sd;
+  int rc = buildSim(&sd, world, &drive, err);
+  if (rc == 0) {
+    rc = runPlan(&sd, plan, &d, dt, log, res, err);
+    destroySim(&sd);
+  }
+  dCloseODE();
+  if (rc == 0 && log) rc = mgStatelog_end(log, res, err);
+  return rc;
 }
