@@ -1,11 +1,87 @@
-/* placeholder until the subcommand lands; replaced by its implementation */
+/* `microga render`: draws a world, and optionally a state log's trajectory,
+ * into a PNG (see include/microga/render.h for views and colours).
+ *
+ *   microga render --world FILE [--log FILE] -o FILE.png
+ *                  [--view top|perspective] [--size WxH]
+ *
+ * The log must belong to the world (mgRender_checkLog); the picture is
+ * rendered whole in memory and then written atomically, so a failure never
+ * leaves a partial PNG. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
+#include "microga/render.h"
+#include "microga/statelog.h"
+
+static void usage(FILE *fp) {
+  fputs("usage: microga render --world FILE [--log FILE] -o FILE.png\n"
+        "                      [--view top|perspective] [--size WxH]\n"
+        "  --world FILE   world to draw (SDF); found like `microga --world`\n"
+        "  --log FILE     state log whose trajectory, contacts and final pose to draw\n"
+        "  -o FILE.png    output picture (written atomically)\n"
+        "  --view V       top (orthographic map, default) or perspective\n"
+        "  --size WxH     picture size in pixels, each 16..8192 (default 1024x768)\n",
+        fp);
+}
 
 int mgCli_render(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "microga: 'render' is not implemented yet\n");
-  return MG_EXIT_RUNTIME;
+  const char *world_name = NULL, *log_name = NULL, *out = NULL;
+  mgRenderDef def = mgRender_defaultDef();
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v;
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      usage(stdout);
+      return MG_EXIT_OK;
+    } else if (strcmp(a, "--world") == 0) {
+      if (mgCli_value(argc, argv, &i, &world_name) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(a, "--log") == 0) {
+      if (mgCli_value(argc, argv, &i, &log_name) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+      if (mgCli_value(argc, argv, &i, &out) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(a, "--view") == 0) {
+      if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
+      if (mgRender_parseView(v, &def.view) != 0) {
+        fprintf(stderr, "microga: --view expects top or perspective, not '%s'\n", v);
+        return MG_EXIT_USAGE;
+      }
+    } else if (strcmp(a, "--size") == 0) {
+      if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
+      if (mgRender_parseSize(v, &def.width_px, &def.height_px) != 0) {
+        fprintf(stderr, "microga: --size expects WxH with each %d..%d pixels, not '%s'\n",
+                MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX, v);
+        return MG_EXIT_USAGE;
+      }
+    } else {
+      fprintf(stderr, "microga: render: unknown argument '%s' (try render --help)\n", a);
+      return MG_EXIT_USAGE;
+    }
+  }
+  if (!world_name || !out) {
+    fprintf(stderr, "microga: render needs --world FILE and -o FILE.png\n");
+    usage(stderr);
+    return MG_EXIT_USAGE;
+  }
+
+  mgWorld *world = NULL;
+  int status = mgCli_loadWorld(world_name, &world);
+  if (status != 0) return status;
+  mgError err = {0};
+  mgLog log;
+  memset(&log, 0, sizeof log);
+  int have_log = 0;
+  if (log_name) {
+    if (mgStatelog_read(log_name, &log, &err) != 0 ||
+        mgRender_checkLog(world, &log, log_name, &err) != 0) {
+      status = mgCli_fail(&err);
+      mgLog_free(&log);
+      mgWorld_free(world);
+      return status;
+    }
+    have_log = 1;
+  }
+  if (mgRender_png(world, have_log ? &log : NULL, &def, out, &err) != 0) status = mgCli_fail(&err);
+  mgLog_free(&log);
+  mgWorld_free(world);
+  return status;
 }

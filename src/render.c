@@ -263,7 +263,8 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
   drawRobot(world, log);
   glDisable(GL_LIGHTING);
 
-  /* the heading arrow stays visible on top of the robot */
+  /* top view: a heading arrow on top of the robot (it would float in perspective) */
+  if (!top) return;
   glDisable(GL_DEPTH_TEST);
   double pos[3], yaw;
   mgRender_robotPose(world, log, pos, &yaw);

@@ -22,7 +22,8 @@
 #define DEFAULT_MARGIN_M 0.1
 /* perspective camera: vertical field of view and elevation above the ground */
 #define PERSPECTIVE_FOV_DEG 45.0
-#define PERSPECTIVE_ELEVATION_DEG 40.0
+#define PERSPECTIVE_ELEVATION_DEG 50.0
+#define PERSPECTIVE_FIT_ITERATIONS 30 /* bisection steps of the camera distance */
 /* log check thresholds (documented in render.h) */
 #define LOG_START_TOLERANCE_M 0.25
 #define LOG_OUTSIDE_LIMIT_M 5.0
@@ -210,6 +211,23 @@ static void matLookAt(double m[16], const double eye[3], const double at[3], con
   m[14] = f[0] * eye[0] + f[1] * eye[1] + f[2] * eye[2];
 }
 
+/* the perspective camera at dist (m) from the look-at point above (cx, cy):
+ * behind the start, opposite its heading, PERSPECTIVE_ELEVATION_DEG up */
+static void perspectiveAt(mgCamera *cam, const mgWorld *world, double cx, double cy, double radius,
+                          double dist) {
+  double aspect = (double)cam->width_px / cam->height_px;
+  double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
+  double elev = PERSPECTIVE_ELEVATION_DEG * kPi / 180;
+  double at[3] = {cx, cy, 0.25 * cam->zmax_m};
+  double eye[3] = {at[0] - dist * cos(elev) * cos(start_yaw),
+                   at[1] - dist * cos(elev) * sin(start_yaw), at[2] + dist * sin(elev)};
+  double up[3] = {0, 0, 1};
+  matLookAt(cam->modelview, eye, at, up);
+  double near_m = dist - 2 * radius, far_m = dist + 4 * radius;
+  if (near_m < 0.01 * dist) near_m = 0.01 * dist;
+  matPerspective(cam->proj, PERSPECTIVE_FOV_DEG * kPi / 180, aspect, near_m, far_m);
+}
+
 void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgCamera *cam) {
   memset(cam, 0, sizeof *cam);
   cam->view = def->view;
@@ -239,21 +257,34 @@ void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *
     return;
   }
 
-  /* perspective: the extent's bounding sphere must fit the narrower field */
+  /* perspective: from the bounding sphere's distance (which surely fits),
+   * move in while the corners of the extent's box (margin included, ground
+   * to highest point) all stay inside the picture */
   double radius = sqrt(half_w * half_w + half_h * half_h + 0.25 * cam->zmax_m * cam->zmax_m);
   double fovy = PERSPECTIVE_FOV_DEG * kPi / 180;
   double fov_narrow = aspect >= 1 ? fovy : 2 * atan(tan(fovy / 2) * aspect);
-  double dist = radius / sin(fov_narrow / 2);
-  double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
-  double elev = PERSPECTIVE_ELEVATION_DEG * kPi / 180;
-  double at[3] = {cx, cy, 0.25 * cam->zmax_m};
-  double eye[3] = {at[0] - dist * cos(elev) * cos(start_yaw), at[1] - dist * cos(elev) * sin(start_yaw),
-                   at[2] + dist * sin(elev)};
-  double up[3] = {0, 0, 1};
-  matLookAt(cam->modelview, eye, at, up);
-  double near_m = dist - 2 * radius, far_m = dist + 4 * radius;
-  if (near_m < 0.01 * dist) near_m = 0.01 * dist;
-  matPerspective(cam->proj, fovy, aspect, near_m, far_m);
+  double far_dist = radius / sin(fov_narrow / 2), near_dist = 0.1 * far_dist;
+  double corners[8][3];
+  for (int k = 0; k < 8; k++) {
+    corners[k][0] = k & 1 ? cx + half_w : cx - half_w;
+    corners[k][1] = k & 2 ? cy + half_h : cy - half_h;
+    corners[k][2] = k & 4 ? cam->zmax_m : 0;
+  }
+  for (int iter = 0; iter < PERSPECTIVE_FIT_ITERATIONS; iter++) {
+    double mid = 0.5 * (near_dist + far_dist);
+    perspectiveAt(cam, world, cx, cy, radius, mid);
+    int fits = 1;
+    for (int k = 0; k < 8 && fits; k++) {
+      double px[2];
+      fits = mgCamera_project(cam, corners[k], px) == 0 && px[0] >= 0 && px[1] >= 0 &&
+             px[0] <= cam->width_px && px[1] <= cam->height_px;
+    }
+    if (fits)
+      far_dist = mid;
+    else
+      near_dist = mid;
+  }
+  perspectiveAt(cam, world, cx, cy, radius, far_dist);
 }
 
 int mgCamera_project(const mgCamera *cam, const double p[3], double px[2]) {

@@ -4,3 +4,5 @@ microga_unit_test(test_render test_render.c)
 
 microga_script_test(render_plot render_plot.sh)
 set_tests_properties(render_plot PROPERTIES SKIP_RETURN_CODE 77)
+microga_unit_test(test_render_maze2 test_render_maze2.c)
+microga_script_test(render_cli render_cli.sh)

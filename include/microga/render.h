@@ -7,7 +7,7 @@
  * ground, its contact events as square dots, every obstacle at its world pose
  * and size (box, cylinder, sphere; planes other than the ground are not
  * drawn), and the robot's collision geometry at its final pose (the start
- * pose without a log) with a heading arrow on top.
+ * pose without a log) with a heading arrow on top (top view).
  *
  * Views:
  *   top          orthographic map, looking down -z, +x right, +y up; fitted to
@@ -15,10 +15,13 @@
  *                plus a margin, aspect ratio preserved (square pixels).
  *                Flat colours, no lighting, no antialiasing, no dithering: a
  *                pixel inside a shape has exactly that shape's colour below.
- *   perspective  a camera behind the start (opposite its heading), 40 deg
- *                above the ground, looking at the extent's centre, far enough
- *                away that the extent's bounding sphere fits; simple lighting
- *                on obstacles and robot, so their colours vary with shading.
+ *   perspective  a camera behind the start (opposite its heading), 50 deg
+ *                above the ground, looking at the extent's centre, as close
+ *                as it can be with the extent's box (margin included) still
+ *                whole in the picture; simple lighting on obstacles and
+ *                robot, so their colours vary with shading (ground, grid,
+ *                goal, start, path and contacts stay unlit and exact). No
+ *                heading arrow.
  *
  * Image coordinates: origin at the top-left corner, x right, y down, in
  * pixels; pixel (i, j) covers [i, i+1) x [j, j+1), so its centre is
