@@ -1,11 +1,449 @@
-/* placeholder until the subcommand lands; replaced by its implementation */
+/* `microga --world FILE ...`: the optimiser run (DESIGN.md sections 9, 10).
+ *
+ *   parse flags -> load world -> pool + cache + GA -> run, with progress
+ *   on stderr -> best.log re-simulation -> run directory files -> extra
+ *   outputs (--export, --png) -> summary on stdout
+ *
+ * The GA's evaluator asks the fitness cache first; the misses of a batch
+ * (duplicates inside the batch counted once) go to the forked pool in one
+ * call, so all jobs are busy and results never depend on --jobs. */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "microga/cache.h"
+/* export.h lands separately; until it does, --export is refused cleanly */
+#if defined(__has_include)
+#if __has_include("microga/export.h")
+#include "microga/export.h"
+#define MG_RUN_HAVE_EXPORT 1
+#endif
+#endif
+#include "microga/fitness.h"
+#include "microga/ga.h"
+#include "microga/pool.h"
+#include "microga/rundir.h"
+
+#define MG_RUN_GENERATIONS_MAX 10000000L
+#define MG_RUN_MOVES_MAX (MG_PLAN_MAX / 2)
+#define MG_RUN_TOLERANCE_MAX_M 1000.0
+#define MG_RUN_BATCH_MAX 16 /* the GA asks for at most 15 at once */
+
+typedef struct RunOptions {
+  const char *world;
+  int has_seed;
+  uint64_t seed;
+  int jobs;               /* 0 = online CPUs */
+  const char *out;        /* NULL = runs/<world>-<seed> */
+  long generations;       /* 0 = cycles x cycle */
+  long cycle;
+  long moves;
+  int has_goal;
+  double goal[2];
+  int has_tolerance;
+  double tolerance_m;
+  int stop_at_goal;
+  mgGaAlgorithm algorithm;
+  mgGaRestart restart;
+  const char *export_format; /* NULL = none */
+  int png;
+  int quiet;
+} RunOptions;
+
+typedef struct RunEval {
+  const mgCodec *codec;
+  mgCache *cache;
+  mgPool *pool;
+  mgPlan *plans;          /* MG_RUN_BATCH_MAX */
+  mgEvaluation *evs;      /* MG_RUN_BATCH_MAX */
+  int *slot;              /* per request: index into plans/evs of its miss, or -1 (cache hit) */
+} RunEval;
+
+typedef struct RunProgress {
+  int quiet, tty, total;
+  double start_s;
+  mgConvergence conv;
+  mgError err;
+  int failed;
+} RunProgress;
+
+static double monotonicSeconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int parseSeed(const char *text, uint64_t *seed) {
+  /* strtoull accepts "-1" and wraps it; a seed is digits only */
+  char *end;
+  errno = 0;
+  unsigned long long v = strtoull(text, &end, 10);
+  if (text[0] < '0' || text[0] > '9' || *end != '\0' || errno == ERANGE) {
+    fprintf(stderr, "microga: --seed expects a whole number from 0 to %llu, not '%s'\n",
+            (unsigned long long)UINT64_MAX, text);
+    return -1;
+  }
+  *seed = (uint64_t)v;
+  return 0;
+}
+
+static int drawSeed(uint64_t *seed, mgError *err) {
+  FILE *fp = fopen("/dev/urandom", "rb");
+  if (!fp || fread(seed, sizeof *seed, 1, fp) != 1) {
+    if (fp) fclose(fp);
+    return mgError_set(err, MG_EXIT_RUNTIME, "cannot read /dev/urandom for a seed (give --seed)");
+  }
+  fclose(fp);
+  return 0;
+}
+
+static int parseOptions(int argc, char **argv, RunOptions *o) {
+  memset(o, 0, sizeof *o);
+  o->cycle = 10;
+  o->moves = mgCodec_default().moves;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i], *v = NULL;
+    long n;
+    if (strcmp(a, "--stop-at-goal") == 0) {
+      o->stop_at_goal = 1;
+    } else if (strcmp(a, "--png") == 0) {
+      o->png = 1;
+    } else if (strcmp(a, "--quiet") == 0) {
+      o->quiet = 1;
+    } else if (strcmp(a, "--world") == 0 || strcmp(a, "--seed") == 0 ||
+               strcmp(a, "--jobs") == 0 || strcmp(a, "--out") == 0 ||
+               strcmp(a, "--generations") == 0 || strcmp(a, "--cycle") == 0 ||
+               strcmp(a, "--moves") == 0 || strcmp(a, "--goal") == 0 ||
+               strcmp(a, "--tolerance") == 0 || strcmp(a, "--algorithm") == 0 ||
+               strcmp(a, "--restart") == 0 || strcmp(a, "--export") == 0) {
+      if (mgCli_value(argc, argv, &i, &v) != 0) return -1;
+      if (strcmp(a, "--world") == 0) {
+        o->world = v;
+      } else if (strcmp(a, "--seed") == 0) {
+        if (parseSeed(v, &o->seed) != 0) return -1;
+        o->has_seed = 1;
+      } else if (strcmp(a, "--jobs") == 0) {
+        if (mgCli_parseLong(a, v, 1, MG_POOL_JOBS_MAX, &n) != 0) return -1;
+        o->jobs = (int)n;
+      } else if (strcmp(a, "--out") == 0) {
+        if (!v[0]) {
+          fprintf(stderr, "microga: --out needs a directory name\n");
+          return -1;
+        }
+        o->out = v;
+      } else if (strcmp(a, "--generations") == 0) {
+        if (mgCli_parseLong(a, v, 1, MG_RUN_GENERATIONS_MAX, &o->generations) != 0) return -1;
+      } else if (strcmp(a, "--cycle") == 0) {
+        if (mgCli_parseLong(a, v, 1, MG_RUN_GENERATIONS_MAX, &o->cycle) != 0) return -1;
+      } else if (strcmp(a, "--moves") == 0) {
+        if (mgCli_parseLong(a, v, 1, MG_RUN_MOVES_MAX, &o->moves) != 0) return -1;
+      } else if (strcmp(a, "--goal") == 0) {
+        if (mgCli_parseXY(a, v, o->goal) != 0) return -1;
+        o->has_goal = 1;
+      } else if (strcmp(a, "--tolerance") == 0) {
+        if (mgCli_parseDouble(a, v, 0.0, MG_RUN_TOLERANCE_MAX_M, &o->tolerance_m) != 0) return -1;
+        if (!(o->tolerance_m > 0.0)) {
+          fprintf(stderr, "microga: --tolerance must be greater than 0 metres\n");
+          return -1;
+        }
+        o->has_tolerance = 1;
+      } else if (strcmp(a, "--algorithm") == 0) {
+        if (strcmp(v, "paper") == 0) {
+          o->algorithm = MG_GA_PAPER;
+        } else if (strcmp(v, "microga") == 0) {
+          fprintf(stderr, "microga: --algorithm microga is not built yet; use --algorithm paper\n");
+          return -1;
+        } else {
+          fprintf(stderr, "microga: --algorithm expects paper or microga, not '%s'\n", v);
+          return -1;
+        }
+      } else if (strcmp(a, "--restart") == 0) {
+        if (strcmp(v, "diversity") == 0) {
+          o->restart = MG_GA_RESTART_DIVERSITY;
+        } else if (strcmp(v, "none") == 0) {
+          o->restart = MG_GA_RESTART_NONE;
+        } else {
+          fprintf(stderr, "microga: --restart expects diversity or none, not '%s'\n", v);
+          return -1;
+        }
+      } else {
+#ifdef MG_RUN_HAVE_EXPORT
+        mgError err = {0};
+        mgExportFormat fmt;
+        if (mgExport_parseFormat(v, &fmt, &err) != 0) {
+          mgCli_fail(&err);
+          return -1;
+        }
+        o->export_format = v;
+#else
+        fprintf(stderr, "microga: --export is not built yet\n");
+        return -1;
+#endif
+      }
+    } else {
+      fprintf(stderr, "microga: unknown option '%s' (try --help)\n", a);
+      return -1;
+    }
+  }
+  if (!o->world) {
+    fprintf(stderr, "microga: --world FILE is required (try --help)\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* the GA's evaluator: cache first, then the pool for the misses */
+static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitness, mgError *err) {
+  RunEval *re = user;
+  if (n > MG_RUN_BATCH_MAX) return mgError_set(err, MG_EXIT_RUNTIME, "batch of %d too large", n);
+  int misses = 0;
+  const mgChromosome *miss_chrom[MG_RUN_BATCH_MAX];
+  for (int i = 0; i < n; i++) {
+    re->slot[i] = -1;
+    if (mgCache_find(re->cache, &chroms[i])) continue;
+    for (int m = 0; m < misses && re->slot[i] < 0; m++)
+      if (memcmp(miss_chrom[m]->bit, chroms[i].bit, (size_t)chroms[i].nbits) == 0)
+        re->slot[i] = m;
+    if (re->slot[i] >= 0) continue;
+    miss_chrom[misses] = &chroms[i];
+    mgCodec_decode(re->codec, &chroms[i], &re->plans[misses]);
+    re->slot[i] = misses++;
+  }
+  if (misses && mgPool_evaluate(re->pool, re->plans, misses, re->evs, err) != 0) return -1;
+  for (int m = 0; m < misses; m++)
+    if (mgCache_insert(re->cache, miss_chrom[m], &re->evs[m], err) != 0) return -1;
+  for (int i = 0; i < n; i++) {
+    const mgEvaluation *ev = mgCache_find(re->cache, &chroms[i]);
+    if (!ev) return mgError_set(err, MG_EXIT_RUNTIME, "fitness cache lost an entry");
+    fitness[i] = ev->fitness;
+  }
+  return 0;
+}
+
+static void progress(void *user, const mgGaReport *r) {
+  RunProgress *p = user;
+  double elapsed = monotonicSeconds() - p->start_s;
+  mgConvergenceRow row = {r->generation + 1, r->cycle, r->best, r->mean, r->evaluations, elapsed};
+  if (!p->failed && mgConvergence_add(&p->conv, &row, &p->err) != 0) p->failed = 1;
+  if (p->quiet) return;
+  int done = r->generation + 1;
+  double rate = elapsed > 0 ? (double)r->evaluations / elapsed : 0.0;
+  double eta = done > 0 ? elapsed / done * (p->total - done) : 0.0;
+  if (p->tty) {
+    fprintf(stderr, "\rgeneration %d/%d  best %.4f m  %.0f eval/s  %.0f s left   ", done,
+            p->total, r->best, rate, eta);
+    fflush(stderr);
+  } else if (r->cycle_ended || done == p->total) {
+    fprintf(stderr, "cycle %d: generation %d/%d, best %.6f m, %ld evaluations, %.1f s\n",
+            r->cycle + 1, done, p->total, r->best, r->evaluations, elapsed);
+  }
+}
+
+/* what the extra outputs need */
+typedef struct RunOutputs {
+  const RunOptions *opt;
+  const char *dir;
+  const mgWorld *world;
+  const mgPlan *plan;
+  const mgEvaluation *best;
+  const char *bits;
+  uint64_t seed;
+} RunOutputs;
+
+/* EXTRA OUTPUTS: --export FORMAT writes best.<ext> through export.h; --png is
+ * the place to call the renderer (best.log and the world are at hand) */
+static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
+#ifdef MG_RUN_HAVE_EXPORT
+  if (o->opt->export_format) {
+    mgExportFormat fmt;
+    if (mgExport_parseFormat(o->opt->export_format, &fmt, err) != 0) return -1;
+    mgExportInfo info = mgExport_defaultInfo();
+    info.world = o->opt->world;
+    info.has_seed = 1;
+    info.seed = o->seed;
+    info.chromosome = o->bits;
+    info.has_prediction = 1;
+    info.final_x_m = o->best->sim.final_pos[0];
+    info.final_y_m = o->best->sim.final_pos[1];
+    info.final_yaw_deg = o->best->sim.final_rpy[2] * 180.0 / 3.14159265358979323846;
+    info.distance_m = o->best->distance_m;
+    info.collided = o->best->collided;
+    char name[64], path[4200];
+    snprintf(name, sizeof name, "best.%s", mgExport_extension(fmt));
+    if (mgRundir_path(o->dir, name, path, sizeof path, err) != 0 ||
+        mgExport_writeFile(fmt, o->plan, &info, NULL, path, err) != 0)
+      return -1;
+  }
+#endif
+  if (o->opt->png) {
+    /* the renderer is not wired into the optimiser run yet */
+    return mgError_set(err, MG_EXIT_RUNTIME,
+                       "--png is not built into the optimiser run yet; use "
+                       "`microga render --world W --log %s/best.log -o best.png`",
+                       o->dir);
+  }
+  return 0;
+}
+
+static void printSummary(const RunOptions *opt, const char *dir, const mgEvaluation *best,
+                         const mgPlan *plan, long evaluations, const mgPoolStats *ps,
+                         double wall_s) {
+  printf("best distance: %.6f m (%s%s)\n", best->fitness,
+         best->reached ? "goal reached" : "goal not reached",
+         best->collided ? ", collided: contact distance + penalty" : "");
+  printf("plan:");
+  for (int i = 0; i < plan->n; i++)
+    printf("%s %s %.2f %s", i ? ";" : "", plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance",
+           plan->cmd[i].value, plan->cmd[i].type == MG_CMD_TURN ? "deg" : "cm");
+  printf("\nevaluations: %ld, simulations: %ld, failed: %ld\n", evaluations, ps->simulations,
+         ps->failed_total);
+  printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
+  (void)opt;
+}
+
+static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
+                        uint64_t seed, double start_s, mgError *err) {
+  mgGaDef def = mgGa_defaultDef();
+  def.algorithm = opt->algorithm;
+  def.generations_per_cycle = (int)opt->cycle;
+  def.generations = (int)opt->generations;
+  if (def.generations == 0) def.generations = def.cycles * def.generations_per_cycle;
+  def.codec.moves = (int)opt->moves;
+  def.restart = opt->restart;
+  def.stop_at_goal = opt->stop_at_goal;
+  def.goal_tolerance_m = opt->has_tolerance ? opt->tolerance_m : world->goal_tolerance_m;
+  def.seed = seed;
+  double goal[2] = {world->goal[0], world->goal[1]};
+  if (opt->has_goal) goal[0] = opt->goal[0], goal[1] = opt->goal[1];
+  mgFitnessDef fit = mgFitness_def(goal, def.goal_tolerance_m, def.collision_penalty_radii,
+                                   world->robot.bounding_radius_m);
+
+  mgPoolDef pdef = mgPool_defaultDef();
+  pdef.jobs = opt->jobs;
+  pdef.faults = getenv("MICROGA_TEST_FAULT");
+  RunEval re = {0};
+  RunProgress prog = {0};
+  mgGa *ga = NULL;
+  int rc = -1;
+  re.codec = &def.codec;
+  re.plans = malloc(sizeof *re.plans * MG_RUN_BATCH_MAX);
+  re.evs = malloc(sizeof *re.evs * MG_RUN_BATCH_MAX);
+  re.slot = malloc(sizeof *re.slot * MG_RUN_BATCH_MAX);
+  if (!re.plans || !re.evs || !re.slot) {
+    mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+    goto done;
+  }
+  if (mgGa_validate(&def, err) != 0 || mgCache_create(mgCodec_bits(&def.codec), &re.cache, err) != 0 ||
+      mgPool_create(world, &fit, &pdef, &re.pool, err) != 0 ||
+      mgGa_create(&def, evaluate, &re, &ga, err) != 0)
+    goto done;
+
+  prog.quiet = opt->quiet;
+  prog.tty = isatty(STDERR_FILENO);
+  prog.total = mgGa_totalGenerations(&def);
+  prog.start_s = start_s;
+  if (mgGa_run(ga, progress, &prog, err) != 0) goto done;
+  if (prog.tty && !prog.quiet) fputc('\n', stderr);
+  if (prog.failed) {
+    *err = prog.err;
+    goto done;
+  }
+
+  mgChromosome best;
+  double best_fit;
+  mgGa_best(ga, &best, &best_fit);
+  const mgEvaluation *found = mgCache_find(re.cache, &best);
+  if (!found) {
+    mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
+    goto done;
+  }
+  mgEvaluation ev = *found;
+  mgPlan *plan = &re.plans[0];
+  mgCodec_decode(&def.codec, &best, plan);
+
+  /* best.log: the fitness's own semantics (stop at contact), every step */
+  mgSimDef logdef = pdef.sim;
+  logdef.record_period = 1;
+  mgSimResult again;
+  if (mgRundir_writeBestLog(dir, world, plan, &logdef, &again, err) != 0) goto done;
+  if (ev.failure == MG_EVAL_OK &&
+      memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !opt->quiet)
+    fprintf(stderr, "microga: warning: best.log's final pose differs from the evaluation's\n");
+
+  const mgPoolStats *ps = mgPool_stats(re.pool);
+  double wall_s = monotonicSeconds() - start_s;
+  mgRunSummary s = {0};
+  s.world = opt->world;
+  s.seed = seed;
+  s.algorithm = "paper";
+  s.restart = def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
+  s.stop_at_goal = def.stop_at_goal;
+  s.jobs = mgPool_jobs(re.pool);
+  s.generations = mgGa_generation(ga);
+  s.evaluations = mgGa_evaluations(ga);
+  s.simulations = ps->simulations;
+  s.goal[0] = goal[0];
+  s.goal[1] = goal[1];
+  s.goal_tolerance_m = def.goal_tolerance_m;
+  s.best_chromosome = &best;
+  s.best_plan = plan;
+  s.best = &ev;
+  s.wall_seconds = wall_s;
+  s.failed_total = ps->failed_total;
+  s.failed_by_kind = ps->failed;
+  s.version = MICROGA_VERSION;
+  if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0 || mgRundir_writeBest(dir, &s, err) != 0 ||
+      mgRundir_writeSummary(dir, &s, err) != 0)
+    goto done;
+  char bits[MG_CHROM_MAX + 1];
+  mgChromosome_format(&best, bits);
+  RunOutputs outs = {opt, dir, world, plan, &ev, bits, seed};
+  if (writeExtraOutputs(&outs, err) != 0) goto done;
+  printSummary(opt, dir, &ev, plan, s.evaluations, ps, wall_s);
+  rc = 0;
+done:
+  mgGa_free(ga);
+  mgPool_free(re.pool);
+  mgCache_free(re.cache);
+  mgConvergence_free(&prog.conv);
+  free(re.plans);
+  free(re.evs);
+  free(re.slot);
+  return rc;
+}
 
 int mgCli_run(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "microga: 'run' is not implemented yet\n");
-  return MG_EXIT_RUNTIME;
+  double start_s = monotonicSeconds();
+  RunOptions opt;
+  if (parseOptions(argc, argv, &opt) != 0) return MG_EXIT_USAGE;
+  mgError err = {0};
+  uint64_t seed = opt.seed;
+  if (!opt.has_seed) {
+    if (drawSeed(&seed, &err) != 0) return mgCli_fail(&err);
+    if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)seed);
+  }
+  mgWorld *world = NULL;
+  int status = mgCli_loadWorld(opt.world, &world);
+  if (status != 0) return status;
+
+  char dir[4096];
+  if (opt.out) {
+    snprintf(dir, sizeof dir, "%s", opt.out);
+  } else {
+    /* runs/<world file name without directory and extension>-<seed> */
+    const char *base = strrchr(opt.world, '/');
+    base = base ? base + 1 : opt.world;
+    size_t len = strcspn(base, ".");
+    if (len == 0) len = strlen(base);
+    snprintf(dir, sizeof dir, "runs/%.*s-%llu", (int)len, base, (unsigned long long)seed);
+  }
+  if (mgRundir_create(dir, &err) != 0 || runOptimiser(&opt, world, dir, seed, start_s, &err) != 0)
+    status = mgCli_fail(&err);
+  mgWorld_free(world);
+  return status;
 }

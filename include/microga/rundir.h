@@ -1,0 +1,84 @@
+/* The run directory (DESIGN.md section 10): what an optimiser run leaves.
+ *
+ *   <dir>/summary.json      one JSON object (fields below)
+ *   <dir>/convergence.csv   generation,cycle,best_distance_m,mean_distance_m,evaluations,elapsed_s
+ *   <dir>/best.chromosome   the best bits, one line
+ *   <dir>/best.plan         the best plan (plan file form, '#' header: world, seed, distance)
+ *   <dir>/best.log          the best plan re-simulated in optimiser mode with every step recorded
+ *
+ * Every file is written atomically (mgAtomicFile). Doubles are printed with
+ * %.17g so they read back exactly. best_distance_m is the best fitness: the
+ * final distance to the goal when the plan does not collide (then it equals
+ * what `microga replay` reports for best.chromosome); when it collides it is
+ * the distance at first contact plus the collision penalty, and replay,
+ * which runs on past the contact, reports wherever the robot ends up. */
+#ifndef MICROGA_RUNDIR_H
+#define MICROGA_RUNDIR_H
+
+#include <stdint.h>
+
+#include "microga/common.h"
+#include "microga/fitness.h"
+#include "microga/plan.h"
+#include "microga/sim.h"
+#include "microga/world.h"
+
+/* one convergence.csv row */
+typedef struct mgConvergenceRow {
+  int generation;          /* 1-based: generations completed */
+  int cycle;               /* 0-based cycle the generation belongs to */
+  double best_distance_m;  /* best fitness so far (m) */
+  double mean_distance_m;  /* mean fitness of the population after the generation (m) */
+  long evaluations;        /* fitness requests so far */
+  double elapsed_s;        /* wall time since the run started (s) */
+} mgConvergenceRow;
+
+typedef struct mgConvergence {
+  int n, cap;
+  mgConvergenceRow *rows;
+} mgConvergence;
+
+int mgConvergence_add(mgConvergence *conv, const mgConvergenceRow *row, mgError *err);
+void mgConvergence_free(mgConvergence *conv);
+
+/* what summary.json records */
+typedef struct mgRunSummary {
+  const char *world;          /* the world as named on the command line */
+  uint64_t seed;
+  const char *algorithm;      /* "paper" */
+  const char *restart;        /* "none" | "diversity" */
+  int stop_at_goal;
+  int jobs;
+  int generations;            /* generations completed */
+  long evaluations;           /* fitness requests */
+  long simulations;           /* simulations actually run (cache misses) */
+  double goal[2];             /* m */
+  double goal_tolerance_m;
+  const mgChromosome *best_chromosome;
+  const mgPlan *best_plan;
+  const mgEvaluation *best;   /* the best chromosome's evaluation */
+  double wall_seconds;
+  long failed_total;
+  const long *failed_by_kind; /* MG_EVAL_FAILURE_KINDS counts, index = mgEvalFailure */
+  const char *version;
+} mgRunSummary;
+
+/* creates dir and its parents (like mkdir -p); an existing directory is fine */
+int mgRundir_create(const char *dir, mgError *err);
+/* <dir>/<name> into buf; -1 when it does not fit */
+int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err);
+
+int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err);
+int mgRundir_writeConvergence(const char *dir, const mgConvergence *conv, mgError *err);
+/* best.chromosome and best.plan */
+int mgRundir_writeBest(const char *dir, const mgRunSummary *s, mgError *err);
+/* re-simulates plan with def (per-step records) into <dir>/best.log and
+ * returns the result in *res (so the caller can check it against the
+ * evaluation that made the plan the best) */
+int mgRundir_writeBestLog(const char *dir, const mgWorld *world, const mgPlan *plan,
+                          const mgSimDef *def, mgSimResult *res, mgError *err);
+
+/* writes s as a JSON string literal (quotes, backslash, control characters escaped) */
+void mgJson_string(FILE *fp, const char *s);
+
+#endif

@@ -1,0 +1,182 @@
+/* Run directory outputs (see include/microga/rundir.h for the layout).
+ *
+ * summary.json, one object, keys in this order:
+ *   {"world": "maze2.world", "seed": 101, "algorithm": "paper",
+ *    "restart": "none", "stop_at_goal": false, "jobs": 2,
+ *    "generations": 300, "evaluations": 3092, "simulations": 2875,
+ *    "best_distance_m": 0.123, "goal": [2, 0], "goal_tolerance_m": 0.2,
+ *    "reached_goal": true, "collided": false, "best_chromosome": "0110...",
+ *    "best_plan": [{"turn_deg": -12.5, "advance_cm": 40.2}, ...],
+ *    "plan_duration_s": 9.87, "wall_seconds": 61.2,
+ *    "failed_evaluations": 0,
+ *    "failed_by_kind": {"crash": 0, "exit": 0, "timeout": 0, "log": 0, "nan": 0},
+ *    "version": "0.1.0"}
+ * The seed is a JSON integer up to 2^64 - 1 (exact in Python; JavaScript
+ * readers need a big-integer parse). */
+#include "microga/rundir.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+int mgConvergence_add(mgConvergence *conv, const mgConvergenceRow *row, mgError *err) {
+  if (conv->n == conv->cap) {
+    int cap = conv->cap ? conv->cap * 2 : 512;
+    mgConvergenceRow *rows = realloc(conv->rows, sizeof *rows * (size_t)cap);
+    if (!rows) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (convergence)");
+    conv->rows = rows;
+    conv->cap = cap;
+  }
+  conv->rows[conv->n++] = *row;
+  return 0;
+}
+
+void mgConvergence_free(mgConvergence *conv) {
+  free(conv->rows);
+  conv->rows = NULL;
+  conv->n = conv->cap = 0;
+}
+
+int mgRundir_create(const char *dir, mgError *err) {
+  char buf[4096];
+  if (!dir[0]) return mgError_set(err, MG_EXIT_USAGE, "empty output directory");
+  if (strlen(dir) >= sizeof buf) return mgError_set(err, MG_EXIT_RUNTIME, "%s: path too long", dir);
+  strcpy(buf, dir);
+  for (char *p = buf + 1;; p++) {
+    if (*p == '/' || *p == '\0') {
+      char saved = *p;
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+        return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot create directory: %s", buf,
+                           strerror(errno));
+      *p = saved;
+      if (saved == '\0') break;
+    }
+  }
+  struct stat st;
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: not a directory", dir);
+  return 0;
+}
+
+int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err) {
+  if (snprintf(buf, size, "%s/%s", dir, name) >= (int)size)
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s/%s: path too long", dir, name);
+  return 0;
+}
+
+void mgJson_string(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (; *s; s++) {
+    unsigned char ch = (unsigned char)*s;
+    if (ch == '"' || ch == '\\')
+      fprintf(fp, "\\%c", ch);
+    else if (ch == '\n')
+      fputs("\\n", fp);
+    else if (ch == '\t')
+      fputs("\\t", fp);
+    else if (ch < 0x20)
+      fprintf(fp, "\\u%04x", ch);
+    else
+      fputc(ch, fp);
+  }
+  fputc('"', fp);
+}
+
+static const char *jsonBool(int v) { return v ? "true" : "false"; }
+
+int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) {
+  char path[4200];
+  mgAtomicFile af;
+  if (mgRundir_path(dir, "summary.json", path, sizeof path, err) != 0 ||
+      mgAtomicFile_open(&af, path, err) != 0)
+    return -1;
+  FILE *fp = af.fp;
+  char bits[MG_CHROM_MAX + 1];
+  mgChromosome_format(s->best_chromosome, bits);
+  fputs("{\n  \"world\": ", fp);
+  mgJson_string(fp, s->world);
+  fprintf(fp, ",\n  \"seed\": %llu,\n  \"algorithm\": ", (unsigned long long)s->seed);
+  mgJson_string(fp, s->algorithm);
+  fputs(",\n  \"restart\": ", fp);
+  mgJson_string(fp, s->restart);
+  fprintf(fp, ",\n  \"stop_at_goal\": %s,\n  \"jobs\": %d,\n", jsonBool(s->stop_at_goal), s->jobs);
+  fprintf(fp, "  \"generations\": %d,\n  \"evaluations\": %ld,\n  \"simulations\": %ld,\n",
+          s->generations, s->evaluations, s->simulations);
+  fprintf(fp, "  \"best_distance_m\": %.17g,\n  \"goal\": [%.17g, %.17g],\n", s->best->fitness,
+          s->goal[0], s->goal[1]);
+  fprintf(fp, "  \"goal_tolerance_m\": %.17g,\n  \"reached_goal\": %s,\n  \"collided\": %s,\n",
+          s->goal_tolerance_m, jsonBool(s->best->reached), jsonBool(s->best->collided));
+  fputs("  \"best_chromosome\": ", fp);
+  mgJson_string(fp, bits);
+  fputs(",\n  \"best_plan\": [", fp);
+  /* decoded plans alternate turn, advance */
+  for (int i = 0; i + 1 < s->best_plan->n; i += 2)
+    fprintf(fp, "%s{\"turn_deg\": %.17g, \"advance_cm\": %.17g}", i ? ", " : "",
+            s->best_plan->cmd[i].value, s->best_plan->cmd[i + 1].value);
+  fprintf(fp, "],\n  \"plan_duration_s\": %.17g,\n  \"wall_seconds\": %.17g,\n",
+          s->best->sim.sim_seconds, s->wall_seconds);
+  fprintf(fp, "  \"failed_evaluations\": %ld,\n  \"failed_by_kind\": {", s->failed_total);
+  for (int k = 1; k < MG_EVAL_FAILURE_KINDS; k++)
+    fprintf(fp, "%s\"%s\": %ld", k > 1 ? ", " : "", mgEvalFailure_name((mgEvalFailure)k),
+            s->failed_by_kind[k]);
+  fputs("},\n  \"version\": ", fp);
+  mgJson_string(fp, s->version);
+  fputs("\n}\n", fp);
+  return mgAtomicFile_commit(&af, err);
+}
+
+int mgRundir_writeConvergence(const char *dir, const mgConvergence *conv, mgError *err) {
+  char path[4200];
+  mgAtomicFile af;
+  if (mgRundir_path(dir, "convergence.csv", path, sizeof path, err) != 0 ||
+      mgAtomicFile_open(&af, path, err) != 0)
+    return -1;
+  fputs("generation,cycle,best_distance_m,mean_distance_m,evaluations,elapsed_s\n", af.fp);
+  for (int i = 0; i < conv->n; i++) {
+    const mgConvergenceRow *r = &conv->rows[i];
+    fprintf(af.fp, "%d,%d,%.17g,%.17g,%ld,%.6f\n", r->generation, r->cycle, r->best_distance_m,
+            r->mean_distance_m, r->evaluations, r->elapsed_s);
+  }
+  return mgAtomicFile_commit(&af, err);
+}
+
+int mgRundir_writeBest(const char *dir, const mgRunSummary *s, mgError *err) {
+  char path[4200];
+  mgAtomicFile af;
+  if (mgRundir_path(dir, "best.chromosome", path, sizeof path, err) != 0 ||
+      mgAtomicFile_open(&af, path, err) != 0)
+    return -1;
+  mgChromosome_write(s->best_chromosome, af.fp);
+  if (mgAtomicFile_commit(&af, err) != 0) return -1;
+
+  if (mgRundir_path(dir, "best.plan", path, sizeof path, err) != 0 ||
+      mgAtomicFile_open(&af, path, err) != 0)
+    return -1;
+  /* the header keeps newlines out of the comment lines */
+  fputs("# microga best plan\n# world ", af.fp);
+  for (const char *p = s->world; *p; p++) fputc(*p == '\n' ? ' ' : *p, af.fp);
+  fprintf(af.fp, "\n# seed %llu\n# distance_m %.17g%s\n", (unsigned long long)s->seed,
+          s->best->fitness,
+          s->best->collided ? " (collided: contact distance + penalty)" : "");
+  mgPlan_write(s->best_plan, af.fp);
+  return mgAtomicFile_commit(&af, err);
+}
+
+int mgRundir_writeBestLog(const char *dir, const mgWorld *world, const mgPlan *plan,
+                          const mgSimDef *def, mgSimResult *res, mgError *err) {
+  char path[4200];
+  mgAtomicFile af;
+  if (mgRundir_path(dir, "best.log", path, sizeof path, err) != 0 ||
+      mgAtomicFile_open(&af, path, err) != 0)
+    return -1;
+  mgStatelogWriter w;
+  memset(&w, 0, sizeof w);
+  w.fp = af.fp; /* mgSim_run writes the header itself */
+  if (mgSim_run(world, plan, def, &w, res, err) != 0) {
+    mgAtomicFile_abort(&af);
+    return -1;
+  }
+  return mgAtomicFile_commit(&af, err);
+}
