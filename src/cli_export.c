@@ -1,11 +1,180 @@
-/* placeholder until the subcommand lands; replaced by its implementation */
-#include <stdio.h>
+/* microga export: writes a plan (or the plan a chromosome decodes to) as a
+ * plan file, JSON, or a program for the real robot (see microga/export.h).
+ *
+ *   microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT
+ *                  [--calibration FILE] [--advance-percent P | --advance-speed CM_S]
+ *                  [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]
+ *
+ * --world and --seed only label the output (nothing is loaded or run). A
+ * --chromosome value that names a readable file is read from it, anything
+ * else is taken as the bits themselves. Output goes to stdout, or with -o
+ * atomically to FILE. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "microga/calibration.h"
+#include "microga/export.h"
+#include "microga/plan.h"
+
+static void exportUsage(FILE *fp) {
+  fputs("usage: microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
+        "         [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
+        "         [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]\n"
+        "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js)\n",
+        fp);
+}
+
+typedef struct {
+  const char *chromosome, *plan, *format, *calibration, *out, *world, *seed;
+  long moves;
+  long advance_percent, turn_percent; /* 0 = the calibration's own */
+  double advance_speed_cm_s;          /* 0 = not requested */
+} ExportArgs;
+
+/* parses the flags; returns 0, or an exit status (help prints and returns -1) */
+static int parseArgs(int argc, char **argv, ExportArgs *a) {
+  memset(a, 0, sizeof *a);
+  a->moves = mgCodec_default().moves;
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i], *v = NULL;
+    if (strcmp(f, "--help") == 0 || strcmp(f, "-h") == 0) {
+      exportUsage(stdout);
+      return -1;
+    }
+    int known = strcmp(f, "--chromosome") == 0 || strcmp(f, "--plan") == 0 ||
+                strcmp(f, "--format") == 0 || strcmp(f, "--calibration") == 0 ||
+                strcmp(f, "-o") == 0 || strcmp(f, "--world") == 0 || strcmp(f, "--seed") == 0 ||
+                strcmp(f, "--moves") == 0 || strcmp(f, "--advance-percent") == 0 ||
+                strcmp(f, "--turn-percent") == 0 || strcmp(f, "--advance-speed") == 0;
+    if (!known) {
+      fprintf(stderr, "microga: export: unknown option '%s'\n", f);
+      exportUsage(stderr);
+      return MG_EXIT_USAGE;
+    }
+    if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
+    if (strcmp(f, "--chromosome") == 0) a->chromosome = v;
+    else if (strcmp(f, "--plan") == 0) a->plan = v;
+    else if (strcmp(f, "--format") == 0) a->format = v;
+    else if (strcmp(f, "--calibration") == 0) a->calibration = v;
+    else if (strcmp(f, "-o") == 0) a->out = v;
+    else if (strcmp(f, "--world") == 0) a->world = v;
+    else if (strcmp(f, "--seed") == 0) a->seed = v;
+    else if (strcmp(f, "--moves") == 0) {
+      if (mgCli_parseLong(f, v, 1, MG_PLAN_MAX / 2, &a->moves) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(f, "--advance-percent") == 0) {
+      if (mgCli_parseLong(f, v, 1, 100, &a->advance_percent) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(f, "--turn-percent") == 0) {
+      if (mgCli_parseLong(f, v, 1, 100, &a->turn_percent) != 0) return MG_EXIT_USAGE;
+    } else if (mgCli_parseDouble(f, v, 1e-6, 1e6, &a->advance_speed_cm_s) != 0) {
+      return MG_EXIT_USAGE;
+    }
+  }
+  if ((a->chromosome != NULL) == (a->plan != NULL)) {
+    fprintf(stderr, "microga: export needs exactly one of --chromosome or --plan\n");
+    return MG_EXIT_USAGE;
+  }
+  if (!a->format) {
+    fprintf(stderr, "microga: export needs --format (text, json, arsdk or node-sumo)\n");
+    return MG_EXIT_USAGE;
+  }
+  if (a->advance_percent && a->advance_speed_cm_s > 0) {
+    fprintf(stderr, "microga: give --advance-percent or --advance-speed, not both\n");
+    return MG_EXIT_USAGE;
+  }
+  return 0;
+}
+
+/* the plan from --plan, or decoded from --chromosome; chrom_text gets the bits */
+static int loadPlan(const ExportArgs *a, mgPlan *plan, char *chrom_text, mgError *err) {
+  if (a->plan) return mgPlan_read(a->plan, plan, err);
+  mgCodec codec = mgCodec_default();
+  codec.moves = (int)a->moves;
+  if (mgCodec_validate(&codec, err) != 0) return -1;
+  static const char inline_src[] = "--chromosome";
+  mgChromosome c;
+  int is_file = access(a->chromosome, R_OK) == 0;
+  const char *src = is_file ? a->chromosome : inline_src;
+  if (is_file && mgChromosome_read(a->chromosome, &c, err) != 0) return -1;
+  if (!is_file && mgChromosome_parse(a->chromosome, inline_src, &c, err) != 0)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:1: '%.60s' is neither a readable file nor a string of 0/1 bits",
+                       inline_src, a->chromosome);
+  int want = mgCodec_bits(&codec);
+  if (c.nbits != want)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:1: the chromosome has %d bits; %d moves of %d + %d bits need %d",
+                       src, c.nbits, codec.moves, codec.turn_bits, codec.advance_bits, want);
+  mgCodec_decode(&codec, &c, plan);
+  mgChromosome_format(&c, chrom_text);
+  return 0;
+}
+
+/* the calibration: --calibration or the default, then any percent overrides */
+static int loadCalibration(const ExportArgs *a, mgCalibration *cal, mgError *err) {
+  if ((a->calibration ? mgCalibration_load(a->calibration, cal, err)
+                      : mgCalibration_default(cal, err)) != 0)
+    return -1;
+  int advance = a->advance_percent ? (int)a->advance_percent : cal->advance_percent;
+  int turn = a->turn_percent ? (int)a->turn_percent : cal->turn_percent;
+  if (a->advance_speed_cm_s > 0) {
+    double percent;
+    if (mgCalibration_percentForSpeed(cal, a->advance_speed_cm_s, &percent, err) != 0)
+      return -1;
+    /* whole percents only: round up so the robot is at least that fast */
+    advance = (int)ceil(percent - 1e-9);
+    if (advance < 1) advance = 1;
+  }
+  return mgCalibration_usePercents(cal, advance, turn, err);
+}
 
 int mgCli_export(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "microga: 'export' is not implemented yet\n");
-  return MG_EXIT_RUNTIME;
+  ExportArgs a;
+  int rc = parseArgs(argc, argv, &a);
+  if (rc != 0) return rc < 0 ? MG_EXIT_OK : rc;
+
+  mgError err = {0};
+  mgExportFormat fmt;
+  if (mgExport_parseFormat(a.format, &fmt, &err) != 0) return mgCli_fail(&err);
+
+  mgExportInfo info = mgExport_defaultInfo();
+  info.world = a.world;
+  if (a.seed) {
+    char *end;
+    errno = 0;
+    unsigned long long s = strtoull(a.seed, &end, 10);
+    if (a.seed[0] < '0' || a.seed[0] > '9' || *end != '\0' || errno == ERANGE) {
+      fprintf(stderr, "microga: --seed expects a whole number >= 0, not '%s'\n", a.seed);
+      return MG_EXIT_USAGE;
+    }
+    info.has_seed = 1;
+    info.seed = (uint64_t)s;
+  }
+
+  /* both are large; keep them off the stack */
+  mgPlan *plan = malloc(sizeof *plan);
+  char *chrom_text = malloc(MG_CHROM_MAX + 1);
+  mgCalibration *cal = malloc(sizeof *cal);
+  int status = MG_EXIT_OK;
+  if (!plan || !chrom_text || !cal) {
+    mgError_set(&err, MG_EXIT_RUNTIME, "out of memory");
+    status = mgCli_fail(&err);
+  } else if (loadPlan(&a, plan, chrom_text, &err) != 0 ||
+             (fmt != MG_EXPORT_TEXT && loadCalibration(&a, cal, &err) != 0)) {
+    status = mgCli_fail(&err);
+  } else {
+    if (a.chromosome) info.chromosome = chrom_text;
+    const mgCalibration *use = fmt == MG_EXPORT_TEXT ? NULL : cal;
+    int wrc = a.out && strcmp(a.out, "-") != 0
+                  ? mgExport_writeFile(fmt, plan, &info, use, a.out, &err)
+                  : mgExport_write(fmt, plan, &info, use, stdout, &err);
+    if (wrc != 0) status = mgCli_fail(&err);
+  }
+  free(plan);
+  free(chrom_text);
+  free(cal);
+  return status;
 }

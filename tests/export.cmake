@@ -1,0 +1,9 @@
+# Export module: calibration tables, plan export formats, the export command
+# and the robot programs it writes (run against stand-ins of the robot
+# libraries in tests/arsdk_stub/ and tests/data/export/node-stub/).
+microga_unit_test(test_export_calibration test_export_calibration.c)
+microga_unit_test(test_export test_export.c)
+microga_script_test(export_cli export_cli.sh)
+microga_script_test(export_arsdk export_arsdk.sh)
+microga_script_test(export_node export_node.sh)
+set_tests_properties(export_node PROPERTIES SKIP_RETURN_CODE 77)

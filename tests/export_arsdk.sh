@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The ARSDK3 program `microga export --format arsdk` writes, linked against
+# the stand-in library in tests/arsdk_stub/ and run: it must connect, send
+# every turn as cap offsets of at most a quarter turn that add up to the
+# plan's angle, hold every advance for distance / calibrated speed, stop
+# after each command and settle, then stop and delete the controller.
+# usage: export_arsdk.sh MICROGA SOURCE_DIR
+set -euo pipefail
+microga=$1
+src=$2
+data=$src/tests/data/export
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+py=/usr/bin/python3
+[[ -x $py ]] || py=python3
+
+run_plan() { # plan-file calibration-args...
+  local plan=$1
+  shift
+  "$microga" export --plan "$plan" --format arsdk "$@" -o plan.c
+  "${CC:-cc}" -std=c11 -Wall -Wextra -Werror -I "$src/tests/arsdk_stub" -o plan plan.c \
+    "$src/tests/arsdk_stub/arsdk_stub.c"
+  ./plan >calls.txt
+}
+
+check() { # plan-file advance-cm/s turn-deg/s advance-percent settle-s
+  "$py" - "$@" calls.txt <<'EOF'
+import math, sys
+plan_path, cm_s, deg_s, percent, settle = sys.argv[1:6]
+cm_s, deg_s, percent, settle = float(cm_s), float(deg_s), int(percent), float(settle)
+plan = [l.split('#')[0].split() for l in open(plan_path)]
+plan = [(w[0], float(w[1])) for w in plan if w]
+calls = [l.split() for l in open(sys.argv[6])]
+head = [c[0] for c in calls[:6]]
+assert head == ['discovery_new', 'init_wifi', 'controller_new', 'discovery_delete',
+                'add_callback', 'start'], head
+assert calls[1][1:] == ['2306', 'JS', '192.168.2.1', '44444'], calls[1]
+i = calls.index(['running']) + 1
+def take(name):
+    global i
+    assert calls[i][0] == name, (i, calls[i], name)
+    i += 1
+    return [float(x) for x in calls[i - 1][1:]]
+for kind, value in plan:
+    if kind == 'turn':
+        want = math.radians(value)
+        done = 0.0
+        while abs(want - done) > 1e-6:
+            (piece,) = take('cap')
+            assert abs(piece) <= math.pi / 2 + 1e-6 and piece * want > 0, piece
+            (wait,) = take('sleep')
+            assert abs(wait - (abs(math.degrees(piece)) / deg_s + settle)) < 1e-6, (wait, piece)
+            done += piece
+    elif value > 0:
+        assert take('pcmd') == [1, percent, 0]
+        (wait,) = take('sleep')
+        assert abs(wait - value / cm_s) < 1e-6, (wait, value)
+        assert take('pcmd') == [0, 0, 0]
+        assert take('sleep') == [settle] or settle == 0
+assert [c[0] for c in calls[i:]] == ['pcmd', 'stop', 'controller_delete'], calls[i:]
+assert calls[i][1:] == ['0', '0', '0']
+EOF
+}
+
+# the default calibration: 180.5 cm/s and 200 deg/s at 50 %, settle 0.5 s
+run_plan "$data/sample.plan"
+check "$data/sample.plan" 180.5 200 50 0.5
+# -200 deg goes as -90, -90, -20
+[[ $(grep -c '^cap ' calls.txt) -eq 4 ]] || { echo "FAIL: expected 4 cap offsets"; exit 1; }
+
+# a measured calibration, and an overridden percent: 80 % = 210 cm/s
+run_plan "$data/sample.plan" --calibration "$data/measured.cal" --advance-percent 80
+check "$data/sample.plan" 210 210 80 0.25
+
+# a decoded chromosome, every turn and advance of it
+"$microga" export --chromosome "$data/sample.chromosome" --format text -o chrom.plan
+run_plan chrom.plan
+check chrom.plan 180.5 200 50 0.5
+echo "export_arsdk: all checks passed"

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The node-sumo program `microga export --format node-sumo` writes: it must
+# pass `node --check`, and run against the stand-in node-sumo module in
+# tests/data/export/node-stub/ it must drive each command for its calibrated
+# time (left for + turns, right for - turns, forward for advances), stop and
+# settle after each, and exit 0. Without node the test is skipped (exit 77,
+# CTest's SKIP_RETURN_CODE) with a message, never passed silently.
+# usage: export_node.sh MICROGA SOURCE_DIR
+set -euo pipefail
+microga=$1
+src=$2
+data=$src/tests/data/export
+if ! command -v node >/dev/null 2>&1; then
+  echo "SKIP: node is not installed, so the node-sumo export cannot be checked" >&2
+  exit 77
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+py=/usr/bin/python3
+[[ -x $py ]] || py=python3
+
+run_plan() { # plan-file export-args...
+  local plan=$1
+  shift
+  "$microga" export --plan "$plan" --format node-sumo "$@" -o plan.js
+  node --check plan.js
+  NODE_PATH="$data/node-stub" node plan.js >calls.txt
+}
+
+check() { # plan-file cm/s deg/s advance-percent turn-percent settle-s
+  "$py" - "$@" calls.txt <<'EOF'
+import sys
+plan_path = sys.argv[1]
+cm_s, deg_s = float(sys.argv[2]), float(sys.argv[3])
+adv_pct, turn_pct, settle_ms = int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]) * 1000
+plan = [l.split('#')[0].split() for l in open(plan_path)]
+plan = [(w[0], float(w[1])) for w in plan if w]
+calls = [l.split() for l in open(sys.argv[7])]
+assert calls[:4] == [['createClient'], ['wait', '10000'], ['connect'], ['cancel']], calls[:4]
+i = 4
+def take(name):
+    global i
+    assert calls[i][0] == name, (i, calls[i], name)
+    i += 1
+    return [float(x) for x in calls[i - 1][1:]]
+for kind, value in plan:
+    if value == 0:
+        continue
+    if kind == 'turn':
+        assert take('left' if value > 0 else 'right') == [turn_pct]
+        (ms,) = take('wait')
+        assert abs(ms - abs(value) / deg_s * 1000) < 1e-6, (ms, value)
+    else:
+        assert take('forward') == [adv_pct]
+        (ms,) = take('wait')
+        assert abs(ms - value / cm_s * 1000) < 1e-6, (ms, value)
+    take('stop')
+    assert take('wait') == [settle_ms]
+assert calls[i:] == [['stop'], ['wait', '%g' % settle_ms], ['exit', '0']], calls[i:]
+EOF
+}
+
+run_plan "$data/sample.plan"
+check "$data/sample.plan" 180.5 200 50 50 0.5
+run_plan "$data/sample.plan" --calibration "$data/measured.cal" --turn-percent 80
+check "$data/sample.plan" 150 330 60 80 0.25
+"$microga" export --chromosome "$data/sample.chromosome" --format text -o chrom.plan
+run_plan chrom.plan
+check chrom.plan 180.5 200 50 50 0.5
+echo "export_node: all checks passed"
