@@ -7,6 +7,9 @@
  *
  * Layers in the top view stack by height (depth test, less-or-equal):
  *
+ * The robot is drawn as the geometry that can touch obstacles (its collide
+ * bitmask meets the drive plugin's obstacleBitmask, when the model has one).
+ *
  *   z (m)  0      ground          0.001  grid lines      0.002  goal disc
  *          0.003  goal outline    0.004  start marker    0.010  trajectory
  *          0.012  contacts        real   obstacles, robot; heading arrow last */
@@ -28,10 +31,12 @@
 #define START_MARKER_LENGTH_M 0.12
 #define START_MARKER_WIDTH_M 0.08
 #define HEADING_MIN_LENGTH_M 0.08
+#define HEADING_GAP 0.6 /* heading arrow starts this many bounding radii ahead */
 #define GRID_FINE_SPACING_M 0.1
 #define GRID_FINE_MIN_PX 6.0 /* 10 cm lines only when at least this far apart */
 #define ROUND_SEGMENTS 48    /* discs and cylinders */
 #define SPHERE_STACKS 16
+#define ALL_BITS_MASK 65535.0 /* SDF's default collide_bitmask */
 
 static const double kPi = 3.14159265358979323846;
 
@@ -187,11 +192,17 @@ static void drawRobot(const mgWorld *world, const mgLog *log) {
     multPose(&world->start);
   }
   color(MG_COLOR_ROBOT);
+  /* the shape obstacles meet: a model that layers its contacts (wheel
+   * spheres for the ground, true-width rims for walls) names the obstacle
+   * layer in its drive plugin; without it every geometry is drawn */
+  unsigned obstacle_mask =
+      (unsigned)mgDrive_param(&world->robot.drive, "obstacleBitmask", ALL_BITS_MASK);
   for (int l = 0; l < world->robot.nlinks; l++) {
     const mgLink *link = &world->robot.links[l];
     glPushMatrix();
     multPose(&link->pose);
-    for (int g = 0; g < link->ngeoms; g++) drawGeom(&link->geoms[g]);
+    for (int g = 0; g < link->ngeoms; g++)
+      if (link->geoms[g].collide_bitmask & obstacle_mask) drawGeom(&link->geoms[g]);
     glPopMatrix();
   }
   glPopMatrix();
@@ -268,10 +279,14 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
   glDisable(GL_DEPTH_TEST);
   double pos[3], yaw;
   mgRender_robotPose(world, log, pos, &yaw);
-  double len = world->robot.bounding_radius_m * 1.5;
-  if (len < HEADING_MIN_LENGTH_M) len = HEADING_MIN_LENGTH_M;
+  /* it starts just ahead of the robot (HEADING_GAP of its bounding radius)
+   * so the robot's own shape stays visible */
+  double r = world->robot.bounding_radius_m;
+  double len = r < HEADING_MIN_LENGTH_M ? HEADING_MIN_LENGTH_M : r;
+  double centre = HEADING_GAP * r + len / 3; /* drawArrow's back is len/3 behind */
   color(MG_COLOR_HEADING);
-  drawArrow(pos[0], pos[1], pos[2] + 2 * world->robot.bounding_radius_m, yaw, len, len / 2);
+  drawArrow(pos[0] + centre * cos(yaw), pos[1] + centre * sin(yaw), pos[2] + 2 * r, yaw, len,
+            len / 2);
   glEnable(GL_DEPTH_TEST);
 }
 

@@ -58,6 +58,30 @@ static void buildWorld(mgWorld *w, mgGeom *wall) {
   w->robot.bounding_radius_m = 0.08;
 }
 
+/* a one-link robot: a 6 cm box that meets obstacles (bitmask 2, the drive's
+ * obstacleBitmask) inside a 7 cm sphere that only meets the ground (1) */
+static void buildRobot(mgWorld *w, mgLink *link, mgGeom geoms[2]) {
+  memset(link, 0, sizeof *link);
+  memset(geoms, 0, 2 * sizeof *geoms);
+  link->pose = poseXyYaw(0, 0, 0.07, 0);
+  geoms[0].type = MG_SHAPE_SPHERE;
+  geoms[0].radius = 0.07;
+  geoms[0].pose = poseXyYaw(0, 0, 0, 0);
+  geoms[0].collide_bitmask = 1;
+  geoms[1].type = MG_SHAPE_BOX;
+  geoms[1].size[0] = geoms[1].size[1] = 0.06;
+  geoms[1].size[2] = 0.05;
+  geoms[1].pose = poseXyYaw(0, 0, 0, 0);
+  geoms[1].collide_bitmask = 2;
+  link->ngeoms = 2;
+  link->geoms = geoms;
+  w->robot.nlinks = 1;
+  w->robot.links = link;
+  w->robot.drive.nparams = 1;
+  snprintf(w->robot.drive.params[0].key, sizeof w->robot.drive.params[0].key, "obstacleBitmask");
+  w->robot.drive.params[0].value = 2;
+}
+
 #define NREC 41
 /* a straight run from the start (0, 0) to (0.8, -0.8), a contact at (0.6, -0.6) */
 static void buildLog(mgLog *log, mgLogRecord *recs, double (*contacts)[4]) {
@@ -188,14 +212,22 @@ static void testTopView(const char *dir) {
   ENSURE(colourAt(&img, &cam, 0.45, -0.45, 0) == MG_COLOR_PATH);
   ENSURE(colourAt(&img, &cam, 0.6, -0.6, 0) == MG_COLOR_CONTACT);
   ENSURE(colourAt(&img, &cam, 0.03, 0.0, 0) == MG_COLOR_START);
-  ENSURE(colourAt(&img, &cam, 0.8, -0.8, 0) == MG_COLOR_HEADING);
+  /* heading arrow 0.6..1.6 bounding radii (8 cm) ahead of the final pose, at -45 deg */
+  ENSURE(colourAt(&img, &cam, 0.8 + 0.088 * cos(kPi / 4), -0.8 - 0.088 * sin(kPi / 4), 0) ==
+         MG_COLOR_HEADING);
+  ENSURE(colourAt(&img, &cam, 0.8 + 0.088 * cos(kPi / 4), -0.8 + 0.088 * sin(kPi / 4), 0) !=
+         MG_COLOR_HEADING);
   ENSURE(colourNear(&img, &cam, 1.0, -0.65, MG_COLOR_GRID));
   ENSURE(colourNear(&img, &cam, 1.55, 0.0, MG_COLOR_GRID));
   ENSURE(colourNear(&img, &cam, 1.55, 0.1, MG_COLOR_GRID_FINE));
   ENSURE(!colourNear(&img, &cam, 1.55, 0.15, MG_COLOR_GRID_FINE));
   mgImage_free(&img);
 
-  /* the world alone: no trajectory where it was, the robot heading at the start */
+  /* the world alone: no trajectory where it was, the robot and its heading
+   * at the start, drawn as its obstacle layer only (the box, not the sphere) */
+  mgLink link;
+  mgGeom geoms[2];
+  buildRobot(&world, &link, geoms);
   snprintf(path, sizeof path, "%s/world.png", dir);
   ENSURE(mgRender_png(&world, NULL, &def, path, &err) == 0);
   ENSURE(mgPng_read(path, &img, &err) == 0);
@@ -203,7 +235,11 @@ static void testTopView(const char *dir) {
   ENSURE(colourAt(&img, &cam, 0.45, -0.45, 0) == MG_COLOR_GROUND);
   ENSURE(colourAt(&img, &cam, 2.0, -0.5, 0) == MG_COLOR_GOAL);
   ENSURE(colourAt(&img, &cam, 1.0, 0.5, 0.2) == MG_COLOR_WALL);
-  ENSURE(colourAt(&img, &cam, 0.0, 0.0, 0) == MG_COLOR_HEADING);
+  ENSURE(colourAt(&img, &cam, 0.088, 0.0, 0) == MG_COLOR_HEADING);
+  ENSURE(colourAt(&img, &cam, 0.0, 0.02, 0) == MG_COLOR_ROBOT);
+  ENSURE(colourAt(&img, &cam, -0.02, -0.02, 0) == MG_COLOR_ROBOT);
+  ENSURE(colourAt(&img, &cam, 0.015, 0.05, 0) == MG_COLOR_GROUND); /* off the grid lines */
+  ENSURE(colourAt(&img, &cam, -0.05, 0.015, 0) == MG_COLOR_GROUND);
   mgImage_free(&img);
 }
 

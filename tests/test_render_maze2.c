@@ -63,7 +63,15 @@ int main(void) {
   ENSURE(colourAt(&img, &cam, 0.375, 0.4, 0) == MG_COLOR_PATH);     /* fixture path legs */
   ENSURE(colourAt(&img, &cam, 0.75, -0.15, 0) == MG_COLOR_PATH);
   ENSURE(colourAt(&img, &cam, 2.15, -0.1, 0) == MG_COLOR_GOAL);
-  ENSURE(colourAt(&img, &cam, 1.95, 0.02, 0) == MG_COLOR_HEADING);  /* robot at the final record */
+  /* the robot at the final record: its body there, its rims beside it, its
+   * heading arrow ahead along yaw 0.7509 rad */
+  double yaw = 0.75092906239794044, r = world->robot.bounding_radius_m;
+  ENSURE(colourAt(&img, &cam, 1.95, 0.02, 0.1) == MG_COLOR_ROBOT);
+  ENSURE(colourAt(&img, &cam, 1.95 - 0.0625 * sin(yaw), 0.02 + 0.0625 * cos(yaw), 0.1) == MG_COLOR_ROBOT);
+  ENSURE(colourAt(&img, &cam, 1.95 + 0.04 * cos(yaw) - 0.0625 * sin(yaw),
+                  0.02 + 0.04 * sin(yaw) + 0.0625 * cos(yaw), 0.1) == MG_COLOR_ROBOT);
+  ENSURE(colourAt(&img, &cam, 1.95 + 1.1 * r * cos(yaw), 0.02 + 1.1 * r * sin(yaw), 0.3) ==
+         MG_COLOR_HEADING);
   mgImage_free(&img);
 
   def.view = MG_VIEW_PERSPECTIVE;

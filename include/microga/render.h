@@ -7,7 +7,8 @@
  * ground, its contact events as square dots, every obstacle at its world pose
  * and size (box, cylinder, sphere; planes other than the ground are not
  * drawn), and the robot's collision geometry at its final pose (the start
- * pose without a log) with a heading arrow on top (top view).
+ * pose without a log) with a heading arrow just ahead of it (top view: from
+ * 0.6 to 1.6 bounding radii ahead, at least 8 cm long).
  *
  * Views:
  *   top          orthographic map, looking down -z, +x right, +y up; fitted to
