@@ -1,11 +1,225 @@
-/* placeholder until the subcommand lands; replaced by its implementation */
+/* `microga replay`: runs one plan (from a chromosome or a plan file) through
+ * the simulation in replay mode -- the whole plan, on past any contact, so
+ * the physics shows what the robot would do -- and reports where it ends.
+ *
+ *   microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)
+ *                  [--log FILE] [--png FILE] [--json]
+ *
+ * stdout: a human summary, or with --json exactly one JSON object
+ *   {"final_x":..,"final_y":..,"final_yaw_deg":..,"distance_m":..,
+ *    "collided":true|false,"sim_seconds":..}
+ * (numbers %.17g; distance_m is the ground-plane distance from the final
+ * position to the goal centre -- in replay mode, not the optimiser's
+ * collision-rule fitness, which the human summary also shows).
+ * --log FILE writes the state log with a record every step, atomically.
+ * A --chromosome value made only of 0, 1, commas and spaces is the bits;
+ * anything else is a file to read (a readable file always is).
+ * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
+ * chromosome (with file:line). */
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "microga/clearance.h"
+#include "microga/plan.h"
+#include "microga/sim.h"
+
+#define MG_RAD_TO_DEG (180.0 / 3.14159265358979323846)
+/* replay logs every step: a trajectory to look at, not a fitness */
+#define MG_REPLAY_RECORD_PERIOD 1
+/* the collision rule's penalty, in robot bounding radii (DESIGN.md section 5) */
+#define MG_COLLISION_PENALTY_RADII 3.0
+/* report clearance at the final pose up to this far (m) */
+#define MG_REPLAY_CLEARANCE_MAX_M 1.0
+
+typedef struct mgReplayArgs {
+  const char *world, *chromosome, *plan, *log, *png;
+  int json;
+} mgReplayArgs;
+
+static void usage(FILE *fp) {
+  fputs("usage: microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)\n"
+        "                      [--log FILE] [--png FILE] [--json]\n"
+        "Simulates the whole plan (on past any contact) and prints the final pose,\n"
+        "the distance to the goal and the first contact; --json prints one JSON object.\n"
+        "--log FILE writes the state log (a record every step).\n"
+        "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file.\n",
+        fp);
+}
+
+static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
+  memset(a, 0, sizeof *a);
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i];
+    const char **slot = strcmp(f, "--world") == 0        ? &a->world
+                        : strcmp(f, "--chromosome") == 0 ? &a->chromosome
+                        : strcmp(f, "--plan") == 0       ? &a->plan
+                        : strcmp(f, "--log") == 0        ? &a->log
+                        : strcmp(f, "--png") == 0        ? &a->png
+                                                         : NULL;
+    if (slot) {
+      if (*slot) {
+        fprintf(stderr, "microga: replay: %s given twice\n", f);
+        return -1;
+      }
+      if (mgCli_value(argc, argv, &i, slot) != 0) return -1;
+    } else if (strcmp(f, "--json") == 0) {
+      a->json = 1;
+    } else {
+      fprintf(stderr, "microga: replay: unknown argument '%s'\n", f);
+      return -1;
+    }
+  }
+  if (!a->world) {
+    fprintf(stderr, "microga: replay: --world FILE is required\n");
+    return -1;
+  }
+  if (!a->chromosome == !a->plan) {
+    fprintf(stderr, "microga: replay: give exactly one of --chromosome and --plan\n");
+    return -1;
+  }
+  return 0;
+}
+
+static int isBitText(const char *s) {
+  for (; *s; s++)
+    if (*s != '0' && *s != '1' && *s != ',' && *s != ' ' && *s != '\t') return 0;
+  return 1;
+}
+
+/* the plan to replay, from --plan or --chromosome (decoded with the paper's codec) */
+static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
+  if (a->plan) return mgPlan_read(a->plan, plan, err);
+  mgChromosome c;
+  struct stat st;
+  const char *src = a->chromosome;
+  int from_file = (stat(src, &st) == 0 && S_ISREG(st.st_mode) && access(src, R_OK) == 0) ||
+                  !isBitText(src);
+  if (from_file) {
+    if (mgChromosome_read(src, &c, err) != 0) return -1;
+  } else {
+    src = "--chromosome";
+    if (mgChromosome_parse(a->chromosome, src, &c, err) != 0) return -1;
+  }
+  mgCodec codec = mgCodec_default();
+  if (c.nbits != mgCodec_bits(&codec))
+    return mgError_set(err, MG_EXIT_INPUT, "%s:1: the chromosome has %d bits, expected %d", src,
+                       c.nbits, mgCodec_bits(&codec));
+  mgCodec_decode(&codec, &c, plan);
+  return 0;
+}
+
+/* --png: the place where replay hands its trajectory to the renderer.
+ * Not wired yet; the log file (when --log is given) holds the trajectory. */
+static int writePng(const mgWorld *world, const char *log_path, const char *png_path) {
+  (void)world;
+  (void)log_path;
+  fprintf(stderr, "microga: replay: --png %s: not built yet (use microga render --log)\n",
+          png_path);
+  return MG_EXIT_RUNTIME;
+}
+
+static void printJson(const mgSimResult *r, double distance_m) {
+  printf("{\"final_x\":%.17g,\"final_y\":%.17g,\"final_yaw_deg\":%.17g,\"distance_m\":%.17g,"
+         "\"collided\":%s,\"sim_seconds\":%.17g}\n",
+         r->final_pos[0], r->final_pos[1], r->final_rpy[2] * MG_RAD_TO_DEG, distance_m,
+         r->collided ? "true" : "false", r->sim_seconds);
+}
+
+static void printSummary(const mgWorld *w, const mgPlan *plan, const mgSimResult *r,
+                         double distance_m, const char *log_path) {
+  printf("world %s (%s)\n", w->name, w->path);
+  printf("plan %d commands: %.1f cm of advance, %.1f deg of turning\n", plan->n,
+         mgPlan_advanceCm(plan), mgPlan_turnDeg(plan));
+  printf("final pose x %.4f m, y %.4f m, z %.4f m, yaw %.2f deg (roll %.2f, pitch %.2f deg)%s\n",
+         r->final_pos[0], r->final_pos[1], r->final_pos[2], r->final_rpy[2] * MG_RAD_TO_DEG,
+         r->final_rpy[0] * MG_RAD_TO_DEG, r->final_rpy[1] * MG_RAD_TO_DEG,
+         r->tipped ? " TIPPED OVER" : "");
+  printf("distance to goal (%.3f, %.3f) %.4f m: %s (tolerance %.3f m)\n", w->goal[0], w->goal[1],
+         distance_m, distance_m <= w->goal_tolerance_m ? "reached" : "not reached",
+         w->goal_tolerance_m);
+  if (r->collided) {
+    double penalty = MG_COLLISION_PENALTY_RADII * w->robot.bounding_radius_m;
+    double dc = hypot(r->contact_pos[0] - w->goal[0], r->contact_pos[1] - w->goal[1]);
+    printf("contact first at t %.3f s, robot at x %.4f m, y %.4f m; optimiser fitness %.4f m "
+           "(%.4f m + %.4f m penalty)\n",
+           r->contact_t_s, r->contact_pos[0], r->contact_pos[1], dc + penalty, dc, penalty);
+  } else {
+    printf("contact none; optimiser fitness %.4f m\n", distance_m);
+  }
+  mgClearanceResult c;
+  mgError err = {0};
+  double rpy_xyz[6] = {r->final_pos[0], r->final_pos[1], r->final_pos[2],
+                       r->final_rpy[0], r->final_rpy[1], r->final_rpy[2]};
+  mgPose final = mgPose_fromXyzRpy(rpy_xyz);
+  if (w->nobstacles > 0 && mgClearance_robot(w, &final, MG_REPLAY_CLEARANCE_MAX_M, &c, &err) == 0) {
+    if (c.obstacle >= 0)
+      printf("clearance at the end %.1f mm to %s\n", c.distance_m * 1000, w->obstacles[c.obstacle].model);
+    else
+      printf("clearance at the end more than %.1f m\n", MG_REPLAY_CLEARANCE_MAX_M);
+  }
+  printf("simulated %.3f s\n", r->sim_seconds);
+  if (log_path) printf("log %s\n", log_path);
+}
 
 int mgCli_replay(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "microga: 'replay' is not implemented yet\n");
-  return MG_EXIT_RUNTIME;
+  mgReplayArgs a;
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
+      return MG_EXIT_OK;
+    }
+  if (parseArgs(argc, argv, &a) != 0) {
+    usage(stderr);
+    return MG_EXIT_USAGE;
+  }
+  mgError err = {0};
+  mgPlan plan;
+  if (loadPlan(&a, &plan, &err) != 0) return mgCli_fail(&err);
+  mgWorld *world;
+  int status = mgCli_loadWorld(a.world, &world);
+  if (status != 0) return status;
+
+  mgSimDef def = mgSim_defaultDef();
+  def.stop_at_contact = 0;
+  def.record_period = MG_REPLAY_RECORD_PERIOD;
+  mgSimResult res;
+  mgAtomicFile af;
+  mgStatelogWriter w = {0};
+  int rc;
+  if (a.log) {
+    if (mgAtomicFile_open(&af, a.log, &err) != 0) {
+      mgWorld_free(world);
+      return mgCli_fail(&err);
+    }
+    w.fp = af.fp;
+    rc = mgSim_run(world, &plan, &def, &w, &res, &err);
+    if (rc != 0)
+      mgAtomicFile_abort(&af);
+    else
+      rc = mgAtomicFile_commit(&af, &err);
+  } else {
+    rc = mgSim_run(world, &plan, &def, NULL, &res, &err);
+  }
+  if (rc != 0) {
+    mgWorld_free(world);
+    return mgCli_fail(&err);
+  }
+
+  double distance_m = hypot(res.final_pos[0] - world->goal[0], res.final_pos[1] - world->goal[1]);
+  if (a.json)
+    printJson(&res, distance_m);
+  else
+    printSummary(world, &plan, &res, distance_m, a.log);
+  status = MG_EXIT_OK;
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "microga: replay: cannot write the output\n");
+    status = MG_EXIT_RUNTIME;
+  }
+  if (status == MG_EXIT_OK && a.png) status = writePng(world, a.log, a.png);
+  mgWorld_free(world);
+  return status;
 }
