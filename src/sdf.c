@@ -96,7 +96,10 @@ static void setParseError(ParseState *st, int line, const char *msg) {
 static void onXmlError(void *ctx, xmlErrorPtr e) {
   xmlParserCtxtPtr ctxt = ctx;
   if (!ctxt || !e || e->level == XML_ERR_WARNING) return;
-  setParseError(ctxt->_private, e->line, e->message ? e->message : "XML error");
+  const char *msg = e->message ? e->message : "XML error";
+  /* libxml2's advice (XML_PARSE_HUGE) is not the user's to take */
+  if (strncmp(msg, "Excessive depth", 15) == 0) msg = "elements nest too deeply (limit 256 levels)";
+  setParseError(ctxt->_private, e->line, msg);
 }
 
 /* any DOCTYPE: the only way to declare entities, so refuse it before any

@@ -123,8 +123,6 @@ static void where(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t si
 
 static int loadGoal(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const mgPose *frame,
                     mgError *err) {
-  if (L->has_goal)
-    return mgSdf_fail(doc, model, err, "a second goal model (the first is at %s)", L->goal_at);
   xmlNode *found = NULL;
   mgPose at = *frame;
   for (xmlNode *l = mgSdf_child(model, "link"); l; l = mgSdf_next(l, "link")) {
@@ -151,7 +149,6 @@ static int loadGoal(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const 
   L->w->goal[0] = at.pos[0];
   L->w->goal[1] = at.pos[1];
   L->has_goal = 1;
-  where(doc, model, L->goal_at, sizeof L->goal_at);
   return 0;
 }
 
@@ -163,24 +160,34 @@ static int isIdentity(const mgPose *p) {
   return memcmp(p, &id, sizeof id) == 0;
 }
 
-/* one <model>: the goal, the robot, or static geometry (with nested models).
- * rename / include_pose / include_static come from an enclosing <include>
- * (NULL / NULL / -1 when there is none). */
+/* what an enclosing <include> says about the model it brings in */
+typedef struct Include {
+  const mgSdfDoc *doc;  /* the including file, for messages about the model as a whole */
+  const xmlNode *node;  /* the <include> element */
+  const char *rename;   /* <name>, "" when absent */
+  const double *pose;   /* <pose>, NULL when absent */
+  int is_static;        /* <static>, -1 when absent */
+} Include;
+
+/* one <model>: the goal, the robot, or static geometry (with nested
+ * models); inc is NULL unless an <include> brought it in */
 static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const mgPose *parent,
-                     int parent_static, const char *rename, const double *include_pose,
-                     int include_static, int depth, mgError *err) {
+                     int parent_static, const Include *inc, int depth, mgError *err) {
+  /* "a second robot" belongs to the <include> line, not inside the model file */
+  const mgSdfDoc *at_doc = inc ? inc->doc : doc;
+  const xmlNode *at = inc ? inc->node : model;
   char name[MG_NAME_MAX];
   if (mgSdf_attr(doc, model, "name", name, sizeof name, err) != 0) return -1;
-  if (rename && rename[0]) snprintf(name, sizeof name, "%s", rename);
+  if (inc && inc->rename[0]) snprintf(name, sizeof name, "%s", inc->rename);
   if (!name[0]) return mgSdf_fail(doc, model, err, "<model> needs a name");
   int is_static = parent_static;
   xmlNode *st = mgSdf_child(model, "static");
   if (st && mgSdf_bool(doc, st, &is_static, err) != 0) return -1;
-  if (include_static >= 0) is_static = include_static;
+  if (inc && inc->is_static >= 0) is_static = inc->is_static;
   double xyzrpy[6];
   mgPose local;
-  if (include_pose) {
-    memcpy(xyzrpy, include_pose, sizeof xyzrpy);
+  if (inc && inc->pose) {
+    memcpy(xyzrpy, inc->pose, sizeof xyzrpy);
     local = mgPose_fromXyzRpy(xyzrpy);
   } else if (mgSdf_pose(doc, model, &local, xyzrpy, NULL, err) != 0) {
     return -1;
@@ -188,21 +195,28 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
   mgPose frame = mgPose_compose(parent, &local);
 
   if (strcmp(name, "goal") == 0) {
-    if (!is_static) return mgSdf_fail(doc, model, err, "the goal model must be <static>");
+    if (!is_static) return mgSdf_fail(at_doc, at, err, "the goal model must be <static>");
+    if (L->has_goal)
+      return mgSdf_fail(at_doc, at, err, "a second goal model (the first is at %s)", L->goal_at);
+    where(at_doc, at, L->goal_at, sizeof L->goal_at);
     return loadGoal(L, doc, model, &frame, err);
   }
   if (!is_static) {
     if (!mgRobot_hasDrive(model))
-      return mgSdf_fail(doc, model, err,
+      return mgSdf_fail(at_doc, at, err,
                         "model '%s' is neither static nor a robot with a drive plugin (microga "
                         "simulates only the robot)", name);
     if (L->has_robot)
-      return mgSdf_fail(doc, model, err, "a second robot '%s' (the first is at %s)", name,
+      return mgSdf_fail(at_doc, at, err, "a second robot '%s' (the first is at %s)", name,
                         L->robot_at);
     if (mgRobot_parse(doc, model, &L->w->robot, err) != 0) return -1;
     L->has_robot = 1;
-    snprintf(L->w->robot.name, sizeof L->w->robot.name, "%s", name);
-    where(doc, model, L->robot_at, sizeof L->robot_at);
+    mgRobotModel *r = &L->w->robot;
+    snprintf(r->name, sizeof r->name, "%s", name);
+    for (int i = 0; i < r->nlinks; i++) /* an include's <name> renames the geometry's owner too */
+      for (int k = 0; k < r->links[i].ngeoms; k++)
+        snprintf(r->links[i].geoms[k].model, MG_NAME_MAX, "%s", name);
+    where(at_doc, at, L->robot_at, sizeof L->robot_at);
     L->w->start = frame;
     if (isIdentity(parent)) {
       memcpy(L->w->start_xyzrpy, xyzrpy, sizeof xyzrpy);
@@ -231,7 +245,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
     }
   }
   for (xmlNode *m = mgSdf_child(model, "model"); m; m = mgSdf_next(m, "model"))
-    if (loadModel(L, doc, m, &frame, is_static, NULL, NULL, -1, depth + 1, err) != 0) return -1;
+    if (loadModel(L, doc, m, &frame, is_static, NULL, depth + 1, err) != 0) return -1;
   for (xmlNode *i = mgSdf_child(model, "include"); i; i = mgSdf_next(i, "include"))
     if (loadInclude(L, doc, i, &frame, is_static, depth + 1, err) != 0) return -1;
   return 0;
@@ -284,9 +298,10 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
   if (!model)
     rc = mgSdf_fail(&sub, root, err, "no <model> in this file (included from %s:%d)", doc->path,
                     mgSdf_line(inc));
-  else
-    rc = loadModel(L, &sub, model, parent, parent_static, rename, has_pose ? xyzrpy : NULL,
-                   include_static, depth + 1, err);
+  else {
+    Include info = {doc, inc, rename, has_pose ? xyzrpy : NULL, include_static};
+    rc = loadModel(L, &sub, model, parent, parent_static, &info, depth + 1, err);
+  }
   mgSdf_free(&sub);
   return rc;
 }
@@ -314,7 +329,7 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
   for (xmlNode *e = mgSdf_child(world, NULL); e; e = mgSdf_next(e, NULL)) {
     int rc = 0;
     if (strcmp((const char *)e->name, "model") == 0)
-      rc = loadModel(L, doc, e, &origin, 0, NULL, NULL, -1, 0, err);
+      rc = loadModel(L, doc, e, &origin, 0, NULL, 0, err);
     else if (strcmp((const char *)e->name, "include") == 0)
       rc = loadInclude(L, doc, e, &origin, 0, 0, err);
     if (rc != 0) return -1;

@@ -1,0 +1,7 @@
+# World loader tests: unit tests on inline XML and tests/data/world, and the
+# `microga world` command on the shipped worlds and on hostile files.
+microga_unit_test(test_world test_world.c)
+target_compile_definitions(test_world PRIVATE MICROGA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data/world")
+microga_unit_test(test_world_errors test_world_errors.c)
+target_compile_definitions(test_world_errors PRIVATE MICROGA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data/world")
+microga_script_test(world_cli world_cli.sh)

@@ -1,0 +1,123 @@
+# `microga world` end to end: the shipped maze from another directory, the
+# command's usage errors, and hostile or broken files, each of which must
+# exit 3 at once with one "file:line: message" (or "file: message" for
+# whole-file problems) on stderr and nothing on stdout.
+# usage: bash world_cli.sh MICROGA_BINARY SOURCE_DIR
+set -u
+bin=$1
+src=$2
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp" || fail "cannot enter $tmp"
+unset MICROGA_WORLD_PATH MICROGA_MODEL_PATH GAZEBO_MODEL_PATH
+
+# --- the shipped maze, found from an unrelated directory ---
+"$bin" world --world maze2.world >out.txt 2>err.txt
+rc=$?
+[ "$rc" -eq 0 ] || fail "maze2.world: exit $rc: $(cat err.txt)"
+[ -s err.txt ] && fail "maze2.world wrote to stderr: $(cat err.txt)"
+expect() { grep -qxF -- "$1" out.txt || fail "missing line: $1"; }
+expect "obstacles 6"
+expect "obstacle wall_north/collision box size 3.01 0.01 0.2 at 1 0.75 0.1 rpy 0 0 0"
+expect "obstacle wall_south/collision box size 3.01 0.01 0.2 at 1 -0.75 0.1 rpy 0 0 0"
+expect "obstacle wall_west/collision box size 0.01 1.5 0.2 at -0.5 0 0.1 rpy 0 0 0"
+expect "obstacle wall_east/collision box size 0.01 1.5 0.2 at 2.5 0 0.1 rpy 0 0 0"
+expect "obstacle inner_wall_1/collision box size 0.01 0.75 0.2 at 0.5 -0.375 0.1 rpy 0 0 0"
+expect "obstacle inner_wall_2/collision box size 0.01 0.75 0.2 at 1 0.375 0.1 rpy 0 0 0"
+expect "start 0 0 0 rpy 0 0 0"
+expect "goal 2 0 tolerance 0.2 m"
+expect "physics step 0.002 s, solver world, iters 50, gravity 0 0 -9.8 m/s^2"
+expect "ground ground_plane/collision plane normal 0 0 1 at 0 0 0 rpy 0 0 0"
+grep -q "^robot tuktuk: " out.txt || fail "no robot summary line"
+[ "$(grep -c '^obstacle ' out.txt)" -eq 6 ] || fail "not exactly six obstacle lines"
+
+# the other shipped worlds load and have their obstacles
+for w in obstacle1:1 obstacle2:2 empty:0; do
+  name=${w%%:*} n=${w##*:}
+  "$bin" world --world "$name.world" >out.txt 2>err.txt || fail "$name.world: $(cat err.txt)"
+  grep -qxF "obstacles $n" out.txt || fail "$name.world: expected $n obstacles"
+  grep -qxF "goal 2 0 tolerance 0.2 m" out.txt || fail "$name.world: goal"
+done
+
+# MICROGA_WORLD_PATH finds a world by name
+MICROGA_WORLD_PATH="$tmp/nowhere:$src/tests/data/world" MICROGA_MODEL_PATH="$src/tests/data/world/models" \
+  "$bin" world --world tiny.world >out.txt 2>err.txt || fail "tiny.world via MICROGA_WORLD_PATH: $(cat err.txt)"
+grep -q "^world tiny " out.txt || fail "tiny.world: wrong world"
+
+# --- the command line ---
+"$bin" world --help >out.txt 2>&1 || fail "--help: exit $?"
+grep -q "usage: microga world --world FILE" out.txt || fail "--help text"
+"$bin" world --bogus >/dev/null 2>err.txt
+[ $? -eq 2 ] || fail "an unknown flag must exit 2"
+"$bin" world >/dev/null 2>err.txt
+[ $? -eq 2 ] || fail "a missing --world must exit 2"
+"$bin" world --world >/dev/null 2>err.txt
+[ $? -eq 2 ] || fail "--world without a value must exit 2"
+
+# --- bad files: exit 3, "microga: FILE:LINE: ..." or "microga: FILE: ..." ---
+# bad NAME PATTERN: runs on NAME (bounded by a timeout: the hostile files
+# must fail at once, not after minutes), checks status, stdout and message
+bad() {
+  local name=$1 pattern=$2
+  timeout 20 "$bin" world --world "$name" >out.txt 2>err.txt
+  local rc=$?
+  [ "$rc" -eq 3 ] || fail "$name: exit $rc, wanted 3 ($(head -c 300 err.txt))"
+  [ -s out.txt ] && fail "$name: wrote to stdout"
+  [ "$(wc -l <err.txt)" -eq 1 ] || fail "$name: wanted one line on stderr: $(head -c 300 err.txt)"
+  grep -qE "^microga: $pattern" err.txt || fail "$name: message '$(cat err.txt)' does not match '$pattern'"
+}
+
+bad missing.world "missing\.world: world file not found \(looked in "
+mkdir dir.world
+bad dir.world "dir\.world: is a directory"
+: >empty.world
+bad empty.world "empty\.world:1: file is empty"
+echo "this is not XML" >notxml.world
+bad notxml.world "notxml\.world:1: invalid XML"
+printf '<?xml version="1.0"?>\n<sdf version="1.6">\n  <world name="cut">\n    <model name="a">' >truncated.world
+bad truncated.world "truncated\.world:4: invalid XML"
+printf '<sdf version="1.6">\n<world name="w">\n<model name="m"><static>true</static><link name="l">\n<collision name="c"><geometry><mesh><uri>m.dae</uri></mesh></geometry></collision>\n</link></model>\n</world></sdf>\n' >mesh.world
+bad mesh.world "mesh\.world:4: unsupported geometry <mesh>"
+printf '<sdf version="1.6">\n<world name="w">\n<include><uri>model://tuktuk</uri>\n<pose>0 0 0 0 0</pose></include>\n</world></sdf>\n' >pose5.world
+bad pose5.world "pose5\.world:4: <pose> needs 6 values, found 5"
+
+# billion laughs: ten levels of ten, 10^10 "lol"s if anything expanded them
+{
+  echo '<?xml version="1.0"?>'
+  echo '<!DOCTYPE lolz ['
+  echo ' <!ENTITY lol0 "lol">'
+  for i in 1 2 3 4 5 6 7 8 9; do
+    p=$((i - 1))
+    echo " <!ENTITY lol$i \"&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;\">"
+  done
+  echo ']>'
+  echo '<sdf version="1.6"><world name="&lol9;"/></sdf>'
+} >laughs.world
+start=$(date +%s%N)
+bad laughs.world "laughs\.world:2: invalid XML: <!DOCTYPE> is not allowed"
+elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+echo "billion laughs rejected in ${elapsed_ms} ms"
+
+# an external entity pointing at a local file: rejected, never read
+echo "SECRET-$$-CONTENT" >secret.txt
+printf '<?xml version="1.0"?>\n<!DOCTYPE sdf [ <!ENTITY xxe SYSTEM "file://%s/secret.txt"> ]>\n<sdf version="1.6"><world name="&xxe;"><model name="&xxe;"/></world></sdf>\n' "$tmp" >xxe.world
+bad xxe.world "xxe\.world:2: invalid XML: <!DOCTYPE> is not allowed"
+grep -q "SECRET-$$-CONTENT" out.txt err.txt && fail "xxe.world: the local file's content leaked"
+
+# a 100 MB file (sparse: costs no disk) is refused by its size, unread
+truncate -s 100M huge.world
+start=$(date +%s%N)
+bad huge.world "huge\.world: file too large \(104857600 bytes"
+elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+echo "100 MB file rejected in ${elapsed_ms} ms"
+
+# an unreadable file (meaningless as root, who can read anything)
+if [ "$(id -u)" -ne 0 ]; then
+  echo '<sdf version="1.6"/>' >locked.world
+  chmod 000 locked.world
+  bad locked.world "locked\.world: cannot open: "
+fi
+
+echo "world_cli: ok"
