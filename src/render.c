@@ -12,7 +12,8 @@
  *
  *   z (m)  0      ground          0.001  grid lines      0.002  goal disc
  *          0.003  goal outline    0.004  start marker    0.010  trajectory
- *          0.012  contacts        real   obstacles, robot; heading arrow last */
+ *          real   obstacles, robot
+ *   then, over everything: contacts (square dots at 0.012) and the heading arrow */
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 #include <math.h>
@@ -27,7 +28,8 @@
 #define Z_GOAL_EDGE_M 0.003
 #define Z_START_M 0.004
 #define Z_PATH_M 0.010
-#define Z_CONTACT_M 0.012
+#define Z_CONTACT_M 0.012 /* drawn over everything but the heading arrow */
+#define CONTACT_DOT_PX 7.0
 #define START_MARKER_LENGTH_M 0.12
 #define START_MARKER_WIDTH_M 0.08
 #define HEADING_MIN_LENGTH_M 0.08
@@ -254,14 +256,6 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
       glVertex3d(log->records[i].pos[0], log->records[i].pos[1], Z_PATH_M);
     glVertex3d(log->result.final_pos[0], log->result.final_pos[1], Z_PATH_M);
     glEnd();
-    color(MG_COLOR_CONTACT);
-    glPointSize((GLfloat)(9 * scale_px));
-    glBegin(GL_POINTS);
-    for (int i = 0; i < log->ncontacts; i++)
-      glVertex3d(log->contacts[i][1], log->contacts[i][2], Z_CONTACT_M);
-    if (log->result.collided)
-      glVertex3d(log->result.contact_pos[0], log->result.contact_pos[1], Z_CONTACT_M);
-    glEnd();
   }
 
   if (!top) {
@@ -273,6 +267,20 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
     if (world->obstacles[i].type != MG_SHAPE_PLANE) drawGeom(&world->obstacles[i]);
   drawRobot(world, log);
   glDisable(GL_LIGHTING);
+
+  /* contacts are robot positions, so the robot would hide them: on top */
+  if (log) {
+    glDisable(GL_DEPTH_TEST);
+    color(MG_COLOR_CONTACT);
+    glPointSize((GLfloat)(CONTACT_DOT_PX * scale_px));
+    glBegin(GL_POINTS);
+    for (int i = 0; i < log->ncontacts; i++)
+      glVertex3d(log->contacts[i][1], log->contacts[i][2], Z_CONTACT_M);
+    if (log->result.collided)
+      glVertex3d(log->result.contact_pos[0], log->result.contact_pos[1], Z_CONTACT_M);
+    glEnd();
+    glEnable(GL_DEPTH_TEST);
+  }
 
   /* top view: a heading arrow on top of the robot (it would float in perspective) */
   if (!top) return;

@@ -241,6 +241,17 @@ static void testTopView(const char *dir) {
   ENSURE(colourAt(&img, &cam, 0.015, 0.05, 0) == MG_COLOR_GROUND); /* off the grid lines */
   ENSURE(colourAt(&img, &cam, -0.05, 0.015, 0) == MG_COLOR_GROUND);
   mgImage_free(&img);
+
+  /* a contact where the robot ends: the dot (7 px = 3.5 cm) shows over the
+   * robot's 6 cm box, which shows around it */
+  contacts[0][1] = 0.8;
+  contacts[0][2] = -0.8;
+  ENSURE(mgRender_image(&world, &log, &def, &img, &err) == 0);
+  mgRender_camera(&world, &log, &def, &cam);
+  ENSURE(colourAt(&img, &cam, 0.8, -0.8, 0) == MG_COLOR_CONTACT);
+  ENSURE(colourAt(&img, &cam, 0.8 - 0.025 * sin(kPi / 4), -0.8 - 0.025 * cos(kPi / 4), 0) ==
+         MG_COLOR_ROBOT);
+  mgImage_free(&img);
 }
 
 static void testPerspective(void) {

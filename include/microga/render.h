@@ -4,11 +4,12 @@
  * lines when they are far enough apart to see), the goal disc with its
  * tolerance radius, the start marker (a triangle pointing along the start
  * heading), the trajectory of a state log as a polyline 1 cm above the
- * ground, its contact events as square dots, every obstacle at its world pose
- * and size (box, cylinder, sphere; planes other than the ground are not
- * drawn), and the robot's collision geometry at its final pose (the start
- * pose without a log) with a heading arrow just ahead of it (top view: from
- * 0.6 to 1.6 bounding radii ahead, at least 8 cm long).
+ * ground, every obstacle at its world pose and size (box, cylinder, sphere;
+ * planes other than the ground are not drawn), the robot's collision
+ * geometry at its final pose (the start pose without a log), then over
+ * everything the log's contact events (robot positions while touching an
+ * obstacle) as square dots and, in the top view, a heading arrow just ahead
+ * of the robot (from 0.6 to 1.6 bounding radii ahead, at least 8 cm long).
  *
  * Views:
  *   top          orthographic map, looking down -z, +x right, +y up; fitted to
