@@ -77,4 +77,19 @@ check "$data/sample.plan" 210 210 80 0.25
 "$microga" export --chromosome "$data/sample.chromosome" --format text -o chrom.plan
 run_plan chrom.plan
 check chrom.plan 180.5 200 50 0.5
+# Ctrl-C during the second advance: the robot stops at once, nothing more is
+# sent but the stop, and the program disconnects and fails
+rc=0
+STUB_INTERRUPT_AT=2 ./plan >calls.txt 2>err.txt || rc=$?
+[[ $rc -eq 1 ]] || { echo "FAIL: an interrupted plan exited $rc, expected 1"; exit 1; }
+grep -q 'interrupted: stopping' err.txt || { echo "FAIL: no interruption message"; exit 1; }
+"$py" - calls.txt <<'EOF'
+import sys
+calls = [l.split() for l in open(sys.argv[1])]
+i = calls.index(['raise', 'SIGINT'])
+rest = [c[0] for c in calls[i + 1:]]
+assert rest == ['sleep', 'pcmd', 'pcmd', 'stop', 'controller_delete'], calls[i + 1:]
+assert calls[i + 2][1:] == ['0', '0', '0'] and calls[i + 3][1:] == ['0', '0', '0']
+assert sum(1 for c in calls if c[:2] == ['pcmd', '1']) == 2
+EOF
 echo "export_arsdk: all checks passed"

@@ -2,8 +2,12 @@
  * the two stand-in headers beside it by printing them, one a line, to stdout, so
  * tests/export_arsdk.sh can link a generated program against it, run it
  * and check what it would have told the robot. nanosleep is replaced too:
- * a wait is printed ("sleep <s>") and returns at once. */
+ * a wait is printed ("sleep <s>") and returns at once. With
+ * STUB_INTERRUPT_AT=N in the environment, the Nth drive command (pcmd with
+ * flag 1) raises SIGINT, as a Ctrl-C in the middle of the plan would. */
 #define _POSIX_C_SOURCE 200809L
+#include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -21,7 +25,10 @@ struct ARDISCOVERY_Device_t {
 /* the controller with the stub's own state after the public part */
 typedef struct {
   ARCONTROLLER_Device_t pub; /* first, so a pointer to it is a pointer to this */
+  ARCONTROLLER_FEATURE_JumpingSumo_t js;
   int polls;
+  int drives;       /* pcmd calls with flag 1 so far */
+  int interrupt_at; /* raise SIGINT at this drive command; 0 = never */
 } StubController;
 
 int nanosleep(const struct timespec *req, struct timespec *rem) {
@@ -50,10 +57,19 @@ void ARDISCOVERY_Device_Delete(ARDISCOVERY_Device_t **device) {
   *device = NULL;
 }
 
+/* the controller a feature belongs to */
+static StubController *owner(ARCONTROLLER_FEATURE_JumpingSumo_t *feature) {
+  return (StubController *)(void *)((char *)feature - offsetof(StubController, js));
+}
+
 static eARCONTROLLER_ERROR pcmd(ARCONTROLLER_FEATURE_JumpingSumo_t *feature, uint8_t flag,
                                 int8_t speed, int8_t turn) {
-  (void)feature;
+  StubController *stub = owner(feature);
   printf("pcmd %d %d %d\n", flag, speed, turn);
+  if (flag == 1 && ++stub->drives == stub->interrupt_at) {
+    printf("raise SIGINT\n");
+    raise(SIGINT);
+  }
   return ARCONTROLLER_OK;
 }
 
@@ -67,8 +83,10 @@ ARCONTROLLER_Device_t *ARCONTROLLER_Device_New(ARDISCOVERY_Device_t *discoveryDe
                                                eARCONTROLLER_ERROR *error) {
   printf("controller_new %d\n", discoveryDevice->wifi);
   StubController *stub = calloc(1, sizeof *stub);
+  const char *at = getenv("STUB_INTERRUPT_AT");
+  stub->interrupt_at = at ? atoi(at) : 0;
   ARCONTROLLER_Device_t *d = &stub->pub;
-  d->jumpingSumo = calloc(1, sizeof *d->jumpingSumo);
+  d->jumpingSumo = &stub->js;
   d->jumpingSumo->setPilotingPCMD = pcmd;
   d->jumpingSumo->sendPilotingAddCapOffset = capOffset;
   *error = ARCONTROLLER_OK;
@@ -110,7 +128,6 @@ eARCONTROLLER_DEVICE_STATE ARCONTROLLER_Device_GetState(ARCONTROLLER_Device_t *d
 
 void ARCONTROLLER_Device_Delete(ARCONTROLLER_Device_t **deviceController) {
   printf("controller_delete\n");
-  free((*deviceController)->jumpingSumo);
   free(*deviceController);
   *deviceController = NULL;
 }
