@@ -12,7 +12,6 @@
 
 #include "cli.h"
 #include "microga/render.h"
-#include "microga/statelog.h"
 
 static void usage(FILE *fp) {
   fputs("usage: microga render --world FILE [--log FILE] -o FILE.png\n"
@@ -67,21 +66,7 @@ int mgCli_render(int argc, char **argv) {
   int status = mgCli_loadWorld(world_name, &world);
   if (status != 0) return status;
   mgError err = {0};
-  mgLog log;
-  memset(&log, 0, sizeof log);
-  int have_log = 0;
-  if (log_name) {
-    if (mgStatelog_read(log_name, &log, &err) != 0 ||
-        mgRender_checkLog(world, &log, log_name, &err) != 0) {
-      status = mgCli_fail(&err);
-      mgLog_free(&log);
-      mgWorld_free(world);
-      return status;
-    }
-    have_log = 1;
-  }
-  if (mgRender_png(world, have_log ? &log : NULL, &def, out, &err) != 0) status = mgCli_fail(&err);
-  mgLog_free(&log);
+  if (mgRender_pngFromLog(world, log_name, &def, out, &err) != 0) status = mgCli_fail(&err);
   mgWorld_free(world);
   return status;
 }

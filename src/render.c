@@ -394,3 +394,18 @@ int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def,
   mgImage_free(&img);
   return rc;
 }
+
+int mgRender_pngFromLog(const mgWorld *world, const char *log_path, const mgRenderDef *def,
+                        const char *png_path, mgError *err) {
+  mgRenderDef fallback = mgRender_defaultDef();
+  if (!def) def = &fallback;
+  if (!log_path) return mgRender_png(world, NULL, def, png_path, err);
+  mgLog log;
+  memset(&log, 0, sizeof log);
+  int rc = -1;
+  if (mgStatelog_read(log_path, &log, err) == 0 &&
+      mgRender_checkLog(world, &log, log_path, err) == 0)
+    rc = mgRender_png(world, &log, def, png_path, err);
+  mgLog_free(&log);
+  return rc;
+}

@@ -118,6 +118,13 @@ int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *de
 int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def, const char *path,
                  mgError *err);
 
+/* what `microga render` does, for replay --png and the run's best.png:
+ * reads the state log at log_path (NULL: world only; MG_EXIT_INPUT when it
+ * is garbled or fails mgRender_checkLog), renders, writes png_path
+ * atomically. def NULL = mgRender_defaultDef(). */
+int mgRender_pngFromLog(const mgWorld *world, const char *log_path, const mgRenderDef *def,
+                        const char *png_path, mgError *err);
+
 /* writes img as an 8-bit RGB PNG atomically (temporary file + rename);
  * on error (MG_EXIT_RUNTIME) no file is left at path or beside it */
 int mgPng_write(const char *path, const mgImage *img, mgError *err);
