@@ -252,8 +252,8 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
 }
 
 /* model://ground_plane needs no files: a plane z = 0 with normal +z */
-static int builtinGround(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *frame,
-                         const char *rename, mgError *err) {
+static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, const char *rename,
+                         mgError *err) {
   mgGeom g = {0};
   g.type = MG_SHAPE_PLANE;
   g.normal[2] = 1.0;
@@ -262,14 +262,14 @@ static int builtinGround(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, con
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
   snprintf(g.name, sizeof g.name, "collision");
-  (void)doc;
   return addStatic(L, &g, err);
 }
 
 static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *parent,
                        int parent_static, int depth, mgError *err) {
   char uri[1024], rename[MG_NAME_MAX] = "";
-  xmlNode *u = mgSdf_child(inc, "uri"), *n = mgSdf_child(inc, "name"), *s = mgSdf_child(inc, "static");
+  xmlNode *u = mgSdf_child(inc, "uri"), *n = mgSdf_child(inc, "name");
+  xmlNode *s = mgSdf_child(inc, "static");
   if (!u) return mgSdf_fail(doc, inc, err, "<include> needs a <uri>");
   if (mgSdf_text(doc, u, uri, sizeof uri, err) != 0) return -1;
   if (n && mgSdf_text(doc, n, rename, sizeof rename, err) != 0) return -1;
@@ -281,7 +281,7 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
   if (mgSdf_pose(doc, inc, &local, xyzrpy, &has_pose, err) != 0) return -1;
   if (strcmp(uri, "model://ground_plane") == 0) {
     mgPose frame = mgPose_compose(parent, &local);
-    return builtinGround(L, doc, inc, &frame, rename, err);
+    return builtinGround(L, inc, &frame, rename, err);
   }
   if (depth >= MG_INCLUDE_DEPTH_MAX)
     return mgSdf_fail(doc, inc, err, "includes nest deeper than %d (a model including itself?)",
@@ -319,8 +319,8 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
                       version);
   xmlNode *world = mgSdf_child(root, "world");
   if (!world) return mgSdf_fail(doc, root, err, "no <world> in <sdf>");
-  if (mgSdf_next(world, "world")) return mgSdf_fail(doc, mgSdf_next(world, "world"), err,
-                                                    "more than one <world>");
+  if (mgSdf_next(world, "world"))
+    return mgSdf_fail(doc, mgSdf_next(world, "world"), err, "more than one <world>");
   if (mgSdf_attr(doc, world, "name", w->name, sizeof w->name, err) != 0) return -1;
   if (!w->name[0]) return mgSdf_fail(doc, world, err, "<world> needs a name");
   if (parsePhysics(doc, world, &w->physics, err) != 0) return -1;
