@@ -126,9 +126,33 @@ static void normalise(double v[3]) {
  * directions around EPA's answer, halving the step, for that minimum. */
 static double refineDepth(const mgConvex *a, const mgConvex *b, double u[3], double epa_depth) {
   const double start_step_rad = 0.05, end_step_rad = 1e-7;
-  if (!(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] > 0)) return epa_depth;
-  normalise(u);
-  double best = overlapAlong(a, b, u);
+  /* EPA's direction is unreliable for grazing contacts: also start from
+   * both shapes' axes (box face normals, cylinder axes) and the centre line */
+  double best = INFINITY, cand[14][3];
+  int ncand = 0;
+  if (u[0] * u[0] + u[1] * u[1] + u[2] * u[2] > 0) memcpy(cand[ncand++], u, sizeof cand[0]);
+  for (int s = 0; s < 2; s++) {
+    const double *R = (s ? b : a)->pose.rot;
+    for (int k = 0; k < 3; k++)
+      for (int sign = -1; sign <= 1; sign += 2)
+        for (int i = 0; i < 3; i++) cand[ncand + (k * 2 + (sign > 0))][i] = sign * R[3 * i + k];
+    ncand += 6;
+  }
+  double c[3], cn = 0;
+  for (int i = 0; i < 3; i++) {
+    c[i] = b->pose.pos[i] - a->pose.pos[i];
+    cn += c[i] * c[i];
+  }
+  if (cn > 0) memcpy(cand[ncand++], c, sizeof c);
+  for (int k = 0; k < ncand; k++) {
+    normalise(cand[k]);
+    double o = overlapAlong(a, b, cand[k]);
+    if (o < best) {
+      best = o;
+      memcpy(u, cand[k], sizeof cand[k]);
+    }
+  }
+  if (!isfinite(best)) return epa_depth;
   const int max_moves = 2000;
   int moves = 0;
   for (double step = start_step_rad; step > end_step_rad && moves < max_moves; moves++) {

@@ -16,7 +16,7 @@
  * The command follows min(limit, sqrt(2 a |e|), gain |e|), changed by at
  * most a * dt per step, so the robot accelerates and brakes at the model's
  * limits and creeps the last millimetres. Advance also holds the start
- * heading (headingGain); turn holds the start position along the heading.
+ * heading (headingGain); turn pivots with no forward speed command.
  * A primitive ends when the error is within tolerance and the robot is
  * nearly still, or at its time limit (profile time + settleTimeout). */
 #include "drive.h"
@@ -170,8 +170,9 @@ int mgDrive_step(const mgDriveDef *def, mgDriveState *st, const mgDriveSense *s,
   double v_want, w_want;
   if (turn) {
     w_want = profileSpeed(e, def->max_yaw_rate_radps, def->max_yaw_accel_radps2, def->yaw_gain_ps);
-    /* hold the start point along the heading while pivoting */
-    v_want = clampAbs(-def->distance_gain_ps * travelled(st, s), def->max_speed_mps);
+    /* pivot in place; no position hold: pushed by a wall, the robot would
+     * otherwise drive back at full speed */
+    v_want = 0;
   } else {
     v_want = profileSpeed(e, def->max_speed_mps, def->max_accel_mps2, def->distance_gain_ps);
     w_want = clampAbs(def->heading_gain_ps * wrapAngle(st->start_yaw_rad - s->yaw_rad),
