@@ -347,6 +347,19 @@ static void testModelPaths(const char *models) {
   mgWorld_free(w);
   ENSURE(mgWorld_bundledDir() != NULL);
   setenv("MICROGA_MODEL_PATH", models, 1);
+
+  /* file:// URIs are model directories relative to the world file's own */
+  char name[4200];
+  snprintf(name, sizeof name, "%s/inline.world", models);
+  const char *rel = "<sdf version=\"1.6\"><world name=\"f\">\n"
+                    "<include><uri>file://testcrate</uri><pose>0 0 1 0 0 0</pose></include>\n"
+                    "<include><uri>model://testbot</uri></include>\n" GOAL_XML "</world></sdf>\n";
+  w = NULL;
+  memset(&err, 0, sizeof err);
+  ENSURE(mgWorld_loadString(rel, strlen(rel), name, &w, &err) == 0);
+  ENSURE(w->nobstacles == 1 && strcmp(w->obstacles[0].model, "testcrate") == 0);
+  ENSURE_NEAR(w->obstacles[0].pose.pos[2], 1.2, TOL);
+  mgWorld_free(w);
 }
 
 static void testResolve(const char *data) {
