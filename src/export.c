@@ -9,7 +9,7 @@
  *                 {"index": 2, "type": "advance", "centimetres": 50, "duration_s": 0.277},
  *                 ...],
  *    "total_duration_s": <sum of duration_s>,
- *    "settle_s": 0.5, "script_duration_s": <total + settle_s per command>,
+ *    "settle_s": 0.5, "script_duration_s": <total + settle_s per moving command>,
  *    "calibration": {"source", "advance_percent", "advance_speed_cm_s",
  *                    "turn_percent", "turn_rate_deg_s", "settle_s"},
  *    "provenance": {"world", "seed", "chromosome", "predicted_final_pose":
@@ -17,8 +17,9 @@
  *                   "predicted_collision", "microga_version"}}
  *
  * duration_s is the motion time alone, from the calibration; the robot
- * programs wait settle_s more after every command so it has stopped before
- * the next one starts. Strings are escaped; bytes that are not UTF-8 become
+ * programs skip zero commands and wait settle_s more after every other one
+ * so it has stopped before the next starts (the ARSDK program settles after
+ * each quarter-turn piece of a long turn, so it takes a little longer). Strings are escaped; bytes that are not UTF-8 become
  * U+FFFD. Text that goes into comments of the generated programs has control
  * characters and comment terminators defused. */
 #include "microga/export.h"
@@ -170,6 +171,16 @@ static double commandSeconds(const mgCalibration *cal, const mgCommand *c) {
                                 : mgCalibration_advanceSeconds(cal, c->value);
 }
 
+/* motion plus one settle margin per command that moves (s) */
+static double scriptSeconds(const mgCalibration *cal, const mgPlan *plan) {
+  double total_s = 0;
+  for (int i = 0; i < plan->n; i++) {
+    double s = commandSeconds(cal, &plan->cmd[i]);
+    total_s += s > 0 ? s + cal->settle_s : 0;
+  }
+  return total_s;
+}
+
 /* "turn 45.5" / "advance 17.6", as the plan file writes it */
 static void commandText(const mgCommand *c, char *buf, size_t size) {
   char num[32];
@@ -238,7 +249,7 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
   fputs(",\n  \"settle_s\": ", fp);
   jsonNumber(fp, cal->settle_s);
   fputs(",\n  \"script_duration_s\": ", fp);
-  jsonNumber(fp, total_s + plan->n * cal->settle_s);
+  jsonNumber(fp, scriptSeconds(cal, plan));
   fputs(",\n  \"calibration\": {\"source\": ", fp);
   jsonString(fp, cal->source);
   fprintf(fp, ", \"advance_percent\": %d, \"advance_speed_cm_s\": ", cal->advance_percent);
@@ -294,7 +305,7 @@ static void programHeader(FILE *fp, const char *prefix, const char *what, const 
   fprintf(fp, "%s  advance at %d %% = %.6g cm/s, turn at %d %% = %.6g deg/s, settle %.6g s\n",
           prefix, cal->advance_percent, cm_s, cal->turn_percent, deg_s, cal->settle_s);
   fprintf(fp, "%s  motion %.3f s, with settling %.3f s\n", prefix, total_s,
-          total_s + plan->n * cal->settle_s);
+          scriptSeconds(cal, plan));
   fprintf(fp, "%sTimings are only as good as the calibration, and the shipped default is\n"
               "%sa datasheet estimate: measure your robot (worlds/calibration/tuktuk-default.cal\n"
               "%ssays how) and export again with --calibration.\n",

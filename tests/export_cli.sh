@@ -60,14 +60,21 @@ printf 'turn 90\nadvance 50\nturn -45.5\nadvance 0\nadvance 12.25\n' >p.plan
 "$microga" export --plan p.plan --format json --calibration "$data/measured.cal" >m.json
 "$microga" export --chromosome "$data/sample.chromosome" --format json --world 'a "quoted"\ world' \
   --seed 18446744073709551615 >s.json
-"$py" - p.json m.json s.json "$bits" <<'EOF'
+"$microga" export --plan "$data/sample.plan" --format json >z.json
+"$py" - p.json m.json s.json "$bits" z.json <<'EOF'
 import json, sys
 p, m, s = (json.load(open(f)) for f in sys.argv[1:4])
 bits = sys.argv[4]
+z = json.load(open(sys.argv[5]))
+# zero commands take no time and get no settle margin: 4 of 6 move
+assert [c['duration_s'] == 0 for c in z['commands']] == [False] * 3 + [True] * 2 + [False]
+assert abs(z['script_duration_s'] - (z['total_duration_s'] + 4 * 0.5)) < 1e-12
+assert abs(z['total_duration_s'] - (45 / 200 + 50 / 180.5 + 200 / 200 + 12.5 / 180.5)) < 1e-12
 def check_sum(d):
     total = sum(c['duration_s'] for c in d['commands'])
     assert abs(total - d['total_duration_s']) < 1e-12, (total, d['total_duration_s'])
-    want = d['total_duration_s'] + len(d['commands']) * d['settle_s']
+    moving = sum(1 for c in d['commands'] if c['duration_s'] > 0)
+    want = d['total_duration_s'] + moving * d['settle_s']
     assert abs(d['script_duration_s'] - want) < 1e-12
 for d in (p, m, s):
     check_sum(d)
