@@ -290,7 +290,7 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
   return 0;
 }
 
-static void printSummary(const RunOptions *opt, const char *dir, const mgEvaluation *best,
+static void printSummary(const char *dir, const mgEvaluation *best,
                          const mgPlan *plan, long evaluations, const mgPoolStats *ps,
                          double wall_s) {
   printf("best distance: %.6f m (%s%s)\n", best->fitness,
@@ -303,7 +303,6 @@ static void printSummary(const RunOptions *opt, const char *dir, const mgEvaluat
   printf("\nevaluations: %ld, simulations: %ld, failed: %ld\n", evaluations, ps->simulations,
          ps->failed_total);
   printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
-  (void)opt;
 }
 
 static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
@@ -404,7 +403,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   mgChromosome_format(&best, bits);
   RunOutputs outs = {opt, dir, world, plan, &ev, bits, seed};
   if (writeExtraOutputs(&outs, err) != 0) goto done;
-  printSummary(opt, dir, &ev, plan, s.evaluations, ps, wall_s);
+  if (!opt->quiet) printSummary(dir, &ev, plan, s.evaluations, ps, wall_s);
   rc = 0;
 done:
   mgGa_free(ga);

@@ -1,0 +1,6 @@
+# optimiser run and eval end to end through the binary on the shipped worlds
+microga_script_test(run_usage run_usage.sh)
+microga_script_test(run_determinism run_determinism.sh)
+microga_script_test(run_faults run_faults.sh)
+microga_script_test(run_eval run_eval.sh)
+microga_script_test(run_replay run_replay.sh)
