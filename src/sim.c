@@ -36,7 +36,7 @@
 #define MG_PI 3.14159265358979323846
 /* solver constants of microga's physics (not robot numbers) */
 #define MG_SIM_ERP 0.2                  /* error reduction per step */
-#define MG_SIM_CFM 1e-6                 /* constraint force mixing */
+#define MG_SIM_CFM 1e-5                 /* constraint force mixing (ODE's default) */
 #define MG_SIM_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
 #define MG_SIM_MAX_CORRECT_MPS 1.0      /* contact depenetration speed limit */
 #define MG_SIM_CONTACTS_PER_PAIR 8
@@ -175,6 +175,15 @@ static int jointIndex(const mgRobotModel *r, const char *name) {
   return -1;
 }
 
+/* a positive mass and a positive definite inertia tensor (leading minors > 0) */
+static int physicalMass(const mgLink *l) {
+  const double *I = l->inertia; /* ixx ixy ixz iyy iyz izz */
+  double m2 = I[0] * I[3] - I[1] * I[1];
+  double det = I[0] * (I[3] * I[5] - I[4] * I[4]) - I[1] * (I[1] * I[5] - I[4] * I[2]) +
+               I[2] * (I[1] * I[4] - I[3] * I[2]);
+  return l->mass_kg > 0 && isfinite(l->mass_kg) && I[0] > 0 && m2 > 0 && det > 0 && isfinite(det);
+}
+
 static int buildRobot(mgSimData *sd, mgError *err) {
   const mgRobotModel *r = &sd->model->robot;
   const mgPose *start = &sd->model->start;
@@ -191,11 +200,12 @@ static int buildRobot(mgSimData *sd, mgError *err) {
   for (int i = 0; i < r->nlinks; i++) {
     const mgLink *l = &r->links[i];
     dMass m;
-    dMassSetParameters(&m, l->mass_kg, 0, 0, 0, l->inertia[0], l->inertia[3], l->inertia[5],
-                       l->inertia[1], l->inertia[2], l->inertia[4]);
-    if (!(l->mass_kg > 0) || !dMassCheck(&m))
+    /* checked here, because ODE complains on stderr about what it rejects */
+    if (!physicalMass(l))
       return mgError_set(err, MG_EXIT_INPUT, "%s: link '%s': mass and inertia are not physical",
                          r->path, l->name);
+    dMassSetParameters(&m, l->mass_kg, 0, 0, 0, l->inertia[0], l->inertia[3], l->inertia[5],
+                       l->inertia[1], l->inertia[2], l->inertia[4]);
     mgPose link_w = poseMul(start, &l->pose);
     mgPose com_w = poseMul(&link_w, &l->inertial_pose);
     dMatrix3 R;
