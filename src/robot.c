@@ -322,12 +322,16 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
   if (!plugin)
     return mgSdf_fail(doc, model, err, "robot '%s' has no differential-drive <plugin>", r->name);
   if (parseDrive(doc, plugin, r, err) != 0) return -1;
+  /* only geometry that can touch an obstacle counts: ground-only layers
+   * (e.g. wheel spheres wider than the real tyre) never meet a wall */
+  unsigned obstacle_mask = (unsigned)mgDrive_param(&r->drive, "obstacleBitmask", 0xffff);
   int ngeoms = 0;
   for (int i = 0; i < r->nlinks; i++) {
     ngeoms += r->links[i].ngeoms;
     for (int k = 0; k < r->links[i].ngeoms; k++)
-      r->bounding_radius_m =
-          fmax(r->bounding_radius_m, horizontalReach(&r->links[i].pose, &r->links[i].geoms[k]));
+      if (r->links[i].geoms[k].collide_bitmask & obstacle_mask)
+        r->bounding_radius_m = fmax(r->bounding_radius_m,
+                                    horizontalReach(&r->links[i].pose, &r->links[i].geoms[k]));
   }
   if (ngeoms == 0)
     return mgSdf_fail(doc, model, err, "robot '%s' has no <collision> geometry", r->name);

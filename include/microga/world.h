@@ -94,8 +94,10 @@ typedef struct mgRobotModel {
   int njoints;
   mgJoint *joints;
   mgDrive drive;
-  double bounding_radius_m;  /* max horizontal distance of any collision geometry
-                                from the model origin (for the collision penalty) */
+  double bounding_radius_m;  /* max horizontal distance from the model origin of any
+                                collision geometry that can touch obstacles (its
+                                collide_bitmask meets the drive's obstacleBitmask,
+                                default 0xffff); the collision penalty's unit */
 } mgRobotModel;
 
 typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
