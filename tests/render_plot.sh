@@ -29,7 +29,7 @@ is_png "$tmp/conv.png" 10000
 # a run name with a quote and a space, a custom size and title
 mkdir "$tmp/it's a run"
 cp "$data/run-a/convergence.csv" "$tmp/it's a run/"
-printf '{"goal_tolerance_m": 0.35}\n' >"$tmp/it's a run/summary.json"
+printf '{"goal_tolerance_m": 0.35000000000000003}\n' >"$tmp/it's a run/summary.json"
 bash "$plot" "$tmp/it's a run" -o "$tmp/quoted.png" --size 400x300 --title "maze2, seed 1"
 is_png "$tmp/quoted.png" 3000
 [[ "$(head -c 24 "$tmp/quoted.png" | tail -c 8 | od -An -tx1 | tr -d ' \n')" == 000001900000012c ]] ||
@@ -49,6 +49,11 @@ expect 3 "$tmp/empty-run" -o "$tmp/bad.png"
 grep -q "empty-run/convergence.csv: no such file" "$tmp/err.txt" || fail "message: $(cat "$tmp/err.txt")"
 expect 3 "$data/run-a" "$tmp/header-only" -o "$tmp/bad.png"
 grep -q "header-only/convergence.csv:1:" "$tmp/err.txt" || fail "message: $(cat "$tmp/err.txt")"
+mkdir "$tmp/bad-summary"
+cp "$data/run-a/convergence.csv" "$tmp/bad-summary/"
+printf '{"goal_tolerance_m": 1e}\n' >"$tmp/bad-summary/summary.json"
+expect 3 "$tmp/bad-summary" -o "$tmp/bad.png"
+grep -q "bad-summary/summary.json" "$tmp/err.txt" || fail "message: $(cat "$tmp/err.txt")"
 expect 2 "$data/run-a"
 expect 2 -o "$tmp/bad.png"
 expect 2 "$data/run-a" -o "$tmp/bad.png" --size 800
