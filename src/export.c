@@ -72,7 +72,7 @@ const char *mgExport_extension(mgExportFormat fmt) {
   return (int)fmt >= 0 && (int)fmt < MG_NFORMATS ? formats[fmt].ext : "out";
 }
 
-/* --- helpers ------------------------------------------------------------ */
+/* --- formatting and checks ---------------------------------------------- */
 
 /* s made safe for a one-line comment: control characters become '?', and
  * "*" "/" is split so a C block comment cannot end early */
