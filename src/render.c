@@ -42,6 +42,7 @@
 #define CONTACT_DOT_PX 7.0
 #define START_MARKER_LENGTH_M 0.12
 #define START_MARKER_WIDTH_M 0.08
+#define MARKER_MIN_PX 16.0 /* top view: start and heading arrows never shorter */
 #define HEADING_MIN_LENGTH_M 0.08
 #define HEADING_GAP 0.6 /* heading arrow starts this many bounding radii ahead */
 #define GRID_FINE_SPACING_M 0.1
@@ -129,6 +130,46 @@ static void drawGeom(const mgGeom *g) {
   glPopMatrix();
 }
 
+/* the edges of one geometry as 1 px lines: in a map of a big maze a 1 cm
+ * wall is thinner than a pixel and its faces would cover no pixel centre */
+static void drawGeomEdges(const mgGeom *g) {
+  glPushMatrix();
+  multPose(&g->pose);
+  glBegin(GL_LINES);
+  if (g->type == MG_SHAPE_BOX) {
+    /* 12 edges: pairs of corners (bit 0: +x, bit 1: +y, bit 2: +z) one bit apart */
+    double h[3] = {g->size[0] / 2, g->size[1] / 2, g->size[2] / 2};
+    for (int v = 0; v < 8; v++)
+      for (int bit = 1; bit < 8; bit <<= 1)
+        if (!(v & bit)) {
+          int u = v | bit;
+          glVertex3d(v & 1 ? h[0] : -h[0], v & 2 ? h[1] : -h[1], v & 4 ? h[2] : -h[2]);
+          glVertex3d(u & 1 ? h[0] : -h[0], u & 2 ? h[1] : -h[1], u & 4 ? h[2] : -h[2]);
+        }
+  } else {
+    /* cylinder: both caps and four side lines; sphere: three great circles */
+    int cyl = g->type == MG_SHAPE_CYLINDER;
+    double r = g->radius, h = cyl ? g->length / 2 : 0;
+    for (int i = 0; i < ROUND_SEGMENTS; i++) {
+      double a0 = 2 * kPi * i / ROUND_SEGMENTS, a1 = 2 * kPi * (i + 1) / ROUND_SEGMENTS;
+      for (int side = -1; side <= 1; side += 2) {
+        glVertex3d(r * cos(a0), r * sin(a0), side * h);
+        glVertex3d(r * cos(a1), r * sin(a1), side * h);
+      }
+      if (!cyl) {
+        glVertex3d(r * cos(a0), 0, r * sin(a0));
+        glVertex3d(r * cos(a1), 0, r * sin(a1));
+      }
+      if (cyl && i % (ROUND_SEGMENTS / 4) == 0) {
+        glVertex3d(r * cos(a0), r * sin(a0), -h);
+        glVertex3d(r * cos(a0), r * sin(a0), h);
+      }
+    }
+  }
+  glEnd();
+  glPopMatrix();
+}
+
 static void drawDisc(double cx, double cy, double z, double r) {
   glBegin(GL_TRIANGLE_FAN);
   glVertex3d(cx, cy, z);
@@ -190,8 +231,8 @@ static void drawArrow(double x, double y, double z, double yaw, double length, d
   glEnd();
 }
 
-/* the robot's collision geometry at its drawn pose */
-static void drawRobot(const mgWorld *world, const mgLog *log) {
+/* the robot's collision geometry at its drawn pose, with 1 px edges when asked */
+static void drawRobot(const mgWorld *world, const mgLog *log, int edges) {
   glPushMatrix();
   if (log) {
     /* R = Rz(yaw) Ry(pitch) Rx(roll), as SDF and the log define it */
@@ -214,7 +255,10 @@ static void drawRobot(const mgWorld *world, const mgLog *log) {
     glPushMatrix();
     multPose(&link->pose);
     for (int g = 0; g < link->ngeoms; g++)
-      if (link->geoms[g].collide_bitmask & obstacle_mask) drawGeom(&link->geoms[g]);
+      if (link->geoms[g].collide_bitmask & obstacle_mask) {
+        drawGeom(&link->geoms[g]);
+        if (edges) drawGeomEdges(&link->geoms[g]);
+      }
     glPopMatrix();
   }
   glPopMatrix();
@@ -255,8 +299,11 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
 
   color(MG_COLOR_START);
   double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
-  drawArrow(world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, START_MARKER_LENGTH_M,
-            START_MARKER_WIDTH_M);
+  /* in a map of a big world the markers keep a visible size in pixels */
+  double min_marker_m = top ? MARKER_MIN_PX / px_per_m : 0;
+  double start_len = START_MARKER_LENGTH_M > min_marker_m ? START_MARKER_LENGTH_M : min_marker_m;
+  drawArrow(world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, start_len,
+            start_len * START_MARKER_WIDTH_M / START_MARKER_LENGTH_M);
 
   if (log) {
     color(MG_COLOR_PATH);
@@ -273,9 +320,13 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
     glEnable(GL_NORMALIZE); /* poses are rotations, but be safe with scaled normals */
   }
   color(MG_COLOR_WALL);
+  glLineWidth(1);
   for (int i = 0; i < world->nobstacles; i++)
-    if (world->obstacles[i].type != MG_SHAPE_PLANE) drawGeom(&world->obstacles[i]);
-  drawRobot(world, log);
+    if (world->obstacles[i].type != MG_SHAPE_PLANE) {
+      drawGeom(&world->obstacles[i]);
+      if (top) drawGeomEdges(&world->obstacles[i]);
+    }
+  drawRobot(world, log, top);
   glDisable(GL_LIGHTING);
 
   /* contacts are robot positions, so the robot would hide them: on top */
@@ -301,6 +352,7 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
    * so the robot's own shape stays visible */
   double r = world->robot.bounding_radius_m;
   double len = r < HEADING_MIN_LENGTH_M ? HEADING_MIN_LENGTH_M : r;
+  if (len < min_marker_m) len = min_marker_m;
   double centre = HEADING_GAP * r + len / 3; /* drawArrow's back is len/3 behind */
   color(MG_COLOR_HEADING);
   drawArrow(pos[0] + centre * cos(yaw), pos[1] + centre * sin(yaw), pos[2] + 2 * r, yaw, len,

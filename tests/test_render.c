@@ -282,6 +282,25 @@ static void testPerspective(void) {
   mgImage_free(&img);
 }
 
+/* a 2 mm wall in a 64 px map is a twentieth of a pixel thick: it must
+ * still show (as a 1 px line), or a big maze's map would lose its walls */
+static void testThinWall(void) {
+  mgWorld world;
+  mgGeom wall;
+  buildWorld(&world, &wall);
+  wall.size[1] = 0.002;
+  mgRenderDef def = mgRender_defaultDef();
+  def.width_px = def.height_px = 64;
+  mgImage img;
+  mgError err = {0};
+  ENSURE(mgRender_image(&world, NULL, &def, &img, &err) == 0);
+  mgCamera cam;
+  mgRender_camera(&world, NULL, &def, &cam);
+  for (double y = 0.1; y < 0.95; y += 0.2) ENSURE(colourNear(&img, &cam, 1.0, y, MG_COLOR_WALL));
+  ENSURE(!colourNear(&img, &cam, 1.2, 0.5, MG_COLOR_WALL));
+  mgImage_free(&img);
+}
+
 static void testCheckLog(void) {
   mgWorld world;
   mgGeom wall;
@@ -358,6 +377,7 @@ int main(void) {
   snprintf(path, sizeof path, "%s/world.png", dir);
   ENSURE(unlink(path) == 0);
   testPerspective();
+  testThinWall();
   testCheckLog();
   testUnwritable(dir);
   ENSURE(rmdir(dir) == 0);
