@@ -1,0 +1,4 @@
+# baselines and the comparison harness (bench/baselines/), short mode;
+# skipped with a message where Debian's python3-deap is missing
+microga_script_test(baselines baselines.sh)
+set_tests_properties(baselines PROPERTIES SKIP_RETURN_CODE 77)
