@@ -9,6 +9,7 @@
  * call, so all jobs are busy and results never depend on --jobs. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -426,9 +427,20 @@ int mgCli_run(int argc, char **argv) {
     if (drawSeed(&seed, &err) != 0) return mgCli_fail(&err);
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)seed);
   }
+  /* ^C / SIGTERM stay pending during the run; the pool notices them, stops
+   * its children and the run ends through the normal clean-up (status 1) */
+  sigset_t stop, old;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  sigprocmask(SIG_BLOCK, &stop, &old);
   mgWorld *world = NULL;
   int status = mgCli_loadWorld(opt.world, &world);
-  if (status != 0) return status;
+  if (status != 0) {
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    return status;
+  }
 
   char dir[4096];
   if (opt.out) {
@@ -443,6 +455,7 @@ int mgCli_run(int argc, char **argv) {
   }
   if (mgRundir_create(dir, &err) != 0 || runOptimiser(&opt, world, dir, seed, start_s, &err) != 0)
     status = mgCli_fail(&err);
+  sigprocmask(SIG_SETMASK, &old, NULL);
   mgWorld_free(world);
   return status;
 }

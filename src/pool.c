@@ -22,7 +22,15 @@
  *   truncate  write the log, cut it in half
  *   nan       report a NaN final pose
  * and limit:S sets the per-simulation time limit to S seconds (so a hang
- * test is quick). When faults is NULL none of this costs anything. */
+ * test is quick). When faults is NULL none of this costs anything.
+ *
+ * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs;
+ * the loop checks for them at least every 50 ms, kills and reaps every
+ * child, removes their logs and returns "interrupted by signal N", so the
+ * caller can remove the scratch directory and exit. A signal that arrives
+ * between batches acts as usual (the scratch directory is then empty),
+ * unless the caller keeps the signals blocked for its whole run, as the
+ * optimiser does: then the next batch notices it. */
 #include "microga/pool.h"
 
 #include <dirent.h>
@@ -47,6 +55,7 @@
 #define MG_LIMIT_PER_COMMAND_S 0.5
 #define MG_LIMIT_PER_CM_S 0.02
 #define MG_LIMIT_PER_DEG_S 0.005
+#define MG_POLL_MAX_MS 50 /* latency of noticing SIGINT / SIGTERM during a batch */
 
 typedef enum Fault { F_NONE, F_CRASH, F_ABORT, F_KILL, F_HANG, F_EXIT, F_GARBAGE, F_TRUNCATE, F_NAN } Fault;
 
@@ -201,6 +210,32 @@ const mgPoolStats *mgPool_stats(const mgPool *pool) { return &pool->stats; }
 int mgPool_jobs(const mgPool *pool) { return pool->def.jobs; }
 const char *mgPool_scratchDir(const mgPool *pool) { return pool->scratch; }
 
+/* the signals that end an interactive run; held pending during a batch */
+static void stopSignals(sigset_t *set) {
+  sigemptyset(set);
+  sigaddset(set, SIGINT);
+  sigaddset(set, SIGTERM);
+  sigaddset(set, SIGHUP);
+}
+
+/* 1 when a stop signal is pending (blocked); it is then taken and named in err */
+static int interrupted(mgError *err) {
+  sigset_t pending, stop;
+  stopSignals(&stop);
+  if (sigpending(&pending) != 0) return 0;
+  for (int sig = 1; sig < 65; sig++)
+    if (sigismember(&stop, sig) == 1 && sigismember(&pending, sig) == 1) {
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, sig);
+      struct timespec zero = {0, 0};
+      sigtimedwait(&one, NULL, &zero);
+      mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d", sig);
+      return 1;
+    }
+  return 0;
+}
+
 /* ------------------------------------------------------------ the child */
 
 static void planText(const mgPlan *plan, char *buf, size_t size) {
@@ -312,6 +347,9 @@ static int launch(mgPool *pool, const mgPlan *plan, int index, Child *c, mgError
     return mgError_set(err, MG_EXIT_RUNTIME, "fork: %s", strerror(e));
   }
   if (pid == 0) {
+    sigset_t stop;
+    stopSignals(&stop); /* a child dies of ^C like any program */
+    sigprocmask(SIG_UNBLOCK, &stop, NULL);
     close(p[0]);
     childMain(pool, plan, c->log, fault);
   }
@@ -335,11 +373,28 @@ static void reap(Child *c, int *status) {
   c->pid = 0;
 }
 
+static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
+                           mgError *err);
+
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err) {
+  /* SIGINT / SIGTERM / SIGHUP stay pending while children run, so the
+   * batch can kill and reap them and remove their logs; the signal is then
+   * consumed and reported as an error and the caller cleans up the rest */
+  sigset_t stop, old;
+  stopSignals(&stop);
+  sigprocmask(SIG_BLOCK, &stop, &old);
+  int rc = evaluateBlocked(pool, plans, n, out, err);
+  sigprocmask(SIG_SETMASK, &old, NULL);
+  return rc;
+}
+
+static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
+                           mgError *err) {
   Child running[MG_POOL_JOBS_MAX];
   struct pollfd fds[MG_POOL_JOBS_MAX];
   int nrun = 0, next = 0, rc = 0;
   while (next < n || nrun > 0) {
+    if (rc == 0 && interrupted(err)) rc = -1;
     while (rc == 0 && next < n && nrun < pool->def.jobs) {
       if (launch(pool, &plans[next], next, &running[nrun], err) != 0) {
         rc = -1;
@@ -366,7 +421,10 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
       if (running[i].deadline < soonest) soonest = running[i].deadline;
     }
     double wait_ms = (soonest - now) * 1000.0;
-    int timeout_ms = wait_ms <= 0 ? 0 : (wait_ms > 60000 ? 60000 : (int)ceil(wait_ms));
+    /* wake at least every MG_POLL_MAX_MS to notice a pending stop signal */
+    int timeout_ms = wait_ms <= 0               ? 0
+                     : wait_ms > MG_POLL_MAX_MS ? MG_POLL_MAX_MS
+                                                : (int)ceil(wait_ms);
     int ready = poll(fds, (nfds_t)nrun, timeout_ms);
     if (ready < 0 && errno != EINTR) {
       rc = mgError_set(err, MG_EXIT_RUNTIME, "poll: %s", strerror(errno));
