@@ -2,7 +2,7 @@
  * into a PNG (see include/microga/render.h for views and colours).
  *
  *   microga render --world FILE [--log FILE] -o FILE.png
- *                  [--view top|perspective] [--size WxH]
+ *                  [--view top|perspective] [--size WxH] [--goal X,Y] [--tolerance R]
  *
  * The log must belong to the world (mgRender_checkLog); the picture is
  * rendered whole in memory and then written atomically, so a failure never
@@ -13,20 +13,30 @@
 #include "cli.h"
 #include "microga/render.h"
 
+/* --tolerance bounds (m): a goal disc from a millimetre to 10 m */
+#define MIN_TOLERANCE_M 0.001
+#define MAX_TOLERANCE_M 10.0
+
 static void usage(FILE *fp) {
   fputs("usage: microga render --world FILE [--log FILE] -o FILE.png\n"
         "                      [--view top|perspective] [--size WxH]\n"
+        "                      [--goal X,Y] [--tolerance R]\n"
         "  --world FILE   world to draw (SDF); found like `microga --world`\n"
         "  --log FILE     state log whose trajectory, contacts and final pose to draw\n"
         "  -o FILE.png    output picture (written atomically)\n"
         "  --view V       top (orthographic map, default) or perspective\n"
-        "  --size WxH     picture size in pixels, each 16..8192 (default 1024x768)\n",
+        "  --size WxH     picture size in pixels, each 16..8192 (default 1024x768)\n"
+        "  --goal X,Y     draw the goal here (m) instead of the world's, as a run\n"
+        "                 given --goal used it\n"
+        "  --tolerance R  goal tolerance radius (m) to draw\n",
         fp);
 }
 
 int mgCli_render(int argc, char **argv) {
   const char *world_name = NULL, *log_name = NULL, *out = NULL;
   mgRenderDef def = mgRender_defaultDef();
+  double goal[2] = {0, 0}, tolerance_m = 0; /* overrides, as the optimiser run takes them */
+  int have_goal = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i], *v;
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -38,6 +48,14 @@ int mgCli_render(int argc, char **argv) {
       if (mgCli_value(argc, argv, &i, &log_name) != 0) return MG_EXIT_USAGE;
     } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
       if (mgCli_value(argc, argv, &i, &out) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(a, "--goal") == 0) {
+      if (mgCli_value(argc, argv, &i, &v) != 0 || mgCli_parseXY(a, v, goal) != 0)
+        return MG_EXIT_USAGE;
+      have_goal = 1;
+    } else if (strcmp(a, "--tolerance") == 0) {
+      if (mgCli_value(argc, argv, &i, &v) != 0 ||
+          mgCli_parseDouble(a, v, MIN_TOLERANCE_M, MAX_TOLERANCE_M, &tolerance_m) != 0)
+        return MG_EXIT_USAGE;
     } else if (strcmp(a, "--view") == 0) {
       if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
       if (mgRender_parseView(v, &def.view) != 0) {
@@ -65,6 +83,8 @@ int mgCli_render(int argc, char **argv) {
   mgWorld *world = NULL;
   int status = mgCli_loadWorld(world_name, &world);
   if (status != 0) return status;
+  if (have_goal) memcpy(world->goal, goal, sizeof goal);
+  if (tolerance_m > 0) world->goal_tolerance_m = tolerance_m;
   mgError err = {0};
   if (mgRender_pngFromLog(world, log_name, &def, out, &err) != 0) status = mgCli_fail(&err);
   mgWorld_free(world);

@@ -30,6 +30,12 @@ render --world maze2.world -o persp.png --view perspective --size 320x200
 render --world maze2.world -o small.png --size 16x16
 [[ $(png_size small.png) == 16x16 ]] || fail "small.png is $(png_size small.png)"
 "$bin" render --help | grep -q -- "--view" || fail "render --help"
+# the same scene gives the same bytes; another goal gives another picture
+render --world maze2.world -o small2.png --size 16x16
+cmp -s small.png small2.png || fail "two renders of one scene differ"
+render --world maze2.world -o goal.png --size 16x16 --goal 1.5,0.5 --tolerance 0.5
+! cmp -s small.png goal.png || fail "--goal did not move the goal"
+rm small2.png goal.png
 
 expect() { # status message-fragment args...
   local want=$1 msg=$2; shift 2
@@ -46,6 +52,8 @@ expect 2 "size" --world maze2.world -o bad.png --size 800x
 expect 2 "size" --world maze2.world -o bad.png --size 800x600x1
 expect 2 "size" --world maze2.world -o bad.png --size 8193x600
 expect 2 "view" --world maze2.world -o bad.png --view side
+expect 2 "goal" --world maze2.world -o bad.png --goal 1.5
+expect 2 "tolerance" --world maze2.world -o bad.png --tolerance 0
 expect 2 "unknown" --world maze2.world -o bad.png --frobnicate
 expect 2 "needs" --world maze2.world
 expect 2 "needs" -o bad.png
