@@ -18,16 +18,11 @@
 
 #include "cli.h"
 #include "microga/cache.h"
-/* export.h lands separately; until it does, --export is refused cleanly */
-#if defined(__has_include)
-#if __has_include("microga/export.h")
 #include "microga/export.h"
-#define MG_RUN_HAVE_EXPORT 1
-#endif
-#endif
 #include "microga/fitness.h"
 #include "microga/ga.h"
 #include "microga/pool.h"
+#include "microga/render.h"
 #include "microga/rundir.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
@@ -173,7 +168,6 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
           return -1;
         }
       } else {
-#ifdef MG_RUN_HAVE_EXPORT
         mgError err = {0};
         mgExportFormat fmt;
         if (mgExport_parseFormat(v, &fmt, &err) != 0) {
@@ -181,10 +175,6 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
           return -1;
         }
         o->export_format = v;
-#else
-        fprintf(stderr, "microga: --export is not built yet\n");
-        return -1;
-#endif
       }
     } else {
       fprintf(stderr, "microga: unknown option '%s' (try --help)\n", a);
@@ -256,10 +246,10 @@ typedef struct RunOutputs {
   uint64_t seed;
 } RunOutputs;
 
-/* EXTRA OUTPUTS: --export FORMAT writes best.<ext> through export.h; --png is
- * the place to call the renderer (best.log and the world are at hand) */
+/* EXTRA OUTPUTS, after the run directory's own files: --export FORMAT writes
+ * best.<ext> through export.h, --png renders best.log over the world into
+ * best.png. Further outputs of a finished run belong here. */
 static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
-#ifdef MG_RUN_HAVE_EXPORT
   if (o->opt->export_format) {
     mgExportFormat fmt;
     if (mgExport_parseFormat(o->opt->export_format, &fmt, err) != 0) return -1;
@@ -280,13 +270,19 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
         mgExport_writeFile(fmt, o->plan, &info, NULL, path, err) != 0)
       return -1;
   }
-#endif
   if (o->opt->png) {
-    /* the renderer is not wired into the optimiser run yet */
-    return mgError_set(err, MG_EXIT_RUNTIME,
-                       "--png is not built into the optimiser run yet; use "
-                       "`microga render --world W --log %s/best.log -o best.png`",
-                       o->dir);
+    /* best.png: the world and best.log from the default top view */
+    char log_path[4200], png_path[4200];
+    mgLog log;
+    memset(&log, 0, sizeof log);
+    if (mgRundir_path(o->dir, "best.log", log_path, sizeof log_path, err) != 0 ||
+        mgRundir_path(o->dir, "best.png", png_path, sizeof png_path, err) != 0 ||
+        mgStatelog_read(log_path, &log, err) != 0)
+      return -1;
+    mgRenderDef rdef = mgRender_defaultDef();
+    int rc = mgRender_png(o->world, &log, &rdef, png_path, err);
+    mgLog_free(&log);
+    if (rc != 0) return -1;
   }
   return 0;
 }
