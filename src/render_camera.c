@@ -12,7 +12,6 @@
  * so a test can predict the pixel of any world point. */
 #include <ctype.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "microga/render.h"

@@ -78,11 +78,12 @@ typedef struct mgCamera {
   double proj[16];     /* projection, column-major (OpenGL order) */
   double modelview[16];/* world -> eye, column-major */
   double extent[4];    /* xmin ymin xmax ymax (m) of what the view fits, before the margin */
-  double zmax_m;       /* highest point of the scene */
+  double zmax_m;       /* highest point of the scene (obstacle tops, robot) (m) */
 } mgCamera;
 
-/* horizontal extent of a scene: obstacles (planes excluded), start, goal disc,
- * robot geometry, and the log's records and contacts when log is not NULL.
+/* horizontal extent of a scene: obstacles (planes excluded), the goal disc,
+ * discs of the robot's bounding radius at the start and at the drawn pose,
+ * and the log's records and contacts when log is not NULL.
  * box = xmin ymin xmax ymax (m) */
 void mgRender_extent(const mgWorld *world, const mgLog *log, double box[4]);
 /* the camera for def over world (and log, which may be NULL) */
@@ -95,8 +96,9 @@ int mgCamera_project(const mgCamera *cam, const double p[3], double px[2]);
  *  - the log header's world file has another base name than world->path
  *    (skipped when either is empty), or
  *  - its first record is more than 0.25 m (horizontally) from the start, or
- *  - any record or contact lies more than 5 m outside the world's extent
- *    (a 6-move plan travels at most 3 m). */
+ *  - any record, contact or the final position lies more than 5 m outside
+ *    the world's own extent (mgRender_extent without the log; a 6-move plan
+ *    of the paper's codec travels at most 3 m). */
 int mgRender_checkLog(const mgWorld *world, const mgLog *log, const char *log_name, mgError *err);
 
 /* an 8-bit RGB image, rows top first, 3 bytes per pixel */
