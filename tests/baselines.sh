@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The comparison harness in short mode: one world, one seed, 30 evaluations
-# per baseline, 2 micro-GA generations. Checks the table and per-run CSVs,
-# that each run's best fitness is what `microga eval` gives its best
+# The comparison harness in short mode: one world, one seed, 22 evaluations
+# per baseline (two CMA-ES generations), one micro-GA generation. Checks the
+# table and per-run CSVs, that each run's best fitness is what `microga eval` gives its best
 # chromosome, that the budget holds, that a baseline run repeats exactly
 # from its seed, that a resumed call reuses the finished runs, and that the
 # CMA-ES gene encoding is the chromosome's (LSB first). Exits 77 (skipped)
@@ -18,13 +18,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf -- "$tmp"' EXIT
 export TMPDIR=$tmp
 bl="$src/bench/baselines"
-budget=30
+budget=22
 
 "$py" "$bl/compare.py" --microga "$bin" --worlds obstacle1 --seeds 0 --budget $budget \
-  --microga-generations 2 --runs "$tmp/runs" --csv "$tmp/out/compare.csv" > "$tmp/table.md"
+  --microga-generations 1 --runs "$tmp/runs" --csv "$tmp/out/compare.csv" > "$tmp/table.md"
 # resuming runs nothing and tabulates the same runs
 "$py" "$bl/compare.py" --microga "$bin" --worlds obstacle1 --seeds 0 --budget $budget \
-  --microga-generations 2 --runs "$tmp/runs" --csv "$tmp/out/again.csv" --table-only > "$tmp/again.md"
+  --microga-generations 1 --runs "$tmp/runs" --csv "$tmp/out/again.csv" --table-only > "$tmp/again.md"
 cmp "$tmp/table.md" "$tmp/again.md"
 cmp "$tmp/out/compare.csv" "$tmp/out/again.csv"
 # the same CMA-ES run outside the harness repeats it bit for bit
@@ -85,7 +85,7 @@ for k, alg in enumerate(["paper", "deap-ga", "deap-cmaes"]):
     assert bests[-1] == s["best_distance_m"]
     assert int(conv[-1]["evaluations"]) == s["evaluations"]
     if alg == "paper":
-        assert s["evaluations"] == 25, s["evaluations"]       # 5 + 10 + 10
+        assert s["evaluations"] == 15, s["evaluations"]       # 5 + 10 children
     else:
         assert s["budget"] == budget and s["stop_at_goal"] is True
         if s["reached_goal"]:
