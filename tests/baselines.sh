@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The comparison harness in short mode: one world, one seed, 22 evaluations
 # per baseline (two CMA-ES generations), one micro-GA generation. Checks the
-# table and per-run CSVs, that each run's best fitness is what `microga eval` gives its best
-# chromosome, that the budget holds, that a baseline run repeats exactly
-# from its seed, that a resumed call reuses the finished runs, and that the
-# CMA-ES gene encoding is the chromosome's (LSB first). Exits 77 (skipped)
-# where Debian's python3-deap is missing.
+# table and per-run CSVs, that each run's best fitness is what `microga eval`
+# gives its best chromosome, that the budget holds, that a baseline run
+# repeats exactly from its seed, that a resumed call reuses the finished
+# runs, and that the CMA-ES gene encoding is the chromosome's (LSB first).
+# Exits 77 (skipped) where Debian's python3-deap is missing.
 set -euo pipefail
 bin=$1
 src=$2
