@@ -63,7 +63,9 @@ int mgStatelog_begin(mgStatelogWriter *w, FILE *fp, const mgLogHeader *h, mgErro
   writeSanitised(fp, h->world);
   fputs("\n# plan ", fp);
   writeSanitised(fp, h->plan);
-  fprintf(fp, "\n# step_s %.17g\n# record_period %d\n", h->step_s, h->record_period);
+  /* a period below 1 means every step; the reader accepts nothing less */
+  fprintf(fp, "\n# step_s %.17g\n# record_period %d\n", h->step_s,
+          h->record_period > 1 ? h->record_period : 1);
   fputs("# fields t x y z roll pitch yaw\n", fp);
   return writeFailed(w, err);
 }

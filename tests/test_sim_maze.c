@@ -11,11 +11,18 @@
  *
  * Plans come from a fixed xorshift seed, so a failure names a reproducible
  * plan. MICROGA_TEST_PLANS=N overrides the count; the sanitizer build runs
- * 12 replay-mode plans (compile definition in tests/sim.cmake). */
+ * 12 replay-mode plans (compile definition in tests/sim.cmake).
+ *
+ *   test_sim_maze bench      not a test (speed is never asserted): for steps
+ *                            of 1, 2 and 5 ms prints the Table 2 / 3 errors,
+ *                            step convergence, cost per step, per simulated
+ *                            second and per evaluation in both modes, and
+ *                            the deepest wall penetration of replayed plans */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "ensure.h"
@@ -165,6 +172,112 @@ static void replayMode(const mgWorld *w) {
   ENSURE(collided > 0);
 }
 
+static double nowS(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static mgSimResult benchRun(const mgWorld *w, const mgPlan *plan, double step_s, int stop,
+                            mgStatelogWriter *log) {
+  mgSimDef def = mgSim_defaultDef();
+  def.step_s = step_s;
+  def.stop_at_contact = stop;
+  def.record_period = 1;
+  mgSimResult r;
+  mgError err = {0};
+  if (mgSim_run(w, plan, &def, log, &r, &err) != 0) {
+    fprintf(stderr, "%s\n", err.msg);
+    exit(1);
+  }
+  return r;
+}
+
+/* the worst |error| over the paper's Table 2 turns (deg) and Table 3 advances (cm) */
+static void benchTables(const mgWorld *empty, double step_s, double *turn_deg, double *adv_cm) {
+  static const double turns[] = {360, 180, 90, 45, 10, 5}, advances[] = {100, 50, 25, 15, 10, 5};
+  *turn_deg = *adv_cm = 0;
+  for (int i = 0; i < 6; i++) {
+    mgPlan p = {.n = 1, .cmd = {{MG_CMD_TURN, turns[i]}}};
+    mgSimResult r = benchRun(empty, &p, step_s, 0, NULL);
+    double yaw = r.final_rpy[2] / DEG;
+    yaw += 360.0 * round((turns[i] - yaw) / 360.0);
+    *turn_deg = fmax(*turn_deg, fabs(yaw - turns[i]));
+    p.cmd[0] = (mgCommand){MG_CMD_ADVANCE, advances[i]};
+    r = benchRun(empty, &p, step_s, 0, NULL);
+    *adv_cm = fmax(*adv_cm, fabs(r.final_pos[0] * 100 - advances[i]));
+  }
+}
+
+static void bench(const mgWorld *w, const mgWorld *empty) {
+  const int opt_plans = 200, replay_plans = 30;
+  const double steps_s[] = {0.001, 0.002, 0.005};
+  char path[512];
+  const char *t = getenv("TMPDIR");
+  snprintf(path, sizeof path, "%s/mg-sim-bench-%ld.log", t && *t ? t : "/tmp", (long)getpid());
+  {
+    mgPlan none = {.n = 1, .cmd = {{MG_CMD_TURN, 0}}};
+    double t0 = nowS();
+    for (int i = 0; i < 200; i++) benchRun(w, &none, 0.002, 1, NULL);
+    printf("set-up and tear-down of one run (dInitODE2 .. dCloseODE, maze2): %.3f ms\n",
+           (nowS() - t0) / 200 * 1e3);
+  }
+  for (int k = 0; k < 3; k++) {
+    double dt = steps_s[k], turn_err, adv_err;
+    benchTables(empty, dt, &turn_err, &adv_err);
+    mgPlan through;
+    mgError err = {0};
+    ENSURE(mgPlan_parse("turn 35; advance 45; turn -35; advance 30; turn -70; advance 45;"
+                        " turn 70; advance 40", "bench", &through, &err) == 0);
+    mgSimResult a = benchRun(w, &through, dt, 0, NULL), b = benchRun(w, &through, dt / 4, 0, NULL);
+    double conv_mm = hypot(a.final_pos[0] - b.final_pos[0], a.final_pos[1] - b.final_pos[1]) * 1e3;
+    printf("dt %.0f ms: worst Table 2 error %.3f deg, Table 3 %.3f cm; maze2 path vs dt/4: %.2f mm\n",
+           dt * 1e3, turn_err, adv_err, conv_mm);
+    for (int stop = 1; stop >= 0; stop--) {
+      int n = stop ? opt_plans : replay_plans;
+      double wall = 0, sim = 0, worst = 1;
+      long steps = 0;
+      rngState = 0x9e3779b97f4a7c15ull;
+      for (int i = 0; i < n; i++) {
+        mgPlan plan;
+        randomPlan(&plan);
+        double t0 = nowS();
+        mgSimResult r = benchRun(w, &plan, dt, stop, NULL);
+        wall += nowS() - t0;
+        sim += r.sim_seconds;
+        steps += lround(r.sim_seconds / dt);
+        if (stop) continue;
+        /* the same run again with a record every step, for the penetration */
+        FILE *fp = fopen(path, "w");
+        ENSURE(fp != NULL);
+        mgStatelogWriter lw = {.fp = fp};
+        benchRun(w, &plan, dt, stop, &lw);
+        ENSURE(fclose(fp) == 0);
+        mgLog log;
+        ENSURE(mgStatelog_read(path, &log, &err) == 0);
+        for (int j = 0; j < log.nrecords; j++) {
+          const mgLogRecord *rec = &log.records[j];
+          double v[6] = {rec->pos[0], rec->pos[1], rec->pos[2], rec->rpy[0], rec->rpy[1], rec->rpy[2]};
+          mgPose pose = mgPose_fromXyzRpy(v);
+          mgClearanceResult c;
+          ENSURE(mgClearance_robot(w, &pose, 0.0, &c, &err) == 0);
+          worst = fmin(worst, c.distance_m);
+        }
+        mgLog_free(&log);
+      }
+      printf("  %-9s %3d plans: %6.2f ms/eval, %5.2f s simulated/eval, %5.2f us/step, "
+             "%5.2f ms per simulated s",
+             stop ? "optimiser" : "replay", n, wall / n * 1e3, sim / n, wall / steps * 1e6,
+             wall / sim * 1e3);
+      if (stop)
+        printf("\n");
+      else
+        printf(", deepest %.2f mm into a wall\n", worst < 0 ? -worst * 1e3 : 0.0);
+    }
+  }
+  unlink(path);
+}
+
 int main(int argc, char **argv) {
   ENSURE(argc == 2);
   const char *src = getenv("MICROGA_SOURCE_DIR");
@@ -177,7 +290,16 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;
   }
-  if (strcmp(argv[1], "optimiser") == 0) {
+  if (strcmp(argv[1], "bench") == 0) {
+    snprintf(path, sizeof path, "%s/worlds/empty.world", src);
+    mgWorld *empty;
+    if (mgWorld_load(path, &empty, &err) != 0) {
+      fprintf(stderr, "%s\n", err.msg);
+      return 1;
+    }
+    bench(w, empty);
+    mgWorld_free(empty);
+  } else if (strcmp(argv[1], "optimiser") == 0) {
     optimiserMode(w);
   } else {
     ENSURE(strcmp(argv[1], "replay") == 0);
