@@ -9,7 +9,7 @@
 set -euo pipefail
 bin=$1
 src=$2
-py=/usr/bin/python3
+py=${MICROGA_BASELINES_PYTHON:-/usr/bin/python3}  # Debian's, which sees python3-deap
 if ! "$py" -c 'import deap, numpy' 2>/dev/null; then
   echo "SKIP: $py cannot import deap and numpy (install python3-deap)"
   exit 77
