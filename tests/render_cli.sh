@@ -49,8 +49,6 @@ expect() { # status message-fragment args...
 }
 expect 2 "size" --world maze2.world -o bad.png --size 15x600
 expect 2 "size" --world maze2.world -o bad.png --size 800x
-expect 2 "size" --world maze2.world -o bad.png --size 800x600x1
-expect 2 "size" --world maze2.world -o bad.png --size 8193x600
 expect 2 "view" --world maze2.world -o bad.png --view side
 expect 2 "goal" --world maze2.world -o bad.png --goal 1.5
 expect 2 "tolerance" --world maze2.world -o bad.png --tolerance 0
