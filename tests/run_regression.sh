@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# CI regression: a fixed seed on obstacle1 must keep giving the recorded best
+# distance, evaluations, simulations and chromosome. A change in the GA, the
+# decoder or the simulation moves these; when the change is intended, rerun
+#   microga --world obstacle1.world --seed 20221 --generations 8 --cycle 4
+# and record the new values here (and say why in the commit).
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export TMPDIR=$tmp
+"$bin" --world obstacle1.world --seed 20221 --generations 8 --cycle 4 --quiet --out "$tmp/run"
+python3 - "$tmp/run/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+want_distance = 1.144682072046207
+want_bits = ("111000010011010100101110110101110100100111111011100101110010011111"
+             "100100101111010010011101000101010010011110110101001111100100110000001001001101")
+assert abs(s["best_distance_m"] - want_distance) <= 1e-9, (s["best_distance_m"], want_distance)
+assert s["evaluations"] == 88, s["evaluations"]   # 5 + 8 x 10 + 3
+assert s["simulations"] == 80, s["simulations"]
+assert s["best_chromosome"] == want_bits, s["best_chromosome"]
+assert s["collided"] is False and s["reached_goal"] is False
+PY
+echo "regression: ok"
