@@ -91,6 +91,9 @@ static void setParseError(ParseState *st, int line, const char *msg) {
   snprintf(st->msg, sizeof st->msg, "%s", msg);
   size_t n = strlen(st->msg);
   while (n > 0 && isspace((unsigned char)st->msg[n - 1])) st->msg[--n] = '\0';
+  /* libxml2 adds detail on further lines ("\nBytes: 0xFF ..."); errors are one line */
+  for (char *c = st->msg; *c; c++)
+    if (iscntrl((unsigned char)*c)) *c = ' ';
 }
 
 static void onXmlError(void *ctx, xmlErrorPtr e) {
@@ -123,6 +126,10 @@ static void onEntityDecl(void *ctx, const xmlChar *name, int type, const xmlChar
   xmlStopParser(ctxt);
 }
 
+/* libxml2's encoding layer reports without a parser context, straight to
+ * its generic handler (stderr); the parse fails anyway and says where */
+static void quietXml(void *ctx, const char *msg, ...) { (void)ctx, (void)msg; }
+
 int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mgError *err) {
   memset(doc, 0, sizeof *doc);
   if (strlen(name) >= sizeof doc->path)
@@ -142,7 +149,11 @@ int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mg
   ctxt->sax->entityDecl = onEntityDecl;
   /* no XML_PARSE_NOENT, no XML_PARSE_DTDLOAD, no XML_PARSE_HUGE: on purpose */
   xmlCtxtUseOptions(ctxt, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
+  xmlGenericErrorFunc saved_handler = xmlGenericError;
+  void *saved_handler_ctx = xmlGenericErrorContext;
+  xmlSetGenericErrorFunc(NULL, quietXml);
   xmlParseDocument(ctxt);
+  xmlSetGenericErrorFunc(saved_handler_ctx, saved_handler);
   xmlDocPtr parsed = ctxt->myDoc;
   int ok = ctxt->wellFormed && !st.failed && parsed && xmlDocGetRootElement(parsed);
   if (!ok && !st.failed) setParseError(&st, ctxt->input ? ctxt->input->line : 0, "not XML");
@@ -200,6 +211,9 @@ int mgSdf_fail(const mgSdfDoc *doc, const xmlNode *node, mgError *err, const cha
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  /* quoted file text may span lines; an error stays on one */
+  for (char *c = msg; *c; c++)
+    if (iscntrl((unsigned char)*c)) *c = ' ';
   return mgError_set(err, MG_EXIT_INPUT, "%s:%d: %s", doc->path, mgSdf_line(node), msg);
 }
 
