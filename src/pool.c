@@ -21,8 +21,8 @@
  *   exit      _exit(1) with no log      garbage   write a log that is not a log
  *   truncate  write the log, cut it in half
  *   nan       report a NaN final pose
- * and limit:S sets the per-simulation time limit to S seconds (so a hang
- * test is quick). When faults is NULL none of this costs anything.
+ * and limit:S sets the time limit of the faulted simulations to S seconds
+ * (so a hang test is quick; healthy children keep the normal limit). When faults is NULL none of this costs anything.
  *
  * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs;
  * the loop checks for them at least every 50 ms, kills and reaps every
@@ -81,7 +81,7 @@ struct mgPool {
   mgPoolStats stats;
   int nfaults;
   FaultAt faults[MG_POOL_FAULTS_MAX];
-  double fault_limit_s; /* > 0: limit:S from the fault spec */
+  double fault_limit_s; /* > 0: limit:S from the fault spec (faulted children only) */
 };
 
 static double nowSeconds(void) {
@@ -355,9 +355,11 @@ static int launch(mgPool *pool, const mgPlan *plan, int index, Child *c, mgError
   }
   close(p[1]);
   pool->stats.simulations = sim;
-  double limit = pool->fault_limit_s > 0   ? pool->fault_limit_s
-                 : pool->def.time_limit_s > 0 ? pool->def.time_limit_s
-                                              : mgPool_timeLimit(plan);
+  /* a fault's own limit applies to faulted children only, so a slow
+   * (sanitizer, loaded machine) healthy child is never mistaken for a hang */
+  double limit = fault != F_NONE && pool->fault_limit_s > 0 ? pool->fault_limit_s
+                 : pool->def.time_limit_s > 0             ? pool->def.time_limit_s
+                                                          : mgPool_timeLimit(plan);
   c->pid = pid;
   c->fd = p[0];
   c->index = index;

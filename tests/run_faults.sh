@@ -9,7 +9,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir "$tmp/scratch"
 export TMPDIR=$tmp/scratch
-MICROGA_TEST_FAULT="crash:3,hang:5,abort:7,garbage:9,limit:3" \
+MICROGA_TEST_FAULT="crash:3,hang:5,abort:7,garbage:9,limit:1" \
   "$bin" --world maze2.world --seed 7 --generations 2 --jobs 2 --quiet --out "$tmp/run" > /dev/null
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys

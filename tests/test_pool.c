@@ -92,7 +92,7 @@ int main(void) {
   for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
 
   /* faults: simulation N is the Nth launched, in input order */
-  def.faults = "crash:2,hang:3,abort:4,garbage:5,truncate:6,nan:7,kill:8,exit:9,limit:3";
+  def.faults = "crash:2,hang:3,abort:4,garbage:5,truncate:6,nan:7,kill:8,exit:9,limit:1";
   ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
   ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
   const mgEvalFailure want[NPLANS] = {MG_EVAL_OK,  MG_EVAL_CRASH, MG_EVAL_TIMEOUT, MG_EVAL_CRASH,
