@@ -18,6 +18,7 @@
  * chromosome (with file:line). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -113,7 +114,8 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
 }
 
 /* --png: the place where replay hands its trajectory to the renderer.
- * Not wired yet; the log file (when --log is given) holds the trajectory. */
+ * log_path is always a complete state log of this replay (the --log file,
+ * or a temporary one removed afterwards). Not wired yet. */
 static int writePng(const mgWorld *world, const char *log_path, const char *png_path) {
   (void)world;
   (void)log_path;
@@ -183,6 +185,21 @@ int mgCli_replay(int argc, char **argv) {
   int status = mgCli_loadWorld(a.world, &world);
   if (status != 0) return status;
 
+  /* --png without --log still needs the trajectory: a temporary log */
+  char tmp_log[4096] = "";
+  if (a.png && !a.log) {
+    const char *dir = getenv("TMPDIR");
+    snprintf(tmp_log, sizeof tmp_log, "%s/microga-replay-XXXXXX", dir && *dir ? dir : "/tmp");
+    int fd = mkstemp(tmp_log);
+    if (fd < 0) {
+      mgWorld_free(world);
+      fprintf(stderr, "microga: replay: cannot create a temporary log in %s\n", dir && *dir ? dir : "/tmp");
+      return MG_EXIT_RUNTIME;
+    }
+    close(fd);
+    a.log = tmp_log;
+  }
+
   mgSimDef def = mgSim_defaultDef();
   def.stop_at_contact = 0;
   def.record_period = MG_REPLAY_RECORD_PERIOD;
@@ -205,6 +222,7 @@ int mgCli_replay(int argc, char **argv) {
     rc = mgSim_run(world, &plan, &def, NULL, &res, &err);
   }
   if (rc != 0) {
+    if (tmp_log[0]) unlink(tmp_log);
     mgWorld_free(world);
     return mgCli_fail(&err);
   }
@@ -213,13 +231,14 @@ int mgCli_replay(int argc, char **argv) {
   if (a.json)
     printJson(&res, distance_m);
   else
-    printSummary(world, &plan, &res, distance_m, a.log);
+    printSummary(world, &plan, &res, distance_m, tmp_log[0] ? NULL : a.log);
   status = MG_EXIT_OK;
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "microga: replay: cannot write the output\n");
     status = MG_EXIT_RUNTIME;
   }
   if (status == MG_EXIT_OK && a.png) status = writePng(world, a.log, a.png);
+  if (tmp_log[0]) unlink(tmp_log);
   mgWorld_free(world);
   return status;
 }
