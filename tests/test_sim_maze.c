@@ -15,7 +15,7 @@
  *
  *   test_sim_maze bench      not a test (speed is never asserted): for steps
  *                            of 1, 2 and 5 ms prints the Table 2 / 3 errors,
- *                            step convergence, cost per step, per simulated
+ *                            step convergence, CPU cost per step, per simulated
  *                            second and per evaluation in both modes, and
  *                            the deepest wall penetration of replayed plans */
 #include <math.h>
@@ -172,9 +172,10 @@ static void replayMode(const mgWorld *w) {
   ENSURE(collided > 0);
 }
 
+/* CPU time of this process: a loaded machine inflates wall time, not this */
 static double nowS(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
