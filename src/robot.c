@@ -300,9 +300,10 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
       r->nlinks++; /* so its geoms are freed */
       return -1;
     }
-    if (findLink(r, link->name) >= 0)
+    int duplicate = findLink(r, link->name) >= 0;
+    r->nlinks++; /* counted first, so a duplicate's geoms are freed too */
+    if (duplicate)
       return mgSdf_fail(doc, l, err, "robot '%s': two links named '%s'", r->name, link->name);
-    r->nlinks++;
   }
   for (xmlNode *j = mgSdf_child(model, "joint"); j; j = mgSdf_next(j, "joint")) {
     mgJoint *joint = &r->joints[r->njoints];
@@ -324,7 +325,13 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
   if (parseDrive(doc, plugin, r, err) != 0) return -1;
   /* only geometry that can touch an obstacle counts: ground-only layers
    * (e.g. wheel spheres wider than the real tyre) never meet a wall */
-  unsigned obstacle_mask = (unsigned)mgDrive_param(&r->drive, "obstacleBitmask", 0xffff);
+  double layer = mgDrive_param(&r->drive, "obstacleBitmask", MG_BITMASK_DEFAULT);
+  /* checked before the cast: a double outside unsigned's range is undefined there */
+  if (!(layer >= 1 && layer <= MG_BITMASK_DEFAULT) || layer != floor(layer))
+    return mgSdf_fail(doc, mgSdf_child(plugin, "obstacleBitmask"), err,
+                      "<obstacleBitmask> must be a bitmask from 1 to %u, not %g",
+                      MG_BITMASK_DEFAULT, layer);
+  unsigned obstacle_mask = (unsigned)layer;
   int ngeoms = 0;
   for (int i = 0; i < r->nlinks; i++) {
     ngeoms += r->links[i].ngeoms;

@@ -95,6 +95,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   FUZZ_CHECK(r->drive.nparams >= 0 && r->drive.nparams <= MG_DRIVE_PARAMS_MAX);
   for (int i = 0; i < r->drive.nparams; i++) FUZZ_CHECK(isfinite(r->drive.params[i].value));
+  /* the collision layer is cast to unsigned by the loader, render and sim */
+  double layer = mgDrive_param(&r->drive, "obstacleBitmask", 1.0);
+  FUZZ_CHECK(layer >= 1 && layer <= 0xffff && layer == floor(layer));
 
   char *out = NULL;
   size_t outlen = 0;
