@@ -44,10 +44,13 @@ echo "not xml" >baseline.world
 refused baseline.world "baseline\.world:1: invalid XML"
 base_kb=$rss_kb
 # a few MB over the baseline: nothing hostile may make the loader grow
-limit_kb=$((base_kb + 8 * 1024))
+# (ASan's quarantine keeps freed blocks, so a sanitized build gets more room)
+limit_mb=8
+[ -n "${MICROGA_SANITIZED:-}" ] && limit_mb=32
+limit_kb=$((base_kb + limit_mb * 1024))
 small() {
   [ -z "$gnu_time" ] || [ "$rss_kb" -le "$limit_kb" ] ||
-    fail "$1: max RSS ${rss_kb} kB, more than 8 MB over the ${base_kb} kB baseline"
+    fail "$1: max RSS ${rss_kb} kB, more than $limit_mb MB over the ${base_kb} kB baseline"
 }
 
 # --- an external entity reading a local file into the start pose ---
