@@ -185,6 +185,13 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
     fprintf(stderr, "microga: --world FILE is required (try --help)\n");
     return -1;
   }
+  mgCodec codec = mgCodec_default();
+  codec.moves = (int)o->moves;
+  mgError err = {0};
+  if (mgCodec_validate(&codec, &err) != 0) {
+    fprintf(stderr, "microga: --moves %ld: %s\n", o->moves, err.msg);
+    return -1;
+  }
   return 0;
 }
 

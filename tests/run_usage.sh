@@ -32,6 +32,7 @@ expect 2 "${w[@]}" --generations -5
 expect 2 "${w[@]}" --generations 99999999999999999999
 expect 2 "${w[@]}" --cycle 0
 expect 2 "${w[@]}" --moves 0
+expect 2 "${w[@]}" --moves 100
 expect 2 "${w[@]}" --goal 1
 expect 2 "${w[@]}" --goal a,b
 expect 2 "${w[@]}" --goal 1,2,3
