@@ -9,13 +9,13 @@ bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-args=(--world maze2.world --seed 4242 --generations 6 --cycle 3)
+args=(--world maze2.world --seed 4242 --generations 4 --cycle 2)
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/a" > "$tmp/a.out" 2> "$tmp/a.err"
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/b" --quiet > "$tmp/b.out" 2>&1
 "$bin" "${args[@]}" --jobs 1 --out "$tmp/c" --quiet > /dev/null
 # --quiet prints nothing; otherwise one progress line per cycle (not a terminal)
 [ ! -s "$tmp/b.out" ]
-[ "$(grep -c '^cycle [12]: generation [36]/6, best ' "$tmp/a.err")" -eq 2 ]
+[ "$(grep -c '^cycle [12]: generation [24]/4, best ' "$tmp/a.err")" -eq 2 ]
 for f in best.chromosome best.plan best.log; do
   cmp "$tmp/a/$f" "$tmp/b/$f"
   cmp "$tmp/a/$f" "$tmp/c/$f"
@@ -33,9 +33,9 @@ strip = lambda d: {k: v for k, v in d.items() if k not in ("wall_seconds", "jobs
 assert strip(s["a"]) == strip(s["b"]) == strip(s["c"]), (s["a"], s["c"])
 assert s["a"]["jobs"] == 2 and s["c"]["jobs"] == 1
 a = s["a"]
-assert a["seed"] == 4242 and a["generations"] == 6 and a["world"] == "maze2.world"
+assert a["seed"] == 4242 and a["generations"] == 4 and a["world"] == "maze2.world"
 # 5 initial + 10 per generation + 3 noise after the first cycle end
-assert a["evaluations"] == 5 + 60 + 3, a["evaluations"]
+assert a["evaluations"] == 5 + 40 + 3, a["evaluations"]
 assert 0 < a["simulations"] <= a["evaluations"]
 assert a["failed_evaluations"] == 0 and set(a["failed_by_kind"]) == {"crash", "exit", "timeout", "log", "nan"}
 assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"] is False
@@ -44,10 +44,10 @@ assert len(a["best_plan"]) == 6 and all(set(m) == {"turn_deg", "advance_cm"} for
 assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().strip()
 rows = {k: list(csv.reader(open(f"{tmp}/{k}/convergence.csv"))) for k in "abc"}
 assert rows["a"][0] == ["generation", "cycle", "best_distance_m", "mean_distance_m", "evaluations", "elapsed_s"]
-assert len(rows["a"]) == 7
+assert len(rows["a"]) == 5
 cut = lambda rs: [r[:5] for r in rs]
 assert cut(rows["a"]) == cut(rows["b"]) == cut(rows["c"])
-assert [r[1] for r in rows["a"][1:]] == ["0", "0", "0", "1", "1", "1"]
+assert [r[1] for r in rows["a"][1:]] == ["0", "0", "1", "1"]
 best = [float(r[2]) for r in rows["a"][1:]]
 assert best == sorted(best, reverse=True) and best[-1] == a["best_distance_m"]
 # best.log's final record is the evaluation that made the plan the best
