@@ -15,8 +15,11 @@ shift $(( $# < 4 ? $# : 4 ))
 worlds=("$@")
 [ ${#worlds[@]} -gt 0 ] || worlds=(obstacle1 obstacle2 maze2)
 mkdir -p "$out"
-for w in "${worlds[@]}"; do
-  for seed in $(seq "$first" "$last"); do
+# seed-major, so an interrupted benchmark still covers every world; a run
+# whose summary.json exists is not repeated (the script resumes)
+for seed in $(seq "$first" "$last"); do
+  for w in "${worlds[@]}"; do
+    [ -f "$out/$w-$seed/summary.json" ] && continue
     "$bin" --world "$w.world" --seed "$seed" --quiet --out "$out/$w-$seed" > /dev/null
   done
 done
