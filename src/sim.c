@@ -28,6 +28,8 @@
 
 #include <math.h>
 #include <ode/ode.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -383,6 +385,14 @@ static void planText(const mgPlan *plan, char *buf, size_t size) {
   }
 }
 
+/* ODE's messages as ODE prints them, minus its LCP solver's pivot reports */
+static void odeMessage(int errnum, const char *msg, va_list ap) {
+  if (errnum == d_ERR_LCP) return;
+  fprintf(stderr, "\nODE Message %d: ", errnum);
+  vfprintf(stderr, msg, ap);
+  fprintf(stderr, "\n");
+}
+
 mgSimDef mgSim_defaultDef(void) {
   mgSimDef d = {.step_s = 0.0, .stop_at_contact = 0, .record_period = 10};
   return d;
@@ -478,7 +488,13 @@ int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
     if (mgStatelog_begin(log, log->fp, &h, err) != 0) return -1;
   }
 
+  /* ODE's Dantzig solver reports degenerate pivots (redundant contact rows,
+   * e.g. both rims square against a wall) on stderr and carries on with a
+   * valid step; only those reports are dropped */
+  dMessageFunction *ode_messages = dGetMessageHandler();
+  dSetMessageHandler(odeMessage);
   if (!dInitODE2(0) || !dAllocateODEDataForThread(dAllocateMaskAll)) {
+    dSetMessageHandler(ode_messages);
     dCloseODE();
     return mgError_set(err, MG_EXIT_RUNTIME, "ODE initialisation failed");
   }
@@ -490,6 +506,7 @@ int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
     destroySim(&sd);
   }
   dCloseODE();
+  dSetMessageHandler(ode_messages);
   if (rc == 0 && log) rc = mgStatelog_end(log, res, err);
   return rc;
 }
