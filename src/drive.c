@@ -146,12 +146,6 @@ static double travelled(const mgDriveState *st, const mgDriveSense *s) {
          (s->axle[1] - st->start_axle[1]) * sin(st->start_yaw_rad);
 }
 
-double mgDrive_error(const mgDriveState *st, const mgDriveSense *s) {
-  if (st->type == MG_CMD_TURN)
-    return st->target - (st->turned_rad + wrapAngle(s->yaw_rad - st->last_yaw_rad));
-  return st->target - travelled(st, s);
-}
-
 int mgDrive_step(const mgDriveDef *def, mgDriveState *st, const mgDriveSense *s, double dt_s,
                  double wheel_radps[2]) {
   st->turned_rad += wrapAngle(s->yaw_rad - st->last_yaw_rad);
@@ -190,18 +184,4 @@ int mgDrive_step(const mgDriveDef *def, mgDriveState *st, const mgDriveSense *s,
   }
   st->elapsed_s += dt_s;
   return 0;
-}
-
-double mgDrive_planTimeBound(const mgDriveDef *def, const mgPlan *plan) {
-  double t = 0;
-  for (int i = 0; i < plan->n; i++) {
-    const mgCommand *c = &plan->cmd[i];
-    if (c->type == MG_CMD_TURN)
-      t += profileTime(c->value * (MG_PI / 180.0), def->max_yaw_rate_radps,
-                       def->max_yaw_accel_radps2);
-    else
-      t += profileTime(c->value / 100.0, def->max_speed_mps, def->max_accel_mps2);
-    t += def->settle_timeout_s;
-  }
-  return t;
 }

@@ -72,9 +72,5 @@ void mgDrive_start(const mgDriveDef *def, mgDriveState *st, const mgCommand *cmd
  * physics step; when it returns 1 the step is not needed for this primitive. */
 int mgDrive_step(const mgDriveDef *def, mgDriveState *st, const mgDriveSense *s, double dt_s,
                  double wheel_radps[2]);
-/* remaining error of the running primitive (m or rad, signed) */
-double mgDrive_error(const mgDriveState *st, const mgDriveSense *s);
-/* upper bound on the simulated time of a whole plan (s), for time limits */
-double mgDrive_planTimeBound(const mgDriveDef *def, const mgPlan *plan);
 
 #endif

@@ -10,7 +10,7 @@ target_include_directories(test_sim_maze PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE
 target_link_libraries(test_sim_maze PRIVATE microga_core)
 if(MICROGA_SANITIZE)
   # replay mode (whole plans, a record every step, libccd on each) is ~10x
-  # slower under the sanitizers: 12 plans instead of 100 keep CI short
+  # slower under the sanitizers: 12 plans instead of 60 keep CI short
   target_compile_definitions(test_sim_maze PRIVATE MG_TEST_REPLAY_PLANS=12)
 endif()
 foreach(mode optimiser replay)

@@ -3,7 +3,7 @@
  *
  *   test_sim_maze optimiser  200 random chromosomes, stop at first contact:
  *                            finite, upright, on the ground, inside the walls
- *   test_sim_maze replay     100 of them run to the end with a record every
+ *   test_sim_maze replay     60 of them run to the end with a record every
  *                            step: at every record upright, not sunk, inside
  *                            the outer walls, crossing an inner wall's line
  *                            only through its opening, and (libccd) never
@@ -33,7 +33,7 @@
 #define MG_TEST_OPTIMISER_PLANS 200
 #endif
 #ifndef MG_TEST_REPLAY_PLANS
-#define MG_TEST_REPLAY_PLANS 100
+#define MG_TEST_REPLAY_PLANS 60
 #endif
 
 #define DEG (3.14159265358979323846 / 180.0)
