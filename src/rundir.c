@@ -12,7 +12,11 @@
  *    "failed_by_kind": {"crash": 0, "exit": 0, "timeout": 0, "log": 0, "nan": 0},
  *    "version": "0.1.0"}
  * The seed is a JSON integer up to 2^64 - 1 (exact in Python; JavaScript
- * readers need a big-integer parse). */
+ * readers need a big-integer parse). evaluations counts fitness requests
+ * (cache hits included), simulations the children actually forked, and
+ * failed_evaluations the simulations that failed (a cached failure counts
+ * once). plan_duration_s is the simulated time of the best plan in
+ * optimiser mode: up to its first contact when it collided. */
 #include "microga/rundir.h"
 
 #include <errno.h>
