@@ -35,7 +35,7 @@ Columns, over the seeds of one (algorithm, world):
 usage: compare.py [--worlds obstacle1,obstacle2,maze2,generated] [--seeds 0-9]
                   [--algorithms paper,microga,deap-ga,deap-cmaes] [--budget 4500]
                   [--microga-generations 300] [--jobs 2] [--full-budget]
-                  [--runs bench/runs] [--csv bench/results/compare.csv]
+                  [--runs bench/runs] [--csv bench/results/compare-all.csv]
                   [--microga BIN] [--table-only]
 """
 import argparse
@@ -238,7 +238,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="simulations in parallel per run")
     ap.add_argument("--full-budget", action="store_true", help="do not stop runs at the goal")
     ap.add_argument("--runs", default=os.path.join(REPO, "bench", "runs"))
-    ap.add_argument("--csv", default=os.path.join(REPO, "bench", "results", "compare.csv"),
+    ap.add_argument("--csv", default=os.path.join(REPO, "bench", "results", "compare-all.csv"),
                     help="table CSV; the per-run CSV goes beside it as NAME-runs.csv")
     ap.add_argument("--table-only", action="store_true", help="run nothing, tabulate what is done")
     args = ap.parse_args()
