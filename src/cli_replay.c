@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "microga/render.h"
 #include "microga/clearance.h"
 #include "microga/plan.h"
 #include "microga/sim.h"
@@ -116,12 +117,11 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
 /* --png: the place where replay hands its trajectory to the renderer.
  * log_path is always a complete state log of this replay (the --log file,
  * or a temporary one removed afterwards). Not wired yet. */
+/* renders the world and the replayed trajectory (a complete log) to png_path */
 static int writePng(const mgWorld *world, const char *log_path, const char *png_path) {
-  (void)world;
-  (void)log_path;
-  fprintf(stderr, "microga: replay: --png %s: not built yet (use microga render --log)\n",
-          png_path);
-  return MG_EXIT_RUNTIME;
+  mgError err = {0};
+  if (mgRender_pngFromLog(world, log_path, NULL, png_path, &err) != 0) return mgCli_fail(&err);
+  return MG_EXIT_OK;
 }
 
 static void printJson(const mgSimResult *r, double distance_m) {
@@ -227,18 +227,20 @@ int mgCli_replay(int argc, char **argv) {
     return mgCli_fail(&err);
   }
 
-  double distance_m = hypot(res.final_pos[0] - world->goal[0], res.final_pos[1] - world->goal[1]);
-  if (a.json)
-    printJson(&res, distance_m);
-  else
-    printSummary(world, &plan, &res, distance_m, tmp_log[0] ? NULL : a.log);
-  status = MG_EXIT_OK;
-  if (fflush(stdout) != 0 || ferror(stdout)) {
-    fprintf(stderr, "microga: replay: cannot write the output\n");
-    status = MG_EXIT_RUNTIME;
-  }
-  if (status == MG_EXIT_OK && a.png) status = writePng(world, a.log, a.png);
+  /* the picture first, so a failed --png leaves stdout empty like every failure */
+  status = a.png ? writePng(world, a.log, a.png) : MG_EXIT_OK;
   if (tmp_log[0]) unlink(tmp_log);
+  double distance_m = hypot(res.final_pos[0] - world->goal[0], res.final_pos[1] - world->goal[1]);
+  if (status == MG_EXIT_OK) {
+    if (a.json)
+      printJson(&res, distance_m);
+    else
+      printSummary(world, &plan, &res, distance_m, tmp_log[0] ? NULL : a.log);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+      fprintf(stderr, "microga: replay: cannot write the output\n");
+      status = MG_EXIT_RUNTIME;
+    }
+  }
   mgWorld_free(world);
   return status;
 }

@@ -98,5 +98,15 @@ expect 2 'needs a value' -- "$bin" replay --world maze2.world --plan
 # an unwritable log: runtime failure, nothing left behind
 expect 1 'no-dir/x.log' -- "$bin" replay --world maze2.world --plan c.plan --log no-dir/x.log
 [[ ! -e no-dir ]] || fail "created the log directory"
+# --png draws the replayed trajectory: a 1024x768 PNG, with or without --log,
+# and no temporary log left behind
+"$bin" replay --world maze2.world --plan c.plan --png a.png >/dev/null || fail "replay --png"
+[[ "$(head -c 8 a.png | od -An -tx1 | tr -d ' \n')" == 89504e470d0a1a0a ]] || fail "not a PNG"
+[[ "$(od -An -tu1 -j16 -N8 a.png | tr -s ' ')" == " 0 0 4 0 0 0 3 0" ]] || fail "PNG is not 1024x768"
+"$bin" replay --world maze2.world --plan c.plan --log b.log --png b.png >/dev/null || fail "--log --png"
+cmp -s a.png b.png || fail "the picture depends on --log"
+[[ -z "$(ls | grep -v -e '^a\.' -e '^b\.' -e '\.plan$' -e '\.chromosome$' -e '\.txt$' -e '\.json$' -e '\.log$' || true)" ]] ||
+  fail "left behind: $(ls)"
+expect 1 'no-dir/x.png' -- "$bin" replay --world maze2.world --plan c.plan --png no-dir/x.png
 "$bin" replay --help | grep -q 'usage: microga replay' || fail "--help"
 echo "replay ok"
