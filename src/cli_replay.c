@@ -114,10 +114,9 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
   return 0;
 }
 
-/* --png: the place where replay hands its trajectory to the renderer.
- * log_path is always a complete state log of this replay (the --log file,
- * or a temporary one removed afterwards). Not wired yet. */
-/* renders the world and the replayed trajectory (a complete log) to png_path */
+/* --png: renders the world and the replayed trajectory. log_path is always a
+ * complete state log of this replay (the --log file, or a temporary one
+ * removed afterwards). */
 static int writePng(const mgWorld *world, const char *log_path, const char *png_path) {
   mgError err = {0};
   if (mgRender_pngFromLog(world, log_path, NULL, png_path, &err) != 0) return mgCli_fail(&err);
