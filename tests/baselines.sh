@@ -16,7 +16,7 @@ if ! "$py" -c 'import deap, numpy' 2>/dev/null; then
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf -- "$tmp"' EXIT
-export TMPDIR=$tmp
+export TMPDIR=$tmp PYTHONDONTWRITEBYTECODE=1  # no __pycache__ in the source tree
 bl="$src/bench/baselines"
 budget=22
 

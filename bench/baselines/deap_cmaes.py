@@ -37,6 +37,7 @@ import sys
 import numpy
 from deap import base, cma, creator
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import microga_eval  # noqa: E402
 
