@@ -55,3 +55,5 @@ endif()
 if(MICROGA_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+# bench/bench.sh builds `mgbench` by name; never part of the default build
+add_subdirectory(bench EXCLUDE_FROM_ALL)

@@ -1,0 +1,5 @@
+# The benchmark's in-process program (bench/bench.sh builds it by name; it is
+# not part of the default build or of the test suite).
+add_executable(mgbench mgbench.c)
+target_include_directories(mgbench PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(mgbench PRIVATE microga_core)

@@ -1,0 +1,198 @@
+#!/usr/bin/env bash
+# The speed benchmark: builds microga and bench/mgbench in Release mode,
+# measures this machine and prints a markdown table; writes the figures to
+# bench/results/bench.csv and the table to bench/results/latest.md.
+#
+# usage: bench/bench.sh [--quick]
+#   --quick              small counts (a smoke run of every section, ~2 min)
+# environment (defaults in brackets):
+#   BUILD_DIR            [<repo>/build-benchmark] Release build used
+#   EVAL_COUNT           [200] random chromosomes for the per-evaluation figures
+#   SCALE_COUNT          [50]  chromosomes per scaling row (moves 12 / 24, maze10x10)
+#   RUN_SEEDS            [5]   seeds 1..N of the 300-generation maze2 run
+#   GOAL_SEEDS           [10]  seeds 1..N of each time-to-goal world
+#   GENERATIONS          [300] generations of the paper and time-to-goal runs
+#   JOBS                 [2]   --jobs of the optimiser runs
+#   RESULTS              [<repo>/bench/results] where the CSV and table go
+#
+# Sections (bench/results/bench.csv columns: section,world,moves,metric,value,unit):
+#   sim     mgbench: ODE cost per step and per evaluation in process, the
+#           same evaluations through the forked pool (one per batch), and
+#           the whole set as one batch with 1 and 2 jobs
+#   scale   the in-process cost at 6 / 12 / 24 moves, and maze2 vs maze10x10
+#   paper   the paper's 300-generation run on maze2 (summary.json counters,
+#           wall and CPU time of the process and its children, peak RSS)
+#   goal    --stop-at-goal runs: wall seconds until the best is within the
+#           tolerance; unreached seeds count as never (median over all seeds)
+# CPU seconds are reported beside wall seconds because the machine may be
+# shared: the load average at the start and end is recorded.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+if [ $quick = 1 ]; then
+  : "${EVAL_COUNT:=30}" "${SCALE_COUNT:=10}" "${RUN_SEEDS:=1}" "${GOAL_SEEDS:=2}" "${GENERATIONS:=20}"
+fi
+build=${BUILD_DIR:-$repo/build-benchmark}
+eval_count=${EVAL_COUNT:-200}
+scale_count=${SCALE_COUNT:-50}
+run_seeds=${RUN_SEEDS:-5}
+goal_seeds=${GOAL_SEEDS:-10}
+jobs=${JOBS:-2}
+generations=${GENERATIONS:-300}
+results=${RESULTS:-$repo/bench/results}
+paper_wall_s=115200 # the paper: about 1,920 minutes for one 300-generation run
+
+cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DMICROGA_TESTS=OFF > /dev/null
+cmake --build "$build" -j2 --target microga mgbench > /dev/null
+bin=$build/microga
+mgbench=$build/bench/mgbench
+mkdir -p "$results"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export TMPDIR=$work MICROGA_WORLD_PATH=$repo/worlds
+csv=$work/bench.csv
+echo "section,world,moves,metric,value,unit" > "$csv"
+loadavg() { cut -d' ' -f1-3 /proc/loadavg; }
+meta() { echo "meta,,,$1,$2,$3" >> "$csv"; }
+meta load_start "\"$(loadavg)\"" loadavg
+meta cpus "$(nproc)" count
+meta commit "$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)" id
+
+echo "sim: $eval_count maze2 evaluations in process and through the pool" >&2
+"$mgbench" --world "$repo/worlds/maze2.world" --count "$eval_count" --pool | sed 's/^/sim,/' >> "$csv"
+
+echo "scale: moves 6 / 12 / 24 on maze2, 6 on maze10x10 ($scale_count each)" >&2
+for m in 6 12 24; do
+  "$mgbench" --world "$repo/worlds/maze2.world" --moves $m --count "$scale_count" | sed 's/^/scale,/' >> "$csv"
+done
+"$mgbench" --world "$repo/worlds/maze10x10.world" --count "$scale_count" | sed 's/^/scale,/' >> "$csv"
+
+# one optimiser run: summary.json plus wall / CPU / peak RSS of the process
+# tree from GNU time (%M is the largest of the parent and its children)
+optimise() { # SECTION WORLD SEED [ARGS...]
+  local section=$1 world=$2 seed=$3
+  shift 3
+  local out=$work/$section-$world-$seed
+  /usr/bin/time -f "%e %U %S %M" -o "$out.time" \
+    "$bin" --world "$world.world" --seed "$seed" --jobs "$jobs" --generations "$generations" --quiet --out "$out" "$@" > /dev/null
+  python3 - "$out/summary.json" "$out.time" "$section" "$world" "$seed" >> "$csv" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+wall, user, sys_s, rss = open(sys.argv[2]).read().split()[-4:]
+sec, world, seed = sys.argv[3:6]
+row = lambda m, v, u: print(f"{sec},{world}.world,6,seed{seed}_{m},{v},{u}")
+row("wall_s", s["wall_seconds"], "s")
+row("cpu_s", float(user) + float(sys_s), "s")
+row("generations", s["generations"], "count")
+row("evaluations", s["evaluations"], "count")
+row("simulations", s["simulations"], "count")
+row("reached", int(s["reached_goal"]), "bool")
+row("best_m", s["best_distance_m"], "m")
+row("tree_maxrss_kb", rss, "kB")
+PY
+}
+
+echo "paper: $generations generations on maze2, seeds 1..$run_seeds, --jobs $jobs" >&2
+for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed"; done
+
+echo "goal: --stop-at-goal on obstacle1 obstacle2 maze2, seeds 1..$goal_seeds" >&2
+for seed in $(seq 1 "$goal_seeds"); do
+  for w in obstacle1 obstacle2 maze2; do optimise goal "$w" "$seed" --stop-at-goal; done
+done
+if "$bin" --world maze2.world --algorithm microga --generations 1 --quiet --out "$work/probe" \
+     > /dev/null 2>&1; then
+  echo "microga --algorithm microga is built: add its time-to-goal rows" >&2
+  meta algorithm_microga built bool
+else
+  meta algorithm_microga not_built bool
+fi
+meta load_end "\"$(loadavg)\"" loadavg
+
+python3 - "$csv" "$paper_wall_s" "$jobs" "$generations" > "$work/latest.md" <<'PY'
+import csv, math, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+paper_wall_s, jobs, gens = float(sys.argv[2]), sys.argv[3], int(sys.argv[4])
+# the paper's 115,200 s are for 300 generations: a shorter run is compared pro rata
+paper_wall_s *= gens / 300
+def get(section, metric, world="maze2.world", moves="6"):
+    for r in rows:
+        if r["section"] == section and r["metric"] == metric and r["world"] in (world, "") \
+           and r["moves"] in (moves, ""):
+            return r["value"]
+    return None
+def num(*a):
+    v = get(*a)
+    return float(v) if v is not None else math.nan
+def per_seed(section, world, metric):
+    return [float(r["value"]) for r in rows if r["section"] == section and
+            r["world"] == world and r["metric"].split("_", 1)[1:] == [metric]]
+med = lambda v: statistics.median(v) if v else math.nan
+print(f"Machine: {get('meta','cpus')} CPUs, load average {get('meta','load_start')} at the start, "
+      f"{get('meta','load_end')} at the end; commit {get('meta','commit')}.\n")
+print("| figure | value | target |")
+print("|---|---|---|")
+print(f"| ODE cost per physics step, maze2 (CPU) | {num('sim','us_per_step_cpu'):.2f} us | |")
+print(f"| simulated s per CPU s / per wall s | {num('sim','sim_s_per_cpu_s'):.0f} / "
+      f"{num('sim','sim_s_per_wall_s'):.0f} | |")
+print(f"| one evaluation in process, CPU median / p90 | {num('sim','inproc_cpu_ms_median'):.1f} / "
+      f"{num('sim','inproc_cpu_ms_p90'):.1f} ms | |")
+print(f"| one evaluation in process, wall median / p90 | {num('sim','inproc_wall_ms_median'):.1f} / "
+      f"{num('sim','inproc_wall_ms_p90'):.1f} ms | |")
+print(f"| one evaluation through the pool, wall median / p90 | {num('sim','pool_wall_ms_median'):.1f} / "
+      f"{num('sim','pool_wall_ms_p90'):.1f} ms | |")
+print(f"| pool / in process, CPU (mean) | {num('sim','pool_overhead_cpu_mean'):.2f}x | <= 1.10x |")
+print(f"| pool / in process, wall (median) | {num('sim','pool_overhead_wall_median'):.2f}x | <= 1.10x |")
+print(f"| evaluations per wall s, jobs 1 / 2 | {num('sim','evals_per_wall_s_jobs1'):.1f} / "
+      f"{num('sim','evals_per_wall_s_jobs2'):.1f} (speed-up {num('sim','speedup_jobs2'):.2f}x) | |")
+print(f"| evaluations per CPU s, jobs 1 / 2 | {num('sim','evals_per_cpu_s_jobs1'):.1f} / "
+      f"{num('sim','evals_per_cpu_s_jobs2'):.1f} | |")
+wall = per_seed("paper", "maze2.world", "wall_s")
+cpu = per_seed("paper", "maze2.world", "cpu_s")
+ev = per_seed("paper", "maze2.world", "evaluations")
+sims = per_seed("paper", "maze2.world", "simulations")
+rss = per_seed("paper", "maze2.world", "tree_maxrss_kb")
+n = len(wall)
+print(f"| {gens}-generation maze2 run, jobs {jobs}: wall s, median of {n} | {med(wall):.1f} s "
+      f"({paper_wall_s / med(wall):,.0f}x the paper's {paper_wall_s:,.0f} s) | <= 15 s (>= 7,000x) at 300 |")
+print(f"| same run: CPU s (parent + children), median | {med(cpu):.1f} s "
+      f"(CPU / {jobs} = {med(cpu) / float(jobs):.1f} s) | |")
+print(f"| same run: evaluations / simulations (cache hits apart), median | {med(ev):.0f} / "
+      f"{med(sims):.0f} | |")
+print(f"| peak RSS: parent (mgbench) / one child / optimiser process tree | "
+      f"{num('sim','parent_maxrss_kb') / 1024:.1f} / {num('sim','child_maxrss_kb') / 1024:.1f} / "
+      f"{max(rss) / 1024 if rss else math.nan:.1f} MB | parent <= 50 MB, child <= 20 MB |")
+print()
+print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): wall s until the best is within the tolerance; "
+      "a seed that never reaches it counts as never.\n")
+print("| algorithm | world | seeds | reached | median wall s | median CPU s | target |")
+print("|---|---|---|---|---|---|---|")
+for w in ("obstacle1", "obstacle2", "maze2"):
+    wl = per_seed("goal", f"{w}.world", "wall_s")
+    cl = per_seed("goal", f"{w}.world", "cpu_s")
+    ok = per_seed("goal", f"{w}.world", "reached")
+    if not wl:
+        continue
+    inf = float("inf")
+    wv = [x if r else inf for x, r in zip(wl, ok)]
+    cv = [x if r else inf for x, r in zip(cl, ok)]
+    fmt = lambda v: "never" if v == inf else f"{v:.1f}"
+    target = "<= 5 s" if w == "maze2" else ""
+    print(f"| paper | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {target} |")
+state = get("meta", "algorithm_microga")
+for w in ("obstacle1", "obstacle2", "maze2"):
+    if state == "not_built":
+        print(f"| microga | {w} | - | not built | - | - | |")
+print()
+print("Scaling (in process, CPU, random chromosomes; stop at first contact):\n")
+print("| world | moves | plans | collided | us per step | ms per evaluation, median | simulated s per evaluation |")
+print("|---|---|---|---|---|---|---|")
+for w, m in (("maze2.world", "6"), ("maze2.world", "12"), ("maze2.world", "24"), ("maze10x10.world", "6")):
+    p = num("scale", "plans", w, m)
+    print(f"| {w[:-6]} | {m} | {p:.0f} | {num('scale','collided', w, m):.0f} | "
+          f"{num('scale','us_per_step_cpu', w, m):.2f} | {num('scale','inproc_cpu_ms_median', w, m):.1f} | "
+          f"{num('scale','steps', w, m) * num('scale','step_s', w, m) / p:.2f} |")
+PY
+cp "$csv" "$results/bench.csv"
+cp "$work/latest.md" "$results/latest.md"
+cat "$work/latest.md"
