@@ -1,0 +1,64 @@
+/* Geodesic distance-to-goal field over a world's ground plane.
+ *
+ * A regular grid covers the obstacles' footprints, the start and the goal
+ * (plus a margin). A cell is blocked when its centre is within inflate_m
+ * (the robot's bounding radius) of an obstacle's footprint, so the free
+ * cells are where the robot's centre can be. Distances are found once, in
+ * the parent before any fork, by Dijkstra from the goal over 16 neighbours
+ * (the 8 of a king plus knight moves, whose direction error is under 3%),
+ * first through free cells only, then on into blocked or unreachable cells
+ * from the free cells around them, so every query is finite and a contact
+ * position inside the inflation still ranks by how far it got.
+ *
+ *   mgDistfieldDef d = mgDistfield_defaultDef();  d.inflate_m = radius;
+ *   mgDistfield *f;  mgDistfield_build(world, goal, &d, &f, &err);
+ *   double m = mgDistfield_distance(f, x, y);     (bilinear between centres)
+ *   mgDistfield_free(f);
+ *
+ * The field is read-only after building, so forked children may share it. */
+#ifndef MICROGA_DISTFIELD_H
+#define MICROGA_DISTFIELD_H
+
+#include "microga/common.h"
+#include "microga/fitness.h"
+#include "microga/world.h"
+
+typedef struct mgDistfieldDef {
+  double cell_m;    /* 0.01: grid spacing (m); grown when the grid would pass max_cells */
+  double inflate_m; /* 0: clearance the robot's centre keeps from obstacles (m) */
+  double margin_m;  /* 0.25: extra border around everything the grid covers (m) */
+  long max_cells;   /* 4,000,000: memory bound (a cell is 9 bytes) */
+} mgDistfieldDef;
+
+typedef struct mgDistfield mgDistfield;
+
+/* 1 cm cells, no inflation, 25 cm margin, 4 M cells at most */
+mgDistfieldDef mgDistfield_defaultDef(void);
+/* builds the field of world with the goal at goal[0..1] (m). Obstacles
+ * project onto the ground plane: boxes and spheres by their horizontal
+ * section through their centre, cylinders as upright discs or (lying)
+ * boxes, planes with a horizontal normal as half planes; geometry entirely
+ * above the robot's reach is still an obstacle (conservative). Returns -1
+ * with err (MG_EXIT_USAGE for a bad def, MG_EXIT_RUNTIME for memory). */
+int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
+                      mgDistfield **out, mgError *err);
+void mgDistfield_free(mgDistfield *field);
+
+/* geodesic distance (m) from (x, y) to the goal: bilinear between the four
+ * surrounding cell centres; beyond the grid, the distance to its border
+ * is added. Always finite and >= 0. */
+double mgDistfield_distance(const mgDistfield *field, double x_m, double y_m);
+/* 1 when the cell containing (x, y) is blocked (inflated obstacle) or off the grid */
+int mgDistfield_blocked(const mgDistfield *field, double x_m, double y_m);
+/* the grid's cell size (m) and cell counts along x and y */
+void mgDistfield_size(const mgDistfield *field, double *cell_m, int *nx, int *ny);
+
+/* the improved algorithm's guide fitness (m, minimised) of one evaluation:
+ *   failed:   MG_FITNESS_FAILED
+ *   reached:  the plain distance (so fitness <= tolerance means the goal)
+ *   contact:  geodesic distance at first contact + penalty_m
+ *   else:     max(geodesic distance of the final position, plain distance)
+ * The plain fitness (ev->fitness) stays what summaries report. */
+double mgDistfield_fitness(const mgDistfield *field, const mgEvaluation *ev, double penalty_m);
+
+#endif

@@ -1,0 +1,301 @@
+/* Geodesic distance-to-goal field (see include/microga/distfield.h).
+ *
+ *   y ^   cell (i, j) has its centre at (x0 + (i + 0.5) h, y0 + (j + 0.5) h)
+ *     |   +---+---+---+        dist[j * nx + i]   metres to the goal
+ *     |   |   | # |   |        blocked[j * nx + i] 1 = centre within
+ *     |   +---+---+---+                            inflate_m of an obstacle
+ *     +-----------------> x
+ *
+ * Dijkstra runs twice over one binary heap of (distance, cell): from the
+ * goal through free cells, then from every cell reached on into the rest,
+ * so an unreachable or blocked cell is "as far as the nearest free cell
+ * plus the way in". Moves: 8 king moves and 8 knight moves; a diagonal or
+ * knight move needs the cells it sweeps to be open too, so no path cuts a
+ * corner of a one-cell wall. */
+#include "microga/distfield.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MG_DF_MOVES 16
+
+struct mgDistfield {
+  int nx, ny;
+  double x0, y0, h; /* grid origin and cell size (m) */
+  double *dist;     /* nx * ny (m) */
+  unsigned char *blocked;
+};
+
+typedef struct HeapItem {
+  double d;
+  long cell;
+} HeapItem;
+
+typedef struct Heap {
+  HeapItem *a;
+  long n, cap;
+} Heap;
+
+mgDistfieldDef mgDistfield_defaultDef(void) {
+  mgDistfieldDef d = {0.01, 0.0, 0.25, 4000000L};
+  return d;
+}
+
+static int heapPush(Heap *hp, double d, long cell) {
+  if (hp->n == hp->cap) {
+    long cap = hp->cap ? hp->cap * 2 : 4096;
+    HeapItem *a = realloc(hp->a, sizeof *a * (size_t)cap);
+    if (!a) return -1;
+    hp->a = a;
+    hp->cap = cap;
+  }
+  long i = hp->n++;
+  while (i > 0 && hp->a[(i - 1) / 2].d > d) {
+    hp->a[i] = hp->a[(i - 1) / 2];
+    i = (i - 1) / 2;
+  }
+  hp->a[i].d = d;
+  hp->a[i].cell = cell;
+  return 0;
+}
+
+static HeapItem heapPop(Heap *hp) {
+  HeapItem top = hp->a[0], last = hp->a[--hp->n];
+  long i = 0;
+  for (;;) {
+    long c = 2 * i + 1;
+    if (c >= hp->n) break;
+    if (c + 1 < hp->n && hp->a[c + 1].d < hp->a[c].d) c++;
+    if (hp->a[c].d >= last.d) break;
+    hp->a[i] = hp->a[c];
+    i = c;
+  }
+  if (hp->n > 0) hp->a[i] = last;
+  return top;
+}
+
+/* local coordinates of world point p in the frame of pose */
+static void toLocal(const mgPose *pose, const double p[3], double out[3]) {
+  double d[3] = {p[0] - pose->pos[0], p[1] - pose->pos[1], p[2] - pose->pos[2]};
+  for (int r = 0; r < 3; r++)
+    out[r] = pose->rot[0 * 3 + r] * d[0] + pose->rot[1 * 3 + r] * d[1] + pose->rot[2 * 3 + r] * d[2];
+}
+
+/* distance (m) from the ground point (x, y) to a box of half extents he
+ * placed at pose, measured at the box centre's height */
+static double boxDistance(const mgPose *pose, const double he[3], double x, double y) {
+  double p[3] = {x, y, pose->pos[2]}, l[3], s = 0.0;
+  toLocal(pose, p, l);
+  for (int k = 0; k < 3; k++) {
+    double e = fabs(l[k]) - he[k];
+    if (e > 0) s += e * e;
+  }
+  return sqrt(s);
+}
+
+/* the obstacle's footprint distance (m) from (x, y); 0 inside;
+ * DBL_MAX for geometry that is no wall (a horizontal plane) */
+static double obstacleDistance(const mgGeom *g, double x, double y) {
+  const mgPose *p = &g->pose;
+  switch (g->type) {
+    case MG_SHAPE_BOX: {
+      double he[3] = {g->size[0] / 2, g->size[1] / 2, g->size[2] / 2};
+      return boxDistance(p, he, x, y);
+    }
+    case MG_SHAPE_CYLINDER: {
+      if (fabs(p->rot[8]) > 0.7) /* local z mostly vertical: an upright disc */
+        return fmax(hypot(x - p->pos[0], y - p->pos[1]) - g->radius, 0.0);
+      double he[3] = {g->radius, g->radius, g->length / 2};
+      return boxDistance(p, he, x, y);
+    }
+    case MG_SHAPE_SPHERE:
+      return fmax(hypot(x - p->pos[0], y - p->pos[1]) - g->radius, 0.0);
+    case MG_SHAPE_PLANE: {
+      double n[3];
+      for (int r = 0; r < 3; r++)
+        n[r] = p->rot[r * 3 + 0] * g->normal[0] + p->rot[r * 3 + 1] * g->normal[1] +
+               p->rot[r * 3 + 2] * g->normal[2];
+      double hn = hypot(n[0], n[1]);
+      if (hn < 0.1) return DBL_MAX; /* a floor or ceiling, not a wall */
+      double s = ((x - p->pos[0]) * n[0] + (y - p->pos[1]) * n[1]) / hn;
+      return s > 0 ? s : 0.0; /* the solid side is behind the normal */
+    }
+  }
+  return DBL_MAX;
+}
+
+/* grows [lo, hi] to hold the obstacle's horizontal extent; planes have none */
+static void obstacleExtent(const mgGeom *g, double lo[2], double hi[2]) {
+  double he[3];
+  switch (g->type) {
+    case MG_SHAPE_BOX: he[0] = g->size[0] / 2, he[1] = g->size[1] / 2, he[2] = g->size[2] / 2; break;
+    case MG_SHAPE_CYLINDER: he[0] = he[1] = g->radius, he[2] = g->length / 2; break;
+    case MG_SHAPE_SPHERE: he[0] = he[1] = he[2] = g->radius; break;
+    default: return;
+  }
+  for (int c = 0; c < 8; c++) {
+    double l[3] = {(c & 1) ? he[0] : -he[0], (c & 2) ? he[1] : -he[1], (c & 4) ? he[2] : -he[2]};
+    double w[3];
+    mgPose_apply(&g->pose, l, w);
+    for (int k = 0; k < 2; k++) {
+      if (w[k] < lo[k]) lo[k] = w[k];
+      if (w[k] > hi[k]) hi[k] = w[k];
+    }
+  }
+}
+
+static const int kMove[MG_DF_MOVES][2] = {{1, 0},  {-1, 0}, {0, 1},   {0, -1}, {1, 1},  {1, -1},
+                                          {-1, 1}, {-1, -1}, {1, 2},  {2, 1},  {-1, 2}, {-2, 1},
+                                          {1, -2}, {2, -1}, {-1, -2}, {-2, -1}};
+
+static int openCell(const mgDistfield *f, int i, int j) {
+  return i >= 0 && j >= 0 && i < f->nx && j < f->ny && !f->blocked[(long)j * f->nx + i];
+}
+
+/* a move from (i, j) by (di, dj) sweeps only free cells */
+static int moveOpen(const mgDistfield *f, int i, int j, int di, int dj) {
+  if (!openCell(f, i + di, j + dj)) return 0;
+  if (abs(di) + abs(dj) == 1) return 1;
+  if (abs(di) == 1 && abs(dj) == 1) return openCell(f, i + di, j) && openCell(f, i, j + dj);
+  /* knight: the two cells of the straight line's path */
+  int si = di > 0 ? 1 : -1, sj = dj > 0 ? 1 : -1;
+  if (abs(di) == 2) return openCell(f, i + si, j) && openCell(f, i + si, j + sj);
+  return openCell(f, i, j + sj) && openCell(f, i + si, j + sj);
+}
+
+/* Dijkstra from the heap's contents. free_only: relax into open cells
+ * through open moves only; otherwise relax only cells not in fixed[] */
+static int propagate(mgDistfield *f, Heap *hp, int free_only, const unsigned char *fixed) {
+  double len[MG_DF_MOVES];
+  for (int m = 0; m < MG_DF_MOVES; m++) len[m] = f->h * hypot(kMove[m][0], kMove[m][1]);
+  while (hp->n > 0) {
+    HeapItem it = heapPop(hp);
+    if (it.d > f->dist[it.cell]) continue; /* stale entry */
+    int i = (int)(it.cell % f->nx), j = (int)(it.cell / f->nx);
+    for (int m = 0; m < MG_DF_MOVES; m++) {
+      int a = i + kMove[m][0], b = j + kMove[m][1];
+      if (a < 0 || b < 0 || a >= f->nx || b >= f->ny) continue;
+      long c = (long)b * f->nx + a;
+      if (free_only ? !moveOpen(f, i, j, kMove[m][0], kMove[m][1]) : fixed[c]) continue;
+      double d = it.d + len[m];
+      if (d < f->dist[c]) {
+        f->dist[c] = d;
+        if (heapPush(hp, d, c) != 0) return -1;
+      }
+    }
+  }
+  return 0;
+}
+
+int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
+                      mgDistfield **out, mgError *err) {
+  *out = NULL;
+  if (!(def->cell_m > 0) || !(def->inflate_m >= 0) || !(def->margin_m >= 0) || def->max_cells < 4)
+    return mgError_set(err, MG_EXIT_USAGE, "distance field: bad cell size, inflation or margin");
+  double lo[2] = {goal[0], goal[1]}, hi[2] = {goal[0], goal[1]};
+  for (int k = 0; k < 2; k++) {
+    lo[k] = fmin(lo[k], world->start.pos[k]);
+    hi[k] = fmax(hi[k], world->start.pos[k]);
+  }
+  for (int o = 0; o < world->nobstacles; o++) obstacleExtent(&world->obstacles[o], lo, hi);
+  double pad = def->margin_m + def->inflate_m;
+  lo[0] -= pad, lo[1] -= pad, hi[0] += pad, hi[1] += pad;
+  double h = def->cell_m;
+  while (ceil((hi[0] - lo[0]) / h) * ceil((hi[1] - lo[1]) / h) > (double)def->max_cells) h *= 1.5;
+
+  mgDistfield *f = calloc(1, sizeof *f);
+  if (!f) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
+  f->h = h;
+  f->x0 = lo[0];
+  f->y0 = lo[1];
+  f->nx = (int)ceil((hi[0] - lo[0]) / h);
+  f->ny = (int)ceil((hi[1] - lo[1]) / h);
+  if (f->nx < 2) f->nx = 2;
+  if (f->ny < 2) f->ny = 2;
+  long n = (long)f->nx * f->ny;
+  f->dist = malloc(sizeof *f->dist * (size_t)n);
+  f->blocked = calloc((size_t)n, 1);
+  unsigned char *fixed = calloc((size_t)n, 1);
+  Heap hp = {0};
+  if (!f->dist || !f->blocked || !fixed) goto oom;
+
+  for (long c = 0; c < n; c++) {
+    double x = f->x0 + (c % f->nx + 0.5) * h, y = f->y0 + (c / f->nx + 0.5) * h;
+    f->dist[c] = DBL_MAX;
+    for (int o = 0; o < world->nobstacles && !f->blocked[c]; o++)
+      if (obstacleDistance(&world->obstacles[o], x, y) <= def->inflate_m) f->blocked[c] = 1;
+  }
+  /* sources: the cells around the goal, at their exact distances */
+  int gi = (int)floor((goal[0] - f->x0) / h - 0.5), gj = (int)floor((goal[1] - f->y0) / h - 0.5);
+  for (int j = gj - 1; j <= gj + 2; j++)
+    for (int i = gi - 1; i <= gi + 2; i++) {
+      if (i < 0 || j < 0 || i >= f->nx || j >= f->ny) continue;
+      long c = (long)j * f->nx + i;
+      f->dist[c] = hypot(f->x0 + (i + 0.5) * h - goal[0], f->y0 + (j + 0.5) * h - goal[1]);
+      if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
+    }
+  if (propagate(f, &hp, 1, NULL) != 0) goto oom;
+  for (long c = 0; c < n; c++)
+    if (f->dist[c] < DBL_MAX) {
+      fixed[c] = 1;
+      if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
+    }
+  if (propagate(f, &hp, 0, fixed) != 0) goto oom;
+  free(hp.a);
+  free(fixed);
+  *out = f;
+  return 0;
+oom:
+  free(hp.a);
+  free(fixed);
+  mgDistfield_free(f);
+  return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
+}
+
+void mgDistfield_free(mgDistfield *field) {
+  if (!field) return;
+  free(field->dist);
+  free(field->blocked);
+  free(field);
+}
+
+void mgDistfield_size(const mgDistfield *f, double *cell_m, int *nx, int *ny) {
+  if (cell_m) *cell_m = f->h;
+  if (nx) *nx = f->nx;
+  if (ny) *ny = f->ny;
+}
+
+double mgDistfield_distance(const mgDistfield *f, double x_m, double y_m) {
+  if (!isfinite(x_m) || !isfinite(y_m)) return MG_FITNESS_FAILED;
+  /* clamp into the span of cell centres; the rest is a straight line */
+  double cx0 = f->x0 + 0.5 * f->h, cy0 = f->y0 + 0.5 * f->h;
+  double cx1 = cx0 + (f->nx - 1) * f->h, cy1 = cy0 + (f->ny - 1) * f->h;
+  double x = fmin(fmax(x_m, cx0), cx1), y = fmin(fmax(y_m, cy0), cy1);
+  double outside = hypot(x_m - x, y_m - y);
+  double u = (x - cx0) / f->h, v = (y - cy0) / f->h;
+  int i = (int)floor(u), j = (int)floor(v);
+  if (i > f->nx - 2) i = f->nx - 2;
+  if (j > f->ny - 2) j = f->ny - 2;
+  u -= i;
+  v -= j;
+  const double *d = &f->dist[(long)j * f->nx + i];
+  double a = d[0] + (d[1] - d[0]) * u, b = d[f->nx] + (d[f->nx + 1] - d[f->nx]) * u;
+  return a + (b - a) * v + outside;
+}
+
+int mgDistfield_blocked(const mgDistfield *f, double x_m, double y_m) {
+  double u = (x_m - f->x0) / f->h, v = (y_m - f->y0) / f->h;
+  if (!(u >= 0 && v >= 0 && u < f->nx && v < f->ny)) return 1;
+  return f->blocked[(long)floor(v) * f->nx + (long)floor(u)];
+}
+
+double mgDistfield_fitness(const mgDistfield *field, const mgEvaluation *ev, double penalty_m) {
+  if (ev->failure != MG_EVAL_OK) return MG_FITNESS_FAILED;
+  if (ev->reached) return ev->distance_m;
+  if (ev->collided)
+    return mgDistfield_distance(field, ev->sim.contact_pos[0], ev->sim.contact_pos[1]) + penalty_m;
+  return fmax(mgDistfield_distance(field, ev->sim.final_pos[0], ev->sim.final_pos[1]),
+              ev->distance_m);
+}

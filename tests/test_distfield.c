@@ -1,0 +1,138 @@
+/* Geodesic distance field: distances around a wall computed by hand (a
+ * straight line where the goal is in sight, tangents and arcs around the
+ * inflated wall end where it is not), the field's treatment of blocked and
+ * off-grid points, the guide fitness rules, and maze2's S-passage. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ensure.h"
+#include "microga/distfield.h"
+
+static const double kPi = 3.14159265358979323846;
+
+/* a world with one wall box (x 0.99..1.01, y -1..1), start (2, 0) */
+static void wallWorld(mgWorld *w, mgGeom *wall) {
+  memset(w, 0, sizeof *w);
+  memset(wall, 0, sizeof *wall);
+  wall->type = MG_SHAPE_BOX;
+  wall->size[0] = 0.02, wall->size[1] = 2.0, wall->size[2] = 0.2;
+  double p[6] = {1.0, 0.0, 0.1, 0, 0, 0};
+  wall->pose = mgPose_fromXyzRpy(p);
+  w->nobstacles = 1;
+  w->obstacles = wall;
+  double s[6] = {2.0, 0.0, 0.0, 0, 0, 0};
+  w->start = mgPose_fromXyzRpy(s);
+}
+
+/* within the grid's error: never shorter than the true path by more than
+ * a cell or two, never longer than 3% (16-neighbour direction error) */
+static void ensureGeodesic(double got, double want) {
+  if (!(got >= want - 0.02 && got <= want * 1.03 + 0.02)) {
+    fprintf(stderr, "geodesic %.5f m, expected %.5f m\n", got, want);
+    exit(1);
+  }
+}
+
+static void testWall(void) {
+  mgWorld w;
+  mgGeom wall;
+  wallWorld(&w, &wall);
+  const double goal[2] = {0.0, 0.0}, r = 0.1;
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = r;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+
+  /* in sight of the goal: straight lines */
+  ensureGeodesic(mgDistfield_distance(f, 0.5, 0.0), 0.5);
+  ensureGeodesic(mgDistfield_distance(f, 0.0, 0.7), 0.7);
+  ensureGeodesic(mgDistfield_distance(f, -0.3, -0.8), hypot(0.3, 0.8));
+  ENSURE_NEAR(mgDistfield_distance(f, 0.0, 0.0), 0.0, 0.01);
+
+  /* behind the wall, (2, 0): tangent from the goal to the circle of radius
+   * r around the corner (0.99, 1), arc to the top, 2 cm along the top, the
+   * mirrored arc and tangent down to (2, 0) */
+  double d = hypot(0.99, 1.0), t = sqrt(d * d - r * r);
+  double tangent_angle = atan2(-1.0, -0.99) + 2 * kPi - acos(r / d); /* where the tangent touches */
+  double want = 2 * t + 2 * r * (tangent_angle - kPi / 2) + 0.02;
+  ENSURE(want > 2.9 && want < 3.0); /* the hand figure itself: ~2.97 m, 2 m in a straight line */
+  ensureGeodesic(mgDistfield_distance(f, 2.0, 0.0), want);
+  /* just past the wall end the path is a tangent and a short arc */
+  double y = 1.3; /* (1.0, 1.3) is in sight of the goal over the wall's top */
+  ENSURE(!mgDistfield_blocked(f, 1.0, y));
+  ensureGeodesic(mgDistfield_distance(f, 1.0, y), hypot(1.0, y));
+
+  /* blocked: inside the wall and within r of it; still finite and ranked
+   * by how far the point is from the free space on the goal's side */
+  ENSURE(mgDistfield_blocked(f, 1.0, 0.0));
+  ENSURE(mgDistfield_blocked(f, 0.93, 0.0));
+  ENSURE(!mgDistfield_blocked(f, 0.85, 0.0));
+  double in_wall = mgDistfield_distance(f, 1.0, 0.0), near = mgDistfield_distance(f, 0.93, 0.0);
+  ENSURE(isfinite(in_wall) && in_wall >= 1.0 && in_wall < 1.2);
+  ENSURE(near >= 0.92 && near < in_wall);
+
+  /* off the grid: the straight line to the border is added */
+  ensureGeodesic(mgDistfield_distance(f, 0.0, 10.0), 10.0);
+  ENSURE(mgDistfield_blocked(f, 0.0, 10.0));
+  ENSURE(mgDistfield_distance(f, NAN, 0.0) == MG_FITNESS_FAILED);
+
+  /* the guide fitness */
+  mgEvaluation ev;
+  memset(&ev, 0, sizeof ev);
+  ev.failure = MG_EVAL_OK;
+  ev.sim.final_pos[0] = 2.0;
+  ev.distance_m = 2.0;
+  ensureGeodesic(mgDistfield_fitness(f, &ev, 0.3), want); /* behind the wall: geodesic */
+  ev.sim.final_pos[0] = 0.1, ev.distance_m = 0.1, ev.reached = 1;
+  ENSURE(mgDistfield_fitness(f, &ev, 0.3) == 0.1); /* reached: the plain distance */
+  ev.reached = 0, ev.collided = 1;
+  ev.sim.contact_pos[0] = 0.93;
+  ENSURE_NEAR(mgDistfield_fitness(f, &ev, 0.3), near + 0.3, 1e-12); /* contact + penalty */
+  mgFitness_failed(MG_EVAL_CRASH, &ev);
+  ENSURE(mgDistfield_fitness(f, &ev, 0.3) == MG_FITNESS_FAILED);
+  mgDistfield_free(f);
+
+  /* bad definitions are usage errors */
+  def.cell_m = 0;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) != 0 && err.status == MG_EXIT_USAGE);
+  ENSURE(f == NULL);
+}
+
+/* maze2: the S through the inner walls' ends is longer than the straight
+ * line, and a point under the first wall must go round it */
+static void testMaze2(void) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/maze2.world", src ? src : "..");
+  mgWorld *w;
+  mgError err = {0};
+  ENSURE(mgWorld_load(path, &w, &err) == 0);
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = w->robot.bounding_radius_m;
+  mgDistfield *f;
+  ENSURE(mgDistfield_build(w, w->goal, &def, &f, &err) == 0);
+  double start = mgDistfield_distance(f, 0.0, 0.0);
+  /* hand estimate: tangent to the circle of radius R (bounding radius +
+   * half a wall) round (0.5, 0), the crossing tangent between that circle
+   * and the one round (1, 0), tangent on to the goal, plus the arcs: ~2.1 m against 2 m straight */
+  ENSURE(start > 2.05 && start < 2.3);
+  ENSURE(mgDistfield_blocked(f, 0.5, -0.3) && mgDistfield_blocked(f, 1.0, 0.3));
+  ENSURE(!mgDistfield_blocked(f, 0.75, 0.0));
+  /* (0.3, -0.5) is 1.77 m from the goal in a line but must climb over the
+   * first wall's end: farther than (0.75, 0.3), 1.29 m in a line and one wall away */
+  double under = mgDistfield_distance(f, 0.3, -0.5), between = mgDistfield_distance(f, 0.75, 0.3);
+  ENSURE(under > between + 0.5);
+  ENSURE(between > hypot(1.25, 0.3) + 0.1);
+  mgDistfield_free(f);
+  mgWorld_free(w);
+}
+
+int main(void) {
+  testWall();
+  testMaze2();
+  puts("distfield: ok");
+  return 0;
+}
