@@ -1,2 +1,3 @@
 # improved micro-GA: geodesic distance field and the algorithm's operators
 microga_unit_test(test_distfield test_distfield.c)
+microga_unit_test(test_ga_improved test_ga_improved.c)

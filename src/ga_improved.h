@@ -1,0 +1,47 @@
+/* The improved micro-GA (--algorithm microga), internal to the core library:
+ * src/ga.c forwards mgGa_* calls here when def->algorithm is MG_GA_MICROGA.
+ * The shape and the algorithm are described at the top of ga_improved.c. */
+#ifndef MICROGA_GA_IMPROVED_H
+#define MICROGA_GA_IMPROVED_H
+
+#include "microga/ga.h"
+
+typedef struct mgGaImp mgGaImp;
+
+/* def must already be valid (mgGa_validate); draws the initial 5 */
+int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGaImp **out,
+                   mgError *err);
+void mgGaImp_free(mgGaImp *ga);
+/* one generation (10 children, plus the fresh members' evaluations) */
+int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err);
+int mgGaImp_done(const mgGaImp *ga);
+void mgGaImp_best(const mgGaImp *ga, mgChromosome *best, double *fitness);
+long mgGaImp_evaluations(const mgGaImp *ga);
+int mgGaImp_generation(const mgGaImp *ga);
+void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, int *known);
+double mgGaImp_diversity(const mgGaImp *ga);
+int mgGaImp_restarts(const mgGaImp *ga);
+
+/* --- operators, exposed for tests --- */
+
+/* genes of a codec: 2 per move (turn, then advance); gene g starts at bit
+ * *first and has *nbits bits; returns 1 for a turn gene */
+int mgGaImp_geneSpan(const mgCodec *codec, int g, int *first, int *nbits);
+/* writes value v (LSB first) into gene g of c */
+void mgGaImp_setGene(const mgCodec *codec, mgChromosome *c, int g, uint32_t v);
+/* crossover on gene boundaries: child = dominant, then each gene is taken
+ * whole from other with probability take (at least one gene when take > 0);
+ * returns the genes taken */
+int mgGaImp_geneCrossover(const mgCodec *codec, const mgChromosome *dominant,
+                          const mgChromosome *other, double take, mgRng *rng,
+                          mgChromosome *child);
+/* creep mutation of gene g: its integer value moves by delta steps; turn
+ * genes wrap round (-360 and +360 deg are the same heading), advance genes
+ * clamp to their range */
+void mgGaImp_creep(const mgCodec *codec, mgChromosome *c, int g, long delta);
+/* local refinement: copies best into child and creeps k >= 1 random genes
+ * (k geometric, mean ~1.5) by a normal step of sigma x the gene's range */
+void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma, mgRng *rng,
+                    mgChromosome *child);
+
+#endif

@@ -1,0 +1,189 @@
+/* Improved micro-GA (src/ga_improved.c): each operator on chromosomes whose
+ * answer is known by construction, then whole runs on a synthetic fitness
+ * (no ODE): the distance of the decoded plan from a hidden target plan.
+ * Checks convergence, the evaluation count, restarts and determinism. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ensure.h"
+#include "ga_improved.h"
+
+static mgCodec codec6(void) { return mgCodec_default(); }
+
+static void fill(mgChromosome *c, int nbits, uint8_t v) {
+  c->nbits = nbits;
+  memset(c->bit, v, (size_t)nbits);
+}
+
+static uint32_t gene(const mgCodec *k, const mgChromosome *c, int g) {
+  int first, nbits;
+  mgGaImp_geneSpan(k, g, &first, &nbits);
+  return mgChromosome_gene(c, first, nbits);
+}
+
+static void testGenes(void) {
+  mgCodec k = codec6();
+  int first, nbits;
+  ENSURE(mgGaImp_geneSpan(&k, 0, &first, &nbits) == 1 && first == 0 && nbits == 14);
+  ENSURE(mgGaImp_geneSpan(&k, 1, &first, &nbits) == 0 && first == 14 && nbits == 10);
+  ENSURE(mgGaImp_geneSpan(&k, 3, &first, &nbits) == 0 && first == 38 && nbits == 10);
+  ENSURE(mgGaImp_geneSpan(&k, 11, &first, &nbits) == 0 && first == 134 && nbits == 10);
+  mgChromosome c;
+  fill(&c, 144, 0);
+  mgGaImp_setGene(&k, &c, 2, 12345);
+  ENSURE(gene(&k, &c, 2) == 12345 && gene(&k, &c, 1) == 0 && gene(&k, &c, 3) == 0);
+  ENSURE(c.bit[24] == 1 && c.bit[25] == 0); /* 12345 is odd: first bit is the LSB */
+
+  /* creep: turns wrap round, advances clamp */
+  mgGaImp_setGene(&k, &c, 0, 16380);
+  mgGaImp_creep(&k, &c, 0, 10);
+  ENSURE(gene(&k, &c, 0) == 6);
+  mgGaImp_creep(&k, &c, 0, -7);
+  ENSURE(gene(&k, &c, 0) == 16383);
+  mgGaImp_setGene(&k, &c, 1, 1020);
+  mgGaImp_creep(&k, &c, 1, 10);
+  ENSURE(gene(&k, &c, 1) == 1023);
+  mgGaImp_setGene(&k, &c, 1, 5);
+  mgGaImp_creep(&k, &c, 1, -10);
+  ENSURE(gene(&k, &c, 1) == 0);
+  ENSURE(gene(&k, &c, 2) == 12345); /* neighbours untouched */
+}
+
+static void testCrossover(void) {
+  mgCodec k = codec6();
+  mgChromosome zero, one, child;
+  fill(&zero, 144, 0);
+  fill(&one, 144, 1);
+  mgRng rng;
+  mgRng_seed(&rng, 7);
+  ENSURE(mgGaImp_geneCrossover(&k, &zero, &one, 1.0, &rng, &child) == 12);
+  ENSURE(memcmp(child.bit, one.bit, 144) == 0);
+  ENSURE(mgGaImp_geneCrossover(&k, &zero, &one, 0.0, &rng, &child) == 0);
+  ENSURE(memcmp(child.bit, zero.bit, 144) == 0);
+  long taken_total = 0;
+  for (int trial = 0; trial < 200; trial++) {
+    int taken = mgGaImp_geneCrossover(&k, &zero, &one, 0.25, &rng, &child);
+    ENSURE(taken >= 1);
+    int ones = 0;
+    for (int g = 0; g < 12; g++) {
+      int first, nbits;
+      mgGaImp_geneSpan(&k, g, &first, &nbits);
+      uint32_t v = gene(&k, &child, g);
+      ENSURE(v == 0 || v == (1u << nbits) - 1u); /* whole genes only */
+      ones += v != 0;
+    }
+    ENSURE(ones == taken);
+    taken_total += taken;
+  }
+  /* 0.25 x 12 = 3 genes a child on average (a little more: at least one) */
+  ENSURE(taken_total > 200 * 2.5 && taken_total < 200 * 3.6);
+}
+
+static void testRefine(void) {
+  mgCodec k = codec6();
+  mgChromosome best, child;
+  mgRng rng;
+  mgRng_seed(&rng, 11);
+  best.nbits = 144;
+  for (int i = 0; i < 144; i++) best.bit[i] = (uint8_t)(mgRng_next(&rng) >> 63);
+  int counts[4] = {0};
+  for (int trial = 0; trial < 300; trial++) {
+    mgGaImp_refine(&k, &best, 0.002, &rng, &child);
+    int changed = 0;
+    for (int g = 0; g < 12; g++) {
+      int first, nbits;
+      mgGaImp_geneSpan(&k, g, &first, &nbits);
+      long a = gene(&k, &best, g), b = gene(&k, &child, g), span = 1L << nbits;
+      long d = labs(a - b);
+      if (g % 2 == 0 && d > span / 2) d = span - d; /* turns wrap */
+      if (d) changed++;
+      /* a small step: within 6 sigma of the range (or one step) */
+      ENSURE(d <= (long)(6 * 0.002 * (span - 1)) + 1);
+    }
+    ENSURE(changed >= 1 && changed <= 3);
+    counts[changed]++;
+  }
+  ENSURE(counts[1] > counts[2] && counts[2] > 0); /* mostly one gene, sometimes more */
+}
+
+/* synthetic fitness: how far the decoded plan is from a target plan, in
+ * metres-like units (turns / 360 deg, advances / 50 cm) */
+typedef struct Synth {
+  mgCodec codec;
+  mgPlan target;
+  long calls;
+} Synth;
+
+static int synthEval(void *user, const mgChromosome *c, int n, double *fit, mgError *err) {
+  (void)err;
+  Synth *s = user;
+  for (int i = 0; i < n; i++) {
+    mgPlan p;
+    mgCodec_decode(&s->codec, &c[i], &p);
+    double d = 0;
+    for (int j = 0; j < p.n; j++)
+      d += fabs(p.cmd[j].value - s->target.cmd[j].value) / (j % 2 ? 50.0 : 360.0);
+    fit[i] = d;
+  }
+  s->calls += n;
+  return 0;
+}
+
+static void runSynth(uint64_t seed, int gens, mgChromosome *best, double *fit, long *evals,
+                     int *restarts) {
+  Synth s = {codec6(), {0}, 0};
+  mgRng rng;
+  mgRng_seed(&rng, 99);
+  mgChromosome t;
+  t.nbits = 144;
+  for (int i = 0; i < 144; i++) t.bit[i] = (uint8_t)(mgRng_next(&rng) >> 63);
+  mgCodec_decode(&s.codec, &t, &s.target);
+  mgGaDef def = mgGa_defaultDef();
+  def.algorithm = MG_GA_MICROGA;
+  def.generations = gens;
+  def.seed = seed;
+  mgGaImp *ga;
+  mgError err = {0};
+  ENSURE(mgGaImp_create(&def, synthEval, &s, &ga, &err) == 0);
+  double last = 1e9;
+  while (!mgGaImp_done(ga)) {
+    mgGaReport r;
+    ENSURE(mgGaImp_step(ga, &r, &err) == 0);
+    ENSURE(r.best <= last); /* elitism: the best never gets worse */
+    last = r.best;
+  }
+  ENSURE(mgGaImp_step(ga, NULL, &err) != 0); /* finished */
+  mgGaImp_best(ga, best, fit);
+  *evals = mgGaImp_evaluations(ga);
+  *restarts = mgGaImp_restarts(ga);
+  ENSURE(*evals == s.calls);
+  ENSURE(mgGaImp_generation(ga) == gens);
+  mgGaImp_free(ga);
+}
+
+static void testRuns(void) {
+  mgChromosome a, b;
+  double fa, fb;
+  long ea, eb;
+  int ra, rb;
+  runSynth(3, 300, &a, &fa, &ea, &ra);
+  /* 5 at the start, 10 a generation, 4 fresh after every restart but the last */
+  ENSURE(ea == 5 + 300 * 10 + 4L * ra || ea == 5 + 300 * 10 + 4L * (ra - 1));
+  /* twelve genes to match: the refinement homes in (random plans score ~6) */
+  fprintf(stderr, "synthetic best %.4f after %ld evaluations, %d restarts\n", fa, ea, ra);
+  ENSURE(fa < 0.05);
+  runSynth(3, 300, &b, &fb, &eb, &rb);
+  ENSURE(fa == fb && ea == eb && ra == rb && memcmp(a.bit, b.bit, 144) == 0);
+  runSynth(4, 300, &b, &fb, &eb, &rb);
+  ENSURE(memcmp(a.bit, b.bit, 144) != 0 && fb < 0.05);
+}
+
+int main(void) {
+  testGenes();
+  testCrossover();
+  testRefine();
+  testRuns();
+  puts("ga_improved: ok");
+  return 0;
+}
