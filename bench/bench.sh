@@ -22,6 +22,7 @@
 #   scale   the in-process cost at 6 / 12 / 24 moves, and maze2 vs maze10x10
 #   paper   the paper's 300-generation run on maze2 (summary.json counters,
 #           wall and CPU time of the process and its children, peak RSS)
+#   memory  microga eval's parent and one worker, read from /proc
 #   goal    --stop-at-goal runs: wall seconds until the best is within the
 #           tolerance; unreached seeds count as never (median over all seeds)
 # CPU seconds are reported beside wall seconds because the machine may be
@@ -67,6 +68,38 @@ for m in 6 12 24; do
   "$mgbench" --world "$repo/worlds/maze2.world" --moves $m --count "$scale_count" | sed 's/^/scale,/' >> "$csv"
 done
 "$mgbench" --world "$repo/worlds/maze10x10.world" --count "$scale_count" | sed 's/^/scale,/' >> "$csv"
+
+# memory of the real binary: microga eval on long plans in the empty world,
+# sampled from /proc while a pool worker simulates (RSS counts the shared
+# library pages and the pages a worker shares with its parent after fork;
+# Private_Dirty is what a worker adds of its own)
+echo "memory: microga eval parent and worker from /proc" >&2
+for _ in $(seq 400); do echo "turn 360; advance 50; turn -360; advance 50; turn 360; advance 50"; done \
+  > "$work/long.plans"
+"$bin" eval --world empty.world --format plan --jobs 1 < "$work/long.plans" > /dev/null 2>&1 &
+evalpid=$!
+memrow() { # WHO PID: one line of figures, or nothing when the process is gone
+  local who=$1 pid=$2 st sm
+  st=$(cat /proc/$pid/status 2>/dev/null) && sm=$(cat /proc/$pid/smaps_rollup 2>/dev/null) || return 1
+  for k in VmHWM RssAnon RssFile; do
+    echo "memory,empty.world,6,${who}_${k},$(awk -v k="$k:" '$1 == k {print $2}' <<< "$st"),kB"
+  done
+  echo "memory,empty.world,6,${who}_Private_Dirty,$(awk '$1 == "Private_Dirty:" {print $2}' <<< "$sm"),kB"
+}
+sleep 1
+got=0
+for _ in $(seq 100); do
+  child=$(pgrep -P $evalpid | head -1 || true)
+  if [ -n "$child" ] && w=$(memrow worker "$child") && p=$(memrow parent $evalpid); then
+    printf '%s\n%s\n' "$p" "$w" >> "$csv"
+    got=1
+    break
+  fi
+  sleep 0.05
+done
+[ $got = 1 ] || echo "memory: no worker seen" >&2
+kill $evalpid 2>/dev/null || true
+wait $evalpid 2>/dev/null || true
 
 # one optimiser run: summary.json plus wall / CPU / peak RSS of the process
 # tree from GNU time (%M is the largest of the parent and its children)
@@ -141,8 +174,10 @@ print(f"| one evaluation in process, wall median / p90 | {num('sim','inproc_wall
       f"{num('sim','inproc_wall_ms_p90'):.1f} ms | |")
 print(f"| one evaluation through the pool, wall median / p90 | {num('sim','pool_wall_ms_median'):.1f} / "
       f"{num('sim','pool_wall_ms_p90'):.1f} ms | |")
-print(f"| pool / in process, CPU (mean) | {num('sim','pool_overhead_cpu_mean'):.2f}x | <= 1.10x |")
-print(f"| pool / in process, wall (median) | {num('sim','pool_overhead_wall_median'):.2f}x | <= 1.10x |")
+print(f"| pool / in process, batches of {num('sim','pool_batch_plans'):.0f} plans, 1 job: CPU / wall | "
+      f"{num('sim','pool_overhead_cpu_batch'):.2f}x / {num('sim','pool_overhead_wall_batch'):.2f}x | <= 1.10x |")
+print(f"| pool / in process, one plan per batch: CPU (mean) / wall (median) | "
+      f"{num('sim','pool_overhead_cpu_single'):.2f}x / {num('sim','pool_overhead_wall_median'):.2f}x | |")
 print(f"| evaluations per wall s, jobs 1 / 2 | {num('sim','evals_per_wall_s_jobs1'):.1f} / "
       f"{num('sim','evals_per_wall_s_jobs2'):.1f} (speed-up {num('sim','speedup_jobs2'):.2f}x) | |")
 print(f"| evaluations per CPU s, jobs 1 / 2 | {num('sim','evals_per_cpu_s_jobs1'):.1f} / "
@@ -159,9 +194,14 @@ print(f"| same run: CPU s (parent + children), median | {med(cpu):.1f} s "
       f"(CPU / {jobs} = {med(cpu) / float(jobs):.1f} s) | |")
 print(f"| same run: evaluations / simulations (cache hits apart), median | {med(ev):.0f} / "
       f"{med(sims):.0f} | |")
-print(f"| peak RSS: parent (mgbench) / one child / optimiser process tree | "
-      f"{num('sim','parent_maxrss_kb') / 1024:.1f} / {num('sim','child_maxrss_kb') / 1024:.1f} / "
-      f"{max(rss) / 1024 if rss else math.nan:.1f} MB | parent <= 50 MB, child <= 20 MB |")
+mem = lambda k: num("memory", k, "empty.world") / 1024
+print(f"| peak RSS of the microga parent (anonymous + shared library files) | {mem('parent_VmHWM'):.1f} MB "
+      f"({mem('parent_RssAnon'):.1f} + {mem('parent_RssFile'):.1f}) | <= 50 MB |")
+print(f"| RSS of one pool worker (anonymous + files) / its private dirty pages | {mem('worker_VmHWM'):.1f} MB "
+      f"({mem('worker_RssAnon'):.1f} + {mem('worker_RssFile'):.1f}) / {mem('worker_Private_Dirty'):.2f} MB | <= 20 MB |")
+print(f"| peak RSS: optimiser runs (GNU time, largest) / mgbench parent / mgbench child | "
+      f"{max(rss) / 1024 if rss else math.nan:.1f} / {num('sim','parent_maxrss_kb') / 1024:.1f} / "
+      f"{num('sim','child_maxrss_kb') / 1024:.1f} MB | |")
 print()
 print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): wall s until the best is within the tolerance; "
       "a seed that never reaches it counts as never.\n")

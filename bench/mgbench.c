@@ -6,10 +6,10 @@
  * Draws `count` random chromosomes (seeded, so every run of the benchmark
  * sees the same plans), decodes them with the paper's codec at `moves`
  * moves and simulates each in optimiser mode (stop at first contact, no
- * log), exactly what a pool child does. With --pool it then evaluates the
- * same plans through the forked pool: one plan per batch with 1 job (the
- * per-evaluation overhead), and the whole set as one batch with 1 and 2
- * jobs (throughput).
+ * log), exactly what a pool worker does. With --pool it then evaluates the
+ * same plans through the forked pool with 1 job, in rounds that compare
+ * in process / one pool batch / one plan per pool batch back to back (the
+ * overhead), and the whole set as one batch with 1 and 2 jobs (throughput).
  *
  * Output, one CSV row per figure, no header:
  *
@@ -175,26 +175,47 @@ int main(int argc, char **argv) {
       fprintf(stderr, "mgbench: %s\n", err.msg);
       return 1;
     }
-    /* one plan per batch: fork, simulate, log file, reap, read back */
-    for (int i = 0; i < count; i++) {
-      double c0 = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN);
-      double w0 = clockSeconds(CLOCK_MONOTONIC);
-      if (mgPool_evaluate(pool, &plans[i], 1, &evs[i], &err) != 0) {
+    /* overhead: the set in rounds, each round measured three ways back to
+     * back (in process, the round as one pool batch with 1 job, one plan
+     * per batch), so a load change on a shared machine hits all three */
+    const int rounds = count >= 20 ? count / 10 : 1; /* ~10 plans a round: a GA generation's batch */
+    double in_cpu = 0, batch_cpu = 0, single_cpu = 0, in_wall = 0, batch_wall = 0;
+    for (int r = 0; r < rounds; r++) {
+      int lo = count * r / rounds, hi = count * (r + 1) / rounds;
+      double c0 = clockSeconds(CLOCK_PROCESS_CPUTIME_ID), w0 = clockSeconds(CLOCK_MONOTONIC);
+      for (int i = lo; i < hi; i++) {
+        mgSimResult res;
+        if (mgSim_run(world, &plans[i], &pdef.sim, NULL, &res, &err) != 0) return 1;
+      }
+      in_cpu += clockSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
+      in_wall += clockSeconds(CLOCK_MONOTONIC) - w0;
+      c0 = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN);
+      w0 = clockSeconds(CLOCK_MONOTONIC);
+      if (mgPool_evaluate(pool, &plans[lo], hi - lo, &evs[lo], &err) != 0) {
         fprintf(stderr, "mgbench: pool: %s\n", err.msg);
         return 1;
       }
-      wall[i] = clockSeconds(CLOCK_MONOTONIC) - w0;
-      cpu[i] = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN) - c0;
+      batch_cpu += usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN) - c0;
+      batch_wall += clockSeconds(CLOCK_MONOTONIC) - w0;
+      /* one plan per batch: the latency of a single evaluation */
+      for (int i = lo; i < hi; i++) {
+        c0 = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN);
+        w0 = clockSeconds(CLOCK_MONOTONIC);
+        if (mgPool_evaluate(pool, &plans[i], 1, &evs[i], &err) != 0) {
+          fprintf(stderr, "mgbench: pool: %s\n", err.msg);
+          return 1;
+        }
+        wall[i] = clockSeconds(CLOCK_MONOTONIC) - w0;
+        cpu[i] = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN) - c0;
+        single_cpu += cpu[i];
+      }
     }
     mgPool_free(pool);
-    /* getrusage has microsecond resolution but children's times are
-     * charged at tick granularity, so the CPU median is coarse: the mean
-     * over the set is printed as well */
-    double sum = 0;
-    for (int i = 0; i < count; i++) sum += cpu[i];
-    row(&b, "pool_cpu_ms_mean", sum / count * 1e3, "ms");
-    row(&b, "inproc_cpu_ms_mean", cpu_total_s / count * 1e3, "ms");
-    row(&b, "pool_overhead_cpu_mean", sum / cpu_total_s, "ratio");
+    row(&b, "pool_batch_plans", (double)count / rounds, "count");
+    row(&b, "pool_overhead_cpu_batch", batch_cpu / in_cpu, "ratio");
+    row(&b, "pool_overhead_wall_batch", batch_wall / in_wall, "ratio");
+    row(&b, "pool_overhead_cpu_single", single_cpu / in_cpu, "ratio");
+    row(&b, "pool_single_cpu_ms_mean", single_cpu / count * 1e3, "ms");
     double pool_wall_med = quantile(wall, count, 0.5) * 1e3;
     row(&b, "pool_wall_ms_median", pool_wall_med, "ms");
     row(&b, "pool_wall_ms_p90", quantile(wall, count, 0.9) * 1e3, "ms");
