@@ -80,7 +80,10 @@ int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgE
   if (stat(path, &st) != 0)
     return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
   if (S_ISDIR(st.st_mode)) return mgError_set(err, MG_EXIT_INPUT, "%s: is a directory", path);
-  if (S_ISREG(st.st_mode) && (unsigned long long)st.st_size > max_bytes)
+  /* a FIFO or device would block or never end: inputs are regular files */
+  if (!S_ISREG(st.st_mode))
+    return mgError_set(err, MG_EXIT_INPUT, "%s: not a regular file", path);
+  if ((unsigned long long)st.st_size > max_bytes)
     return mgError_set(err, MG_EXIT_INPUT, "%s: file too large (%lld bytes, limit %zu)", path,
                        (long long)st.st_size, max_bytes);
   FILE *fp = fopen(path, "rb");
@@ -93,6 +96,8 @@ int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgE
   }
   for (;;) {
     if (n == cap) {
+      int c = cap >= max_bytes ? fgetc(fp) : 0;
+      if (c == EOF) break; /* exactly max_bytes long */
       if (cap >= max_bytes) {
         free(buf);
         fclose(fp);
