@@ -94,9 +94,11 @@ void mgCli_usage(FILE *fp) {
       "          [--log FILE] [--png FILE] [--json]\n"
       "  microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
       "  microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
-      "          [--calibration FILE] [-o FILE]\n"
+      "          [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
+      "          [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]\n"
+      "          FORMAT: text, json, arsdk, node-sumo\n"
       "  microga render --world FILE [--log FILE] -o FILE.png [--view top|perspective]\n"
-      "          [--size WxH]\n"
+      "          [--size WxH] [--goal X,Y] [--tolerance R]\n"
       "  microga --help | --version\n"
       "\n"
       "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file.\n",
