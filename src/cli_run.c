@@ -18,6 +18,7 @@
 
 #include "cli.h"
 #include "microga/cache.h"
+#include "microga/distfield.h"
 #include "microga/export.h"
 #include "microga/fitness.h"
 #include "microga/ga.h"
@@ -58,6 +59,8 @@ typedef struct RunEval {
   mgPlan *plans;          /* MG_RUN_BATCH_MAX */
   mgEvaluation *evs;      /* MG_RUN_BATCH_MAX */
   int *slot;              /* per request: index into plans/evs of its miss, or -1 (cache hit) */
+  mgDistfield *field;     /* --algorithm microga: selection by geodesic distance; else NULL */
+  double penalty_m;       /* collision penalty for the geodesic fitness (m) */
 } RunEval;
 
 typedef struct RunProgress {
@@ -152,8 +155,7 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
         if (strcmp(v, "paper") == 0) {
           o->algorithm = MG_GA_PAPER;
         } else if (strcmp(v, "microga") == 0) {
-          fprintf(stderr, "microga: --algorithm microga is not built yet; use --algorithm paper\n");
-          return -1;
+          o->algorithm = MG_GA_MICROGA;
         } else {
           fprintf(stderr, "microga: --algorithm expects paper or microga, not '%s'\n", v);
           return -1;
@@ -218,7 +220,9 @@ static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitne
   for (int i = 0; i < n; i++) {
     const mgEvaluation *ev = mgCache_find(re->cache, &chroms[i]);
     if (!ev) return mgError_set(err, MG_EXIT_RUNTIME, "fitness cache lost an entry");
-    fitness[i] = ev->fitness;
+    /* the improved algorithm selects by the way round the walls; what the
+     summary reports stays the plain fitness of the cached evaluation */
+    fitness[i] = re->field ? mgDistfield_fitness(re->field, ev, re->penalty_m) : ev->fitness;
   }
   return 0;
 }
@@ -341,6 +345,13 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
     mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
     goto done;
   }
+  if (def.algorithm == MG_GA_MICROGA) {
+    /* built once here, before any evaluation forks */
+    mgDistfieldDef fdef = mgDistfield_defaultDef();
+    fdef.inflate_m = world->robot.bounding_radius_m;
+    re.penalty_m = fit.penalty_m;
+    if (mgDistfield_build(world, goal, &fdef, &re.field, err) != 0) goto done;
+  }
   if (mgGa_validate(&def, err) != 0 || mgCache_create(mgCodec_bits(&def.codec), &re.cache, err) != 0 ||
       mgPool_create(world, &fit, &pdef, &re.pool, err) != 0 ||
       mgGa_create(&def, evaluate, &re, &ga, err) != 0)
@@ -383,7 +394,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   mgRunSummary s = {0};
   s.world = opt->world;
   s.seed = seed;
-  s.algorithm = "paper";
+  s.algorithm = def.algorithm == MG_GA_MICROGA ? "microga" : "paper";
   s.restart = def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
   s.stop_at_goal = def.stop_at_goal;
   s.jobs = mgPool_jobs(re.pool);
@@ -413,6 +424,7 @@ done:
   mgGa_free(ga);
   mgPool_free(re.pool);
   mgCache_free(re.cache);
+  mgDistfield_free(re.field);
   mgConvergence_free(&prog.conv);
   free(re.plans);
   free(re.evs);

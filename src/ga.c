@@ -17,6 +17,8 @@
  * evaluator computes fitness. */
 #include "microga/ga.h"
 
+#include "ga_improved.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -29,6 +31,7 @@
 #define MG_GA_SERIAL_HIGH 23
 
 struct mgGa {
+  mgGaImp *imp;                     /* MG_GA_MICROGA: every call forwards here */
   mgGaDef def;
   mgGaEvaluateFn evaluate;
   void *user;
@@ -79,10 +82,7 @@ int mgGa_totalGenerations(const mgGaDef *def) {
 }
 
 int mgGa_validate(const mgGaDef *def, mgError *err) {
-  if (def->algorithm == MG_GA_MICROGA)
-    return mgError_set(err, MG_EXIT_USAGE,
-                       "--algorithm microga is not built yet; use --algorithm paper");
-  if (def->algorithm != MG_GA_PAPER)
+  if (def->algorithm != MG_GA_PAPER && def->algorithm != MG_GA_MICROGA)
     return mgError_set(err, MG_EXIT_USAGE, "unknown algorithm %d", (int)def->algorithm);
   if (def->population != MG_GA_POPULATION)
     return mgError_set(err, MG_EXIT_USAGE, "the micro-GA population must be %d",
@@ -209,6 +209,10 @@ int mgGa_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa **
   mgGa *ga = calloc(1, sizeof *ga);
   if (!ga) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   ga->def = *def;
+  if (def->algorithm == MG_GA_MICROGA && mgGaImp_create(def, evaluate, user, &ga->imp, err) != 0) {
+    free(ga);
+    return -1;
+  }
   ga->evaluate = evaluate;
   ga->user = user;
   ga->nbits = mgCodec_bits(&def->codec);
@@ -222,7 +226,10 @@ int mgGa_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa **
   return 0;
 }
 
-void mgGa_free(mgGa *ga) { free(ga); }
+void mgGa_free(mgGa *ga) {
+  if (ga) mgGaImp_free(ga->imp);
+  free(ga);
+}
 
 /* evaluates n chromosomes, sanitises the answers and tracks the best */
 static int evaluateBatch(mgGa *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
@@ -244,15 +251,20 @@ static int evaluateBatch(mgGa *ga, const mgChromosome *c, int n, double *fit, mg
 }
 
 double mgGa_diversity(const mgGa *ga) {
+  if (ga->imp) return mgGaImp_diversity(ga->imp);
   long differ = 0;
   for (int i = 1; i < MG_GA_POPULATION; i++)
     for (int b = 0; b < ga->nbits; b++) differ += ga->pop[i].bit[b] != ga->pop[0].bit[b];
   return (double)differ / ((double)(MG_GA_POPULATION - 1) * ga->nbits);
 }
 
-int mgGa_done(const mgGa *ga) { return ga->broken || ga->reached || ga->generation >= ga->total; }
+int mgGa_done(const mgGa *ga) {
+  if (ga->imp) return mgGaImp_done(ga->imp);
+  return ga->broken || ga->reached || ga->generation >= ga->total;
+}
 
 int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
+  if (ga->imp) return mgGaImp_step(ga->imp, report, err);
   if (mgGa_done(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
   const int nblocks = ga->def.codec.moves;
 
@@ -354,15 +366,25 @@ int mgGa_run(mgGa *ga, void (*progress)(void *user, const mgGaReport *r), void *
 }
 
 void mgGa_best(const mgGa *ga, mgChromosome *best, double *fitness) {
+  if (ga->imp) {
+    mgGaImp_best(ga->imp, best, fitness);
+    return;
+  }
   if (best) *best = ga->best;
   if (fitness) *fitness = ga->best_fit;
 }
 
-long mgGa_evaluations(const mgGa *ga) { return ga->evaluations; }
+long mgGa_evaluations(const mgGa *ga) {
+  return ga->imp ? mgGaImp_evaluations(ga->imp) : ga->evaluations;
+}
 
-int mgGa_generation(const mgGa *ga) { return ga->generation; }
+int mgGa_generation(const mgGa *ga) { return ga->imp ? mgGaImp_generation(ga->imp) : ga->generation; }
 
 void mgGa_population(const mgGa *ga, mgChromosome *pop, double *fitness, int *known) {
+  if (ga->imp) {
+    mgGaImp_population(ga->imp, pop, fitness, known);
+    return;
+  }
   for (int i = 0; i < MG_GA_POPULATION; i++) {
     if (pop) pop[i] = ga->pop[i];
     if (fitness) fitness[i] = ga->fit[i];

@@ -51,6 +51,9 @@ struct mgGaImp {
   int nbits, total;
   double rate;                 /* per-bit mutation probability */
   double sigma;                /* refinement step (fraction of range) */
+  mgChromosome anchor;         /* the plan the refinement works on */
+  double anchor_fit;
+  int anchor_known;            /* 0 right after a restart: the best fresh member becomes it */
   mgChromosome pop[MG_GA_POPULATION];
   double fit[MG_GA_POPULATION];
   int known[MG_GA_POPULATION];
@@ -158,6 +161,7 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
   ga->total = mgGa_totalGenerations(def);
   ga->sigma = IMP_SIGMA0;
   ga->best_fit = DBL_MAX;
+  ga->anchor_known = 0;
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
   *out = ga;
@@ -219,7 +223,14 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   for (int k = 0; k < nfresh; k++) {
     ga->fit[fresh_idx[k]] = fresh_fit[k];
     ga->known[fresh_idx[k]] = 1;
+    /* at the start and after a restart the refinement starts over from
+     * the best fresh plan, not from the plan that stalled */
+    if (!ga->anchor_known && (k == 0 || fresh_fit[k] < ga->anchor_fit)) {
+      ga->anchor = fresh[k];
+      ga->anchor_fit = fresh_fit[k];
+    }
   }
+  if (nfresh > 0) ga->anchor_known = 1;
 
   int order[IMP_POOL];
   mgGa_rank(ga->fit, MG_GA_POPULATION, order);
@@ -236,15 +247,21 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
       if (mgRng_double(&ga->rng) < ga->rate) child->bit[b] ^= 1u;
   }
   for (int k = 0; k < IMP_REFINE; k++, c++)
-    mgGaImp_refine(&ga->def.codec, &ga->pool[0], ga->sigma, &ga->rng, &ga->pool[c]);
+    mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
   if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
                     &ga->pool_fit[MG_GA_POPULATION], &gain, err) != 0)
     return -1;
 
-  /* the step size follows the refinements' success against their parent */
+  /* (1+4) evolution strategy on the anchor: the best refinement replaces
+   * it when better; the step size follows that success */
   int refined = 0;
   for (int k = IMP_POOL - IMP_REFINE; k < IMP_POOL; k++)
-    if (ga->pool_fit[k] < ga->pool_fit[0]) refined = 1;
+    if (ga->pool_fit[k] < ga->anchor_fit) {
+      if (ga->pool_fit[k] < ga->anchor_fit - IMP_GAIN_M) refined = 2;
+      else if (!refined) refined = 1;
+      ga->anchor = ga->pool[k];
+      ga->anchor_fit = ga->pool_fit[k];
+    }
   ga->sigma *= refined ? IMP_SIGMA_UP : IMP_SIGMA_DOWN;
   if (ga->sigma < IMP_SIGMA_MIN) ga->sigma = IMP_SIGMA_MIN;
   if (ga->sigma > IMP_SIGMA_MAX) ga->sigma = IMP_SIGMA_MAX;
@@ -279,7 +296,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
 
   ga->generation++;
   ga->since_restart++;
-  ga->stall = gain ? 0 : ga->stall + 1;
+  ga->stall = (gain || refined == 2) ? 0 : ga->stall + 1;
   if (ga->def.stop_at_goal && ga->best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
   int restart = ga->stall >= IMP_STALL ||
                 (ga->def.restart == MG_GA_RESTART_DIVERSITY && r.diversity < ga->def.diversity_min);
@@ -289,6 +306,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     ga->since_restart = 0;
     ga->stall = 0;
     ga->sigma = IMP_SIGMA0;
+    ga->anchor_known = 0;
     if (!mgGaImp_done(ga)) {
       /* a true restart: only the best survives */
       ga->pop[0] = ga->best;

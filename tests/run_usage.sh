@@ -34,7 +34,6 @@ expect 2 "${w[@]}" --goal 1
 expect 2 "${w[@]}" --goal a,b
 expect 2 "${w[@]}" --tolerance 0
 expect 2 "${w[@]}" --tolerance nan
-expect 2 "${w[@]}" --algorithm microga
 expect 2 "${w[@]}" --algorithm best
 expect 2 "${w[@]}" --restart sometimes
 expect 2 "${w[@]}" --export nonsense
@@ -44,7 +43,6 @@ expect 2 eval --world maze2.world --format xml
 expect 2 eval --world maze2.world --jobs 0
 expect 3 --world "$tmp/no-such.world" --seed 1
 expect 3 eval --world "$tmp/no-such.world"
-grep -q "not built yet" <("$bin" "${w[@]}" --algorithm microga 2>&1)
 [ ! -e "$tmp/run" ] || { echo "FAIL: a usage error left a run directory"; fail=1; }
 # the largest seed is accepted
 "$bin" "${w[@]}" --seed 18446744073709551615 --generations 1 --quiet > /dev/null || fail=1

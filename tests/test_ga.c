@@ -271,11 +271,11 @@ static void testOptions(void) {
   memset(&s, 0, sizeof s);
   s.codec = mgCodec_default();
   mgGa *ga;
-  /* an unbuilt algorithm is a usage error */
+  /* an unknown algorithm is a usage error (MG_GA_MICROGA is tested in test_ga_improved) */
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = MG_GA_MICROGA;
+  def.algorithm = (mgGaAlgorithm)(MG_GA_MICROGA + 1);
   ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == -1 && err.status == MG_EXIT_USAGE);
-  ENSURE(strstr(err.msg, "microga") != NULL);
+  ENSURE(strstr(err.msg, "algorithm") != NULL);
 
   /* a short last cycle: 25 generations with cycles of 10 */
   def = mgGa_defaultDef();

@@ -31,7 +31,9 @@
 
 typedef enum mgGaAlgorithm {
   MG_GA_PAPER = 0, /* the paper's algorithm exactly as DESIGN.md section 5 */
-  MG_GA_MICROGA    /* an improved micro-GA: not built yet (mgGa_create rejects it) */
+  MG_GA_MICROGA    /* the improved micro-GA of the same shape (src/ga_improved.c); its
+                      evaluator should score the geodesic distance (distfield.h).
+                      10 children a generation, 4 fresh members after a restart */
 } mgGaAlgorithm;
 
 typedef enum mgGaRestart {
