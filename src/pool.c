@@ -1,32 +1,42 @@
 /* Forked evaluation pool (see include/microga/pool.h).
  *
- * Parent                                   child (one per simulation)
- *   pipe(p); fork() ────────────────────>    close(p[0])
- *   close(p[1])                              mgSim_run (no per-step records)
- *   poll(p[0]) until EOF or deadline         write <scratch>/sim-<n>.log
- *   waitpid(pid)  (SIGKILL at deadline)      _exit(0 | 1 sim error | 3 NaN pose)
- *   mgStatelog_readResult, unlink the log
+ * Each batch forks up to `jobs` workers, feeds them one plan at a time over
+ * a socket pair and ends them when the batch is done:
  *
- * The pipe is only an exit notification: when the child ends in any way its
- * write end closes and poll() wakes the parent, so the parent sleeps in
- * poll() with a timeout set by the nearest deadline and needs no signal
- * handler. Simulations are numbered 1, 2, ... in launch order, which is
- * input order, over the pool's whole life.
+ * Parent                                   worker (one per job, per batch)
+ *   socketpair(s); fork() ─────────────>     loop: read Request + commands
+ *   send Request {sim, fault, n} + cmds        mgSim_run (no per-step records)
+ *   poll(s) until a reply byte, EOF            write <scratch>/sim-<n>.log
+ *     or the simulation's deadline             send 1 reply byte
+ *   mgStatelog_readResult, unlink the log    EOF on s: _exit(0)
+ *   next plan to the same worker, ...
+ *   end of batch: close(s), waitpid          (a fault or crash: it dies)
+ *
+ * A worker forked once per batch instead of a child per simulation keeps
+ * its faulted-in heap and ODE's resolved symbols for the next plans of the
+ * batch (fork, exit and the page faults of a fresh process cost as much as
+ * 40% of a simulation on this virtual machine; see bench/). The
+ * simulation itself is the same call in a fresh ODE world, so results are
+ * bit-identical either way. A worker that dies, hangs past a simulation's
+ * deadline (then it is killed with SIGKILL) or leaves a broken log costs
+ * that simulation only: it is reaped and a new worker takes the next plan.
+ * No worker outlives its batch. Simulations are numbered 1, 2, ... in
+ * launch order, which is input order, over the pool's whole life.
  *
  * Test-only fault injection: mgPoolDef.faults (the CLI passes the
  * environment variable MICROGA_TEST_FAULT) is a comma-separated list of
- * KIND:N, making the child of simulation N misbehave:
+ * KIND:N, making the worker running simulation N misbehave:
  *   crash     die of SIGSEGV            abort     die of SIGABRT (abort())
  *   kill      die of SIGKILL            hang      sleep forever (time limit)
  *   exit      _exit(1) with no log      garbage   write a log that is not a log
  *   truncate  write the log, cut it in half
  *   nan       report a NaN final pose
  * and limit:S sets the time limit of the faulted simulations to S seconds
- * (so a hang test is quick; healthy children keep the normal limit). When faults is NULL none of this costs anything.
+ * (so a hang test is quick; healthy simulations keep the normal limit). When faults is NULL none of this costs anything.
  *
  * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs;
  * the loop checks for them at least every 50 ms, kills and reaps every
- * child, removes their logs and returns "interrupted by signal N", so the
+ * worker, removes their logs and returns "interrupted by signal N", so the
  * caller can remove the scratch directory and exit. A signal that arrives
  * between batches acts as usual (the scratch directory is then empty),
  * unless the caller keeps the signals blocked for its whole run, as the
@@ -40,6 +50,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -47,8 +58,7 @@
 #include <unistd.h>
 
 #define MG_POOL_FAULTS_MAX 64
-#define MG_CHILD_EXIT_SIM 1 /* mgSim_run or the log write failed */
-#define MG_CHILD_EXIT_NAN 3 /* the simulation produced a non-finite pose */
+#define MG_CHILD_EXIT_SIM 1 /* a worker's exit status for a broken request or socket */
 /* time limit: a fixed allowance plus generous per-command and per-motion
  * terms (a real simulation of a 6-move plan takes well under a second) */
 #define MG_LIMIT_BASE_S 10.0
@@ -64,14 +74,16 @@ typedef struct FaultAt {
   long sim; /* 1-based simulation number */
 } FaultAt;
 
-typedef struct Child {
-  pid_t pid;
-  int fd;          /* read end of the exit-notification pipe */
-  int index;       /* input index */
-  long sim;        /* simulation number */
+/* one forked worker of a batch (the parent's view) */
+typedef struct Worker {
+  pid_t pid;       /* 0: not running */
+  int fd;          /* the parent's end of the worker's socket */
+  int busy;        /* a simulation is under way */
+  int index;       /* its input index */
+  long sim;        /* its simulation number */
   double deadline; /* monotonic seconds */
-  char log[4200];
-} Child;
+  char log[4200];  /* its log path */
+} Worker;
 
 struct mgPool {
   const mgWorld *world;
@@ -81,7 +93,7 @@ struct mgPool {
   mgPoolStats stats;
   int nfaults;
   FaultAt faults[MG_POOL_FAULTS_MAX];
-  double fault_limit_s; /* > 0: limit:S from the fault spec (faulted children only) */
+  double fault_limit_s; /* > 0: limit:S from the fault spec (faulted simulations only) */
 };
 
 static double nowSeconds(void) {
@@ -236,7 +248,19 @@ static int interrupted(mgError *err) {
   return 0;
 }
 
-/* ------------------------------------------------------------ the child */
+/* ------------------------------------------------------------ the worker */
+
+/* what the parent sends a worker for one simulation; cmd[0..n-1] follow */
+typedef struct Request {
+  long sim;  /* simulation number (names the log) */
+  int fault; /* Fault for this simulation (test-only) */
+  int n;     /* commands that follow */
+} Request;
+
+/* a worker's one-byte reply: the log is written (or why not) */
+#define MG_REPLY_OK 'o'
+#define MG_REPLY_SIM 's' /* mgSim_run or the log write failed */
+#define MG_REPLY_NAN 'n' /* the simulation produced a non-finite pose */
 
 static void planText(const mgPlan *plan, char *buf, size_t size) {
   size_t at = 0;
@@ -253,8 +277,14 @@ static void dieOf(int sig) {
   _exit(MG_CHILD_EXIT_SIM);
 }
 
-/* runs in the forked child; never returns */
-static void childMain(const mgPool *pool, const mgPlan *plan, const char *log_path, Fault fault) {
+static void logPath(const mgPool *pool, long sim, char *buf, size_t size) {
+  snprintf(buf, size, "%s/sim-%ld.log", pool->scratch, sim);
+}
+
+/* one simulation in the worker: writes its log, returns the reply byte
+ * (or does not return, for the faults that kill the worker) */
+static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *log_path,
+                           Fault fault) {
   switch (fault) {
     case F_CRASH: dieOf(SIGSEGV); break;
     case F_ABORT: dieOf(SIGABRT); break;
@@ -267,7 +297,7 @@ static void childMain(const mgPool *pool, const mgPlan *plan, const char *log_pa
         fputs("this is not a state log\n", fp);
         fclose(fp);
       }
-      _exit(0);
+      return MG_REPLY_OK;
     }
     default: break;
   }
@@ -276,13 +306,13 @@ static void childMain(const mgPool *pool, const mgPlan *plan, const char *log_pa
   memset(&res, 0, sizeof res);
   if (mgSim_run(pool->world, plan, &pool->def.sim, NULL, &res, &err) != 0) {
     fprintf(stderr, "microga: simulation failed: %s\n", err.msg);
-    _exit(MG_CHILD_EXIT_SIM);
+    return MG_REPLY_SIM;
   }
   if (fault == F_NAN) res.final_pos[0] = NAN;
-  if (!mgFitness_resultFinite(&res)) _exit(MG_CHILD_EXIT_NAN);
+  if (!mgFitness_resultFinite(&res)) return MG_REPLY_NAN;
   FILE *fp = fopen(log_path, "w");
-  if (!fp) _exit(MG_CHILD_EXIT_SIM);
-  static mgLogHeader h; /* large (12 kB); static is safe in a single-threaded child */
+  if (!fp) return MG_REPLY_SIM;
+  static mgLogHeader h; /* large (12 kB); static is safe in a single-threaded worker */
   memset(&h, 0, sizeof h);
   h.version = MG_STATELOG_VERSION;
   snprintf(h.world, sizeof h.world, "%s", pool->world->path);
@@ -291,38 +321,73 @@ static void childMain(const mgPool *pool, const mgPlan *plan, const char *log_pa
   h.record_period = pool->def.sim.record_period;
   mgStatelogWriter w;
   memset(&w, 0, sizeof w);
-  if (mgStatelog_begin(&w, fp, &h, &err) != 0 || mgStatelog_end(&w, &res, &err) != 0 ||
-      fclose(fp) != 0)
-    _exit(MG_CHILD_EXIT_SIM);
+  int bad = mgStatelog_begin(&w, fp, &h, &err) != 0 || mgStatelog_end(&w, &res, &err) != 0;
+  if (fclose(fp) != 0 || bad) return MG_REPLY_SIM;
   if (fault == F_TRUNCATE) {
     struct stat st;
-    if (stat(log_path, &st) == 0 && truncate(log_path, st.st_size / 2) != 0)
-      _exit(MG_CHILD_EXIT_SIM);
+    if (stat(log_path, &st) == 0 && truncate(log_path, st.st_size / 2) != 0) return MG_REPLY_SIM;
   }
-  _exit(0);
+  return MG_REPLY_OK;
+}
+
+/* reads exactly size bytes; 0, or -1 at end of input or on an error */
+static int readFull(int fd, void *buf, size_t size) {
+  char *p = buf;
+  while (size > 0) {
+    ssize_t got = read(fd, p, size);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return -1;
+    p += got;
+    size -= (size_t)got;
+  }
+  return 0;
+}
+
+/* writes all of buf without SIGPIPE (a dead peer is an error, not a signal) */
+static int sendFull(int fd, const void *buf, size_t size) {
+  const char *p = buf;
+  while (size > 0) {
+    ssize_t put = send(fd, p, size, MSG_NOSIGNAL);
+    if (put < 0 && errno == EINTR) continue;
+    if (put <= 0) return -1;
+    p += put;
+    size -= (size_t)put;
+  }
+  return 0;
+}
+
+/* runs in the forked worker: simulates requests until the parent closes
+ * the socket; never returns */
+static void workerMain(const mgPool *pool, int fd) {
+  static mgPlan plan; /* 8 kB */
+  for (;;) {
+    Request rq;
+    if (readFull(fd, &rq, sizeof rq) != 0) _exit(0); /* the batch is over */
+    if (rq.n < 0 || rq.n > MG_PLAN_MAX ||
+        readFull(fd, plan.cmd, sizeof plan.cmd[0] * (size_t)rq.n) != 0)
+      _exit(MG_CHILD_EXIT_SIM);
+    plan.n = rq.n;
+    char log_path[4200];
+    logPath(pool, rq.sim, log_path, sizeof log_path);
+    char reply = workerSimulate(pool, &plan, log_path, (Fault)rq.fault);
+    if (sendFull(fd, &reply, 1) != 0) _exit(MG_CHILD_EXIT_SIM);
+  }
 }
 
 /* ----------------------------------------------------------- the parent */
 
-/* classifies a reaped child and fills its evaluation */
-static void finish(mgPool *pool, Child *c, int status, int timed_out, mgEvaluation *out) {
-  mgEvalFailure kind = MG_EVAL_OK;
+/* scores the log of a finished simulation (kind MG_EVAL_OK) or records the
+ * failure, and removes the log */
+static void finish(mgPool *pool, const char *log, mgEvalFailure kind, mgEvaluation *out) {
   mgSimResult res;
-  if (timed_out) {
-    kind = MG_EVAL_TIMEOUT;
-  } else if (WIFSIGNALED(status)) {
-    kind = MG_EVAL_CRASH;
-  } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    kind = WIFEXITED(status) && WEXITSTATUS(status) == MG_CHILD_EXIT_NAN ? MG_EVAL_NAN
-                                                                         : MG_EVAL_EXIT;
-  } else {
+  if (kind == MG_EVAL_OK) {
     mgError err = {0};
-    if (mgStatelog_readResult(c->log, &res, &err) != 0)
+    if (mgStatelog_readResult(log, &res, &err) != 0)
       kind = MG_EVAL_LOG;
     else if (!mgFitness_resultFinite(&res))
       kind = MG_EVAL_NAN;
   }
-  unlink(c->log);
+  unlink(log);
   if (kind == MG_EVAL_OK) {
     mgFitness_score(pool->fit, &res, out);
   } else {
@@ -332,54 +397,79 @@ static void finish(mgPool *pool, Child *c, int status, int timed_out, mgEvaluati
   }
 }
 
-static int launch(mgPool *pool, const mgPlan *plan, int index, Child *c, mgError *err) {
-  int p[2];
-  if (pipe(p) != 0) return mgError_set(err, MG_EXIT_RUNTIME, "pipe: %s", strerror(errno));
-  long sim = pool->stats.simulations + 1;
-  snprintf(c->log, sizeof c->log, "%s/sim-%ld.log", pool->scratch, sim);
-  Fault fault = pool->nfaults ? faultFor(pool, sim) : F_NONE;
+/* why a worker that died during a simulation gave no reply */
+static mgEvalFailure deathKind(int status) {
+  if (WIFSIGNALED(status)) return MG_EVAL_CRASH;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return MG_EVAL_EXIT;
+  return MG_EVAL_LOG; /* exited cleanly without a result */
+}
+
+static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
+  int sv[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
+    return mgError_set(err, MG_EXIT_RUNTIME, "socketpair: %s", strerror(errno));
   fflush(NULL); /* nothing buffered may be written twice */
   pid_t pid = fork();
   if (pid < 0) {
     int e = errno;
-    close(p[0]);
-    close(p[1]);
+    close(sv[0]);
+    close(sv[1]);
     return mgError_set(err, MG_EXIT_RUNTIME, "fork: %s", strerror(e));
   }
   if (pid == 0) {
     sigset_t stop;
-    stopSignals(&stop); /* a child dies of ^C like any program */
+    stopSignals(&stop); /* a worker dies of ^C like any program */
     sigprocmask(SIG_UNBLOCK, &stop, NULL);
-    close(p[0]);
-    childMain(pool, plan, c->log, fault);
+    close(sv[0]);
+    /* the other workers' sockets: holding them would keep those workers
+     * from seeing the end of their batch */
+    for (int i = 0; i < pool->def.jobs; i++)
+      if (i != slot && workers[i].pid > 0) close(workers[i].fd);
+    workerMain(pool, sv[1]);
   }
-  close(p[1]);
-  pool->stats.simulations = sim;
-  /* a fault's own limit applies to faulted children only, so a slow
-   * (sanitizer, loaded machine) healthy child is never mistaken for a hang */
-  double limit = fault != F_NONE && pool->fault_limit_s > 0 ? pool->fault_limit_s
-                 : pool->def.time_limit_s > 0             ? pool->def.time_limit_s
-                                                          : mgPool_timeLimit(plan);
-  c->pid = pid;
-  c->fd = p[0];
-  c->index = index;
-  c->sim = sim;
-  c->deadline = nowSeconds() + limit;
+  close(sv[1]);
+  workers[slot].pid = pid;
+  workers[slot].fd = sv[0];
+  workers[slot].busy = 0;
   return 0;
 }
 
-static void reap(Child *c, int *status) {
-  while (waitpid(c->pid, status, 0) < 0 && errno == EINTR) {
+/* hands plan (input index) to an idle worker */
+static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
+  long sim = pool->stats.simulations + 1;
+  Fault fault = pool->nfaults ? faultFor(pool, sim) : F_NONE;
+  Request rq = {sim, (int)fault, plan->n};
+  if (sendFull(w->fd, &rq, sizeof rq) != 0 ||
+      sendFull(w->fd, plan->cmd, sizeof plan->cmd[0] * (size_t)plan->n) != 0)
+    return -1;
+  pool->stats.simulations = sim;
+  /* a fault's own limit applies to faulted simulations only, so a slow
+   * (sanitizer, loaded machine) healthy one is never mistaken for a hang */
+  double limit = fault != F_NONE && pool->fault_limit_s > 0 ? pool->fault_limit_s
+                 : pool->def.time_limit_s > 0             ? pool->def.time_limit_s
+                                                          : mgPool_timeLimit(plan);
+  w->busy = 1;
+  w->index = index;
+  w->sim = sim;
+  w->deadline = nowSeconds() + limit;
+  logPath(pool, sim, w->log, sizeof w->log);
+  return 0;
+}
+
+static void reap(Worker *w, int kill_it, int *status) {
+  if (kill_it) kill(w->pid, SIGKILL);
+  close(w->fd);
+  while (waitpid(w->pid, status, 0) < 0 && errno == EINTR) {
   }
-  close(c->fd);
-  c->pid = 0;
+  w->pid = 0;
+  w->busy = 0;
 }
 
 static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
                            mgError *err);
 
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err) {
-  /* SIGINT / SIGTERM / SIGHUP stay pending while children run, so the
+  /* SIGINT / SIGTERM / SIGHUP stay pending while workers run, so the
    * batch can kill and reap them and remove their logs; the signal is then
    * consumed and reported as an error and the caller cleans up the rest */
   sigset_t stop, old;
@@ -392,68 +482,100 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
 
 static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
                            mgError *err) {
-  Child running[MG_POOL_JOBS_MAX];
+  Worker workers[MG_POOL_JOBS_MAX];
   struct pollfd fds[MG_POOL_JOBS_MAX];
-  int nrun = 0, next = 0, rc = 0;
-  while (next < n || nrun > 0) {
-    if (rc == 0 && interrupted(err)) rc = -1;
-    while (rc == 0 && next < n && nrun < pool->def.jobs) {
-      if (launch(pool, &plans[next], next, &running[nrun], err) != 0) {
+  int slot_of[MG_POOL_JOBS_MAX];
+  int nworkers = pool->def.jobs < n ? pool->def.jobs : n;
+  int next = 0, busy = 0, rc = 0;
+  memset(workers, 0, sizeof workers[0] * (size_t)(nworkers > 0 ? nworkers : 1));
+  while (rc == 0 && (next < n || busy > 0)) {
+    if (interrupted(err)) {
+      rc = -1;
+      break;
+    }
+    for (int i = 0; i < nworkers && next < n && rc == 0; i++) {
+      Worker *w = &workers[i];
+      if (w->busy) continue;
+      if (w->pid == 0 && spawn(pool, workers, i, err) != 0) {
         rc = -1;
         break;
       }
-      next++;
-      nrun++;
-    }
-    if (rc != 0) {
-      /* the pool cannot go on: stop every child, leave nothing behind */
-      for (int i = 0; i < nrun; i++) {
+      if (dispatch(pool, w, &plans[next], next) != 0) {
+        /* the idle worker is gone (killed from outside): replace it once */
         int status;
-        kill(running[i].pid, SIGKILL);
-        reap(&running[i], &status);
-        unlink(running[i].log);
+        reap(w, 1, &status);
+        if (spawn(pool, workers, i, err) != 0) {
+          rc = -1;
+          break;
+        }
+        if (dispatch(pool, w, &plans[next], next) != 0) {
+          rc = mgError_set(err, MG_EXIT_RUNTIME, "a new worker did not take its request");
+          break;
+        }
       }
-      return -1;
+      next++;
+      busy++;
     }
-    double now = nowSeconds(), soonest = running[0].deadline;
-    for (int i = 0; i < nrun; i++) {
-      fds[i].fd = running[i].fd;
-      fds[i].events = POLLIN;
-      fds[i].revents = 0;
-      if (running[i].deadline < soonest) soonest = running[i].deadline;
+    if (rc != 0) break;
+    int nfds = 0;
+    double now = nowSeconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
+    for (int i = 0; i < nworkers; i++) {
+      if (!workers[i].busy) continue;
+      fds[nfds].fd = workers[i].fd;
+      fds[nfds].events = POLLIN;
+      fds[nfds].revents = 0;
+      slot_of[nfds++] = i;
+      if (workers[i].deadline < soonest) soonest = workers[i].deadline;
     }
     double wait_ms = (soonest - now) * 1000.0;
     /* wake at least every MG_POLL_MAX_MS to notice a pending stop signal */
-    int timeout_ms = wait_ms <= 0               ? 0
-                     : wait_ms > MG_POLL_MAX_MS ? MG_POLL_MAX_MS
-                                                : (int)ceil(wait_ms);
-    int ready = poll(fds, (nfds_t)nrun, timeout_ms);
+    int timeout_ms = wait_ms <= 0 ? 0 : (int)ceil(wait_ms);
+    int ready = poll(fds, (nfds_t)nfds, timeout_ms);
     if (ready < 0 && errno != EINTR) {
       rc = mgError_set(err, MG_EXIT_RUNTIME, "poll: %s", strerror(errno));
-      next = n; /* launch nothing more; fall into the clean-up above */
-      continue;
+      break;
     }
     now = nowSeconds();
-    for (int i = nrun - 1; i >= 0; i--) {
-      Child *c = &running[i];
-      int status = 0, timed_out = 0;
-      if (ready > 0 && (fds[i].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char byte;
-        if (read(c->fd, &byte, 1) > 0) continue; /* the child never writes; ignore */
-        reap(c, &status);
-      } else if (now >= c->deadline) {
-        kill(c->pid, SIGKILL);
-        reap(c, &status);
-        timed_out = 1;
-      } else {
-        continue;
+    for (int k = 0; k < nfds; k++) {
+      Worker *w = &workers[slot_of[k]];
+      int status = 0;
+      if (ready > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
+        char reply;
+        ssize_t got;
+        do got = read(w->fd, &reply, 1);
+        while (got < 0 && errno == EINTR);
+        if (got == 1) {
+          /* the worker stays for the next request */
+          w->busy = 0;
+          busy--;
+          finish(pool, w->log, reply == MG_REPLY_OK    ? MG_EVAL_OK
+                               : reply == MG_REPLY_NAN ? MG_EVAL_NAN
+                                                       : MG_EVAL_EXIT,
+                 &out[w->index]);
+          continue;
+        }
+        /* end of stream: the worker died during the simulation */
+        int index = w->index;
+        reap(w, 0, &status);
+        busy--;
+        finish(pool, w->log, deathKind(status), &out[index]);
+      } else if (now >= w->deadline) {
+        int index = w->index;
+        reap(w, 1, &status);
+        busy--;
+        finish(pool, w->log, MG_EVAL_TIMEOUT, &out[index]);
       }
-      finish(pool, c, status, timed_out, &out[c->index]);
-      /* keep the running set dense; the order inside it does not matter */
-      running[i] = running[nrun - 1];
-      fds[i] = fds[nrun - 1];
-      nrun--;
     }
+  }
+  /* end of the batch (or the pool cannot go on): closing a worker's socket
+   * ends it; on an error every worker is killed and nothing is left behind */
+  for (int i = 0; i < nworkers; i++) {
+    Worker *w = &workers[i];
+    if (w->pid <= 0) continue;
+    int status;
+    int was_busy = w->busy;
+    reap(w, rc != 0, &status);
+    if (was_busy) unlink(w->log);
   }
   return rc;
 }

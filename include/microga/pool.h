@@ -1,17 +1,19 @@
-/* Evaluation pool: runs simulations in forked children (DESIGN.md section 7).
+/* Evaluation pool: runs simulations in forked workers (DESIGN.md section 7).
  *
- * The parent forks one child per simulation, at most `jobs` at once. A child
- * inherits the immutable world, runs mgSim_run in optimiser mode, writes the
- * result as a state log (header + final record) into the pool's private
- * scratch directory and _exits; the parent reads the final record back with
- * mgStatelog_readResult and removes the file. Results are stored by input
- * index, so they never depend on jobs or on completion order.
+ * Each batch forks at most `jobs` workers and feeds them one plan at a time.
+ * A worker inherits the immutable world, runs mgSim_run in optimiser mode,
+ * writes the result as a state log (header + final record) into the pool's
+ * private scratch directory and says so; the parent reads the final record
+ * back with mgStatelog_readResult and removes the file. Workers end with
+ * their batch. Results are stored by input index, so they never depend on
+ * jobs or on completion order.
  *
- * A child that crashes, exits non-zero, runs past its time limit (then it
- * is killed with SIGKILL), reports a non-finite pose, or leaves a missing
- * or broken log is reaped; its candidate gets MG_FITNESS_FAILED and the
- * failure is counted by kind. Every child is waited for; no scratch file
- * outlives mgPool_free, on error paths too. */
+ * A worker that crashes, exits, runs past a simulation's time limit (then
+ * it is killed with SIGKILL), reports a non-finite pose, or leaves a missing
+ * or broken log costs that simulation only: it is reaped, its candidate gets
+ * MG_FITNESS_FAILED, the failure is counted by kind and a new worker takes
+ * the next plan. Every worker is waited for before mgPool_evaluate returns;
+ * no scratch file outlives mgPool_free, on error paths too. */
 #ifndef MICROGA_POOL_H
 #define MICROGA_POOL_H
 
@@ -24,7 +26,7 @@
 #define MG_POOL_JOBS_MAX 256
 
 typedef struct mgPoolDef {
-  int jobs;                   /* children at once, 1..MG_POOL_JOBS_MAX; 0 = online CPUs */
+  int jobs;                   /* workers at once, 1..MG_POOL_JOBS_MAX; 0 = online CPUs */
   mgSimDef sim;               /* simulation settings (stop_at_contact = 1: optimiser mode) */
   double time_limit_s;        /* wall-clock limit per simulation (s); 0 = mgPool_timeLimit */
   const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
@@ -35,11 +37,11 @@ typedef struct mgPoolDef {
 mgPoolDef mgPool_defaultDef(void);
 
 /* the default wall-clock limit for one simulation of plan (s): a generous
- * multiple of the plan's duration bound, so only a hung child reaches it */
+ * multiple of the plan's duration bound, so only a hung simulation reaches it */
 double mgPool_timeLimit(const mgPlan *plan);
 
 typedef struct mgPoolStats {
-  long simulations;                   /* children forked */
+  long simulations;                   /* simulations started */
   long failed[MG_EVAL_FAILURE_KINDS]; /* by kind; failed[MG_EVAL_OK] stays 0 */
   long failed_total;
 } mgPoolStats;
@@ -49,11 +51,11 @@ typedef struct mgPool mgPool;
 /* makes the scratch directory; world and fit must outlive the pool */
 int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef *def,
                   mgPool **out, mgError *err);
-/* kills and reaps any child still running, removes the scratch directory */
+/* removes the scratch directory (no worker outlives a batch) */
 void mgPool_free(mgPool *pool);
 /* simulates plans[0..n-1] and scores them into out[0..n-1] (input order).
  * Failed simulations are results, not errors; -1 only when the pool itself
- * cannot work (fork, pipe or scratch I/O failing), with every child reaped */
+ * cannot work (fork, socket or scratch I/O failing), with every worker reaped */
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err);
 const mgPoolStats *mgPool_stats(const mgPool *pool);
 int mgPool_jobs(const mgPool *pool);
