@@ -205,8 +205,8 @@ print(f"| peak RSS: optimiser runs (GNU time, largest) / mgbench parent / mgbenc
 print()
 print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): wall s until the best is within the tolerance; "
       "a seed that never reaches it counts as never.\n")
-print("| algorithm | world | seeds | reached | median wall s | median CPU s | target |")
-print("|---|---|---|---|---|---|---|")
+print("| algorithm | world | seeds | reached | median wall s | median CPU s | wall s of the reaching seeds | target |")
+print("|---|---|---|---|---|---|---|---|")
 for w in ("obstacle1", "obstacle2", "maze2"):
     wl = per_seed("goal", f"{w}.world", "wall_s")
     cl = per_seed("goal", f"{w}.world", "cpu_s")
@@ -218,11 +218,12 @@ for w in ("obstacle1", "obstacle2", "maze2"):
     cv = [x if r else inf for x, r in zip(cl, ok)]
     fmt = lambda v: "never" if v == inf else f"{v:.1f}"
     target = "<= 5 s" if w == "maze2" else ""
-    print(f"| paper | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {target} |")
+    hit = ", ".join(f"{x:.1f}" for x, r in zip(wl, ok) if r) or "-"
+    print(f"| paper | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {hit} | {target} |")
 state = get("meta", "algorithm_microga")
 for w in ("obstacle1", "obstacle2", "maze2"):
     if state == "not_built":
-        print(f"| microga | {w} | - | not built | - | - | |")
+        print(f"| microga | {w} | - | not built | - | - | - | |")
 print()
 print("Scaling (in process, CPU, random chromosomes; stop at first contact):\n")
 print("| world | moves | plans | collided | us per step | ms per evaluation, median | simulated s per evaluation |")
