@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# End-to-end regression of the improved micro-GA on maze2: a fixed seed must
+# reach the goal through the S-passage, with the recorded evaluations, and
+# the summary must report the plain straight-line distance (which replay of
+# the best chromosome confirms) and name the algorithm that ran. When the
+# algorithm changes on purpose, rerun
+#   microga --world maze2.world --algorithm microga --seed SEED --generations 450 --stop-at-goal
+# and record the new values here (and say why in the commit).
+set -euo pipefail
+bin=$1
+seed=11
+want_evaluations=375
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export TMPDIR=$tmp
+"$bin" --world maze2.world --algorithm microga --seed "$seed" --generations 450 --stop-at-goal \
+  --quiet --out "$tmp/run"
+"$bin" replay --world maze2.world --chromosome "$tmp/run/best.chromosome" --json >"$tmp/replay.json"
+python3 - "$tmp/run/summary.json" "$tmp/replay.json" "$want_evaluations" <<'PY'
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+r = json.load(open(sys.argv[2]))
+assert s["algorithm"] == "microga", s["algorithm"]
+assert s["reached_goal"] is True and s["collided"] is False, s
+assert s["best_distance_m"] <= s["goal_tolerance_m"], s["best_distance_m"]
+# the reported distance is the straight line from the final position, not the geodesic
+assert abs(r["distance_m"] - s["best_distance_m"]) <= 1e-9, (r["distance_m"], s["best_distance_m"])
+assert abs(math.hypot(r["final_x"] - 2.0, r["final_y"]) - s["best_distance_m"]) <= 1e-6
+assert r["final_x"] > 1.0, r  # through both inner walls' ends
+assert s["evaluations"] == int(sys.argv[3]), s["evaluations"]
+PY
+echo "alg maze2: ok"
