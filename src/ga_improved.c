@@ -10,12 +10,16 @@
  *   children 0..5  gene-boundary crossover of pairs (r0,r1) (r0,r2) (r0,r3)
  *                  (r0,r4) (r1,r2) (r1,r3): whole genes from the other parent,
  *                  then the paper's per-bit mutation (1/144)
- *   children 6..9  local refinement of r0: 1-3 genes crept by a normal step
- *                  of sigma x range; sigma grows x1.3 when a refinement
- *                  beats r0 and shrinks x0.85 when none does (a 1/5-rule ES)
+ *   children 6..9  local refinement of the anchor (the best initial plan,
+ *                  then its best refinement so far): 1-3 genes crept by a
+ *                  normal step of sigma x range; the best child replaces the
+ *                  anchor when better, sigma grows x1.3 when one is and
+ *                  shrinks x0.85 when none is (a (1+4) evolution strategy)
  *   rank the 15 ──> self-regulation ──> 5
- *   stall: no gain of the best for STALL generations ──> true restart:
- *          keep only the best, 4 random chromosomes, sigma reset
+ *   stall: no gain of the best or the anchor for IMP_STALL generations ──>
+ *          true restart: keep only the best, 4 random chromosomes, the
+ *          anchor becomes the best of those 4 (not the plan that stalled),
+ *          sigma reset
  *
  * The fitness comes from the caller's evaluator, which for this algorithm
  * scores the geodesic distance to the goal (distfield.h) instead of the
