@@ -129,17 +129,20 @@ PY
 echo "paper: $generations generations on maze2, seeds 1..$run_seeds, --jobs $jobs" >&2
 for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed"; done
 
-echo "goal: --stop-at-goal on obstacle1 obstacle2 maze2, seeds 1..$goal_seeds" >&2
-for seed in $(seq 1 "$goal_seeds"); do
-  for w in obstacle1 obstacle2 maze2; do optimise goal "$w" "$seed" --stop-at-goal; done
-done
+algorithms=(paper)
 if "$bin" --world maze2.world --algorithm microga --generations 1 --quiet --out "$work/probe" \
      > /dev/null 2>&1; then
-  echo "microga --algorithm microga is built: add its time-to-goal rows" >&2
+  algorithms+=(microga)
   meta algorithm_microga built bool
 else
   meta algorithm_microga not_built bool
 fi
+echo "goal: --stop-at-goal on obstacle1 obstacle2 maze2, seeds 1..$goal_seeds, ${algorithms[*]}" >&2
+for seed in $(seq 1 "$goal_seeds"); do
+  for w in obstacle1 obstacle2 maze2; do
+    for alg in "${algorithms[@]}"; do optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg"; done
+  done
+done
 meta load_end "\"$(loadavg)\"" loadavg
 
 python3 - "$csv" "$paper_wall_s" "$jobs" "$generations" > "$work/latest.md" <<'PY'
@@ -207,23 +210,24 @@ print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): 
       "a seed that never reaches it counts as never.\n")
 print("| algorithm | world | seeds | reached | median wall s | median CPU s | wall s of the reaching seeds | target |")
 print("|---|---|---|---|---|---|---|---|")
-for w in ("obstacle1", "obstacle2", "maze2"):
-    wl = per_seed("goal", f"{w}.world", "wall_s")
-    cl = per_seed("goal", f"{w}.world", "cpu_s")
-    ok = per_seed("goal", f"{w}.world", "reached")
-    if not wl:
-        continue
-    inf = float("inf")
-    wv = [x if r else inf for x, r in zip(wl, ok)]
-    cv = [x if r else inf for x, r in zip(cl, ok)]
-    fmt = lambda v: "never" if v == inf else f"{v:.1f}"
-    target = "<= 5 s" if w == "maze2" else ""
-    hit = ", ".join(f"{x:.1f}" for x, r in zip(wl, ok) if r) or "-"
-    print(f"| paper | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {hit} | {target} |")
 state = get("meta", "algorithm_microga")
-for w in ("obstacle1", "obstacle2", "maze2"):
-    if state == "not_built":
-        print(f"| microga | {w} | - | not built | - | - | - | |")
+for alg in ("paper", "microga"):
+    for w in ("obstacle1", "obstacle2", "maze2"):
+        if alg == "microga" and state == "not_built":
+            print(f"| microga | {w} | - | not built | - | - | - | |")
+            continue
+        wl = per_seed(f"goal_{alg}", f"{w}.world", "wall_s")
+        cl = per_seed(f"goal_{alg}", f"{w}.world", "cpu_s")
+        ok = per_seed(f"goal_{alg}", f"{w}.world", "reached")
+        if not wl:
+            continue
+        inf = float("inf")
+        wv = [x if r else inf for x, r in zip(wl, ok)]
+        cv = [x if r else inf for x, r in zip(cl, ok)]
+        fmt = lambda v: "never" if v == inf else f"{v:.1f}"
+        target = "<= 5 s (default algorithm)" if w == "maze2" else ""
+        hit = ", ".join(f"{x:.1f}" for x, r in zip(wl, ok) if r) or "-"
+        print(f"| {alg} | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {hit} | {target} |")
 print()
 print("Scaling (in process, CPU, random chromosomes; stop at first contact):\n")
 print("| world | moves | plans | collided | us per step | ms per evaluation, median | simulated s per evaluation |")
