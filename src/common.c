@@ -80,9 +80,10 @@ int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgE
   if (stat(path, &st) != 0)
     return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
   if (S_ISDIR(st.st_mode)) return mgError_set(err, MG_EXIT_INPUT, "%s: is a directory", path);
-  /* a FIFO or device would block or never end: inputs are regular files */
-  if (!S_ISREG(st.st_mode))
-    return mgError_set(err, MG_EXIT_INPUT, "%s: not a regular file", path);
+  /* a device never ends (/dev/zero) or blocks: inputs are files or pipes
+   * (a shell's <(...) is a pipe) */
+  if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
+    return mgError_set(err, MG_EXIT_INPUT, "%s: not a regular file or a pipe", path);
   if ((unsigned long long)st.st_size > max_bytes)
     return mgError_set(err, MG_EXIT_INPUT, "%s: file too large (%lld bytes, limit %zu)", path,
                        (long long)st.st_size, max_bytes);
