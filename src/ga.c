@@ -201,6 +201,26 @@ void mgGa_selfRegulate(const mgChromosome *ranked, int n, mgRng *rng, int chosen
   }
 }
 
+double mgGa_regulate(const mgChromosome *cand, const double *cand_fit, int n, mgRng *rng,
+                     mgChromosome pop[5], double fit[5]) {
+  mgChromosome ranked[MG_GA_POOL];
+  double ranked_fit[MG_GA_POOL];
+  int order[MG_GA_POOL], chosen[MG_GA_POPULATION];
+  mgGa_rank(cand_fit, n, order);
+  for (int i = 0; i < n; i++) {
+    ranked[i] = cand[order[i]];
+    ranked_fit[i] = cand_fit[order[i]];
+  }
+  mgGa_selfRegulate(ranked, n, rng, chosen);
+  double sum = 0.0;
+  for (int i = 0; i < MG_GA_POPULATION; i++) {
+    pop[i] = ranked[chosen[i]];
+    fit[i] = ranked_fit[chosen[i]];
+    sum += fit[i];
+  }
+  return sum / MG_GA_POPULATION;
+}
+
 int mgGa_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa **out,
                 mgError *err) {
   *out = NULL;
@@ -303,22 +323,8 @@ int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
     return -1;
 
   /* rank the 15 and self-regulate back to 5 */
-  mgChromosome ranked[MG_GA_POOL];
-  double ranked_fit[MG_GA_POOL];
-  mgGa_rank(ga->pool_fit, MG_GA_POOL, order);
-  for (int i = 0; i < MG_GA_POOL; i++) {
-    ranked[i] = ga->pool[order[i]];
-    ranked_fit[i] = ga->pool_fit[order[i]];
-  }
-  int chosen[MG_GA_POPULATION];
-  mgGa_selfRegulate(ranked, MG_GA_POOL, &ga->rng, chosen);
-  double sum = 0.0;
-  for (int i = 0; i < MG_GA_POPULATION; i++) {
-    ga->pop[i] = ranked[chosen[i]];
-    ga->fit[i] = ranked_fit[chosen[i]];
-    ga->known[i] = 1;
-    sum += ga->fit[i];
-  }
+  double mean = mgGa_regulate(ga->pool, ga->pool_fit, MG_GA_POOL, &ga->rng, ga->pop, ga->fit);
+  for (int i = 0; i < MG_GA_POPULATION; i++) ga->known[i] = 1;
 
   mgGaReport r;
   memset(&r, 0, sizeof r);
@@ -328,7 +334,7 @@ int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
   r.serial = serial;
   r.fragment = fragment;
   r.best = ga->best_fit;
-  r.mean = sum / MG_GA_POPULATION;
+  r.mean = mean;
   r.diversity = mgGa_diversity(ga);
 
   ga->generation++;

@@ -270,22 +270,8 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   if (ga->sigma < IMP_SIGMA_MIN) ga->sigma = IMP_SIGMA_MIN;
   if (ga->sigma > IMP_SIGMA_MAX) ga->sigma = IMP_SIGMA_MAX;
 
-  mgChromosome ranked[IMP_POOL];
-  double ranked_fit[IMP_POOL];
-  mgGa_rank(ga->pool_fit, IMP_POOL, order);
-  for (int i = 0; i < IMP_POOL; i++) {
-    ranked[i] = ga->pool[order[i]];
-    ranked_fit[i] = ga->pool_fit[order[i]];
-  }
-  int chosen[MG_GA_POPULATION];
-  mgGa_selfRegulate(ranked, IMP_POOL, &ga->rng, chosen);
-  double sum = 0.0;
-  for (int i = 0; i < MG_GA_POPULATION; i++) {
-    ga->pop[i] = ranked[chosen[i]];
-    ga->fit[i] = ranked_fit[chosen[i]];
-    ga->known[i] = 1;
-    sum += ga->fit[i];
-  }
+  double mean = mgGa_regulate(ga->pool, ga->pool_fit, IMP_POOL, &ga->rng, ga->pop, ga->fit);
+  for (int i = 0; i < MG_GA_POPULATION; i++) ga->known[i] = 1;
 
   mgGaReport r;
   memset(&r, 0, sizeof r);
@@ -295,7 +281,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   r.serial = 0;
   r.fragment = -1;
   r.best = ga->best_fit;
-  r.mean = sum / MG_GA_POPULATION;
+  r.mean = mean;
   r.diversity = mgGaImp_diversity(ga);
 
   ga->generation++;

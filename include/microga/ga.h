@@ -130,5 +130,9 @@ void mgGa_crossover(const mgChromosome *dominant, const mgChromosome *other, int
 void mgGa_selfRegulate(const mgChromosome *ranked, int n, mgRng *rng, int chosen[5]);
 /* stable ranking: order[] = indices sorted by fitness, ties by index */
 void mgGa_rank(const double *fitness, int n, int *order);
+/* ranks n (<= 15) candidates and self-regulates them into the 5 members pop[]
+ * with their fitnesses fit[]; returns the members' mean fitness */
+double mgGa_regulate(const mgChromosome *cand, const double *cand_fit, int n, mgRng *rng,
+                     mgChromosome pop[5], double fit[5]);
 
 #endif
