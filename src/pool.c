@@ -438,9 +438,21 @@ static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
 static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
   long sim = pool->stats.simulations + 1;
   Fault fault = pool->nfaults ? faultFor(pool, sim) : F_NONE;
-  Request rq = {sim, (int)fault, plan->n};
+  Request rq;
+  memset(&rq, 0, sizeof rq);
+  rq.sim = sim;
+  rq.fault = (int)fault;
+  rq.n = plan->n;
+  /* copy field by field into zeroed memory: struct padding in the caller's
+   * plan is indeterminate and must not go over the wire */
+  mgCommand cmd[MG_PLAN_MAX];
+  memset(cmd, 0, sizeof cmd[0] * (size_t)plan->n);
+  for (int i = 0; i < plan->n; i++) {
+    cmd[i].type = plan->cmd[i].type;
+    cmd[i].value = plan->cmd[i].value;
+  }
   if (sendFull(w->fd, &rq, sizeof rq) != 0 ||
-      sendFull(w->fd, plan->cmd, sizeof plan->cmd[0] * (size_t)plan->n) != 0)
+      sendFull(w->fd, cmd, sizeof cmd[0] * (size_t)plan->n) != 0)
     return -1;
   pool->stats.simulations = sim;
   /* a fault's own limit applies to faulted simulations only, so a slow
