@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "render_pixels.h"
 #include "microga/render.h"
 
 static const double kPi = 3.14159265358979323846;
@@ -106,15 +107,6 @@ static void buildLog(mgLog *log, mgLogRecord *recs, double (*contacts)[4]) {
   log->result.final_pos[1] = -0.8;
   log->result.final_rpy[2] = -kPi / 4;
   log->result.sim_seconds = 4.0;
-}
-
-/* the colour at world point (x, y, z) of img, through cam */
-static unsigned colourAt(const mgImage *img, const mgCamera *cam, double x, double y, double z) {
-  double p[3] = {x, y, z}, px[2];
-  ENSURE(mgCamera_project(cam, p, px) == 0);
-  int i = (int)floor(px[0]), j = (int)floor(px[1]);
-  ENSURE(i >= 0 && i < img->width_px && j >= 0 && j < img->height_px);
-  return mgImage_pixel(img, i, j);
 }
 
 /* does colour appear within one pixel of world point (x, y, z)? for 1 px

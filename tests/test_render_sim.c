@@ -10,17 +10,10 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "render_pixels.h"
 #include "microga/plan.h"
 #include "microga/render.h"
 #include "microga/sim.h"
-
-static unsigned colourAt(const mgImage *img, const mgCamera *cam, double x, double y, double z) {
-  double p[3] = {x, y, z}, px[2];
-  ENSURE(mgCamera_project(cam, p, px) == 0);
-  int i = (int)floor(px[0]), j = (int)floor(px[1]);
-  ENSURE(i >= 0 && i < img->width_px && j >= 0 && j < img->height_px);
-  return mgImage_pixel(img, i, j);
-}
 
 int main(void) {
   unsetenv("DISPLAY");
