@@ -3,7 +3,7 @@
  *   <sdf version="1.6">
  *     <world name="maze2">
  *       <physics type="ode">                 optional; defaults in world.h
- *         <max_step_size>0.002</max_step_size>
+ *         <max_step_size>0.003</max_step_size>
  *         <ode><solver><type>world</type><iters>50</iters></solver></ode>
  *       </physics>
  *       <gravity>0 0 -9.8</gravity>          optional

@@ -13,7 +13,7 @@ export TMPDIR=$tmp
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
-want_distance = 1.144682072046207
+want_distance = 1.1446525552081972
 want_bits = ("111000010011010100101110110101110100100111111011100101110010011111"
              "100100101111010010011101000101010010011110110101001111100100110000001001001101")
 assert abs(s["best_distance_m"] - want_distance) <= 1e-9, (s["best_distance_m"], want_distance)

@@ -212,7 +212,7 @@ static void benchTables(const mgWorld *empty, double step_s, double *turn_deg, d
 
 static void bench(const mgWorld *w, const mgWorld *empty) {
   const int opt_plans = 200, replay_plans = 30;
-  const double steps_s[] = {0.001, 0.002, 0.005};
+  const double steps_s[] = {0.001, 0.002, 0.003, 0.005};
   char path[512];
   const char *t = getenv("TMPDIR");
   snprintf(path, sizeof path, "%s/mg-sim-bench-%ld.log", t && *t ? t : "/tmp", (long)getpid());
@@ -223,7 +223,7 @@ static void bench(const mgWorld *w, const mgWorld *empty) {
     printf("set-up and tear-down of one run (dInitODE2 .. dCloseODE, maze2): %.3f ms\n",
            (nowS() - t0) / 200 * 1e3);
   }
-  for (int k = 0; k < 3; k++) {
+  for (size_t k = 0; k < sizeof steps_s / sizeof steps_s[0]; k++) {
     double dt = steps_s[k], turn_err, adv_err;
     benchTables(empty, dt, &turn_err, &adv_err);
     mgPlan through;

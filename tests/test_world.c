@@ -427,7 +427,7 @@ static mgWorld *loadShipped(const char *name) {
   ENSURE(w->robot.drive.left_joint[0] && w->robot.drive.right_joint[0]);
   ENSURE(w->robot.bounding_radius_m > 0.05 && w->robot.bounding_radius_m < 0.2);
   ENSURE(w->goal[0] == 2 && w->goal[1] == 0 && w->goal_tolerance_m == 0.2);
-  ENSURE(w->physics.step_s == 0.002 && w->physics.solver == MG_SOLVER_WORLD &&
+  ENSURE(w->physics.step_s == 0.003 && w->physics.solver == MG_SOLVER_WORLD &&
          w->physics.iters == 50 && w->physics.gravity[2] == -9.8);
   return w;
 }

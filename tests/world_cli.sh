@@ -28,7 +28,7 @@ expect "obstacle inner_wall_1/collision box size 0.01 0.75 0.2 at 0.5 -0.375 0.1
 expect "obstacle inner_wall_2/collision box size 0.01 0.75 0.2 at 1 0.375 0.1 rpy 0 0 0"
 expect "start 0 0 0 rpy 0 0 0"
 expect "goal 2 0 tolerance 0.2 m"
-expect "physics step 0.002 s, solver world, iters 50, gravity 0 0 -9.8 m/s^2"
+expect "physics step 0.003 s, solver world, iters 50, gravity 0 0 -9.8 m/s^2"
 expect "ground ground_plane/collision plane normal 0 0 1 at 0 0 0 rpy 0 0 0"
 grep -q "^robot tuktuk: " out.txt || fail "no robot summary line"
 [ "$(grep -c '^obstacle ' out.txt)" -eq 6 ] || fail "not exactly six obstacle lines"
