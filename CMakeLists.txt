@@ -37,8 +37,10 @@ target_compile_definitions(microga_core PRIVATE
   MICROGA_VERSION="${PROJECT_VERSION}"
   MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"
   MICROGA_INSTALL_WORLDS="${CMAKE_INSTALL_FULL_DATADIR}/microga/worlds")
-target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::OSMESA
-                                          PkgConfig::XML2 PkgConfig::PNG m)
+# OSMesa is dlopen'd when a picture is rendered (src/render.c): only its headers here
+target_include_directories(microga_core PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2
+                                          PkgConfig::PNG m ${CMAKE_DL_LIBS})
 
 add_executable(microga src/main.c)
 target_include_directories(microga PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -3,7 +3,9 @@
  *
  * One call = one OSMesa context rendering into a malloc'd RGBA buffer, read
  * back as an mgImage (GL's rows run bottom-up, an mgImage's top-down, so the
- * rows are flipped), context destroyed. Nothing needs a display.
+ * rows are flipped), context destroyed. Nothing needs a display. microga
+ * does not link OSMesa: each call dlopens it and reaches every entry point
+ * through a table in its own mgGl (see loadGl).
  *
  * The robot is drawn as the geometry that can touch obstacles (its collide
  * bitmask meets the drive plugin's obstacleBitmask, when the model has one).
@@ -23,8 +25,10 @@
  *
  * On disk it is an 8-bit RGB PNG written with libpng's simplified API into
  * an mgAtomicFile, so a failed write never leaves a partial picture. */
+#define _GNU_SOURCE /* RTLD_NODELETE */
 #include <GL/gl.h>
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 #include <math.h>
 #include <png.h>
 #include <stdlib.h>
@@ -32,6 +36,102 @@
 
 #include "microga/render.h"
 #include "render_int.h"
+
+/* OSMesa is loaded when a picture is rendered, not at start-up: it pulls in
+ * libLLVM (~43 MB of mapped pages) that an optimiser run without --png never
+ * needs. MICROGA_OSMESA_LIBRARY names another library (or, in the tests, a
+ * missing one). */
+#define MG_OSMESA_LIBRARY "libOSMesa.so.8"
+
+/* every GL / OSMesa entry point this file calls: X(return type, name without
+ * its gl prefix, parameters); OSMesa's keep their whole name */
+#define MG_GL_FUNCTIONS(X)                                                   \
+  X(void, Begin, (GLenum))                                                   \
+  X(void, Clear, (GLbitfield))                                               \
+  X(void, ClearColor, (GLclampf, GLclampf, GLclampf, GLclampf))              \
+  X(void, ClearDepth, (GLclampd))                                            \
+  X(void, Color3ub, (GLubyte, GLubyte, GLubyte))                             \
+  X(void, ColorMaterial, (GLenum, GLenum))                                   \
+  X(void, DepthFunc, (GLenum))                                               \
+  X(void, Disable, (GLenum))                                                 \
+  X(void, Enable, (GLenum))                                                  \
+  X(void, End, (void))                                                       \
+  X(void, Finish, (void))                                                    \
+  X(GLenum, GetError, (void))                                                \
+  X(void, Lightfv, (GLenum, GLenum, const GLfloat *))                        \
+  X(void, LineWidth, (GLfloat))                                              \
+  X(void, LoadMatrixd, (const GLdouble *))                                   \
+  X(void, MatrixMode, (GLenum))                                              \
+  X(void, MultMatrixd, (const GLdouble *))                                   \
+  X(void, Normal3d, (GLdouble, GLdouble, GLdouble))                          \
+  X(void, Normal3dv, (const GLdouble *))                                     \
+  X(void, PointSize, (GLfloat))                                              \
+  X(void, PopMatrix, (void))                                                 \
+  X(void, PushMatrix, (void))                                                \
+  X(void, Rotated, (GLdouble, GLdouble, GLdouble, GLdouble))                 \
+  X(void, ShadeModel, (GLenum))                                              \
+  X(void, Translated, (GLdouble, GLdouble, GLdouble))                        \
+  X(void, Vertex3d, (GLdouble, GLdouble, GLdouble))                          \
+  X(void, Viewport, (GLint, GLint, GLsizei, GLsizei))
+#define MG_OSMESA_FUNCTIONS(X)                                               \
+  X(OSMesaContext, OSMesaCreateContextAttribs, (const int *, OSMesaContext)) \
+  X(void, OSMesaDestroyContext, (OSMesaContext))                             \
+  X(GLboolean, OSMesaMakeCurrent, (OSMesaContext, void *, GLenum, GLsizei, GLsizei))
+
+/* the loaded library and its entry points, owned by one render call */
+typedef struct mgGl {
+  void *lib; /* dlopen handle */
+#define MG_GL_FIELD(ret, name, params) ret(GLAPIENTRY *name) params;
+  MG_GL_FUNCTIONS(MG_GL_FIELD)
+  MG_OSMESA_FUNCTIONS(MG_GL_FIELD)
+#undef MG_GL_FIELD
+} mgGl;
+
+/* the table's types are the headers' prototypes (checked, never called) */
+#define MG_GL_CHECK(ret, name, params)                                      \
+  _Static_assert(_Generic(&gl##name, ret(GLAPIENTRY *) params: 1, default: 0), \
+                 "gl" #name " has another type in GL/gl.h");
+#define MG_OSMESA_CHECK(ret, name, params)                                \
+  _Static_assert(_Generic(&name, ret(GLAPIENTRY *) params: 1, default: 0), \
+                 #name " has another type in GL/osmesa.h");
+MG_GL_FUNCTIONS(MG_GL_CHECK)
+MG_OSMESA_FUNCTIONS(MG_OSMESA_CHECK)
+
+/* dlopens OSMesa and fills gl; MG_EXIT_RUNTIME naming the library and the
+ * loader's reason when it or an entry point is missing (gl then holds
+ * nothing to unload) */
+static int loadGl(mgGl *gl, mgError *err) {
+  memset(gl, 0, sizeof *gl);
+  const char *name = getenv("MICROGA_OSMESA_LIBRARY");
+  if (!name || !*name) name = MG_OSMESA_LIBRARY;
+  /* never unmapped: llvmpipe's threads and caches may outlive a context */
+  gl->lib = dlopen(name, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  if (!gl->lib)
+    return mgError_set(err, MG_EXIT_RUNTIME,
+                       "cannot render a picture: OSMesa (off-screen OpenGL, Debian's libosmesa6) "
+                       "is not available: %s", dlerror());
+  const char *missing = NULL;
+  /* POSIX: a function pointer is stored through a void * from dlsym */
+#define MG_GL_LOAD(ret, fname, params) \
+  if (!missing && !(*(void **)&gl->fname = dlsym(gl->lib, "gl" #fname))) missing = "gl" #fname;
+#define MG_OSMESA_LOAD(ret, fname, params) \
+  if (!missing && !(*(void **)&gl->fname = dlsym(gl->lib, #fname))) missing = #fname;
+  MG_GL_FUNCTIONS(MG_GL_LOAD)
+  MG_OSMESA_FUNCTIONS(MG_OSMESA_LOAD)
+#undef MG_GL_LOAD
+#undef MG_OSMESA_LOAD
+  if (missing) {
+    dlclose(gl->lib);
+    memset(gl, 0, sizeof *gl);
+    return mgError_set(err, MG_EXIT_RUNTIME, "cannot render a picture: %s has no %s", name, missing);
+  }
+  return 0;
+}
+
+static void unloadGl(mgGl *gl) {
+  if (gl->lib) dlclose(gl->lib);
+  memset(gl, 0, sizeof *gl);
+}
 
 #define Z_GRID_M 0.001
 #define Z_GOAL_M 0.002
@@ -53,89 +153,89 @@
 
 static const double kPi = 3.14159265358979323846;
 
-static void color(unsigned rgb) {
-  glColor3ub((GLubyte)(rgb >> 16), (GLubyte)(rgb >> 8 & 0xff), (GLubyte)(rgb & 0xff));
+static void color(const mgGl *gl, unsigned rgb) {
+  gl->Color3ub((GLubyte)(rgb >> 16), (GLubyte)(rgb >> 8 & 0xff), (GLubyte)(rgb & 0xff));
 }
 
 /* multiplies the modelview by an mgPose (row-major rotation + translation) */
-static void multPose(const mgPose *p) {
+static void multPose(const mgGl *gl, const mgPose *p) {
   GLdouble m[16] = {p->rot[0], p->rot[3], p->rot[6], 0, p->rot[1], p->rot[4], p->rot[7], 0,
                     p->rot[2], p->rot[5], p->rot[8], 0, p->pos[0], p->pos[1], p->pos[2], 1};
-  glMultMatrixd(m);
+  gl->MultMatrixd(m);
 }
 
 /* a box of full extents size, centred on the origin, with face normals */
-static void drawBox(const double size[3]) {
+static void drawBox(const mgGl *gl, const double size[3]) {
   double x = size[0] / 2, y = size[1] / 2, z = size[2] / 2;
   static const int faces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
                                   {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
   static const double normals[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
                                        {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  glBegin(GL_QUADS);
+  gl->Begin(GL_QUADS);
   for (int f = 0; f < 6; f++) {
-    glNormal3dv(normals[f]);
+    gl->Normal3dv(normals[f]);
     for (int k = 0; k < 4; k++) {
       int v = faces[f][k]; /* bit 0: +x, bit 1: +y, bit 2: +z */
-      glVertex3d(v & 1 ? x : -x, v & 2 ? y : -y, v & 4 ? z : -z);
+      gl->Vertex3d(v & 1 ? x : -x, v & 2 ? y : -y, v & 4 ? z : -z);
     }
   }
-  glEnd();
+  gl->End();
 }
 
 /* a cylinder along local z, centred on the origin */
-static void drawCylinder(double r, double len) {
+static void drawCylinder(const mgGl *gl, double r, double len) {
   double h = len / 2;
-  glBegin(GL_QUAD_STRIP);
+  gl->Begin(GL_QUAD_STRIP);
   for (int i = 0; i <= ROUND_SEGMENTS; i++) {
     double a = 2 * kPi * i / ROUND_SEGMENTS;
-    glNormal3d(cos(a), sin(a), 0);
-    glVertex3d(r * cos(a), r * sin(a), h);
-    glVertex3d(r * cos(a), r * sin(a), -h);
+    gl->Normal3d(cos(a), sin(a), 0);
+    gl->Vertex3d(r * cos(a), r * sin(a), h);
+    gl->Vertex3d(r * cos(a), r * sin(a), -h);
   }
-  glEnd();
+  gl->End();
   for (int cap = -1; cap <= 1; cap += 2) {
-    glBegin(GL_TRIANGLE_FAN);
-    glNormal3d(0, 0, cap);
-    glVertex3d(0, 0, cap * h);
+    gl->Begin(GL_TRIANGLE_FAN);
+    gl->Normal3d(0, 0, cap);
+    gl->Vertex3d(0, 0, cap * h);
     for (int i = 0; i <= ROUND_SEGMENTS; i++) {
       double a = 2 * kPi * i / ROUND_SEGMENTS * cap;
-      glVertex3d(r * cos(a), r * sin(a), cap * h);
+      gl->Vertex3d(r * cos(a), r * sin(a), cap * h);
     }
-    glEnd();
+    gl->End();
   }
 }
 
-static void drawSphere(double r) {
+static void drawSphere(const mgGl *gl, double r) {
   for (int s = 0; s < SPHERE_STACKS; s++) {
     double a0 = kPi * s / SPHERE_STACKS - kPi / 2, a1 = kPi * (s + 1) / SPHERE_STACKS - kPi / 2;
-    glBegin(GL_QUAD_STRIP);
+    gl->Begin(GL_QUAD_STRIP);
     for (int i = 0; i <= ROUND_SEGMENTS; i++) {
       double b = 2 * kPi * i / ROUND_SEGMENTS;
-      glNormal3d(cos(a1) * cos(b), cos(a1) * sin(b), sin(a1));
-      glVertex3d(r * cos(a1) * cos(b), r * cos(a1) * sin(b), r * sin(a1));
-      glNormal3d(cos(a0) * cos(b), cos(a0) * sin(b), sin(a0));
-      glVertex3d(r * cos(a0) * cos(b), r * cos(a0) * sin(b), r * sin(a0));
+      gl->Normal3d(cos(a1) * cos(b), cos(a1) * sin(b), sin(a1));
+      gl->Vertex3d(r * cos(a1) * cos(b), r * cos(a1) * sin(b), r * sin(a1));
+      gl->Normal3d(cos(a0) * cos(b), cos(a0) * sin(b), sin(a0));
+      gl->Vertex3d(r * cos(a0) * cos(b), r * cos(a0) * sin(b), r * sin(a0));
     }
-    glEnd();
+    gl->End();
   }
 }
 
 /* one geometry in the current frame; planes are not drawn */
-static void drawGeom(const mgGeom *g) {
-  glPushMatrix();
-  multPose(&g->pose);
-  if (g->type == MG_SHAPE_BOX) drawBox(g->size);
-  if (g->type == MG_SHAPE_CYLINDER) drawCylinder(g->radius, g->length);
-  if (g->type == MG_SHAPE_SPHERE) drawSphere(g->radius);
-  glPopMatrix();
+static void drawGeom(const mgGl *gl, const mgGeom *g) {
+  gl->PushMatrix();
+  multPose(gl, &g->pose);
+  if (g->type == MG_SHAPE_BOX) drawBox(gl, g->size);
+  if (g->type == MG_SHAPE_CYLINDER) drawCylinder(gl, g->radius, g->length);
+  if (g->type == MG_SHAPE_SPHERE) drawSphere(gl, g->radius);
+  gl->PopMatrix();
 }
 
 /* the edges of one geometry as 1 px lines: in a map of a big maze a 1 cm
  * wall is thinner than a pixel and its faces would cover no pixel centre */
-static void drawGeomEdges(const mgGeom *g) {
-  glPushMatrix();
-  multPose(&g->pose);
-  glBegin(GL_LINES);
+static void drawGeomEdges(const mgGl *gl, const mgGeom *g) {
+  gl->PushMatrix();
+  multPose(gl, &g->pose);
+  gl->Begin(GL_LINES);
   if (g->type == MG_SHAPE_BOX) {
     /* 12 edges: pairs of corners (bit 0: +x, bit 1: +y, bit 2: +z) one bit apart */
     double h[3] = {g->size[0] / 2, g->size[1] / 2, g->size[2] / 2};
@@ -143,8 +243,8 @@ static void drawGeomEdges(const mgGeom *g) {
       for (int bit = 1; bit < 8; bit <<= 1)
         if (!(v & bit)) {
           int u = v | bit;
-          glVertex3d(v & 1 ? h[0] : -h[0], v & 2 ? h[1] : -h[1], v & 4 ? h[2] : -h[2]);
-          glVertex3d(u & 1 ? h[0] : -h[0], u & 2 ? h[1] : -h[1], u & 4 ? h[2] : -h[2]);
+          gl->Vertex3d(v & 1 ? h[0] : -h[0], v & 2 ? h[1] : -h[1], v & 4 ? h[2] : -h[2]);
+          gl->Vertex3d(u & 1 ? h[0] : -h[0], u & 2 ? h[1] : -h[1], u & 4 ? h[2] : -h[2]);
         }
   } else {
     /* cylinder: both caps and four side lines; sphere: three great circles */
@@ -153,98 +253,99 @@ static void drawGeomEdges(const mgGeom *g) {
     for (int i = 0; i < ROUND_SEGMENTS; i++) {
       double a0 = 2 * kPi * i / ROUND_SEGMENTS, a1 = 2 * kPi * (i + 1) / ROUND_SEGMENTS;
       for (int side = -1; side <= 1; side += 2) {
-        glVertex3d(r * cos(a0), r * sin(a0), side * h);
-        glVertex3d(r * cos(a1), r * sin(a1), side * h);
+        gl->Vertex3d(r * cos(a0), r * sin(a0), side * h);
+        gl->Vertex3d(r * cos(a1), r * sin(a1), side * h);
       }
       if (!cyl) {
-        glVertex3d(r * cos(a0), 0, r * sin(a0));
-        glVertex3d(r * cos(a1), 0, r * sin(a1));
+        gl->Vertex3d(r * cos(a0), 0, r * sin(a0));
+        gl->Vertex3d(r * cos(a1), 0, r * sin(a1));
       }
       if (cyl && i % (ROUND_SEGMENTS / 4) == 0) {
-        glVertex3d(r * cos(a0), r * sin(a0), -h);
-        glVertex3d(r * cos(a0), r * sin(a0), h);
+        gl->Vertex3d(r * cos(a0), r * sin(a0), -h);
+        gl->Vertex3d(r * cos(a0), r * sin(a0), h);
       }
     }
   }
-  glEnd();
-  glPopMatrix();
+  gl->End();
+  gl->PopMatrix();
 }
 
-static void drawDisc(double cx, double cy, double z, double r) {
-  glBegin(GL_TRIANGLE_FAN);
-  glVertex3d(cx, cy, z);
+static void drawDisc(const mgGl *gl, double cx, double cy, double z, double r) {
+  gl->Begin(GL_TRIANGLE_FAN);
+  gl->Vertex3d(cx, cy, z);
   for (int i = 0; i <= ROUND_SEGMENTS; i++) {
     double a = 2 * kPi * i / ROUND_SEGMENTS;
-    glVertex3d(cx + r * cos(a), cy + r * sin(a), z);
+    gl->Vertex3d(cx + r * cos(a), cy + r * sin(a), z);
   }
-  glEnd();
+  gl->End();
 }
 
-static void drawCircle(double cx, double cy, double z, double r) {
-  glBegin(GL_LINE_LOOP);
+static void drawCircle(const mgGl *gl, double cx, double cy, double z, double r) {
+  gl->Begin(GL_LINE_LOOP);
   for (int i = 0; i < ROUND_SEGMENTS; i++) {
     double a = 2 * kPi * i / ROUND_SEGMENTS;
-    glVertex3d(cx + r * cos(a), cy + r * sin(a), z);
+    gl->Vertex3d(cx + r * cos(a), cy + r * sin(a), z);
   }
-  glEnd();
+  gl->End();
 }
 
 /* ground quad and grid over [x0, x1] x [y0, y1]; px_per_m decides the fine grid */
-static void drawGround(const double area[4], double px_per_m, double line_px) {
-  color(MG_COLOR_GROUND);
-  glBegin(GL_QUADS);
-  glVertex3d(area[0], area[1], 0);
-  glVertex3d(area[2], area[1], 0);
-  glVertex3d(area[2], area[3], 0);
-  glVertex3d(area[0], area[3], 0);
-  glEnd();
-  glLineWidth((GLfloat)line_px);
+static void drawGround(const mgGl *gl, const double area[4], double px_per_m, double line_px) {
+  color(gl, MG_COLOR_GROUND);
+  gl->Begin(GL_QUADS);
+  gl->Vertex3d(area[0], area[1], 0);
+  gl->Vertex3d(area[2], area[1], 0);
+  gl->Vertex3d(area[2], area[3], 0);
+  gl->Vertex3d(area[0], area[3], 0);
+  gl->End();
+  gl->LineWidth((GLfloat)line_px);
   for (int pass = 0; pass < 2; pass++) {
     double step = pass == 0 ? GRID_FINE_SPACING_M : 1.0;
     if (pass == 0 && step * px_per_m < GRID_FINE_MIN_PX) continue;
-    color(pass == 0 ? MG_COLOR_GRID_FINE : MG_COLOR_GRID);
+    color(gl, pass == 0 ? MG_COLOR_GRID_FINE : MG_COLOR_GRID);
     /* integer multiples of step, counted so the lines never drift */
     long i0 = (long)ceil(area[0] / step), i1 = (long)floor(area[2] / step);
     long j0 = (long)ceil(area[1] / step), j1 = (long)floor(area[3] / step);
-    glBegin(GL_LINES);
+    gl->Begin(GL_LINES);
     for (long i = i0; i <= i1; i++) {
-      glVertex3d(i * step, area[1], Z_GRID_M);
-      glVertex3d(i * step, area[3], Z_GRID_M);
+      gl->Vertex3d(i * step, area[1], Z_GRID_M);
+      gl->Vertex3d(i * step, area[3], Z_GRID_M);
     }
     for (long j = j0; j <= j1; j++) {
-      glVertex3d(area[0], j * step, Z_GRID_M);
-      glVertex3d(area[2], j * step, Z_GRID_M);
+      gl->Vertex3d(area[0], j * step, Z_GRID_M);
+      gl->Vertex3d(area[2], j * step, Z_GRID_M);
     }
-    glEnd();
+    gl->End();
   }
 }
 
 /* a flat triangle at (x, y, z) pointing along yaw */
-static void drawArrow(double x, double y, double z, double yaw, double length, double width) {
+static void drawArrow(const mgGl *gl, double x, double y, double z, double yaw, double length,
+                      double width) {
   double c = cos(yaw), s = sin(yaw);
   double tip[2] = {x + c * length * 2 / 3, y + s * length * 2 / 3};
   double back[2] = {x - c * length / 3, y - s * length / 3};
-  glBegin(GL_TRIANGLES);
-  glVertex3d(tip[0], tip[1], z);
-  glVertex3d(back[0] - s * width / 2, back[1] + c * width / 2, z);
-  glVertex3d(back[0] + s * width / 2, back[1] - c * width / 2, z);
-  glEnd();
+  gl->Begin(GL_TRIANGLES);
+  gl->Vertex3d(tip[0], tip[1], z);
+  gl->Vertex3d(back[0] - s * width / 2, back[1] + c * width / 2, z);
+  gl->Vertex3d(back[0] + s * width / 2, back[1] - c * width / 2, z);
+  gl->End();
 }
 
 /* the robot's collision geometry at its drawn pose, with 1 px edges when asked */
-static void drawRobot(const mgWorld *world, const mgLog *log, int edges) {
-  glPushMatrix();
+static void drawRobot(const mgGl *gl, const mgWorld *world, const mgLog *log, int edges) {
+  gl->PushMatrix();
   if (log) {
     /* R = Rz(yaw) Ry(pitch) Rx(roll), as SDF and the log define it */
     const double *p = log->result.final_pos, *rpy = log->result.final_rpy;
-    glTranslated(p[0], p[1], p[2]);
-    glRotated(rpy[2] * 180 / kPi, 0, 0, 1);
-    glRotated(rpy[1] * 180 / kPi, 0, 1, 0);
-    glRotated(rpy[0] * 180 / kPi, 1, 0, 0);
+    gl->Translated(p[0], p[1], p[2]);
+    gl->Rotated(rpy[2] * 180 / kPi, 0, 0, 1);
+    gl->Rotated(rpy[1] * 180 / kPi, 0, 1, 0);
+    gl->Rotated(rpy[0] * 180 / kPi, 1, 0, 0);
   } else {
-    multPose(&world->start);
+    multPose(gl, &world->start);
   }
-  color(MG_COLOR_ROBOT);
+  color(gl, MG_COLOR_ROBOT);
   /* the shape obstacles meet: a model that layers its contacts (wheel
    * spheres for the ground, true-width rims for walls) names the obstacle
    * layer in its drive plugin; without it every geometry is drawn */
@@ -252,19 +353,19 @@ static void drawRobot(const mgWorld *world, const mgLog *log, int edges) {
       (unsigned)mgDrive_param(&world->robot.drive, "obstacleBitmask", ALL_BITS_MASK);
   for (int l = 0; l < world->robot.nlinks; l++) {
     const mgLink *link = &world->robot.links[l];
-    glPushMatrix();
-    multPose(&link->pose);
+    gl->PushMatrix();
+    multPose(gl, &link->pose);
     for (int g = 0; g < link->ngeoms; g++)
       if (link->geoms[g].collide_bitmask & obstacle_mask) {
-        drawGeom(&link->geoms[g]);
-        if (edges) drawGeomEdges(&link->geoms[g]);
+        drawGeom(gl, &link->geoms[g]);
+        if (edges) drawGeomEdges(gl, &link->geoms[g]);
       }
-    glPopMatrix();
+    gl->PopMatrix();
   }
-  glPopMatrix();
+  gl->PopMatrix();
 }
 
-static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *cam) {
+static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, const mgCamera *cam) {
   int top = cam->view == MG_VIEW_TOP;
   /* pixels per metre at the ground (top view), to size lines and markers */
   double px_per_m = top ? cam->proj[0] * cam->width_px / 2 : 0;
@@ -288,64 +389,64 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
       area[2] = cam->extent[2] + pad;
       area[3] = cam->extent[3] + pad;
     }
-    drawGround(area, px_per_m, top ? 1 : scale_px); /* perspective: no 10 cm lines */
+    drawGround(gl, area, px_per_m, top ? 1 : scale_px); /* perspective: no 10 cm lines */
   }
 
-  color(MG_COLOR_GOAL);
-  drawDisc(world->goal[0], world->goal[1], Z_GOAL_M, world->goal_tolerance_m);
-  color(MG_COLOR_GOAL_EDGE);
-  glLineWidth((GLfloat)(2 * scale_px));
-  drawCircle(world->goal[0], world->goal[1], Z_GOAL_EDGE_M, world->goal_tolerance_m);
+  color(gl, MG_COLOR_GOAL);
+  drawDisc(gl, world->goal[0], world->goal[1], Z_GOAL_M, world->goal_tolerance_m);
+  color(gl, MG_COLOR_GOAL_EDGE);
+  gl->LineWidth((GLfloat)(2 * scale_px));
+  drawCircle(gl, world->goal[0], world->goal[1], Z_GOAL_EDGE_M, world->goal_tolerance_m);
 
-  color(MG_COLOR_START);
+  color(gl, MG_COLOR_START);
   double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
   /* in a map of a big world the markers keep a visible size in pixels */
   double min_marker_m = top ? MARKER_MIN_PX / px_per_m : 0;
   double start_len = START_MARKER_LENGTH_M > min_marker_m ? START_MARKER_LENGTH_M : min_marker_m;
-  drawArrow(world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, start_len,
+  drawArrow(gl, world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, start_len,
             start_len * START_MARKER_WIDTH_M / START_MARKER_LENGTH_M);
 
   if (log) {
-    color(MG_COLOR_PATH);
-    glLineWidth((GLfloat)(3 * scale_px));
-    glBegin(GL_LINE_STRIP);
+    color(gl, MG_COLOR_PATH);
+    gl->LineWidth((GLfloat)(3 * scale_px));
+    gl->Begin(GL_LINE_STRIP);
     for (int i = 0; i < log->nrecords; i++)
-      glVertex3d(log->records[i].pos[0], log->records[i].pos[1], Z_PATH_M);
-    glVertex3d(log->result.final_pos[0], log->result.final_pos[1], Z_PATH_M);
-    glEnd();
+      gl->Vertex3d(log->records[i].pos[0], log->records[i].pos[1], Z_PATH_M);
+    gl->Vertex3d(log->result.final_pos[0], log->result.final_pos[1], Z_PATH_M);
+    gl->End();
   }
 
   if (!top) {
-    glEnable(GL_LIGHTING);
-    glEnable(GL_NORMALIZE); /* poses are rotations, but be safe with scaled normals */
+    gl->Enable(GL_LIGHTING);
+    gl->Enable(GL_NORMALIZE); /* poses are rotations, but be safe with scaled normals */
   }
-  color(MG_COLOR_WALL);
-  glLineWidth(1);
+  color(gl, MG_COLOR_WALL);
+  gl->LineWidth(1);
   for (int i = 0; i < world->nobstacles; i++)
     if (world->obstacles[i].type != MG_SHAPE_PLANE) {
-      drawGeom(&world->obstacles[i]);
-      if (top) drawGeomEdges(&world->obstacles[i]);
+      drawGeom(gl, &world->obstacles[i]);
+      if (top) drawGeomEdges(gl, &world->obstacles[i]);
     }
-  drawRobot(world, log, top);
-  glDisable(GL_LIGHTING);
+  drawRobot(gl, world, log, top);
+  gl->Disable(GL_LIGHTING);
 
   /* contacts are robot positions, so the robot would hide them: on top */
   if (log) {
-    glDisable(GL_DEPTH_TEST);
-    color(MG_COLOR_CONTACT);
-    glPointSize((GLfloat)(CONTACT_DOT_PX * scale_px));
-    glBegin(GL_POINTS);
+    gl->Disable(GL_DEPTH_TEST);
+    color(gl, MG_COLOR_CONTACT);
+    gl->PointSize((GLfloat)(CONTACT_DOT_PX * scale_px));
+    gl->Begin(GL_POINTS);
     for (int i = 0; i < log->ncontacts; i++)
-      glVertex3d(log->contacts[i][1], log->contacts[i][2], Z_CONTACT_M);
+      gl->Vertex3d(log->contacts[i][1], log->contacts[i][2], Z_CONTACT_M);
     if (log->result.collided)
-      glVertex3d(log->result.contact_pos[0], log->result.contact_pos[1], Z_CONTACT_M);
-    glEnd();
-    glEnable(GL_DEPTH_TEST);
+      gl->Vertex3d(log->result.contact_pos[0], log->result.contact_pos[1], Z_CONTACT_M);
+    gl->End();
+    gl->Enable(GL_DEPTH_TEST);
   }
 
   /* top view: a heading arrow on top of the robot (it would float in perspective) */
   if (!top) return;
-  glDisable(GL_DEPTH_TEST);
+  gl->Disable(GL_DEPTH_TEST);
   double pos[3], yaw;
   mgRender_robotPose(world, log, pos, &yaw);
   /* it starts just ahead of the robot (HEADING_GAP of its bounding radius)
@@ -354,60 +455,56 @@ static void drawScene(const mgWorld *world, const mgLog *log, const mgCamera *ca
   double len = r < HEADING_MIN_LENGTH_M ? HEADING_MIN_LENGTH_M : r;
   if (len < min_marker_m) len = min_marker_m;
   double centre = HEADING_GAP * r + len / 3; /* drawArrow's back is len/3 behind */
-  color(MG_COLOR_HEADING);
-  drawArrow(pos[0] + centre * cos(yaw), pos[1] + centre * sin(yaw), pos[2] + 2 * r, yaw, len,
+  color(gl, MG_COLOR_HEADING);
+  drawArrow(gl, pos[0] + centre * cos(yaw), pos[1] + centre * sin(yaw), pos[2] + 2 * r, yaw, len,
             len / 2);
-  glEnable(GL_DEPTH_TEST);
+  gl->Enable(GL_DEPTH_TEST);
 }
 
-static void setUpGl(const mgCamera *cam) {
-  glViewport(0, 0, cam->width_px, cam->height_px);
-  glClearColor(1, 1, 1, 1); /* MG_COLOR_BACKGROUND */
-  glClearDepth(1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
+static void setUpGl(const mgGl *gl, const mgCamera *cam) {
+  gl->Viewport(0, 0, cam->width_px, cam->height_px);
+  gl->ClearColor(1, 1, 1, 1); /* MG_COLOR_BACKGROUND */
+  gl->ClearDepth(1);
+  gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl->Enable(GL_DEPTH_TEST);
+  gl->DepthFunc(GL_LEQUAL);
   /* exact flat colours: nothing may blend, smooth or dither them */
-  glDisable(GL_DITHER);
-  glDisable(GL_BLEND);
-  glDisable(GL_LINE_SMOOTH);
-  glDisable(GL_POINT_SMOOTH);
-  glDisable(GL_POLYGON_SMOOTH);
-  glDisable(GL_CULL_FACE);
-  glShadeModel(GL_FLAT);
-  glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(cam->proj);
-  glMatrixMode(GL_MODELVIEW);
-  glLoadMatrixd(cam->modelview);
+  gl->Disable(GL_DITHER);
+  gl->Disable(GL_BLEND);
+  gl->Disable(GL_LINE_SMOOTH);
+  gl->Disable(GL_POINT_SMOOTH);
+  gl->Disable(GL_POLYGON_SMOOTH);
+  gl->Disable(GL_CULL_FACE);
+  gl->ShadeModel(GL_FLAT);
+  gl->MatrixMode(GL_PROJECTION);
+  gl->LoadMatrixd(cam->proj);
+  gl->MatrixMode(GL_MODELVIEW);
+  gl->LoadMatrixd(cam->modelview);
   if (cam->view == MG_VIEW_PERSPECTIVE) {
-    glShadeModel(GL_SMOOTH);
+    gl->ShadeModel(GL_SMOOTH);
     /* a directional light from above and behind the camera's left; set while
      * the modelview holds the view, so the direction is in world frame */
     GLfloat dir[4] = {-0.4f, -0.3f, 1.0f, 0.0f};
     GLfloat ambient[4] = {0.45f, 0.45f, 0.45f, 1}, diffuse[4] = {0.65f, 0.65f, 0.65f, 1};
-    glLightfv(GL_LIGHT0, GL_POSITION, dir);
-    glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
-    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-    glEnable(GL_LIGHT0);
-    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-    glEnable(GL_COLOR_MATERIAL);
+    gl->Lightfv(GL_LIGHT0, GL_POSITION, dir);
+    gl->Lightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+    gl->Lightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    gl->Enable(GL_LIGHT0);
+    gl->ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    gl->Enable(GL_COLOR_MATERIAL);
   }
 }
 
-int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
-                   mgError *err) {
-  memset(img, 0, sizeof *img);
-  if (def->width_px < MG_RENDER_SIZE_MIN || def->width_px > MG_RENDER_SIZE_MAX ||
-      def->height_px < MG_RENDER_SIZE_MIN || def->height_px > MG_RENDER_SIZE_MAX)
-    return mgError_set(err, MG_EXIT_USAGE, "image size %dx%d is outside %d..%d", def->width_px,
-                       def->height_px, MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX);
+/* mgRender_image's drawing, with OSMesa loaded */
+static int renderWith(const mgGl *gl, const mgWorld *world, const mgLog *log,
+                      const mgRenderDef *def, mgImage *img, mgError *err) {
   mgCamera cam;
   mgRender_camera(world, log, def, &cam);
 
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
                          OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
                          OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, NULL);
+  OSMesaContext ctx = gl->OSMesaCreateContextAttribs(attribs, NULL);
   if (!ctx) return mgError_set(err, MG_EXIT_RUNTIME, "cannot create an OSMesa rendering context");
   size_t w = (size_t)def->width_px, h = (size_t)def->height_px;
   unsigned char *rgba = malloc(w * h * 4);
@@ -415,21 +512,21 @@ int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *de
   if (!rgba || !rgb) {
     free(rgba);
     free(rgb);
-    OSMesaDestroyContext(ctx);
+    gl->OSMesaDestroyContext(ctx);
     return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for a %zux%zu image", w, h);
   }
-  if (!OSMesaMakeCurrent(ctx, rgba, GL_UNSIGNED_BYTE, def->width_px, def->height_px)) {
+  if (!gl->OSMesaMakeCurrent(ctx, rgba, GL_UNSIGNED_BYTE, def->width_px, def->height_px)) {
     free(rgba);
     free(rgb);
-    OSMesaDestroyContext(ctx);
+    gl->OSMesaDestroyContext(ctx);
     return mgError_set(err, MG_EXIT_RUNTIME, "cannot bind a %zux%zu OSMesa buffer", w, h);
   }
-  setUpGl(&cam);
-  drawScene(world, log, &cam);
-  glFinish();
-  GLenum gl_err = glGetError();
-  OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
-  OSMesaDestroyContext(ctx);
+  setUpGl(gl, &cam);
+  drawScene(gl, world, log, &cam);
+  gl->Finish();
+  GLenum gl_err = gl->GetError();
+  gl->OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+  gl->OSMesaDestroyContext(ctx);
   if (gl_err != GL_NO_ERROR) {
     free(rgba);
     free(rgb);
@@ -446,6 +543,20 @@ int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *de
   img->height_px = def->height_px;
   img->rgb = rgb;
   return 0;
+}
+
+int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
+                   mgError *err) {
+  memset(img, 0, sizeof *img);
+  if (def->width_px < MG_RENDER_SIZE_MIN || def->width_px > MG_RENDER_SIZE_MAX ||
+      def->height_px < MG_RENDER_SIZE_MIN || def->height_px > MG_RENDER_SIZE_MAX)
+    return mgError_set(err, MG_EXIT_USAGE, "image size %dx%d is outside %d..%d", def->width_px,
+                       def->height_px, MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX);
+  mgGl gl;
+  if (loadGl(&gl, err) != 0) return -1;
+  int rc = renderWith(&gl, world, log, def, img, err);
+  unloadGl(&gl);
+  return rc;
 }
 
 int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def, const char *path,

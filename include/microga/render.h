@@ -112,7 +112,10 @@ unsigned mgImage_pixel(const mgImage *img, int x, int y);
 void mgImage_free(mgImage *img);
 
 /* renders the scene into img (which the caller frees with mgImage_free);
- * log may be NULL (world only). MG_EXIT_RUNTIME when no OSMesa context can
+ * log may be NULL (world only). Loads OSMesa on the first call (the
+ * library MICROGA_OSMESA_LIBRARY names, default libOSMesa.so.8), so a
+ * process that never renders never maps it. MG_EXIT_RUNTIME when the
+ * library or one of its entry points is missing or no OSMesa context can
  * be made; needs no display. */
 int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
                    mgError *err);
