@@ -24,7 +24,11 @@
 #           wall and CPU time of the process and its children, peak RSS)
 #   memory  microga eval's parent and one worker, read from /proc
 #   goal    --stop-at-goal runs: wall seconds until the best is within the
-#           tolerance; unreached seeds count as never (median over all seeds)
+#           tolerance; unreached seeds count as never (median over all seeds),
+#           for --algorithm paper and microga (when built); the target is
+#           judged on the algorithm a run uses without --algorithm
+# The table ends with the issue's targets, each marked met or not met (the
+# two run-time targets only when GENERATIONS is 300, never with --quick).
 # CPU seconds are reported beside wall seconds because the machine may be
 # shared: the load average at the start and end is recorded.
 set -euo pipefail
@@ -129,6 +133,10 @@ PY
 echo "paper: $generations generations on maze2, seeds 1..$run_seeds, --jobs $jobs" >&2
 for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed"; done
 
+# which algorithm a run uses without --algorithm: the target is judged on it
+"$bin" --world maze2.world --generations 1 --quiet --out "$work/probe-default" > /dev/null
+meta default_algorithm "$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get("algorithm", "paper"))' \
+  "$work/probe-default/summary.json")" name
 algorithms=(paper)
 if "$bin" --world maze2.world --algorithm microga --generations 1 --quiet --out "$work/probe" \
      > /dev/null 2>&1; then
@@ -211,6 +219,8 @@ print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): 
 print("| algorithm | world | seeds | reached | median wall s | median CPU s | wall s of the reaching seeds | target |")
 print("|---|---|---|---|---|---|---|---|")
 state = get("meta", "algorithm_microga")
+default_alg = get("meta", "default_algorithm") or "paper"
+goal_median = {}
 for alg in ("paper", "microga"):
     for w in ("obstacle1", "obstacle2", "maze2"):
         if alg == "microga" and state == "not_built":
@@ -225,7 +235,8 @@ for alg in ("paper", "microga"):
         wv = [x if r else inf for x, r in zip(wl, ok)]
         cv = [x if r else inf for x, r in zip(cl, ok)]
         fmt = lambda v: "never" if v == inf else f"{v:.1f}"
-        target = "<= 5 s (default algorithm)" if w == "maze2" else ""
+        target = "<= 5 s (default algorithm)" if w == "maze2" and alg == default_alg else ""
+        goal_median[(alg, w)] = (med(wv), int(sum(ok)), len(wl))
         hit = ", ".join(f"{x:.1f}" for x, r in zip(wl, ok) if r) or "-"
         print(f"| {alg} | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {hit} | {target} |")
 print()
@@ -237,6 +248,35 @@ for w, m in (("maze2.world", "6"), ("maze2.world", "12"), ("maze2.world", "24"),
     print(f"| {w[:-6]} | {m} | {p:.0f} | {num('scale','collided', w, m):.0f} | "
           f"{num('scale','us_per_step_cpu', w, m):.2f} | {num('scale','inproc_cpu_ms_median', w, m):.1f} | "
           f"{num('scale','steps', w, m) * num('scale','step_s', w, m) / p:.2f} |")
+print(f"\nWith jobs (the {num('sim','plans'):.0f} maze2 plans as one pool batch): jobs 1 "
+      f"{num('sim','evals_per_wall_s_jobs1'):.1f}, jobs 2 {num('sim','evals_per_wall_s_jobs2'):.1f} "
+      f"evaluations per wall s (speed-up {num('sim','speedup_jobs2'):.2f}x).")
+
+# the issue's targets, judged on the figures above
+print("\nTargets on this machine:\n")
+print("| target | measured | met |")
+print("|---|---|---|")
+verdict = lambda ok: "**met**" if ok else "**not met**"
+if gens == 300 and wall:
+    print(f"| 300-generation maze2 run <= 15 s wall, jobs {jobs} | {med(wall):.1f} s (median of {n}) | "
+          f"{verdict(med(wall) <= 15)} |")
+else:
+    print(f"| 300-generation maze2 run <= 15 s wall, jobs {jobs} | {med(wall):.1f} s at {gens} generations | "
+          "not judged (needs 300 generations) |")
+g = goal_median.get((default_alg, "maze2"))
+if g:
+    gm, reached, seeds = g
+    shown = "never" if gm == float("inf") else f"{gm:.1f} s"
+    print(f"| median time-to-goal on maze2, default algorithm ({default_alg}) <= 5 s | {shown} "
+          f"({reached}/{seeds} seeds reached, at most {gens} generations) | "
+          f"{verdict(gm <= 5) if gens == 300 else 'not judged (needs up to 300 generations)'} |")
+oc, ow = num("sim", "pool_overhead_cpu_batch"), num("sim", "pool_overhead_wall_batch")
+print(f"| pool overhead <= 1.10x (batches of {num('sim','pool_batch_plans'):.0f}, CPU) | {oc:.2f}x CPU, "
+      f"{ow:.2f}x wall | {verdict(oc <= 1.10)} |")
+parent_mb = max(mem("parent_VmHWM"), max(rss) / 1024 if rss else 0)
+print(f"| peak RSS of the parent <= 50 MB | {parent_mb:.1f} MB (largest of microga eval's VmHWM and "
+      f"the optimiser runs) | {verdict(parent_mb <= 50)} |")
+print(f"| peak RSS per child <= 20 MB | {mem('worker_VmHWM'):.1f} MB | {verdict(mem('worker_VmHWM') <= 20)} |")
 PY
 cp "$csv" "$results/bench.csv"
 cp "$work/latest.md" "$results/latest.md"
