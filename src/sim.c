@@ -11,8 +11,7 @@
  *                                      two have velocity motors
  *
  *   per step: sense (axle midpoint, heading) -> drive primitive -> hinge
- *   speeds -> robot-vs-static collision (collide: dSpaceCollide2's pairs and
- *   order, layer-filtered) -> dWorldStep
+ *   speeds -> robot-vs-static collision (dSpaceCollide2) -> dWorldStep
  *
  * Contacts: a robot geom touches a static geom when their collide_bitmasks
  * share a bit of that static geom's layer (the drive plugin's groundBitmask
@@ -70,10 +69,6 @@ typedef struct mgSimData {
   dBodyID canonical;   /* the first link's body: it carries the model frame */
   mgPose model_in_body;/* model frame in the canonical body's frame */
   int touching;        /* a robot-obstacle contact in this step's collision pass */
-  int nstatics;
-  dGeomID *statics;    /* the static space's geoms in its list order */
-  unsigned *static_layer; /* their collide_bitmask within their layer */
-  dReal (*static_aabb)[6]; /* their bounds (m), ODE's order: x-, x+, y-, y+, z-, z+ */
 } mgSimData;
 
 /* ----------------------------------------------------------- pose algebra */
@@ -278,9 +273,6 @@ static void destroySim(mgSimData *sd) {
   if (sd->world) dWorldDestroy(sd->world);
   free(sd->bodies);
   free(sd->tags);
-  free(sd->statics);
-  free(sd->static_aabb);
-  free(sd->static_layer);
   memset(sd, 0, sizeof *sd);
 }
 
@@ -314,22 +306,6 @@ static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mg
     destroySim(sd);
     return -1;
   }
-  /* static geoms never move: their list order and bounds are read once */
-  sd->nstatics = dSpaceGetNumGeoms(sd->static_space);
-  sd->statics = calloc((size_t)sd->nstatics + 1, sizeof *sd->statics);
-  sd->static_aabb = calloc((size_t)sd->nstatics + 1, sizeof *sd->static_aabb);
-  sd->static_layer = calloc((size_t)sd->nstatics + 1, sizeof *sd->static_layer);
-  if (!sd->statics || !sd->static_aabb || !sd->static_layer) {
-    destroySim(sd);
-    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
-  }
-  for (int i = 0; i < sd->nstatics; i++) {
-    sd->statics[i] = dSpaceGetGeom(sd->static_space, i);
-    dGeomGetAABB(sd->statics[i], sd->static_aabb[i]);
-    const mgGeomTag *u = dGeomGetData(sd->statics[i]);
-    sd->static_layer[i] = u->mask & (u->kind == MG_PART_GROUND ? drive->ground_layer
-                                                              : drive->obstacle_layer);
-  }
   return 0;
 }
 
@@ -361,37 +337,6 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
     c.geom = cg[i];
     dJointID j = dJointCreateContact(sd->world, sd->contact_group, &c);
     dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
-  }
-}
-
-/* one collision pass, robot against static, creating contact joints in
- * exactly the order dSpaceCollide2 would. When the robot space has fewer
- * geoms, ODE walks it outside (in its list order, which stays fixed because
- * that path never cleans the robot space) and tests each geom's bounds
- * against every static geom's; here only the pairs whose layers meet are
- * tested, against bounds read once, with ODE's own disjointness test (box,
- * cylinder, sphere and plane have no finer AABB test), so the same pairs
- * reach nearCallback in the same order. Otherwise ODE walks
- * the static space outside and cleans the robot space, which reorders it:
- * that case is left to dSpaceCollide2. */
-static void collide(mgSimData *sd) {
-  int nrobot = dSpaceGetNumGeoms(sd->robot_space);
-  if (nrobot >= sd->nstatics) {
-    dSpaceCollide2((dGeomID)sd->robot_space, (dGeomID)sd->static_space, sd, nearCallback);
-    return;
-  }
-  for (int i = 0; i < nrobot; i++) {
-    dGeomID g = dSpaceGetGeom(sd->robot_space, i);
-    const mgGeomTag *t = dGeomGetData(g);
-    dReal a[6];
-    dGeomGetAABB(g, a);
-    for (int k = 0; k < sd->nstatics; k++) {
-      const dReal *b = sd->static_aabb[k];
-      if (!(t->mask & sd->static_layer[k])) continue; /* nearCallback's layer test */
-      if (b[0] > a[1] || b[1] < a[0] || b[2] > a[3] || b[3] < a[2] || b[4] > a[5] || b[5] < a[4])
-        continue;
-      nearCallback(sd, sd->statics[k], g);
-    }
   }
 }
 
@@ -479,7 +424,7 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
       dJointSetHingeParam(sd->hinge[1], dParamVel, wheel[1]);
 
       sd->touching = 0;
-      collide(sd);
+      dSpaceCollide2((dGeomID)sd->robot_space, (dGeomID)sd->static_space, sd, nearCallback);
       if (sd->touching && !was_touching) {
         mgPose p = modelPose(sd);
         if (!res->collided) {
