@@ -88,6 +88,7 @@ void mgCache_free(mgCache *cache) {
 }
 
 long mgCache_count(const mgCache *cache) { return cache->count; }
+int mgCache_nbits(const mgCache *cache) { return cache->nbits; }
 
 /* the slot holding key, or the empty slot where it would go */
 static long probe(const mgCache *cache, uint64_t hash, const uint64_t *key) {
@@ -125,6 +126,21 @@ static int grow(mgCache *cache, mgError *err) {
   }
   free(old.slots);
   free(old.keys);
+  return 0;
+}
+
+int mgCache_forEach(const mgCache *cache,
+                    int (*visit)(void *user, const mgChromosome *c, const mgEvaluation *ev),
+                    void *user) {
+  mgChromosome c;
+  c.nbits = cache->nbits;
+  for (long i = 0; i < cache->cap; i++) {
+    if (!cache->slots[i].used) continue;
+    const uint64_t *key = &cache->keys[i * cache->words];
+    for (int b = 0; b < cache->nbits; b++) c.bit[b] = (uint8_t)((key[b / 64] >> (b % 64)) & 1u);
+    int rc = visit(user, &c, &cache->slots[i].ev);
+    if (rc != 0) return rc;
+  }
   return 0;
 }
 

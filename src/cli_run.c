@@ -6,8 +6,21 @@
  *
  * The GA's evaluator asks the fitness cache first; the misses of a batch
  * (duplicates inside the batch counted once) go to the forked pool in one
- * call, so all jobs are busy and results never depend on --jobs. */
+ * call, so all jobs are busy and results never depend on --jobs.
+ *
+ * Checkpoints and interrupts: after every cycle end (a restart for
+ * --algorithm microga), and at least every MG_RUN_CHECKPOINT_EVERY
+ * generations, the whole run state goes to <dir>/checkpoint (checkpoint.h);
+ * `--resume DIR` rebuilds the run from it and continues exactly as the
+ * uninterrupted run. SIGINT, SIGTERM and SIGHUP stay blocked for the whole
+ * run; the pool notices them, kills and reaps its workers, and the run then
+ * writes the best so far ("interrupted": true) and exits 128 + signal. The
+ * signals are unblocked while that is written, so a second one ends the
+ * process at once; every file is renamed into place whole, so it can only
+ * leave a "<name>.tmp.<pid>" beside the outputs. A finished run removes
+ * its checkpoint. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -18,6 +31,7 @@
 
 #include "cli.h"
 #include "microga/cache.h"
+#include "microga/checkpoint.h"
 #include "microga/distfield.h"
 #include "microga/export.h"
 #include "microga/fitness.h"
@@ -30,6 +44,7 @@
 #define MG_RUN_MOVES_MAX (MG_PLAN_MAX / 2)
 #define MG_RUN_TOLERANCE_MAX_M 1000.0
 #define MG_RUN_BATCH_MAX 16 /* the GA asks for at most 15 at once */
+#define MG_RUN_CHECKPOINT_EVERY 10 /* generations between checkpoints at most */
 
 typedef struct RunOptions {
   const char *world;
@@ -50,6 +65,8 @@ typedef struct RunOptions {
   const char *export_format; /* NULL = none */
   int png;
   int quiet;
+  const char *resume;     /* --resume RUN_DIR, or NULL */
+  int defining;           /* an option that --resume takes from the checkpoint was given */
 } RunOptions;
 
 typedef struct RunEval {
@@ -110,6 +127,7 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
     long n;
     if (strcmp(a, "--stop-at-goal") == 0) {
       o->stop_at_goal = 1;
+      o->defining = 1;
     } else if (strcmp(a, "--png") == 0) {
       o->png = 1;
     } else if (strcmp(a, "--quiet") == 0) {
@@ -119,9 +137,18 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
                strcmp(a, "--generations") == 0 || strcmp(a, "--cycle") == 0 ||
                strcmp(a, "--moves") == 0 || strcmp(a, "--goal") == 0 ||
                strcmp(a, "--tolerance") == 0 || strcmp(a, "--algorithm") == 0 ||
-               strcmp(a, "--restart") == 0 || strcmp(a, "--export") == 0) {
+               strcmp(a, "--restart") == 0 || strcmp(a, "--export") == 0 ||
+               strcmp(a, "--resume") == 0) {
       if (mgCli_value(argc, argv, &i, &v) != 0) return -1;
-      if (strcmp(a, "--world") == 0) {
+      if (strcmp(a, "--jobs") != 0 && strcmp(a, "--export") != 0 && strcmp(a, "--resume") != 0)
+        o->defining = 1;
+      if (strcmp(a, "--resume") == 0) {
+        if (!v[0]) {
+          fprintf(stderr, "microga: --resume needs a run directory\n");
+          return -1;
+        }
+        o->resume = v;
+      } else if (strcmp(a, "--world") == 0) {
         o->world = v;
       } else if (strcmp(a, "--seed") == 0) {
         if (parseSeed(v, &o->seed) != 0) return -1;
@@ -182,6 +209,15 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
       fprintf(stderr, "microga: unknown option '%s' (try --help)\n", a);
       return -1;
     }
+  }
+  if (o->resume) {
+    /* the run's definition comes from its checkpoint */
+    if (o->defining) {
+      fprintf(stderr, "microga: --resume takes only --jobs, --quiet, --png and --export; the "
+                      "other options come from the checkpoint\n");
+      return -1;
+    }
+    return 0;
   }
   if (!o->world) {
     fprintf(stderr, "microga: --world FILE is required (try --help)\n");
@@ -313,8 +349,30 @@ static void printSummary(const char *dir, const mgEvaluation *best,
   printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
 }
 
+/* the run's checkpoint: its definition, its path, and the checkpoint a
+ * --resume continues from (NULL for a new run) */
+typedef struct RunCheckpoint {
+  mgCheckpointDef def;
+  char path[4200];
+  mgCheckpoint *resume;
+} RunCheckpoint;
+
+/* the stop signals unblocked: a second one, while the interrupted run
+ * writes its files, ends the process at once (rename keeps every file whole) */
+static void allowSecondSignal(void) {
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  sigprocmask(SIG_UNBLOCK, &stop, NULL);
+}
+
+/* *stopped = the stop signal that interrupted the run (its best so far is
+ * then written), else 0 */
 static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
-                        uint64_t seed, double start_s, mgError *err) {
+                        uint64_t seed, double start_s, RunCheckpoint *ck, int *stopped,
+                        mgError *err) {
   mgGaDef def = mgGa_defaultDef();
   def.algorithm = opt->algorithm;
   def.generations_per_cycle = (int)opt->cycle;
@@ -361,21 +419,53 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   prog.tty = isatty(STDERR_FILENO);
   prog.total = mgGa_totalGenerations(&def);
   prog.start_s = start_s;
-  if (mgGa_run(ga, progress, &prog, err) != 0) goto done;
-  if (prog.tty && !prog.quiet) fputc('\n', stderr);
-  if (prog.failed) {
-    *err = prog.err;
-    goto done;
+  if (ck->resume) {
+    /* the state, cache, counters and rows at the checkpoint; elapsed time
+     * goes on from the checkpoint's last row */
+    mgPoolStats stats;
+    if (mgCheckpoint_restore(ck->resume, ga, re.cache, &stats, &prog.conv, err) != 0) goto done;
+    mgPool_restoreStats(re.pool, &stats);
+    if (prog.conv.n > 0) prog.start_s = monotonicSeconds() - prog.conv.rows[prog.conv.n - 1].elapsed_s;
+    if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0) goto done;
   }
+  int since_checkpoint = 0;
+  *stopped = 0;
+  while (!mgGa_done(ga)) {
+    mgGaReport r;
+    if (mgGa_step(ga, &r, err) != 0) {
+      if ((*stopped = mgPool_stopSignal(re.pool)) == 0) goto done;
+      allowSecondSignal();
+      break;
+    }
+    progress(&prog, &r);
+    if (prog.failed) {
+      *err = prog.err;
+      goto done;
+    }
+    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY || mgGa_done(ga)) &&
+        mgCheckpoint_write(ck->path, &ck->def, ga, re.cache, mgPool_stats(re.pool), &prog.conv,
+                           err) != 0)
+      goto done;
+    if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
+  }
+  if (prog.tty && !prog.quiet) fputc('\n', stderr);
 
   mgChromosome best;
   double best_fit;
   mgGa_best(ga, &best, &best_fit);
   const mgEvaluation *found = mgCache_find(re.cache, &best);
+  if (!found && *stopped) {
+    mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d before any plan was evaluated",
+                *stopped);
+    goto done;
+  }
   if (!found) {
     mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
     goto done;
   }
+  if (*stopped && !opt->quiet)
+    fprintf(stderr, "microga: interrupted by signal %d after %d generations; writing the best so far\n",
+            *stopped, mgGa_generation(ga));
   mgEvaluation ev = *found;
   mgPlan *plan = &re.plans[0];
   mgCodec_decode(&def.codec, &best, plan);
@@ -411,6 +501,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   s.failed_total = ps->failed_total;
   s.failed_by_kind = ps->failed;
   s.version = MICROGA_VERSION;
+  s.interrupted = *stopped != 0;
   if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0 || mgRundir_writeBest(dir, &s, err) != 0 ||
       mgRundir_writeSummary(dir, &s, err) != 0)
     goto done;
@@ -419,6 +510,8 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   RunOutputs outs = {opt, dir, world, plan, &ev, bits, seed};
   if (writeExtraOutputs(&outs, err) != 0) goto done;
   if (!opt->quiet) printSummary(dir, &ev, plan, s.evaluations, ps, wall_s);
+  /* a finished run needs no checkpoint; an interrupted one resumes from it */
+  if (!*stopped) unlink(ck->path);
   rc = 0;
 done:
   mgGa_free(ga);
@@ -432,13 +525,84 @@ done:
   return rc;
 }
 
+/* the definition a checkpoint records, from the options and the loaded world */
+static int checkpointDef(const RunOptions *o, const mgWorld *world, uint64_t seed,
+                         mgCheckpointDef *d, mgError *err) {
+  memset(d, 0, sizeof *d);
+  snprintf(d->world, sizeof d->world, "%s", o->world);
+  /* absolute, so --resume works from any directory */
+  char cwd[PATH_MAX] = "";
+  int n = world->path[0] != '/' && getcwd(cwd, sizeof cwd)
+              ? snprintf(d->world_path, sizeof d->world_path, "%.2047s/%.2047s", cwd, world->path)
+              : snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
+  if (n >= (int)sizeof d->world_path || strlen(cwd) > 2047 || strlen(world->path) > 2047)
+    snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
+  if (mgCheckpoint_hashFile(world->path, &d->world_hash, err) != 0 ||
+      mgCheckpoint_hashFile(world->robot.path, &d->model_hash, err) != 0)
+    return -1;
+  d->seed = seed;
+  d->algorithm = o->algorithm;
+  d->restart = o->restart;
+  d->generations = o->generations ? o->generations : mgGa_defaultDef().cycles * o->cycle;
+  d->cycle = o->cycle;
+  d->moves = o->moves;
+  d->has_goal = o->has_goal;
+  d->goal[0] = o->goal[0];
+  d->goal[1] = o->goal[1];
+  d->has_tolerance = o->has_tolerance;
+  d->tolerance_m = o->tolerance_m;
+  d->stop_at_goal = o->stop_at_goal;
+  return 0;
+}
+
+/* --resume DIR: the options from DIR/checkpoint; its world must be the
+ * same bytes (world file and robot model) as when the run started.
+ * Returns the exit status (0 to go on); errors are printed */
+static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
+  mgError e = {0}, *err = &e;
+  if (mgRundir_path(o->resume, MG_CHECKPOINT_NAME, ck->path, sizeof ck->path, err) != 0 ||
+      mgCheckpoint_read(ck->path, &ck->resume, err) != 0)
+    return mgCli_fail(err);
+  const mgCheckpointDef *d = mgCheckpoint_def(ck->resume);
+  ck->def = *d;
+  o->world = ck->def.world;
+  o->has_seed = 1;
+  o->seed = d->seed;
+  o->out = o->resume;
+  o->generations = d->generations;
+  o->cycle = d->cycle;
+  o->moves = d->moves;
+  o->has_goal = d->has_goal;
+  o->goal[0] = d->goal[0];
+  o->goal[1] = d->goal[1];
+  o->has_tolerance = d->has_tolerance;
+  o->tolerance_m = d->tolerance_m;
+  o->stop_at_goal = d->stop_at_goal;
+  o->algorithm = d->algorithm;
+  o->restart = d->restart;
+  int status = mgCli_loadWorld(d->world_path, world);
+  if (status != 0) return status;
+  uint64_t wh, mh;
+  if (mgCheckpoint_hashFile((*world)->path, &wh, err) != 0 ||
+      mgCheckpoint_hashFile((*world)->robot.path, &mh, err) != 0)
+    return mgCli_fail(err);
+  if (wh != d->world_hash || mh != d->model_hash) {
+    mgError_set(err, MG_EXIT_INPUT,
+                "%s: the %s changed since the checkpoint was written (%s); refusing to resume",
+                ck->path, wh != d->world_hash ? "world file" : "robot model",
+                wh != d->world_hash ? (*world)->path : (*world)->robot.path);
+    return mgCli_fail(err);
+  }
+  return 0;
+}
+
 int mgCli_run(int argc, char **argv) {
   double start_s = monotonicSeconds();
   RunOptions opt;
   if (parseOptions(argc, argv, &opt) != 0) return MG_EXIT_USAGE;
   mgError err = {0};
   uint64_t seed = opt.seed;
-  if (!opt.has_seed) {
+  if (!opt.has_seed && !opt.resume) {
     if (drawSeed(&seed, &err) != 0) return mgCli_fail(&err);
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)seed);
   }
@@ -451,10 +615,23 @@ int mgCli_run(int argc, char **argv) {
   sigaddset(&stop, SIGHUP);
   sigprocmask(SIG_BLOCK, &stop, &old);
   mgWorld *world = NULL;
-  int status = mgCli_loadWorld(opt.world, &world);
-  if (status != 0) {
-    sigprocmask(SIG_SETMASK, &old, NULL);
-    return status;
+  RunCheckpoint ck;
+  memset(&ck, 0, sizeof ck);
+  int status = 0;
+  if (opt.resume) {
+    if ((status = resumeRun(&opt, &ck, &world)) != 0) {
+      mgCheckpoint_free(ck.resume);
+      mgWorld_free(world);
+      sigprocmask(SIG_SETMASK, &old, NULL);
+      return status;
+    }
+    seed = opt.seed;
+  } else {
+    status = mgCli_loadWorld(opt.world, &world);
+    if (status != 0) {
+      sigprocmask(SIG_SETMASK, &old, NULL);
+      return status;
+    }
   }
 
   char dir[4096];
@@ -468,9 +645,16 @@ int mgCli_run(int argc, char **argv) {
     if (len == 0) len = strlen(base);
     snprintf(dir, sizeof dir, "runs/%.*s-%llu", (int)len, base, (unsigned long long)seed);
   }
-  if (mgRundir_create(dir, &err) != 0 || runOptimiser(&opt, world, dir, seed, start_s, &err) != 0)
+  int stopped = 0;
+  if (mgRundir_create(dir, &err) != 0 ||
+      (!ck.resume && (checkpointDef(&opt, world, seed, &ck.def, &err) != 0 ||
+                      mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, &err) != 0)) ||
+      runOptimiser(&opt, world, dir, seed, start_s, &ck, &stopped, &err) != 0)
     status = mgCli_fail(&err);
+  else if (stopped)
+    status = 128 + stopped; /* as a shell reports a death by that signal */
   sigprocmask(SIG_SETMASK, &old, NULL);
+  mgCheckpoint_free(ck.resume);
   mgWorld_free(world);
   return status;
 }

@@ -18,8 +18,11 @@
 #include "microga/ga.h"
 
 #include "ga_improved.h"
+#include "microga/checkpoint.h"
 
 #include <float.h>
+#include <limits.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -396,4 +399,42 @@ void mgGa_population(const mgGa *ga, mgChromosome *pop, double *fitness, int *kn
     if (fitness) fitness[i] = ga->fit[i];
     if (known) known[i] = ga->known[i];
   }
+}
+
+/* checkpoint state: every field that changes between generations (the
+ * definition, evaluator and derived sizes come from mgGa_create) */
+static const mgStateField kGaState[] = {
+    {"rng", MG_STATE_RNG, offsetof(mgGa, rng), 1, 0, 0},
+    {"pop", MG_STATE_CHROM, offsetof(mgGa, pop), MG_GA_POPULATION, 0, 0},
+    {"fit", MG_STATE_DOUBLE, offsetof(mgGa, fit), MG_GA_POPULATION, 0, 0},
+    {"known", MG_STATE_INT, offsetof(mgGa, known), MG_GA_POPULATION, 0, 1},
+    {"generation", MG_STATE_INT, offsetof(mgGa, generation), 1, 0, INT_MAX},
+    {"cycle", MG_STATE_INT, offsetof(mgGa, cycle), 1, 0, INT_MAX},
+    {"gic", MG_STATE_INT, offsetof(mgGa, gic), 1, 0, INT_MAX},
+    {"evaluations", MG_STATE_LONG, offsetof(mgGa, evaluations), 1, 0, LONG_MAX},
+    {"best", MG_STATE_CHROM, offsetof(mgGa, best), 1, 0, 0},
+    {"best_fit", MG_STATE_DOUBLE, offsetof(mgGa, best_fit), 1, 0, 0},
+    {"have_best", MG_STATE_INT, offsetof(mgGa, have_best), 1, 0, 1},
+    {"reached", MG_STATE_INT, offsetof(mgGa, reached), 1, 0, 1},
+};
+
+void mgGa_saveState(const mgGa *ga, FILE *fp) {
+  if (ga->imp) {
+    mgGaImp_saveState(ga->imp, fp);
+    return;
+  }
+  mgState_write(fp, "ga.", kGaState, (int)(sizeof kGaState / sizeof kGaState[0]), ga);
+}
+
+int mgGa_loadState(mgGa *ga, mgStateDoc *doc, mgError *err) {
+  if (ga->imp) return mgGaImp_loadState(ga->imp, doc, err);
+  mgGa tmp = *ga; /* ga stays as it was when a value is bad */
+  if (mgState_read(doc, "ga.", kGaState, (int)(sizeof kGaState / sizeof kGaState[0]), ga->nbits,
+                   &tmp, err) != 0)
+    return -1;
+  if (tmp.generation > tmp.total)
+    return mgError_set(err, MG_EXIT_INPUT, "checkpoint: generation %d beyond the budget of %d",
+                       tmp.generation, tmp.total);
+  *ga = tmp;
+  return 0;
 }

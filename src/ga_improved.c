@@ -28,6 +28,8 @@
 #include "ga_improved.h"
 
 #include <float.h>
+#include <limits.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -329,4 +331,49 @@ void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, i
     if (fitness) fitness[i] = ga->fit[i];
     if (known) known[i] = ga->known[i];
   }
+}
+
+/* ---------------------------------------------------------------------
+ * Checkpoint state: one row per field of struct mgGaImp that changes
+ * between generations (def, evaluator and derived sizes come from
+ * mgGaImp_create; pool/pool_fit are one generation's scratch). A new
+ * state field needs one row here, nothing else. */
+#include "microga/checkpoint.h"
+
+#define IMP_FIELD(name, type, count, min, max) \
+  {#name, type, offsetof(mgGaImp, name), count, min, max}
+static const mgStateField kImpState[] = {
+    IMP_FIELD(rng, MG_STATE_RNG, 1, 0, 0),
+    IMP_FIELD(sigma, MG_STATE_DOUBLE, 1, 0, 0),
+    IMP_FIELD(anchor, MG_STATE_CHROM, 1, 0, 0),
+    IMP_FIELD(anchor_fit, MG_STATE_DOUBLE, 1, 0, 0),
+    IMP_FIELD(anchor_known, MG_STATE_INT, 1, 0, 1),
+    IMP_FIELD(pop, MG_STATE_CHROM, MG_GA_POPULATION, 0, 0),
+    IMP_FIELD(fit, MG_STATE_DOUBLE, MG_GA_POPULATION, 0, 0),
+    IMP_FIELD(known, MG_STATE_INT, MG_GA_POPULATION, 0, 1),
+    IMP_FIELD(generation, MG_STATE_INT, 1, 0, INT_MAX),
+    IMP_FIELD(restarts, MG_STATE_INT, 1, 0, INT_MAX),
+    IMP_FIELD(since_restart, MG_STATE_INT, 1, 0, INT_MAX),
+    IMP_FIELD(stall, MG_STATE_INT, 1, 0, INT_MAX),
+    IMP_FIELD(evaluations, MG_STATE_LONG, 1, 0, LONG_MAX),
+    IMP_FIELD(best, MG_STATE_CHROM, 1, 0, 0),
+    IMP_FIELD(best_fit, MG_STATE_DOUBLE, 1, 0, 0),
+    IMP_FIELD(have_best, MG_STATE_INT, 1, 0, 1),
+    IMP_FIELD(reached, MG_STATE_INT, 1, 0, 1),
+};
+#undef IMP_FIELD
+#define IMP_NSTATE ((int)(sizeof kImpState / sizeof kImpState[0]))
+
+void mgGaImp_saveState(const mgGaImp *ga, FILE *fp) {
+  mgState_write(fp, "imp.", kImpState, IMP_NSTATE, ga);
+}
+
+int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err) {
+  mgGaImp tmp = *ga; /* ga stays as it was when a value is bad */
+  if (mgState_read(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, &tmp, err) != 0) return -1;
+  if (tmp.generation > tmp.total)
+    return mgError_set(err, MG_EXIT_INPUT, "checkpoint: generation %d beyond the budget of %d",
+                       tmp.generation, tmp.total);
+  *ga = tmp;
+  return 0;
 }

@@ -21,6 +21,10 @@ int mgGaImp_generation(const mgGaImp *ga);
 void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, int *known);
 double mgGaImp_diversity(const mgGaImp *ga);
 int mgGaImp_restarts(const mgGaImp *ga);
+/* checkpoint support (the block at the end of ga_improved.c): the whole
+ * state as "imp." lines, and back */
+void mgGaImp_saveState(const mgGaImp *ga, FILE *fp);
+int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err);
 
 /* --- operators, exposed for tests --- */
 

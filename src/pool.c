@@ -40,7 +40,10 @@
  * caller can remove the scratch directory and exit. A signal that arrives
  * between batches acts as usual (the scratch directory is then empty),
  * unless the caller keeps the signals blocked for its whole run, as the
- * optimiser does: then the next batch notices it. */
+ * optimiser does: then the next batch notices it (mgPool_stopSignal says
+ * which). Workers are also bound to the parent's life (PR_SET_PDEATHSIG):
+ * a parent killed outright (SIGKILL) takes its workers with it; only its
+ * scratch directory can then remain. */
 #include "microga/pool.h"
 
 #include <dirent.h>
@@ -50,6 +53,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -94,6 +98,7 @@ struct mgPool {
   int nfaults;
   FaultAt faults[MG_POOL_FAULTS_MAX];
   double fault_limit_s; /* > 0: limit:S from the fault spec (faulted simulations only) */
+  int stop_signal;      /* the stop signal a batch ended on; 0 = none */
 };
 
 static double nowSeconds(void) {
@@ -221,6 +226,8 @@ void mgPool_free(mgPool *pool) {
 const mgPoolStats *mgPool_stats(const mgPool *pool) { return &pool->stats; }
 int mgPool_jobs(const mgPool *pool) { return pool->def.jobs; }
 const char *mgPool_scratchDir(const mgPool *pool) { return pool->scratch; }
+int mgPool_stopSignal(const mgPool *pool) { return pool->stop_signal; }
+void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) { pool->stats = *stats; }
 
 /* the signals that end an interactive run; held pending during a batch */
 static void stopSignals(sigset_t *set) {
@@ -230,7 +237,7 @@ static void stopSignals(sigset_t *set) {
   sigaddset(set, SIGHUP);
 }
 
-/* 1 when a stop signal is pending (blocked); it is then taken and named in err */
+/* the stop signal pending (blocked), or 0; it is then taken and named in err */
 static int interrupted(mgError *err) {
   sigset_t pending, stop;
   stopSignals(&stop);
@@ -243,7 +250,7 @@ static int interrupted(mgError *err) {
       struct timespec zero = {0, 0};
       sigtimedwait(&one, NULL, &zero);
       mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d", sig);
-      return 1;
+      return sig;
     }
   return 0;
 }
@@ -409,6 +416,7 @@ static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
   if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
     return mgError_set(err, MG_EXIT_RUNTIME, "socketpair: %s", strerror(errno));
   fflush(NULL); /* nothing buffered may be written twice */
+  pid_t parent = getpid();
   pid_t pid = fork();
   if (pid < 0) {
     int e = errno;
@@ -417,6 +425,9 @@ static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
     return mgError_set(err, MG_EXIT_RUNTIME, "fork: %s", strerror(e));
   }
   if (pid == 0) {
+    /* a worker dies with its parent, even of SIGKILL; the parent may have
+     * died between fork and prctl, then the worker is already orphaned */
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(MG_CHILD_EXIT_SIM);
     sigset_t stop;
     stopSignals(&stop); /* a worker dies of ^C like any program */
     sigprocmask(SIG_UNBLOCK, &stop, NULL);
@@ -501,7 +512,7 @@ static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluatio
   int next = 0, busy = 0, rc = 0;
   memset(workers, 0, sizeof workers[0] * (size_t)(nworkers > 0 ? nworkers : 1));
   while (rc == 0 && (next < n || busy > 0)) {
-    if (interrupted(err)) {
+    if ((pool->stop_signal = interrupted(err)) != 0) {
       rc = -1;
       break;
     }

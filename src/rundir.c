@@ -3,7 +3,7 @@
  * summary.json, one object, keys in this order:
  *   {"world": "maze2.world", "seed": 101, "algorithm": "paper",
  *    "restart": "none", "stop_at_goal": false, "jobs": 2,
- *    "generations": 300, "evaluations": 3092, "simulations": 2875,
+ *    "interrupted": false, "generations": 300, "evaluations": 3092, "simulations": 2875,
  *    "best_distance_m": 0.123, "goal": [2, 0], "goal_tolerance_m": 0.2,
  *    "reached_goal": true, "collided": false, "best_chromosome": "0110...",
  *    "best_plan": [{"turn_deg": -12.5, "advance_cm": 40.2}, ...],
@@ -15,7 +15,9 @@
  * readers need a big-integer parse). evaluations counts fitness requests
  * (cache hits included), simulations the children actually forked, and
  * failed_evaluations the simulations that failed (a cached failure counts
- * once). plan_duration_s is the simulated time of the best plan in
+ * once). interrupted is true when a stop signal (SIGINT, SIGTERM, SIGHUP)
+ * ended the run: generations then counts the generations completed and the
+ * best is the best found so far. plan_duration_s is the simulated time of the best plan in
  * optimiser mode: up to its first contact when it collided. */
 #include "microga/rundir.h"
 
@@ -106,6 +108,7 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
   fputs(",\n  \"restart\": ", fp);
   mgJson_string(fp, s->restart);
   fprintf(fp, ",\n  \"stop_at_goal\": %s,\n  \"jobs\": %d,\n", jsonBool(s->stop_at_goal), s->jobs);
+  fprintf(fp, "  \"interrupted\": %s,\n", jsonBool(s->interrupted));
   fprintf(fp, "  \"generations\": %d,\n  \"evaluations\": %ld,\n  \"simulations\": %ld,\n",
           s->generations, s->evaluations, s->simulations);
   fprintf(fp, "  \"best_distance_m\": %.17g,\n  \"goal\": [%.17g, %.17g],\n", s->best->fitness,

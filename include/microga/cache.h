@@ -23,8 +23,15 @@ void mgCache_free(mgCache *cache);
 const mgEvaluation *mgCache_find(const mgCache *cache, const mgChromosome *c);
 /* stores (or overwrites) c's evaluation; -1 only when out of memory */
 int mgCache_insert(mgCache *cache, const mgChromosome *c, const mgEvaluation *ev, mgError *err);
+/* the chromosome length the cache was made for */
+int mgCache_nbits(const mgCache *cache);
 /* entries stored */
 long mgCache_count(const mgCache *cache);
+/* calls visit for every entry (slot order; stops at and returns the first
+ * non-zero return of visit), for checkpoints */
+int mgCache_forEach(const mgCache *cache,
+                    int (*visit)(void *user, const mgChromosome *c, const mgEvaluation *ev),
+                    void *user);
 /* FNV-1a (64-bit) over the chromosome's bits packed 8 to a byte, LSB first */
 uint64_t mgCache_hash(const mgChromosome *c);
 

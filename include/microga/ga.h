@@ -112,6 +112,18 @@ void mgGa_population(const mgGa *ga, mgChromosome *pop, double *fitness, int *kn
  * member: sum_i hamming(best, pop[i]) / (4 x bits). 0 = all copies. */
 double mgGa_diversity(const mgGa *ga);
 
+/* --- checkpoints (the file format is in src/checkpoint.c) --- */
+
+typedef struct mgStateDoc mgStateDoc; /* checkpoint.h */
+/* writes the run's whole state between generations as "ga." lines
+ * (population, fitnesses, known flags, RNG, counters, best), and for
+ * MG_GA_MICROGA the improved algorithm's state as "imp." lines */
+void mgGa_saveState(const mgGa *ga, FILE *fp);
+/* puts a saved state into ga, created from the same definition, so that
+ * it continues exactly as the saved run would; MG_EXIT_INPUT "file:line:"
+ * on a missing or malformed value */
+int mgGa_loadState(mgGa *ga, mgStateDoc *doc, mgError *err);
+
 /* --- the paper's operators, exposed for tests --- */
 
 /* crossover bits of generation gic within cycle: 6 + gic when (cycle + 1)

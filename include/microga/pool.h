@@ -59,6 +59,12 @@ void mgPool_free(mgPool *pool);
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err);
 const mgPoolStats *mgPool_stats(const mgPool *pool);
 int mgPool_jobs(const mgPool *pool);
+/* the stop signal (SIGINT, SIGTERM, SIGHUP) that ended the last batch with
+ * "interrupted by signal N", or 0 */
+int mgPool_stopSignal(const mgPool *pool);
+/* sets the counters, for a run resumed from a checkpoint (simulation
+ * numbers, and so test faults, continue where they stopped) */
+void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats);
 /* the scratch directory (for tests) */
 const char *mgPool_scratchDir(const mgPool *pool);
 

@@ -5,6 +5,7 @@
  *   <dir>/best.chromosome   the best bits, one line
  *   <dir>/best.plan         the best plan (plan file form, '#' header: world, seed, distance)
  *   <dir>/best.log          the best plan re-simulated in optimiser mode with every step recorded
+ *   <dir>/checkpoint        the run's state for --resume (checkpoint.h); removed when the run finishes
  *
  * Every file is written atomically (mgAtomicFile). Doubles are printed with
  * %.17g so they read back exactly. best_distance_m is the best fitness: the
@@ -61,6 +62,7 @@ typedef struct mgRunSummary {
   long failed_total;
   const long *failed_by_kind; /* MG_EVAL_FAILURE_KINDS counts, index = mgEvalFailure */
   const char *version;
+  int interrupted;            /* a stop signal ended the run early: the best so far */
 } mgRunSummary;
 
 /* creates dir and its parents (like mkdir -p); an existing directory is fine */
