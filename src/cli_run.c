@@ -449,6 +449,12 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
     if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
   }
   if (prog.tty && !prog.quiet) fputc('\n', stderr);
+  /* no more simulations in workers: the scratch directory goes now, so a
+   * second signal while the outputs are written leaves nothing in TMPDIR */
+  const mgPoolStats pstats = *mgPool_stats(re.pool);
+  const int jobs = mgPool_jobs(re.pool);
+  mgPool_free(re.pool);
+  re.pool = NULL;
 
   mgChromosome best;
   double best_fit;
@@ -479,7 +485,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
       memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !opt->quiet)
     fprintf(stderr, "microga: warning: best.log's final pose differs from the evaluation's\n");
 
-  const mgPoolStats *ps = mgPool_stats(re.pool);
+  const mgPoolStats *ps = &pstats;
   double wall_s = monotonicSeconds() - start_s;
   mgRunSummary s = {0};
   s.world = opt->world;
@@ -487,7 +493,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   s.algorithm = def.algorithm == MG_GA_MICROGA ? "microga" : "paper";
   s.restart = def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
   s.stop_at_goal = def.stop_at_goal;
-  s.jobs = mgPool_jobs(re.pool);
+  s.jobs = jobs;
   s.generations = mgGa_generation(ga);
   s.evaluations = mgGa_evaluations(ga);
   s.simulations = ps->simulations;

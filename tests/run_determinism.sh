@@ -23,7 +23,7 @@ done
 python3 - "$tmp" <<'PY'
 import csv, json, sys
 tmp = sys.argv[1]
-want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "generations",
+want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
         "evaluations", "simulations", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
         "wall_seconds", "failed_evaluations", "failed_by_kind", "version"]
@@ -39,6 +39,7 @@ assert a["evaluations"] == 5 + 40 + 3, a["evaluations"]
 assert 0 < a["simulations"] <= a["evaluations"]
 assert a["failed_evaluations"] == 0 and set(a["failed_by_kind"]) == {"crash", "exit", "timeout", "log", "nan"}
 assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"] is False
+assert a["interrupted"] is False
 assert len(a["best_chromosome"]) == 144 and set(a["best_chromosome"]) <= {"0", "1"}
 assert len(a["best_plan"]) == 6 and all(set(m) == {"turn_deg", "advance_cm"} for m in a["best_plan"])
 assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().strip()

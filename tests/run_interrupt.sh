@@ -1,29 +1,148 @@
 #!/usr/bin/env bash
-# SIGTERM during a run: the pool stops and reaps its children, the run exits
-# with status 1 and "interrupted by signal 15", and nothing is left in the
-# scratch area; no summary.json is written for the unfinished run.
+# Stop signals during a run. SIGINT, SIGTERM and SIGHUP after the first
+# checkpoint: microga exits 130 / 143 / 129, summary.json parses with
+# "interrupted": true, best.chromosome evaluates (microga eval) to the
+# summary's best distance, convergence.csv has a row per completed
+# generation, the checkpoint stays for --resume, and no process of the run
+# (parent or worker) and no scratch file is left. A second SIGINT while the
+# best so far is written ends the run before it finishes, and every file
+# under its final name still parses. SIGKILL of the parent while a worker
+# hangs: the worker dies with it (PR_SET_PDEATHSIG).
 set -euo pipefail
+set -m # background jobs keep SIGINT (without job control bash ignores it for them)
 bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir "$tmp/scratch"
-TMPDIR=$tmp/scratch "$bin" --world maze2.world --seed 5 --generations 100000 --jobs 2 --quiet \
-  --out "$tmp/run" 2> "$tmp/err" &
-pid=$!
-# wait until the pool exists and simulations are under way
-for _ in $(seq 600); do
-  [ -n "$(ls -A "$tmp/scratch")" ] && break
-  sleep 0.1
+export TMPDIR=$tmp/scratch
+tag="interrupt-$$-$RANDOM"
+
+fail() { echo "FAIL: $*"; exit 1; }
+# pids of the processes that carry this test's tag in their environment
+tagged() { grep -las "MICROGA_TEST_TAG=$tag" /proc/[0-9]*/environ 2>/dev/null | cut -d/ -f3 || true; }
+# starts a long run in the background (pid in $pid) and waits for its first checkpoint
+start() {
+  local name=$1
+  shift
+  MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 100000 --jobs 2 \
+    --out "$tmp/$name" "$@" > "$tmp/$name.out" 2> "$tmp/$name.err" &
+  pid=$!
+  for _ in $(seq 1200); do
+    [ -e "$tmp/$name/checkpoint" ] && return 0
+    sleep 0.05
+  done
+  kill -KILL $pid
+  fail "$name: no checkpoint after 60 s: $(cat "$tmp/$name.err")"
+}
+# waits for $pid; checks its status, the run directory, and that nothing is left
+finish() {
+  local name=$1 want=$2 rc=0
+  wait $pid || rc=$?
+  [ $rc -eq "$want" ] || fail "$name: status $rc, want $want: $(cat "$tmp/$name.err")"
+  [ -z "$(tagged)" ] || fail "$name: processes left: $(tagged)"
+  [ -z "$(ls -A "$tmp/scratch")" ] || fail "$name: scratch left: $(ls -AR "$tmp/scratch")"
+}
+# every file under its final name parses; summary says interrupted
+parses() {
+  python3 - "$tmp/$1" <<'PY'
+import csv, json, os, sys
+d = sys.argv[1]
+s = json.load(open(f"{d}/summary.json"))
+assert s["interrupted"] is True, s
+g = s["generations"]
+assert g >= 10, g  # the first checkpoint came after the first cycle
+rows = list(csv.reader(open(f"{d}/convergence.csv")))
+assert rows[0][0] == "generation" and len(rows) == g + 1, (len(rows), g)
+assert [int(r[0]) for r in rows[1:]] == list(range(1, g + 1))
+assert float(rows[-1][2]) >= s["best_distance_m"]
+bits = open(f"{d}/best.chromosome").read().strip()
+assert bits == s["best_chromosome"] and len(bits) == 144
+plan = [l for l in open(f"{d}/best.plan") if l.strip() and not l.startswith("#")]
+assert len(plan) == 12
+log = open(f"{d}/best.log").read().splitlines()
+assert log[0].startswith("#") and log[-1].startswith("final "), log[-1]
+assert open(f"{d}/checkpoint").read().endswith("\nend\n")
+PY
+}
+# the summary's best distance is what microga eval gives best.chromosome
+replays() {
+  "$bin" eval --world obstacle1.world --jobs 1 < "$tmp/$1/best.chromosome" > "$tmp/$1.eval"
+  python3 - "$tmp/$1/summary.json" "$tmp/$1.eval" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+e = json.loads(open(sys.argv[2]).read())
+assert abs(e["fitness"] - s["best_distance_m"]) <= 1e-9, (e, s["best_distance_m"])
+PY
+}
+
+for case in INT:130 TERM:143 HUP:129; do
+  sig=${case%:*}
+  start "$sig" --quiet
+  children=$(cat /proc/$pid/task/*/children 2>/dev/null || true)
+  kill -"$sig" $pid
+  finish "$sig" "${case#*:}"
+  for c in $children; do
+    [ ! -e "/proc/$c" ] || fail "$sig: worker $c outlived the run"
+  done
+  parses "$sig"
+  replays "$sig"
+  ls "$tmp/$sig" | grep -q '\.tmp\.' && fail "$sig: temporary file left: $(ls "$tmp/$sig")"
 done
-[ -n "$(ls -A "$tmp/scratch")" ] || { echo "the run never started"; kill -KILL $pid; exit 1; }
+
+# a second SIGINT while the best so far is written (the PNG render makes
+# that take a while) ends the run at once: no summary on stdout; what is
+# there parses, and only a "<name>.tmp.<pid>" file may be left beside it
+start double --png
+kill -INT $pid
+for _ in $(seq 2000); do
+  grep -q "writing the best so far" "$tmp/double.err" && break
+  sleep 0.005
+done
+kill -INT $pid
+t0=$(date +%s%N)
+finish double 130
+echo "second SIGINT: exit after $(( ($(date +%s%N) - t0) / 1000000 )) ms"
+grep -q "run directory:" "$tmp/double.out" && fail "the second SIGINT did not stop the writing"
+python3 - "$tmp/double" <<'PY'
+import csv, json, os, re, sys
+d = sys.argv[1]
+for f in os.listdir(d):
+    p = os.path.join(d, f)
+    if re.fullmatch(r".+\.tmp\.\d+", f):
+        continue
+    if f == "summary.json":
+        assert json.load(open(p))["interrupted"] is True
+    elif f == "convergence.csv":
+        rows = list(csv.reader(open(p)))
+        assert rows[0][0] == "generation" and all(len(r) == 6 for r in rows)
+    elif f == "best.chromosome":
+        assert re.fullmatch(r"[01]{144}\n", open(p).read())
+    elif f in ("best.log", "best.plan"):
+        assert open(p).read().endswith("\n")
+    elif f == "checkpoint":
+        assert open(p).read().endswith("\nend\n")
+    elif f == "best.png":
+        assert open(p, "rb").read()[:8] == b"\x89PNG\r\n\x1a\n"
+    else:
+        raise AssertionError(f"unexpected file {f}")
+PY
+
+# SIGKILL cannot be caught: the workers must die with their parent. Sim 3
+# hangs, so without PR_SET_PDEATHSIG its worker would sleep on forever
+MICROGA_TEST_TAG=$tag MICROGA_TEST_FAULT=hang:3 "$bin" --world obstacle1.world --seed 5 \
+  --generations 2 --jobs 2 --quiet --out "$tmp/kill" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(tagged | wc -l)" -ge 2 ] && break
+  sleep 0.05
+done
+[ "$(tagged | wc -l)" -ge 2 ] || fail "kill: no worker started"
 sleep 0.5
-kill -TERM $pid
-set +e
-wait $pid
-rc=$?
-set -e
-[ $rc -eq 1 ] || { echo "status $rc, want 1: $(cat "$tmp/err")"; exit 1; }
-grep -q "interrupted by signal 15" "$tmp/err"
-[ -z "$(ls -A "$tmp/scratch")" ] || { echo "scratch left: $(ls -AR "$tmp/scratch")"; exit 1; }
-[ ! -e "$tmp/run/summary.json" ]
+kill -KILL $pid
+wait $pid || true
+for _ in $(seq 100); do
+  [ -z "$(tagged)" ] && break
+  sleep 0.05
+done
+[ -z "$(tagged)" ] || fail "kill: workers outlived their parent: $(tagged)"
 echo "interrupt: ok"
