@@ -6,7 +6,8 @@
  *
  *   microga-checkpoint 1                  first line: magic and version
  *   world maze2.world                     as named; '\' and newline escaped as \\ and \n
- *   world_path /.../worlds/maze2.world    the file loaded (same escaping)
+ *   world_path worlds/maze2.world         the file loaded, as opened (same escaping)
+ *   world_dir /home/me/microga            the working directory then (same escaping)
  *   world_fnv1a64 84c3f1e2a9b07d56        FNV-1a 64 of its bytes, 16 hex digits
  *   model_fnv1a64 0d6e...                 the same for the robot's model.sdf
  *   seed 7
@@ -258,6 +259,13 @@ int mgState_read(mgStateDoc *doc, const char *prefix, const mgStateField *fields
   return 0;
 }
 
+int mgState_fail(const mgStateDoc *doc, const char *key, const char *msg, mgError *err) {
+  int line = doc->last_line;
+  for (int i = 0; i < doc->n; i++)
+    if (strcmp(doc->lines[i].key, key) == 0) line = doc->lines[i].lineno;
+  return docError(err, doc, line, "%s: %s", key, msg);
+}
+
 /* ------------------------------------------------------------- the file */
 
 static const mgStateField kStats[] = {
@@ -357,6 +365,7 @@ int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgGa 
   fprintf(fp, "%s %d\n# definition\n", MG_CK_MAGIC, MG_CHECKPOINT_VERSION);
   writeEscaped(fp, "world", def->world);
   writeEscaped(fp, "world_path", def->world_path);
+  writeEscaped(fp, "world_dir", def->world_dir);
   fprintf(fp, "world_fnv1a64 %016llx\nmodel_fnv1a64 %016llx\nseed %llu\n",
           (unsigned long long)def->world_hash, (unsigned long long)def->model_hash,
           (unsigned long long)def->seed);
@@ -453,6 +462,8 @@ static int parseDef(mgStateDoc *doc, mgCheckpointDef *d, mgError *err) {
   if (unescape(p, d->world, sizeof d->world) != 0 || !d->world[0]) BAD("world");
   ENTRY("world_path");
   if (unescape(p, d->world_path, sizeof d->world_path) != 0 || !d->world_path[0]) BAD("world path");
+  ENTRY("world_dir");
+  if (unescape(p, d->world_dir, sizeof d->world_dir) != 0) BAD("world directory");
   ENTRY("world_fnv1a64");
   if (parseHex64(p, &d->world_hash) != 0) BAD("world hash");
   ENTRY("model_fnv1a64");

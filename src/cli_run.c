@@ -536,13 +536,8 @@ static int checkpointDef(const RunOptions *o, const mgWorld *world, uint64_t see
                          mgCheckpointDef *d, mgError *err) {
   memset(d, 0, sizeof *d);
   snprintf(d->world, sizeof d->world, "%s", o->world);
-  /* absolute, so --resume works from any directory */
-  char cwd[PATH_MAX] = "";
-  int n = world->path[0] != '/' && getcwd(cwd, sizeof cwd)
-              ? snprintf(d->world_path, sizeof d->world_path, "%.2047s/%.2047s", cwd, world->path)
-              : snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
-  if (n >= (int)sizeof d->world_path || strlen(cwd) > 2047 || strlen(world->path) > 2047)
-    snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
+  snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
+  if (!getcwd(d->world_dir, sizeof d->world_dir)) d->world_dir[0] = '\0';
   if (mgCheckpoint_hashFile(world->path, &d->world_hash, err) != 0 ||
       mgCheckpoint_hashFile(world->robot.path, &d->model_hash, err) != 0)
     return -1;
@@ -586,7 +581,16 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
   o->stop_at_goal = d->stop_at_goal;
   o->algorithm = d->algorithm;
   o->restart = d->restart;
-  int status = mgCli_loadWorld(d->world_path, world);
+  /* the world as the run opened it: from the same directory the same
+   * path (so best.log's header is the same), from elsewhere through the
+   * directory the run started in */
+  char path[8200], cwd[4096];
+  if (d->world_path[0] == '/' || !d->world_dir[0] ||
+      (getcwd(cwd, sizeof cwd) && strcmp(cwd, d->world_dir) == 0))
+    snprintf(path, sizeof path, "%s", d->world_path);
+  else
+    snprintf(path, sizeof path, "%s/%s", d->world_dir, d->world_path);
+  int status = mgCli_loadWorld(path, world);
   if (status != 0) return status;
   uint64_t wh, mh;
   if (mgCheckpoint_hashFile((*world)->path, &wh, err) != 0 ||

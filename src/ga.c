@@ -433,8 +433,7 @@ int mgGa_loadState(mgGa *ga, mgStateDoc *doc, mgError *err) {
                    &tmp, err) != 0)
     return -1;
   if (tmp.generation > tmp.total)
-    return mgError_set(err, MG_EXIT_INPUT, "checkpoint: generation %d beyond the budget of %d",
-                       tmp.generation, tmp.total);
+    return mgState_fail(doc, "ga.generation", "beyond the run's generation budget", err);
   *ga = tmp;
   return 0;
 }

@@ -372,8 +372,7 @@ int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err) {
   mgGaImp tmp = *ga; /* ga stays as it was when a value is bad */
   if (mgState_read(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, &tmp, err) != 0) return -1;
   if (tmp.generation > tmp.total)
-    return mgError_set(err, MG_EXIT_INPUT, "checkpoint: generation %d beyond the budget of %d",
-                       tmp.generation, tmp.total);
+    return mgState_fail(doc, "imp.generation", "beyond the run's generation budget", err);
   *ga = tmp;
   return 0;
 }

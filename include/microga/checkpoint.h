@@ -65,12 +65,17 @@ void mgState_write(FILE *fp, const char *prefix, const mgStateField *fields, int
 int mgState_read(mgStateDoc *doc, const char *prefix, const mgStateField *fields, int n,
                  int nbits, void *obj, mgError *err);
 
+/* a value that parsed but does not fit the run: "file:line: <key>: msg"
+ * (MG_EXIT_INPUT) at the line of key; returns -1 */
+int mgState_fail(const mgStateDoc *doc, const char *key, const char *msg, mgError *err);
+
 /* ------------------------------------------------------ checkpoints */
 
 /* the run's definition: everything that fixes its result */
 typedef struct mgCheckpointDef {
   char world[4096];      /* the world as named on the command line (the summary's "world") */
-  char world_path[4096]; /* the file that was loaded (absolute when it could be resolved) */
+  char world_path[4096]; /* the file that was loaded, as it was opened */
+  char world_dir[4096];  /* the working directory then (a relative world_path is in it) */
   uint64_t world_hash;   /* FNV-1a 64 of the world file's bytes */
   uint64_t model_hash;   /* FNV-1a 64 of the robot model file's bytes */
   uint64_t seed;

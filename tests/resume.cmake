@@ -1,0 +1,9 @@
+# checkpoints and --resume: the module's unit test, and each algorithm
+# interrupted and resumed end to end (run_resume.sh ALGORITHM)
+microga_unit_test(test_checkpoint test_checkpoint.c)
+foreach(alg paper microga)
+  add_test(NAME run_resume_${alg}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:microga>
+                   ${CMAKE_SOURCE_DIR} ${alg})
+  set_tests_properties(run_resume_${alg} PROPERTIES ENVIRONMENT "${MICROGA_TEST_ENV}" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Checkpoints and --resume, for one algorithm ($3: paper or microga). A short
+# fixed-seed run uninterrupted, and the same run stopped with SIGTERM after
+# its first checkpoint and resumed (with another --jobs): the same
+# best.chromosome and best.plan bytes, the same convergence.csv bytes apart
+# from the elapsed_s column, the same summary apart from timing, and no
+# checkpoint once the run has finished. For paper also: --resume refuses
+# other options (2), a missing or garbled checkpoint and a changed world (3).
+set -euo pipefail
+bin=$1
+alg=${3:-paper}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export TMPDIR=$tmp
+fail() { echo "FAIL: $*"; exit 1; }
+cp "$(dirname "$0")/../worlds/obstacle1.world" "$tmp/w.world"
+cd "$tmp"
+args=(--world w.world --algorithm "$alg" --seed 31 --generations 20 --cycle 5)
+
+"$bin" "${args[@]}" --jobs 2 --quiet --out full
+[ ! -e full/checkpoint ] || fail "a finished run kept its checkpoint"
+
+"$bin" "${args[@]}" --jobs 2 --quiet --out part 2> part.err &
+pid=$!
+for _ in $(seq 1200); do
+  [ -e part/checkpoint ] && break
+  sleep 0.05
+done
+kill -TERM $pid
+rc=0
+wait $pid || rc=$?
+[ $rc -eq 143 ] || fail "interrupted run: status $rc, want 143: $(cat part.err)"
+python3 -c "import json; s = json.load(open('part/summary.json')); assert s['interrupted'] and s['generations'] < 20, s"
+gen=$(sed -n 's/^\(ga\|imp\)\.generation //p' part/checkpoint)
+echo "$alg: interrupted after generation $(python3 -c "import json; print(json.load(open('part/summary.json'))['generations'])"), checkpoint at $gen, $(wc -c < part/checkpoint) bytes"
+
+"$bin" --resume part --jobs 1 --quiet
+[ ! -e part/checkpoint ] || fail "the resumed run kept its checkpoint"
+cmp full/best.chromosome part/best.chromosome
+cmp full/best.plan part/best.plan
+cmp full/best.log part/best.log
+cmp <(cut -d, -f1-5 full/convergence.csv) <(cut -d, -f1-5 part/convergence.csv)
+python3 - full/summary.json part/summary.json <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["interrupted"] is False
+for k in ("wall_seconds", "jobs"):
+    a.pop(k), b.pop(k)
+assert a == b, (a, b)
+PY
+[ "$alg" = paper ] || { echo "resume $alg: ok"; exit 0; }
+
+# --resume takes only --jobs, --quiet, --png and --export
+"$bin" "${args[@]}" --quiet --out again 2> /dev/null &
+pid=$!
+for _ in $(seq 1200); do
+  [ -e again/checkpoint ] && break
+  sleep 0.05
+done
+kill -TERM $pid
+wait $pid || true
+cp again/checkpoint good
+rc=0
+"$bin" --resume again --seed 4 2> err || rc=$?
+[ $rc -eq 2 ] && grep -q "resume takes only" err || fail "--resume --seed: status $rc"
+rc=0
+"$bin" --resume nowhere 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "nowhere/checkpoint: no checkpoint" err || fail "missing: status $rc $(cat err)"
+# garbled: truncated, another version, a bad number; each names file:line
+head -c 2000 good > again/checkpoint
+rc=0
+"$bin" --resume again 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "again/checkpoint:[0-9]*: truncated" err || fail "truncated: $rc $(cat err)"
+sed '1s/ 1$/ 2/' good > again/checkpoint
+rc=0
+"$bin" --resume again 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "again/checkpoint:1: checkpoint format version 2" err || fail "version: $rc $(cat err)"
+sed 's/^ga\.gic .*/ga.gic x1/' good > again/checkpoint
+rc=0
+"$bin" --resume again 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "again/checkpoint:[0-9]*: bad value for 'ga.gic'" err || fail "number: $rc $(cat err)"
+# the world changed under the checkpoint
+cp good again/checkpoint
+echo "<!-- edited -->" >> w.world
+rc=0
+"$bin" --resume again 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "world file changed" err || fail "changed world: $rc $(cat err)"
+echo "resume $alg: ok"
