@@ -36,17 +36,18 @@ int mgAtomicFile_open(mgAtomicFile *af, const char *path, mgError *err) {
 
 int mgAtomicFile_commit(mgAtomicFile *af, mgError *err) {
   if (!af->fp) return mgError_set(err, MG_EXIT_RUNTIME, "%s: not open", af->path);
-  int failed = fflush(af->fp) != 0 || ferror(af->fp) || fsync(fileno(af->fp)) != 0;
-  int e = errno;
-  if (fclose(af->fp) != 0 && !failed) {
-    failed = 1;
-    e = errno;
-  }
+  /* the first failure wins: an earlier write's error is sticky (ferror), a
+   * full disk may show only at fflush, a network or quota error only at
+   * fsync or close; each keeps its own errno for the message */
+  int e = 0;
+  errno = 0;
+  if (fflush(af->fp) != 0) e = errno ? errno : EIO;
+  else if (ferror(af->fp)) e = EIO; /* the failed write's errno is gone */
+  else if (fsync(fileno(af->fp)) != 0) e = errno;
+  if (fclose(af->fp) != 0 && !e) e = errno ? errno : EIO;
   af->fp = NULL;
-  if (!failed && rename(af->tmp, af->path) != 0) {
-    failed = 1;
-    e = errno;
-  }
+  if (!e && rename(af->tmp, af->path) != 0) e = errno;
+  int failed = e != 0;
   if (failed) {
     unlink(af->tmp);
     af->tmp[0] = '\0';
@@ -67,8 +68,9 @@ int mgFile_writeAtomic(const char *path, const void *data, size_t len, mgError *
   mgAtomicFile af;
   if (mgAtomicFile_open(&af, path, err) != 0) return -1;
   if (len && fwrite(data, 1, len, af.fp) != len) {
+    int e = errno;
     mgAtomicFile_abort(&af);
-    return mgError_set(err, MG_EXIT_RUNTIME, "%s: write failed", path);
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: write failed: %s", path, strerror(e));
   }
   return mgAtomicFile_commit(&af, err);
 }

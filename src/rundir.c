@@ -181,7 +181,12 @@ int mgRundir_writeBestLog(const char *dir, const mgWorld *world, const mgPlan *p
   mgStatelogWriter w;
   memset(&w, 0, sizeof w);
   w.fp = af.fp; /* mgSim_run writes the header itself */
+  errno = 0;
   if (mgSim_run(world, plan, def, &w, res, err) != 0) {
+    /* a full disk shows here first: name the file and the reason */
+    int e = errno;
+    if (ferror(af.fp))
+      mgError_set(err, MG_EXIT_RUNTIME, "%s: write failed: %s", path, strerror(e ? e : EIO));
     mgAtomicFile_abort(&af);
     return -1;
   }

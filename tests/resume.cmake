@@ -7,3 +7,7 @@ foreach(alg paper microga)
                    ${CMAKE_SOURCE_DIR} ${alg})
   set_tests_properties(run_resume_${alg} PROPERTIES ENVIRONMENT "${MICROGA_TEST_ENV}" TIMEOUT 300)
 endforeach()
+# output integrity: mgAtomicFile under a full disk, and the binary with an
+# unwritable or full --out
+microga_unit_test(test_atomic test_atomic.c)
+microga_script_test(run_outfull run_outfull.sh)
