@@ -89,6 +89,7 @@ void mgCli_usage(FILE *fp) {
       "          [--cycle N] [--moves N] [--goal X,Y] [--tolerance R] [--stop-at-goal]\n"
       "          [--algorithm paper|microga] [--restart diversity] [--export FORMAT]\n"
       "          [--png] [--quiet]\n"
+      "  microga --resume RUN_DIR [--jobs N] [--quiet] [--png] [--export FORMAT]\n"
       "  microga world --world FILE\n"
       "  microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)\n"
       "          [--log FILE] [--png FILE] [--json]\n"

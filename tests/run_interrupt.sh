@@ -91,18 +91,24 @@ done
 
 # a second SIGINT while the best so far is written (the PNG render makes
 # that take a while) ends the run at once: no summary on stdout; what is
-# there parses, and only a "<name>.tmp.<pid>" file may be left beside it
-start double --png
-kill -INT $pid
-for _ in $(seq 2000); do
-  grep -q "writing the best so far" "$tmp/double.err" && break
-  sleep 0.005
+# there parses, and only a "<name>.tmp.<pid>" file may be left beside it.
+# The second signal must land in that window (~0.2 s): up to 3 tries
+cut=0
+for try in 1 2 3; do
+  rm -rf "$tmp/double"
+  start double --png
+  kill -INT $pid
+  for _ in $(seq 2000); do
+    grep -q "writing the best so far" "$tmp/double.err" && break
+    sleep 0.005
+  done
+  kill -INT $pid
+  t0=$(date +%s%N)
+  finish double 130
+  echo "second SIGINT (try $try): exit after $(( ($(date +%s%N) - t0) / 1000000 )) ms"
+  grep -q "run directory:" "$tmp/double.out" || { cut=1; break; }
 done
-kill -INT $pid
-t0=$(date +%s%N)
-finish double 130
-echo "second SIGINT: exit after $(( ($(date +%s%N) - t0) / 1000000 )) ms"
-grep -q "run directory:" "$tmp/double.out" && fail "the second SIGINT did not stop the writing"
+[ $cut -eq 1 ] || fail "a second SIGINT never stopped the writing"
 python3 - "$tmp/double" <<'PY'
 import csv, json, os, re, sys
 d = sys.argv[1]

@@ -50,6 +50,7 @@ assert a == b, (a, b)
 PY
 [ "$alg" = paper ] || { echo "resume $alg: ok"; exit 0; }
 
+"$bin" --help | grep -q -- "--resume RUN_DIR" || fail "--help does not list --resume"
 # --resume takes only --jobs, --quiet, --png and --export
 "$bin" "${args[@]}" --quiet --out again 2> /dev/null &
 pid=$!
