@@ -661,8 +661,9 @@ int mgCli_run(int argc, char **argv) {
                       mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, &err) != 0)) ||
       runOptimiser(&opt, world, dir, seed, start_s, &ck, &stopped, &err) != 0)
     status = mgCli_fail(&err);
-  else if (stopped)
-    status = 128 + stopped; /* as a shell reports a death by that signal */
+  /* as a shell reports a death by that signal, also when nothing could be
+   * written (the message above says why) */
+  if (stopped) status = 128 + stopped;
   sigprocmask(SIG_SETMASK, &old, NULL);
   mgCheckpoint_free(ck.resume);
   mgWorld_free(world);
