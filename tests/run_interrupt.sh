@@ -24,7 +24,7 @@ tagged() { grep -las "MICROGA_TEST_TAG=$tag" /proc/[0-9]*/environ 2>/dev/null | 
 start() {
   local name=$1
   shift
-  MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 100000 --jobs 2 \
+  MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 100000 --cycle 3 --jobs 2 \
     --out "$tmp/$name" "$@" > "$tmp/$name.out" 2> "$tmp/$name.err" &
   pid=$!
   for _ in $(seq 1200); do
@@ -50,7 +50,7 @@ d = sys.argv[1]
 s = json.load(open(f"{d}/summary.json"))
 assert s["interrupted"] is True, s
 g = s["generations"]
-assert g >= 10, g  # the first checkpoint came after the first cycle
+assert g >= 3, g  # the first checkpoint came after the first cycle
 rows = list(csv.reader(open(f"{d}/convergence.csv")))
 assert rows[0][0] == "generation" and len(rows) == g + 1, (len(rows), g)
 assert [int(r[0]) for r in rows[1:]] == list(range(1, g + 1))

@@ -15,7 +15,11 @@ export TMPDIR=$tmp
 fail() { echo "FAIL: $*"; exit 1; }
 cp "$(dirname "$0")/../worlds/obstacle1.world" "$tmp/w.world"
 cd "$tmp"
-args=(--world w.world --algorithm "$alg" --seed 31 --generations 20 --cycle 5)
+# paper checkpoints at every cycle end (4, 8, 12), microga every 10 generations;
+# 3 moves make short simulations
+gens=12
+[ "$alg" = paper ] || gens=16
+args=(--world w.world --algorithm "$alg" --seed 31 --generations $gens --cycle 4 --moves 3)
 
 "$bin" "${args[@]}" --jobs 2 --quiet --out full
 [ ! -e full/checkpoint ] || fail "a finished run kept its checkpoint"
@@ -30,7 +34,7 @@ kill -TERM $pid
 rc=0
 wait $pid || rc=$?
 [ $rc -eq 143 ] || fail "interrupted run: status $rc, want 143: $(cat part.err)"
-python3 -c "import json; s = json.load(open('part/summary.json')); assert s['interrupted'] and s['generations'] < 20, s"
+python3 -c "import json; s = json.load(open('part/summary.json')); assert s['interrupted'] and s['generations'] < $gens, s"
 gen=$(sed -n 's/^\(ga\|imp\)\.generation //p' part/checkpoint)
 echo "$alg: interrupted after generation $(python3 -c "import json; print(json.load(open('part/summary.json'))['generations'])"), checkpoint at $gen, $(wc -c < part/checkpoint) bytes"
 
