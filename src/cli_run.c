@@ -428,6 +428,9 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
     if (prog.conv.n > 0) prog.start_s = monotonicSeconds() - prog.conv.rows[prog.conv.n - 1].elapsed_s;
     if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0) goto done;
   }
+  /* an earlier run's checkpoint in this directory must not outlive the
+   * files this run replaces (a --resume would continue the other run) */
+  if (!ck->resume) unlink(ck->path);
   int since_checkpoint = 0;
   *stopped = 0;
   while (!mgGa_done(ga)) {

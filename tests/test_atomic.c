@@ -46,7 +46,7 @@ static void intact(void) {
 
 int main(void) {
   const char *tmp = getenv("TMPDIR");
-  snprintf(g_dir, sizeof g_dir, "%s/test_atomic-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  snprintf(g_dir, sizeof g_dir, "%s/test_atomic-XXXXXX", tmp && tmp[0] ? tmp : ".");
   ENSURE(mkdtemp(g_dir) != NULL);
   snprintf(g_file, sizeof g_file, "%s/out.txt", g_dir);
   mgError err = {0};

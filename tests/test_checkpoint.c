@@ -299,7 +299,7 @@ static void garbled(mgGaAlgorithm alg, const char *file) {
 
 int main(void) {
   const char *tmp = getenv("TMPDIR");
-  snprintf(g_dir, sizeof g_dir, "%s/test_checkpoint-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
+  snprintf(g_dir, sizeof g_dir, "%s/test_checkpoint-XXXXXX", tmp && tmp[0] ? tmp : ".");
   ENSURE(mkdtemp(g_dir) != NULL);
   char paper[4200], imp[4200], garbled_file[4200];
   path("paper", paper);
