@@ -44,6 +44,7 @@
 #define IMP_SIGMA_DOWN 0.85
 #define IMP_STALL 25           /* generations without gain before a true restart */
 #define IMP_GAIN_M 1e-4        /* a smaller gain is no gain (m) */
+#define IMP_COMPACT_MAX 0.25   /* compaction drops an advance of at most this fraction of its range */
 
 static const int kPairs[IMP_CROSS][2] = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}};
 
@@ -66,6 +67,7 @@ struct mgGaImp {
   mgChromosome best;
   double best_fit;
   int have_best, reached, broken;
+  long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations */
   mgChromosome pool[IMP_POOL];
   double pool_fit[IMP_POOL];
 };
@@ -147,6 +149,53 @@ void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma
   }
 }
 
+/* a turn gene's code for t degrees (nearest level, clamped to the range) */
+static uint32_t turnCode(const mgCodec *codec, double t_deg) {
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  double v = (t_deg - codec->turn_min_deg) / (codec->turn_max_deg - codec->turn_min_deg) * levels;
+  if (v < 0) v = 0;
+  if (v > levels) v = levels;
+  return (uint32_t)lround(v);
+}
+
+static double turnDegrees(const mgCodec *codec, uint32_t v) {
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  return codec->turn_min_deg + v * (codec->turn_max_deg - codec->turn_min_deg) / levels;
+}
+
+int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
+                    mgChromosome *child) {
+  int n = codec->moves, drop = -1, first, nbits;
+  uint32_t shortest = 0;
+  for (int m = 0; m + 1 < n; m++) {
+    mgGaImp_geneSpan(codec, 2 * m + 1, &first, &nbits);
+    uint32_t a = mgChromosome_gene(src, first, nbits);
+    if (drop < 0 || a < shortest) drop = m, shortest = a;
+  }
+  mgGaImp_geneSpan(codec, 1, &first, &nbits);
+  if (drop < 0 || shortest > IMP_COMPACT_MAX * (double)((1L << nbits) - 1)) return -1;
+  *child = *src;
+  /* the dropped move's turn is folded into the next turn, wrapped to the
+   * shorter way round (+-180 deg): the heading after it is unchanged */
+  int tf, tn;
+  mgGaImp_geneSpan(codec, 2 * drop, &tf, &tn);
+  double t = turnDegrees(codec, mgChromosome_gene(src, tf, tn));
+  mgGaImp_geneSpan(codec, 2 * drop + 2, &tf, &tn);
+  t += turnDegrees(codec, mgChromosome_gene(src, tf, tn));
+  t = remainder(t, 360.0);
+  int block = codec->turn_bits + codec->advance_bits;
+  memmove(&child->bit[drop * block], &src->bit[(drop + 1) * block],
+          (size_t)((n - 1 - drop) * block));
+  mgGaImp_setGene(codec, child, 2 * drop, turnCode(codec, t));
+  /* the freed last move: about straight on, any length */
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  long v = (long)turnCode(codec, 0.0) + lround(gaussian(rng) * sigma * levels);
+  mgGaImp_setGene(codec, child, 2 * (n - 1), turnCode(codec, 0.0));
+  mgGaImp_creep(codec, child, 2 * (n - 1), v - (long)turnCode(codec, 0.0));
+  mgGaImp_setGene(codec, child, 2 * n - 1, (uint32_t)mgRng_below(rng, 1ull << nbits));
+  return drop;
+}
+
 static void randomChromosome(mgRng *rng, int nbits, mgChromosome *c) {
   c->nbits = nbits;
   for (int i = 0; i < nbits; i++) c->bit[i] = (uint8_t)(mgRng_next(rng) >> 63);
@@ -166,6 +215,7 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
   ga->sigma = IMP_SIGMA0;
   ga->best_fit = DBL_MAX;
   ga->anchor_known = 0;
+  ga->budget = (long)IMP_CHILDREN * ga->total;
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
   *out = ga;
@@ -209,7 +259,11 @@ double mgGaImp_diversity(const mgGaImp *ga) {
 }
 
 int mgGaImp_done(const mgGaImp *ga) {
-  return ga->broken || ga->reached || ga->generation >= ga->total;
+  if (ga->broken || ga->reached || ga->generation >= ga->total) return 1;
+  /* the next step must fit in the budget: its fresh members and 10 children */
+  long next = IMP_CHILDREN;
+  for (int i = 0; i < MG_GA_POPULATION; i++) next += !ga->known[i];
+  return ga->evaluations + next > ga->budget;
 }
 
 int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
@@ -250,8 +304,11 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     for (int b = 0; b < ga->nbits; b++)
       if (mgRng_double(&ga->rng) < ga->rate) child->bit[b] ^= 1u;
   }
+  /* the first refinement child compacts the anchor when it has a short
+   * advance to drop, freeing its last move for the rest of the way */
   for (int k = 0; k < IMP_REFINE; k++, c++)
-    mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
+    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]) < 0)
+      mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
   if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
                     &ga->pool_fit[MG_GA_POPULATION], &gain, err) != 0)
     return -1;

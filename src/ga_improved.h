@@ -44,4 +44,13 @@ void mgGaImp_creep(const mgCodec *codec, mgChromosome *c, int g, long delta);
 void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma, mgRng *rng,
                     mgChromosome *child);
 
+/* compaction: child = src without its move m (the shortest advance among
+ * moves 0..n-2, when it is at most a quarter of the advance range), whose
+ * turn is folded into move m+1's (wrapped to +-180 deg), later moves shifted
+ * up one, and a new last move: a turn of about 0 (a normal step of sigma x
+ * range) and a uniform advance. Returns m, or -1 (child untouched) when no
+ * advance is short enough */
+int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
+                    mgChromosome *child);
+
 #endif

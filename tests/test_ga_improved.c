@@ -158,7 +158,9 @@ static void runSynth(uint64_t seed, int gens, mgChromosome *best, double *fit, l
   *evals = mgGaImp_evaluations(ga);
   *restarts = mgGaImp_restarts(ga);
   ENSURE(*evals == s.calls);
-  ENSURE(mgGaImp_generation(ga) == gens);
+  /* the budget is 10 evaluations a generation, never overspent */
+  ENSURE(mgGaImp_generation(ga) <= gens);
+  ENSURE(*evals <= 10L * gens && *evals > 10L * gens - 15);
   mgGaImp_free(ga);
 }
 
@@ -168,8 +170,6 @@ static void testRuns(void) {
   long ea, eb;
   int ra, rb;
   runSynth(3, 300, &a, &fa, &ea, &ra);
-  /* 5 at the start, 10 a generation, 4 fresh after every restart but the last */
-  ENSURE(ea == 5 + 300 * 10 + 4L * ra || ea == 5 + 300 * 10 + 4L * (ra - 1));
   /* twelve genes to match: the refinement homes in (random plans score ~6) */
   fprintf(stderr, "synthetic best %.4f after %ld evaluations, %d restarts\n", fa, ea, ra);
   ENSURE(fa < 0.05);
