@@ -42,9 +42,9 @@
 #define IMP_SIGMA_MAX 0.3
 #define IMP_SIGMA_UP 1.3
 #define IMP_SIGMA_DOWN 0.85
-#define IMP_STALL 25           /* generations without gain before a true restart */
-#define IMP_GAIN_M 1e-4        /* a smaller gain is no gain (m) */
-#define IMP_COMPACT_MAX 0.25   /* compaction drops an advance of at most this fraction of its range */
+#define IMP_STALL 25           /* generations without progress before a true restart */
+#define IMP_GAIN_M 1e-4        /* a smaller gain of the anchor does not grow sigma (m) */
+#define IMP_PROGRESS_M 0.01    /* progress: the best or the anchor 1 cm better than at the last progress */
 
 static const int kPairs[IMP_CROSS][2] = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}};
 
@@ -68,6 +68,7 @@ struct mgGaImp {
   double best_fit;
   int have_best, reached, broken;
   long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations */
+  double stall_best, stall_anchor; /* best_fit and anchor_fit at the last progress (m) */
   mgChromosome pool[IMP_POOL];
   double pool_fit[IMP_POOL];
 };
@@ -166,14 +167,16 @@ static double turnDegrees(const mgCodec *codec, uint32_t v) {
 int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
                     mgChromosome *child) {
   int n = codec->moves, drop = -1, first, nbits;
+  if (n < 2) return -1;
+  /* a tournament of two among moves 0..n-2: the shorter advance is dropped,
+   * so short moves go first but every move gets its turn */
   uint32_t shortest = 0;
-  for (int m = 0; m + 1 < n; m++) {
+  for (int k = 0; k < 2; k++) {
+    int m = (int)mgRng_below(rng, (uint64_t)(n - 1));
     mgGaImp_geneSpan(codec, 2 * m + 1, &first, &nbits);
     uint32_t a = mgChromosome_gene(src, first, nbits);
     if (drop < 0 || a < shortest) drop = m, shortest = a;
   }
-  mgGaImp_geneSpan(codec, 1, &first, &nbits);
-  if (drop < 0 || shortest > IMP_COMPACT_MAX * (double)((1L << nbits) - 1)) return -1;
   *child = *src;
   /* the dropped move's turn is folded into the next turn, wrapped to the
    * shorter way round (+-180 deg): the heading after it is unchanged */
@@ -216,6 +219,7 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
   ga->best_fit = DBL_MAX;
   ga->anchor_known = 0;
   ga->budget = (long)IMP_CHILDREN * ga->total;
+  ga->stall_best = ga->stall_anchor = DBL_MAX;
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
   *out = ga;
@@ -224,10 +228,8 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
 
 void mgGaImp_free(mgGaImp *ga) { free(ga); }
 
-/* evaluates n chromosomes, sanitises the answers, tracks the best; returns
- * 1 when the best improved by more than IMP_GAIN_M */
-static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, int *gain,
-                         mgError *err) {
+/* evaluates n chromosomes, sanitises the answers, tracks the best */
+static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
   if (n == 0) return 0;
   if (ga->evaluate(ga->user, c, n, fit, err) != 0) {
     ga->broken = 1;
@@ -237,7 +239,6 @@ static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit,
   for (int i = 0; i < n; i++) {
     if (!isfinite(fit[i])) fit[i] = DBL_MAX;
     if (!ga->have_best || fit[i] < ga->best_fit) {
-      if (!ga->have_best || fit[i] < ga->best_fit - IMP_GAIN_M) *gain = 1;
       ga->best = c[i];
       ga->best_fit = fit[i];
       ga->have_best = 1;
@@ -268,7 +269,6 @@ int mgGaImp_done(const mgGaImp *ga) {
 
 int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   if (mgGaImp_done(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
-  int gain = 0;
   mgChromosome fresh[MG_GA_POPULATION];
   double fresh_fit[MG_GA_POPULATION];
   int fresh_idx[MG_GA_POPULATION], nfresh = 0;
@@ -277,7 +277,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
       fresh_idx[nfresh] = i;
       fresh[nfresh++] = ga->pop[i];
     }
-  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, &gain, err) != 0) return -1;
+  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, err) != 0) return -1;
   for (int k = 0; k < nfresh; k++) {
     ga->fit[fresh_idx[k]] = fresh_fit[k];
     ga->known[fresh_idx[k]] = 1;
@@ -310,7 +310,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]) < 0)
       mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
   if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
-                    &ga->pool_fit[MG_GA_POPULATION], &gain, err) != 0)
+                    &ga->pool_fit[MG_GA_POPULATION], err) != 0)
     return -1;
 
   /* (1+4) evolution strategy on the anchor: the best refinement replaces
@@ -343,7 +343,17 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
 
   ga->generation++;
   ga->since_restart++;
-  ga->stall = (gain || refined == 2) ? 0 : ga->stall + 1;
+  /* stall counts generations since the best or the anchor last got 1 cm
+   * better: creeping gains of a fraction of a millimetre do not hold off a
+   * restart (measured: runs sat within 5 cm for 200-400 generations) */
+  if (ga->best_fit < ga->stall_best - IMP_PROGRESS_M ||
+      ga->anchor_fit < ga->stall_anchor - IMP_PROGRESS_M) {
+    ga->stall = 0;
+    ga->stall_best = ga->best_fit;
+    ga->stall_anchor = ga->anchor_fit;
+  } else {
+    ga->stall++;
+  }
   if (ga->def.stop_at_goal && ga->best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
   int restart = ga->stall >= IMP_STALL ||
                 (ga->def.restart == MG_GA_RESTART_DIVERSITY && r.diversity < ga->def.diversity_min);
@@ -352,6 +362,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     ga->restarts++;
     ga->since_restart = 0;
     ga->stall = 0;
+    ga->stall_anchor = DBL_MAX; /* the fresh anchor's climb counts as progress */
     ga->sigma = IMP_SIGMA0;
     ga->anchor_known = 0;
     if (!mgGaImp_done(ga)) {
