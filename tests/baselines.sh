@@ -21,10 +21,10 @@ bl="$src/bench/baselines"
 budget=22
 
 "$py" "$bl/compare.py" --microga "$bin" --worlds obstacle1 --seeds 0 --budget $budget \
-  --microga-generations 1 --runs "$tmp/runs" --csv "$tmp/out/compare.csv" > "$tmp/table.md"
+  --microga-generations 1 --paper-generations 1 --runs "$tmp/runs" --csv "$tmp/out/compare.csv" > "$tmp/table.md"
 # resuming runs nothing and tabulates the same runs
 "$py" "$bl/compare.py" --microga "$bin" --worlds obstacle1 --seeds 0 --budget $budget \
-  --microga-generations 1 --runs "$tmp/runs" --csv "$tmp/out/again.csv" --table-only > "$tmp/again.md"
+  --microga-generations 1 --paper-generations 1 --runs "$tmp/runs" --csv "$tmp/out/again.csv" --table-only > "$tmp/again.md"
 cmp "$tmp/table.md" "$tmp/again.md"
 cmp "$tmp/out/compare.csv" "$tmp/out/again.csv"
 # the same CMA-ES run outside the harness repeats it bit for bit

@@ -107,6 +107,72 @@ static void testRefine(void) {
   ENSURE(counts[1] > counts[2] && counts[2] > 0); /* mostly one gene, sometimes more */
 }
 
+static double turnDeg(const mgCodec *k, uint32_t v) {
+  return k->turn_min_deg + v * (k->turn_max_deg - k->turn_min_deg) / ((1 << k->turn_bits) - 1.0);
+}
+
+static void testCompact(void) {
+  mgCodec k = codec6();
+  const double level_deg = 720.0 / 16383.0;
+  mgChromosome src, child;
+  src.nbits = 144;
+  /* distinct advances, move m's advance 100 m + 7 levels; turns of 100 deg and more */
+  for (int m = 0; m < 6; m++) {
+    mgGaImp_setGene(&k, &src, 2 * m, 8192u + 2300u * (uint32_t)m);
+    mgGaImp_setGene(&k, &src, 2 * m + 1, 100u * (uint32_t)m + 7u);
+  }
+  mgRng rng;
+  mgRng_seed(&rng, 5);
+  int drops[6] = {0};
+  for (int trial = 0; trial < 400; trial++) {
+    int m = mgGaImp_compact(&k, &src, 0.01, &rng, &child);
+    ENSURE(m >= 0 && m <= 4);
+    drops[m]++;
+    for (int g = 0; g < 2 * m; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g));
+    /* the dropped move's turn folds into the next: the heading is kept (to a level) */
+    double folded = remainder(turnDeg(&k, gene(&k, &src, 2 * m)) + turnDeg(&k, gene(&k, &src, 2 * m + 2)), 360.0);
+    double got = turnDeg(&k, gene(&k, &child, 2 * m));
+    ENSURE(fabs(got - folded) <= level_deg && fabs(got) <= 180.0 + level_deg);
+    ENSURE(gene(&k, &child, 2 * m + 1) == gene(&k, &src, 2 * m + 3));
+    for (int g = 2 * m + 2; g < 10; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g + 2));
+    /* the new last move: about straight on (6 sigma of 720 deg), any advance */
+    ENSURE(fabs(turnDeg(&k, gene(&k, &child, 10))) <= 6 * 0.01 * 720.0 + level_deg);
+  }
+  /* a tournament of two: the shortest advance goes most often, the longest of moves 0..4 least */
+  ENSURE(drops[0] > drops[2] && drops[2] > drops[4] && drops[4] > 0 && drops[5] == 0);
+  mgCodec one = k;
+  one.moves = 1;
+  src.nbits = 24;
+  ENSURE(mgGaImp_compact(&one, &src, 0.01, &rng, &child) == -1);
+}
+
+/* a fitness that creeps 0.02 mm better with every evaluation: 0.2 mm a
+ * generation, never 1 cm in 25 generations */
+static int creepEval(void *user, const mgChromosome *c, int n, double *fit, mgError *err) {
+  (void)c;
+  (void)err;
+  long *calls = user;
+  for (int i = 0; i < n; i++) fit[i] = 1.0 - 2e-5 * (double)(++*calls);
+  return 0;
+}
+
+static void testStallRestart(void) {
+  mgGaDef def = mgGa_defaultDef();
+  def.algorithm = MG_GA_MICROGA;
+  def.generations = 100;
+  def.seed = 1;
+  long calls = 0;
+  mgGaImp *ga;
+  mgError err = {0};
+  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
+  /* creeping gains do not hold off a restart: one every ~26 generations,
+   * and the restarts' fresh plans still fit the 1,000-evaluation budget */
+  ENSURE(mgGaImp_restarts(ga) >= 3);
+  ENSURE(mgGaImp_evaluations(ga) == calls && calls <= 1000 && calls > 985);
+  mgGaImp_free(ga);
+}
+
 /* synthetic fitness: how far the decoded plan is from a target plan, in
  * metres-like units (turns / 360 deg, advances / 50 cm) */
 typedef struct Synth {
@@ -183,6 +249,8 @@ int main(void) {
   testGenes();
   testCrossover();
   testRefine();
+  testCompact();
+  testStallRestart();
   testRuns();
   puts("ga_improved: ok");
   return 0;

@@ -4,7 +4,8 @@ one table and two CSV files.
 
 Algorithms
   paper       `microga --algorithm paper` (the paper's micro-GA, 300 generations)
-  microga     `microga --algorithm microga` (the improved micro-GA; shown as
+  microga     `microga --algorithm microga` (the improved micro-GA, 450
+              generations = at most 4,500 evaluations; shown as
               "not built" while microga refuses it, and retried on every call)
   deap-ga     deap_ga.py     (eaSimple, population 50, two-point, bit flip)
   deap-cmaes  deap_cmaes.py  (CMA-ES, mirrored bounds, IPOP restarts)
@@ -34,7 +35,7 @@ Columns, over the seeds of one (algorithm, world):
 
 usage: compare.py [--worlds obstacle1,obstacle2,maze2,generated] [--seeds 0-9]
                   [--algorithms paper,microga,deap-ga,deap-cmaes] [--budget 4500]
-                  [--microga-generations 300] [--jobs 2] [--full-budget]
+                  [--paper-generations 300] [--microga-generations 450] [--jobs 2] [--full-budget]
                   [--runs bench/runs] [--csv bench/results/compare-all.csv]
                   [--microga BIN] [--table-only]
 """
@@ -125,7 +126,11 @@ def run_settings(alg, args):
     """What a kept run must have been run with to be reused."""
     if alg in SCRIPTS:
         return {"budget": args.budget, "stop_at_goal": not args.full_budget}
-    return {"generations": args.microga_generations, "stop_at_goal": not args.full_budget}
+    return {"generations": generations(alg, args), "stop_at_goal": not args.full_budget}
+
+
+def generations(alg, args):
+    return args.paper_generations if alg == "paper" else args.microga_generations
 
 
 def run_one(alg, world_arg, seed, run_dir, args):
@@ -145,7 +150,7 @@ def run_one(alg, world_arg, seed, run_dir, args):
                "--jobs", str(args.jobs), "--out", run_dir, "--quiet"]
     else:
         cmd = [args.microga, "--world", world_arg, "--seed", str(seed), "--algorithm", alg,
-               "--generations", str(args.microga_generations), "--jobs", str(args.jobs),
+               "--generations", str(generations(alg, args)), "--jobs", str(args.jobs),
                "--out", run_dir, "--quiet"]
     if not args.full_budget:
         cmd.append("--stop-at-goal")
@@ -235,7 +240,9 @@ def main():
     ap.add_argument("--generated-first-seed", type=int, default=1000)
     ap.add_argument("--seeds", default="0-9", help="e.g. 0-9 or 0,3,5-7")
     ap.add_argument("--budget", type=int, default=4500, help="baselines' evaluations")
-    ap.add_argument("--microga-generations", type=int, default=300)
+    ap.add_argument("--paper-generations", type=int, default=300)
+    ap.add_argument("--microga-generations", type=int, default=450,
+                    help="the improved micro-GA's budget: 10 evaluations a generation")
     ap.add_argument("--jobs", type=int, default=2, help="simulations in parallel per run")
     ap.add_argument("--full-budget", action="store_true", help="do not stop runs at the goal")
     ap.add_argument("--runs", default=os.path.join(REPO, "bench", "runs"))
