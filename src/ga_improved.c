@@ -164,38 +164,67 @@ static double turnDegrees(const mgCodec *codec, uint32_t v) {
   return codec->turn_min_deg + v * (codec->turn_max_deg - codec->turn_min_deg) / levels;
 }
 
+static double advanceCm(const mgCodec *codec, uint32_t v) {
+  double levels = (double)((1L << codec->advance_bits) - 1);
+  return codec->advance_min_cm + v * (codec->advance_max_cm - codec->advance_min_cm) / levels;
+}
+
+/* gene g's value in its unit (deg or cm) */
+static double geneValue(const mgCodec *codec, const mgChromosome *c, int g) {
+  int first, nbits;
+  int turn = mgGaImp_geneSpan(codec, g, &first, &nbits);
+  uint32_t v = mgChromosome_gene(c, first, nbits);
+  return turn ? turnDegrees(codec, v) : advanceCm(codec, v);
+}
+
+/* the length (cm) of the straight line from the start to the end of moves
+ * m..m+len-1 as the plan commands them (turns in place, straight advances) */
+static double netAdvanceCm(const mgCodec *codec, const mgChromosome *c, int m, int len) {
+  double heading = 0.0, x = 0.0, y = 0.0;
+  for (int i = m; i < m + len; i++) {
+    heading += geneValue(codec, c, 2 * i) * 3.14159265358979323846 / 180.0;
+    double a = geneValue(codec, c, 2 * i + 1);
+    x += a * cos(heading);
+    y += a * sin(heading);
+  }
+  return hypot(x, y);
+}
+
 int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
-                    mgChromosome *child) {
-  int n = codec->moves, drop = -1, first, nbits;
+                    mgChromosome *child, int *dropped) {
+  int n = codec->moves, drop = -1, len = 0;
+  *dropped = 0;
   if (n < 2) return -1;
-  /* a tournament of two among moves 0..n-2: the shorter advance is dropped,
-   * so short moves go first but every move gets its turn */
-  uint32_t shortest = 0;
+  /* a tournament of two runs of 1 or 2 moves among moves 0..n-2: the run
+   * that gets the robot least far is dropped (a short advance, or an
+   * advance and its way back), so dead moves go first but any may go */
+  double shortest = 0.0;
   for (int k = 0; k < 2; k++) {
-    int m = (int)mgRng_below(rng, (uint64_t)(n - 1));
-    mgGaImp_geneSpan(codec, 2 * m + 1, &first, &nbits);
-    uint32_t a = mgChromosome_gene(src, first, nbits);
-    if (drop < 0 || a < shortest) drop = m, shortest = a;
+    int l = n > 2 ? 1 + (int)mgRng_below(rng, 2) : 1;
+    int m = (int)mgRng_below(rng, (uint64_t)(n - l));
+    double d = netAdvanceCm(codec, src, m, l);
+    if (drop < 0 || d < shortest) drop = m, len = l, shortest = d;
   }
   *child = *src;
-  /* the dropped move's turn is folded into the next turn, wrapped to the
-   * shorter way round (+-180 deg): the heading after it is unchanged */
-  int tf, tn;
-  mgGaImp_geneSpan(codec, 2 * drop, &tf, &tn);
-  double t = turnDegrees(codec, mgChromosome_gene(src, tf, tn));
-  mgGaImp_geneSpan(codec, 2 * drop + 2, &tf, &tn);
-  t += turnDegrees(codec, mgChromosome_gene(src, tf, tn));
+  /* the dropped moves' turns are folded into the next turn, wrapped to the
+   * shorter way round (+-180 deg): the heading after them is unchanged */
+  double t = 0.0;
+  for (int i = drop; i <= drop + len; i++) t += geneValue(codec, src, 2 * i);
   t = remainder(t, 360.0);
   int block = codec->turn_bits + codec->advance_bits;
-  memmove(&child->bit[drop * block], &src->bit[(drop + 1) * block],
-          (size_t)((n - 1 - drop) * block));
+  memmove(&child->bit[drop * block], &src->bit[(drop + len) * block],
+          (size_t)((n - len - drop) * block));
   mgGaImp_setGene(codec, child, 2 * drop, turnCode(codec, t));
-  /* the freed last move: about straight on, any length */
+  /* the freed last moves: about straight on, any length */
   double levels = (double)((1L << codec->turn_bits) - 1);
-  long v = (long)turnCode(codec, 0.0) + lround(gaussian(rng) * sigma * levels);
-  mgGaImp_setGene(codec, child, 2 * (n - 1), turnCode(codec, 0.0));
-  mgGaImp_creep(codec, child, 2 * (n - 1), v - (long)turnCode(codec, 0.0));
-  mgGaImp_setGene(codec, child, 2 * n - 1, (uint32_t)mgRng_below(rng, 1ull << nbits));
+  uint32_t straight = turnCode(codec, 0.0);
+  for (int j = n - len; j < n; j++) {
+    mgGaImp_setGene(codec, child, 2 * j, straight);
+    mgGaImp_creep(codec, child, 2 * j, lround(gaussian(rng) * sigma * levels));
+    mgGaImp_setGene(codec, child, 2 * j + 1,
+                    (uint32_t)mgRng_below(rng, 1ull << codec->advance_bits));
+  }
+  *dropped = len;
   return drop;
 }
 
@@ -304,10 +333,12 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     for (int b = 0; b < ga->nbits; b++)
       if (mgRng_double(&ga->rng) < ga->rate) child->bit[b] ^= 1u;
   }
+  int dropped;
   /* the first refinement child compacts the anchor when it has a short
    * advance to drop, freeing its last move for the rest of the way */
   for (int k = 0; k < IMP_REFINE; k++, c++)
-    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]) < 0)
+    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c],
+                                 &dropped) < 0)
       mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
   if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
                     &ga->pool_fit[MG_GA_POPULATION], err) != 0)

@@ -44,13 +44,14 @@ void mgGaImp_creep(const mgCodec *codec, mgChromosome *c, int g, long delta);
 void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma, mgRng *rng,
                     mgChromosome *child);
 
-/* compaction: child = src without its move m (the shortest advance among
- * moves 0..n-2, when it is at most a quarter of the advance range), whose
- * turn is folded into move m+1's (wrapped to +-180 deg), later moves shifted
- * up one, and a new last move: a turn of about 0 (a normal step of sigma x
- * range) and a uniform advance. Returns m, or -1 (child untouched) when no
- * advance is short enough */
+/* compaction: child = src without its moves m..m+len-1 (len 1 or 2, m+len
+ * <= n-1; of two random such runs the one whose commanded straight-line
+ * displacement is shorter), their turns folded into move m+len's (wrapped to
+ * +-180 deg, so later headings are kept), later moves shifted up len, and
+ * len new last moves: a turn of about 0 (a normal step of sigma x range) and
+ * a uniform advance. Returns m and sets *dropped = len, or returns -1
+ * (child untouched, *dropped 0) for a one-move codec */
 int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
-                    mgChromosome *child);
+                    mgChromosome *child, int *dropped);
 
 #endif

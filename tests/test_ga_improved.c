@@ -111,39 +111,70 @@ static double turnDeg(const mgCodec *k, uint32_t v) {
   return k->turn_min_deg + v * (k->turn_max_deg - k->turn_min_deg) / ((1 << k->turn_bits) - 1.0);
 }
 
+static uint32_t turnCode0(const mgCodec *k, double deg) {
+  return (uint32_t)lround((deg - k->turn_min_deg) / (k->turn_max_deg - k->turn_min_deg) *
+                          ((1 << k->turn_bits) - 1.0));
+}
+
 static void testCompact(void) {
   mgCodec k = codec6();
   const double level_deg = 720.0 / 16383.0;
   mgChromosome src, child;
   src.nbits = 144;
-  /* distinct advances, move m's advance 100 m + 7 levels; turns of 100 deg and more */
+  /* turns of 100 deg and more; advances 7, 107, ..., 507 levels (0.3 to 25 cm) */
   for (int m = 0; m < 6; m++) {
     mgGaImp_setGene(&k, &src, 2 * m, 8192u + 2300u * (uint32_t)m);
     mgGaImp_setGene(&k, &src, 2 * m + 1, 100u * (uint32_t)m + 7u);
   }
   mgRng rng;
   mgRng_seed(&rng, 5);
-  int drops[6] = {0};
-  for (int trial = 0; trial < 400; trial++) {
-    int m = mgGaImp_compact(&k, &src, 0.01, &rng, &child);
-    ENSURE(m >= 0 && m <= 4);
-    drops[m]++;
+  int drops[6][3] = {{0}};
+  for (int trial = 0; trial < 600; trial++) {
+    int len;
+    int m = mgGaImp_compact(&k, &src, 0.01, &rng, &child, &len);
+    ENSURE(len == 1 || len == 2);
+    ENSURE(m >= 0 && m + len <= 5);
+    drops[m][len]++;
     for (int g = 0; g < 2 * m; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g));
-    /* the dropped move's turn folds into the next: the heading is kept (to a level) */
-    double folded = remainder(turnDeg(&k, gene(&k, &src, 2 * m)) + turnDeg(&k, gene(&k, &src, 2 * m + 2)), 360.0);
+    /* the dropped moves' turns fold into the next: the heading is kept (to a level) */
+    double folded = 0;
+    for (int i = m; i <= m + len; i++) folded += turnDeg(&k, gene(&k, &src, 2 * i));
+    folded = remainder(folded, 360.0);
     double got = turnDeg(&k, gene(&k, &child, 2 * m));
     ENSURE(fabs(got - folded) <= level_deg && fabs(got) <= 180.0 + level_deg);
-    ENSURE(gene(&k, &child, 2 * m + 1) == gene(&k, &src, 2 * m + 3));
-    for (int g = 2 * m + 2; g < 10; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g + 2));
-    /* the new last move: about straight on (6 sigma of 720 deg), any advance */
-    ENSURE(fabs(turnDeg(&k, gene(&k, &child, 10))) <= 6 * 0.01 * 720.0 + level_deg);
+    ENSURE(gene(&k, &child, 2 * m + 1) == gene(&k, &src, 2 * (m + len) + 1));
+    for (int g = 2 * m + 2; g < 12 - 2 * len; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g + 2 * len));
+    /* the new last moves: about straight on (6 sigma of 720 deg), any advance */
+    for (int j = 6 - len; j < 6; j++)
+      ENSURE(fabs(turnDeg(&k, gene(&k, &child, 2 * j))) <= 6 * 0.01 * 720.0 + level_deg);
   }
-  /* a tournament of two: the shortest advance goes most often, the longest of moves 0..4 least */
-  ENSURE(drops[0] > drops[2] && drops[2] > drops[4] && drops[4] > 0 && drops[5] == 0);
+  /* a tournament of two: the shortest advance (move 0) goes most often,
+   * the longest of moves 0..4 least; the last move is never dropped */
+  ENSURE(drops[0][1] > drops[2][1] && drops[2][1] > drops[4][1] && drops[4][1] > 0);
+  ENSURE(drops[5][1] == 0 && drops[4][2] == 0);
+
+  /* an advance and its way back (0.3 cm net) goes before a 1 cm advance */
+  mgGaImp_setGene(&k, &src, 2, turnCode0(&k, 0.0));
+  mgGaImp_setGene(&k, &src, 3, 1000u);                /* move 1: 48.9 cm */
+  mgGaImp_setGene(&k, &src, 4, turnCode0(&k, 180.0));
+  mgGaImp_setGene(&k, &src, 5, 994u);                 /* move 2: 48.6 cm back */
+  for (int m = 0; m < 6; m++)
+    if (m != 1 && m != 2) mgGaImp_setGene(&k, &src, 2 * m + 1, 20u + (uint32_t)m); /* ~1 cm */
+  int pair = 0, single_short = 0;
+  for (int trial = 0; trial < 400; trial++) {
+    int len, m = mgGaImp_compact(&k, &src, 0.01, &rng, &child, &len);
+    if (m == 1 && len == 2) pair++;
+    if (len == 1 && m != 1 && m != 2) single_short++;
+  }
+  ENSURE(pair > 0 && single_short > 0);
+  /* the back-and-forth pair wins every tournament it is in (drawn in ~23%) */
+  ENSURE(pair > 400 / 10);
+
   mgCodec one = k;
   one.moves = 1;
   src.nbits = 24;
-  ENSURE(mgGaImp_compact(&one, &src, 0.01, &rng, &child) == -1);
+  int len;
+  ENSURE(mgGaImp_compact(&one, &src, 0.01, &rng, &child, &len) == -1 && len == 0);
 }
 
 /* a fitness that creeps 0.02 mm better with every evaluation: 0.2 mm a
