@@ -11,15 +11,23 @@
  *                  (r0,r4) (r1,r2) (r1,r3): whole genes from the other parent,
  *                  then the paper's per-bit mutation (1/144)
  *   children 6..9  local refinement of the anchor (the best initial plan,
- *                  then its best refinement so far): 1-3 genes crept by a
- *                  normal step of sigma x range; the best child replaces the
- *                  anchor when better, sigma grows x1.3 when one is and
- *                  shrinks x0.85 when none is (a (1+4) evolution strategy)
+ *                  then its best refinement so far). Child 6 compacts it:
+ *                  a run of 1-2 moves that gets the robot least far (of two
+ *                  drawn) is dropped, its turns folded into the next, later
+ *                  moves shifted up, the freed last moves straight on with
+ *                  any advance. Children 7..9 (and 6 for a one-move codec)
+ *                  creep 1-3 genes by a normal step of sigma x range. The
+ *                  best child replaces the anchor when better, sigma grows
+ *                  x1.3 when one is and shrinks x0.85 when none is (a (1+4)
+ *                  evolution strategy)
  *   rank the 15 ──> self-regulation ──> 5
- *   stall: no gain of the best or the anchor for IMP_STALL generations ──>
- *          true restart: keep only the best, 4 random chromosomes, the
- *          anchor becomes the best of those 4 (not the plan that stalled),
- *          sigma reset
+ *   stall: neither the best nor the anchor 1 cm better for IMP_STALL
+ *          generations ──> true restart: keep only the best, 4 random
+ *          chromosomes, the anchor becomes the best of those 4 (not the
+ *          plan that stalled), sigma reset
+ *   budget: a run stops before a generation that would pass 10 x
+ *          generations evaluations (restarts included; the first
+ *          generation's 15 always run)
  *
  * The fitness comes from the caller's evaluator, which for this algorithm
  * scores the geodesic distance to the goal (distfield.h) instead of the
@@ -67,7 +75,7 @@ struct mgGaImp {
   mgChromosome best;
   double best_fit;
   int have_best, reached, broken;
-  long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations */
+  long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations, >= 15 */
   double stall_best, stall_anchor; /* best_fit and anchor_fit at the last progress (m) */
   mgChromosome pool[IMP_POOL];
   double pool_fit[IMP_POOL];
@@ -247,7 +255,9 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
   ga->sigma = IMP_SIGMA0;
   ga->best_fit = DBL_MAX;
   ga->anchor_known = 0;
+  /* at least the first generation (its 5 initial plans and 10 children) */
   ga->budget = (long)IMP_CHILDREN * ga->total;
+  if (ga->budget < MG_GA_POPULATION + IMP_CHILDREN) ga->budget = MG_GA_POPULATION + IMP_CHILDREN;
   ga->stall_best = ga->stall_anchor = DBL_MAX;
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);

@@ -202,6 +202,14 @@ static void testStallRestart(void) {
   ENSURE(mgGaImp_restarts(ga) >= 3);
   ENSURE(mgGaImp_evaluations(ga) == calls && calls <= 1000 && calls > 985);
   mgGaImp_free(ga);
+  /* one generation is 15 evaluations (the 5 initial plans and 10 children),
+   * more than 10 x 1: the first generation always runs */
+  def.generations = 1;
+  calls = 0;
+  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
+  ENSURE(mgGaImp_generation(ga) == 1 && calls == 15);
+  mgGaImp_free(ga);
 }
 
 /* synthetic fitness: how far the decoded plan is from a target plan, in
