@@ -30,6 +30,7 @@
 #define MG_RUN_MOVES_MAX (MG_PLAN_MAX / 2)
 #define MG_RUN_TOLERANCE_MAX_M 1000.0
 #define MG_RUN_BATCH_MAX 16 /* the GA asks for at most 15 at once */
+#define MG_RUN_MICROGA_GENERATIONS 450 /* the default algorithm's budget: 4,500 evaluations */
 
 typedef struct RunOptions {
   const char *world;
@@ -103,6 +104,7 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 
 static int parseOptions(int argc, char **argv, RunOptions *o) {
   memset(o, 0, sizeof *o);
+  o->algorithm = MG_GA_MICROGA; /* measured better than paper on every shipped world (README) */
   o->cycle = 10;
   o->moves = mgCodec_default().moves;
   for (int i = 1; i < argc; i++) {
@@ -319,7 +321,9 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   def.algorithm = opt->algorithm;
   def.generations_per_cycle = (int)opt->cycle;
   def.generations = (int)opt->generations;
-  if (def.generations == 0) def.generations = def.cycles * def.generations_per_cycle;
+  if (def.generations == 0)
+    def.generations = def.algorithm == MG_GA_MICROGA ? MG_RUN_MICROGA_GENERATIONS
+                                                     : def.cycles * def.generations_per_cycle;
   def.codec.moves = (int)opt->moves;
   def.restart = opt->restart;
   def.stop_at_goal = opt->stop_at_goal;

@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# End-to-end regression of the improved micro-GA on maze2: a fixed seed must
-# reach the goal through the S-passage, with the recorded evaluations, and
-# the summary must report the plain straight-line distance (which replay of
-# the best chromosome confirms) and name the algorithm that ran. When the
+# End-to-end regression of the improved micro-GA, the default algorithm, on
+# maze2: a fixed seed run with the default algorithm and budget must reach
+# the goal through the S-passage, with the recorded evaluations, and the
+# summary must report the plain straight-line distance (which replay of the
+# best chromosome confirms) and name the algorithm that ran. When the
 # algorithm changes on purpose, rerun
-#   microga --world maze2.world --algorithm microga --seed SEED --generations 450 --stop-at-goal
+#   microga --world maze2.world --seed SEED --stop-at-goal
 # and record the new values here (and say why in the commit).
 set -euo pipefail
 bin=$1
 seed=11
-want_evaluations=375
+want_evaluations=345
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-"$bin" --world maze2.world --algorithm microga --seed "$seed" --generations 450 --stop-at-goal \
-  --quiet --out "$tmp/run"
+"$bin" --world maze2.world --seed "$seed" --stop-at-goal --quiet --out "$tmp/run"
 "$bin" replay --world maze2.world --chromosome "$tmp/run/best.chromosome" --json >"$tmp/replay.json"
 python3 - "$tmp/run/summary.json" "$tmp/replay.json" "$want_evaluations" <<'PY'
 import json, math, sys

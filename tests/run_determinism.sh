@@ -9,7 +9,7 @@ bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-args=(--world maze2.world --seed 4242 --generations 4 --cycle 2)
+args=(--world maze2.world --algorithm paper --seed 4242 --generations 4 --cycle 2)
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/a" > "$tmp/a.out" 2> "$tmp/a.err"
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/b" --quiet > "$tmp/b.out" 2>&1
 "$bin" "${args[@]}" --jobs 1 --out "$tmp/c" --quiet > /dev/null

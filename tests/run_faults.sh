@@ -10,7 +10,7 @@ trap 'rm -rf "$tmp"' EXIT
 mkdir "$tmp/scratch"
 export TMPDIR=$tmp/scratch
 MICROGA_TEST_FAULT="crash:3,hang:5,abort:7,garbage:9,limit:1" \
-  "$bin" --world maze2.world --seed 7 --generations 2 --jobs 2 --quiet --out "$tmp/run" > /dev/null
+  "$bin" --world maze2.world --algorithm paper --seed 7 --generations 2 --jobs 2 --quiet --out "$tmp/run" > /dev/null
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

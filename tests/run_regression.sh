@@ -2,14 +2,14 @@
 # CI regression: a fixed seed on obstacle1 must keep giving the recorded best
 # distance, evaluations, simulations and chromosome. A change in the GA, the
 # decoder or the simulation moves these; when the change is intended, rerun
-#   microga --world obstacle1.world --seed 20221 --generations 8 --cycle 4
+#   microga --world obstacle1.world --algorithm paper --seed 20221 --generations 8 --cycle 4
 # and record the new values here (and say why in the commit).
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-"$bin" --world obstacle1.world --seed 20221 --generations 8 --cycle 4 --quiet --out "$tmp/run"
+"$bin" --world obstacle1.world --algorithm paper --seed 20221 --generations 8 --cycle 4 --quiet --out "$tmp/run"
 python3 - "$tmp/run/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
