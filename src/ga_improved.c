@@ -11,21 +11,31 @@
  *                  (r0,r4) (r1,r2) (r1,r3): whole genes from the other parent,
  *                  then the paper's per-bit mutation (1/144)
  *   children 6..9  local refinement of the anchor (the best initial plan,
- *                  then its best refinement so far): 1-3 genes crept by a
- *                  normal step of sigma x range; the best child replaces the
- *                  anchor when better, sigma grows x1.3 when one is and
- *                  shrinks x0.85 when none is (a (1+4) evolution strategy)
+ *                  then its best refinement so far). Child 6 compacts it:
+ *                  a run of 1-2 moves that gets the robot least far (of two
+ *                  drawn) is dropped, its turns folded into the next, later
+ *                  moves shifted up, the freed last moves straight on with
+ *                  any advance. Children 7..9 (and 6 for a one-move codec)
+ *                  creep 1-3 genes by a normal step of sigma x range. The
+ *                  best child replaces the anchor when better, sigma grows
+ *                  x1.3 when one is and shrinks x0.85 when none is (a (1+4)
+ *                  evolution strategy)
  *   rank the 15 ──> self-regulation ──> 5
- *   stall: no gain of the best or the anchor for IMP_STALL generations ──>
- *          true restart: keep only the best, 4 random chromosomes, the
- *          anchor becomes the best of those 4 (not the plan that stalled),
- *          sigma reset
+ *   stall: neither the best nor the anchor 1 cm better for IMP_STALL
+ *          generations ──> true restart: keep only the best, 4 random
+ *          chromosomes, the anchor becomes the best of those 4 (not the
+ *          plan that stalled), sigma reset
+ *   budget: a run stops before a generation that would pass 10 x
+ *          generations evaluations (restarts included; the first
+ *          generation's 15 always run)
  *
  * The fitness comes from the caller's evaluator, which for this algorithm
  * scores the geodesic distance to the goal (distfield.h) instead of the
  * straight line. Random draws happen in a fixed order, so a seed fixes the
  * run whatever the evaluator does. */
 #include "ga_improved.h"
+
+#include "microga/checkpoint.h"
 
 #include <float.h>
 #include <limits.h>
@@ -44,8 +54,9 @@
 #define IMP_SIGMA_MAX 0.3
 #define IMP_SIGMA_UP 1.3
 #define IMP_SIGMA_DOWN 0.85
-#define IMP_STALL 25           /* generations without gain before a true restart */
-#define IMP_GAIN_M 1e-4        /* a smaller gain is no gain (m) */
+#define IMP_STALL 25           /* generations without progress before a true restart */
+#define IMP_GAIN_M 1e-4        /* a smaller gain of the anchor does not grow sigma (m) */
+#define IMP_PROGRESS_M 0.01    /* progress: the best or the anchor 1 cm better than at the last progress */
 
 static const int kPairs[IMP_CROSS][2] = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}};
 
@@ -68,6 +79,8 @@ struct mgGaImp {
   mgChromosome best;
   double best_fit;
   int have_best, reached, broken;
+  long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations, >= 15 */
+  double stall_best, stall_anchor; /* best_fit and anchor_fit at the last progress (m) */
   mgChromosome pool[IMP_POOL];
   double pool_fit[IMP_POOL];
 };
@@ -149,6 +162,84 @@ void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma
   }
 }
 
+/* a turn gene's code for t degrees (nearest level, clamped to the range) */
+static uint32_t turnCode(const mgCodec *codec, double t_deg) {
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  double v = (t_deg - codec->turn_min_deg) / (codec->turn_max_deg - codec->turn_min_deg) * levels;
+  if (v < 0) v = 0;
+  if (v > levels) v = levels;
+  return (uint32_t)lround(v);
+}
+
+static double turnDegrees(const mgCodec *codec, uint32_t v) {
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  return codec->turn_min_deg + v * (codec->turn_max_deg - codec->turn_min_deg) / levels;
+}
+
+static double advanceCm(const mgCodec *codec, uint32_t v) {
+  double levels = (double)((1L << codec->advance_bits) - 1);
+  return codec->advance_min_cm + v * (codec->advance_max_cm - codec->advance_min_cm) / levels;
+}
+
+/* gene g's value in its unit (deg or cm) */
+static double geneValue(const mgCodec *codec, const mgChromosome *c, int g) {
+  int first, nbits;
+  int turn = mgGaImp_geneSpan(codec, g, &first, &nbits);
+  uint32_t v = mgChromosome_gene(c, first, nbits);
+  return turn ? turnDegrees(codec, v) : advanceCm(codec, v);
+}
+
+/* the length (cm) of the straight line from the start to the end of moves
+ * m..m+len-1 as the plan commands them (turns in place, straight advances) */
+static double netAdvanceCm(const mgCodec *codec, const mgChromosome *c, int m, int len) {
+  double heading = 0.0, x = 0.0, y = 0.0;
+  for (int i = m; i < m + len; i++) {
+    heading += geneValue(codec, c, 2 * i) * 3.14159265358979323846 / 180.0;
+    double a = geneValue(codec, c, 2 * i + 1);
+    x += a * cos(heading);
+    y += a * sin(heading);
+  }
+  return hypot(x, y);
+}
+
+int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma, mgRng *rng,
+                    mgChromosome *child, int *dropped) {
+  int n = codec->moves, drop = -1, len = 0;
+  *dropped = 0;
+  if (n < 2) return -1;
+  /* a tournament of two runs of 1 or 2 moves among moves 0..n-2: the run
+   * that gets the robot least far is dropped (a short advance, or an
+   * advance and its way back), so dead moves go first but any may go */
+  double shortest = 0.0;
+  for (int k = 0; k < 2; k++) {
+    int l = n > 2 ? 1 + (int)mgRng_below(rng, 2) : 1;
+    int m = (int)mgRng_below(rng, (uint64_t)(n - l));
+    double d = netAdvanceCm(codec, src, m, l);
+    if (drop < 0 || d < shortest) drop = m, len = l, shortest = d;
+  }
+  *child = *src;
+  /* the dropped moves' turns are folded into the next turn, wrapped to the
+   * shorter way round (+-180 deg): the heading after them is unchanged */
+  double t = 0.0;
+  for (int i = drop; i <= drop + len; i++) t += geneValue(codec, src, 2 * i);
+  t = remainder(t, 360.0);
+  int block = codec->turn_bits + codec->advance_bits;
+  memmove(&child->bit[drop * block], &src->bit[(drop + len) * block],
+          (size_t)((n - len - drop) * block));
+  mgGaImp_setGene(codec, child, 2 * drop, turnCode(codec, t));
+  /* the freed last moves: about straight on, any length */
+  double levels = (double)((1L << codec->turn_bits) - 1);
+  uint32_t straight = turnCode(codec, 0.0);
+  for (int j = n - len; j < n; j++) {
+    mgGaImp_setGene(codec, child, 2 * j, straight);
+    mgGaImp_creep(codec, child, 2 * j, lround(gaussian(rng) * sigma * levels));
+    mgGaImp_setGene(codec, child, 2 * j + 1,
+                    (uint32_t)mgRng_below(rng, 1ull << codec->advance_bits));
+  }
+  *dropped = len;
+  return drop;
+}
+
 static void randomChromosome(mgRng *rng, int nbits, mgChromosome *c) {
   c->nbits = nbits;
   for (int i = 0; i < nbits; i++) c->bit[i] = (uint8_t)(mgRng_next(rng) >> 63);
@@ -168,6 +259,10 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
   ga->sigma = IMP_SIGMA0;
   ga->best_fit = DBL_MAX;
   ga->anchor_known = 0;
+  /* at least the first generation (its 5 initial plans and 10 children) */
+  ga->budget = (long)IMP_CHILDREN * ga->total;
+  if (ga->budget < MG_GA_POPULATION + IMP_CHILDREN) ga->budget = MG_GA_POPULATION + IMP_CHILDREN;
+  ga->stall_best = ga->stall_anchor = DBL_MAX;
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
   *out = ga;
@@ -176,10 +271,8 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
 
 void mgGaImp_free(mgGaImp *ga) { free(ga); }
 
-/* evaluates n chromosomes, sanitises the answers, tracks the best; returns
- * 1 when the best improved by more than IMP_GAIN_M */
-static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, int *gain,
-                         mgError *err) {
+/* evaluates n chromosomes, sanitises the answers, tracks the best */
+static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
   if (n == 0) return 0;
   if (ga->evaluate(ga->user, c, n, fit, err) != 0) {
     ga->broken = 1;
@@ -189,7 +282,6 @@ static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit,
   for (int i = 0; i < n; i++) {
     if (!isfinite(fit[i])) fit[i] = DBL_MAX;
     if (!ga->have_best || fit[i] < ga->best_fit) {
-      if (!ga->have_best || fit[i] < ga->best_fit - IMP_GAIN_M) *gain = 1;
       ga->best = c[i];
       ga->best_fit = fit[i];
       ga->have_best = 1;
@@ -211,12 +303,15 @@ double mgGaImp_diversity(const mgGaImp *ga) {
 }
 
 int mgGaImp_done(const mgGaImp *ga) {
-  return ga->broken || ga->reached || ga->generation >= ga->total;
+  if (ga->broken || ga->reached || ga->generation >= ga->total) return 1;
+  /* the next step must fit in the budget: its fresh members and 10 children */
+  long next = IMP_CHILDREN;
+  for (int i = 0; i < MG_GA_POPULATION; i++) next += !ga->known[i];
+  return ga->evaluations + next > ga->budget;
 }
 
 int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   if (mgGaImp_done(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
-  int gain = 0;
   mgChromosome fresh[MG_GA_POPULATION];
   double fresh_fit[MG_GA_POPULATION];
   int fresh_idx[MG_GA_POPULATION], nfresh = 0;
@@ -225,7 +320,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
       fresh_idx[nfresh] = i;
       fresh[nfresh++] = ga->pop[i];
     }
-  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, &gain, err) != 0) return -1;
+  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, err) != 0) return -1;
   for (int k = 0; k < nfresh; k++) {
     ga->fit[fresh_idx[k]] = fresh_fit[k];
     ga->known[fresh_idx[k]] = 1;
@@ -252,10 +347,15 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     for (int b = 0; b < ga->nbits; b++)
       if (mgRng_double(&ga->rng) < ga->rate) child->bit[b] ^= 1u;
   }
+  int dropped;
+  /* the first refinement child compacts the anchor when it has a short
+   * advance to drop, freeing its last move for the rest of the way */
   for (int k = 0; k < IMP_REFINE; k++, c++)
-    mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
+    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c],
+                                 &dropped) < 0)
+      mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
   if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
-                    &ga->pool_fit[MG_GA_POPULATION], &gain, err) != 0)
+                    &ga->pool_fit[MG_GA_POPULATION], err) != 0)
     return -1;
 
   /* (1+4) evolution strategy on the anchor: the best refinement replaces
@@ -288,7 +388,17 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
 
   ga->generation++;
   ga->since_restart++;
-  ga->stall = (gain || refined == 2) ? 0 : ga->stall + 1;
+  /* stall counts generations since the best or the anchor last got 1 cm
+   * better: creeping gains of a fraction of a millimetre do not hold off a
+   * restart (measured: runs sat within 5 cm for 200-400 generations) */
+  if (ga->best_fit < ga->stall_best - IMP_PROGRESS_M ||
+      ga->anchor_fit < ga->stall_anchor - IMP_PROGRESS_M) {
+    ga->stall = 0;
+    ga->stall_best = ga->best_fit;
+    ga->stall_anchor = ga->anchor_fit;
+  } else {
+    ga->stall++;
+  }
   if (ga->def.stop_at_goal && ga->best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
   int restart = ga->stall >= IMP_STALL ||
                 (ga->def.restart == MG_GA_RESTART_DIVERSITY && r.diversity < ga->def.diversity_min);
@@ -297,6 +407,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     ga->restarts++;
     ga->since_restart = 0;
     ga->stall = 0;
+    ga->stall_anchor = DBL_MAX; /* the fresh anchor's climb counts as progress */
     ga->sigma = IMP_SIGMA0;
     ga->anchor_known = 0;
     if (!mgGaImp_done(ga)) {
@@ -338,7 +449,6 @@ void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, i
  * between generations (def, evaluator and derived sizes come from
  * mgGaImp_create; pool/pool_fit are one generation's scratch). A new
  * state field needs one row here, nothing else. */
-#include "microga/checkpoint.h"
 
 #define IMP_FIELD(name, type, count, min, max) \
   {#name, type, offsetof(mgGaImp, name), count, min, max}
@@ -355,6 +465,8 @@ static const mgStateField kImpState[] = {
     IMP_FIELD(restarts, MG_STATE_INT, 1, 0, INT_MAX),
     IMP_FIELD(since_restart, MG_STATE_INT, 1, 0, INT_MAX),
     IMP_FIELD(stall, MG_STATE_INT, 1, 0, INT_MAX),
+    IMP_FIELD(stall_best, MG_STATE_DOUBLE, 1, 0, 0),
+    IMP_FIELD(stall_anchor, MG_STATE_DOUBLE, 1, 0, 0),
     IMP_FIELD(evaluations, MG_STATE_LONG, 1, 0, LONG_MAX),
     IMP_FIELD(best, MG_STATE_CHROM, 1, 0, 0),
     IMP_FIELD(best_fit, MG_STATE_DOUBLE, 1, 0, 0),

@@ -107,6 +107,111 @@ static void testRefine(void) {
   ENSURE(counts[1] > counts[2] && counts[2] > 0); /* mostly one gene, sometimes more */
 }
 
+static double turnDeg(const mgCodec *k, uint32_t v) {
+  return k->turn_min_deg + v * (k->turn_max_deg - k->turn_min_deg) / ((1 << k->turn_bits) - 1.0);
+}
+
+static uint32_t turnCode0(const mgCodec *k, double deg) {
+  return (uint32_t)lround((deg - k->turn_min_deg) / (k->turn_max_deg - k->turn_min_deg) *
+                          ((1 << k->turn_bits) - 1.0));
+}
+
+static void testCompact(void) {
+  mgCodec k = codec6();
+  const double level_deg = 720.0 / 16383.0;
+  mgChromosome src, child;
+  src.nbits = 144;
+  /* turns of 100 deg and more; advances 7, 107, ..., 507 levels (0.3 to 25 cm) */
+  for (int m = 0; m < 6; m++) {
+    mgGaImp_setGene(&k, &src, 2 * m, 8192u + 2300u * (uint32_t)m);
+    mgGaImp_setGene(&k, &src, 2 * m + 1, 100u * (uint32_t)m + 7u);
+  }
+  mgRng rng;
+  mgRng_seed(&rng, 5);
+  int drops[6][3] = {{0}};
+  for (int trial = 0; trial < 600; trial++) {
+    int len;
+    int m = mgGaImp_compact(&k, &src, 0.01, &rng, &child, &len);
+    ENSURE(len == 1 || len == 2);
+    ENSURE(m >= 0 && m + len <= 5);
+    drops[m][len]++;
+    for (int g = 0; g < 2 * m; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g));
+    /* the dropped moves' turns fold into the next: the heading is kept (to a level) */
+    double folded = 0;
+    for (int i = m; i <= m + len; i++) folded += turnDeg(&k, gene(&k, &src, 2 * i));
+    folded = remainder(folded, 360.0);
+    double got = turnDeg(&k, gene(&k, &child, 2 * m));
+    ENSURE(fabs(got - folded) <= level_deg && fabs(got) <= 180.0 + level_deg);
+    ENSURE(gene(&k, &child, 2 * m + 1) == gene(&k, &src, 2 * (m + len) + 1));
+    for (int g = 2 * m + 2; g < 12 - 2 * len; g++) ENSURE(gene(&k, &child, g) == gene(&k, &src, g + 2 * len));
+    /* the new last moves: about straight on (6 sigma of 720 deg), any advance */
+    for (int j = 6 - len; j < 6; j++)
+      ENSURE(fabs(turnDeg(&k, gene(&k, &child, 2 * j))) <= 6 * 0.01 * 720.0 + level_deg);
+  }
+  /* a tournament of two: the shortest advance (move 0) goes most often,
+   * the longest of moves 0..4 least; the last move is never dropped */
+  ENSURE(drops[0][1] > drops[2][1] && drops[2][1] > drops[4][1] && drops[4][1] > 0);
+  ENSURE(drops[5][1] == 0 && drops[4][2] == 0);
+
+  /* an advance and its way back (0.3 cm net) goes before a 1 cm advance */
+  mgGaImp_setGene(&k, &src, 2, turnCode0(&k, 0.0));
+  mgGaImp_setGene(&k, &src, 3, 1000u);                /* move 1: 48.9 cm */
+  mgGaImp_setGene(&k, &src, 4, turnCode0(&k, 180.0));
+  mgGaImp_setGene(&k, &src, 5, 994u);                 /* move 2: 48.6 cm back */
+  for (int m = 0; m < 6; m++)
+    if (m != 1 && m != 2) mgGaImp_setGene(&k, &src, 2 * m + 1, 20u + (uint32_t)m); /* ~1 cm */
+  int pair = 0, single_short = 0;
+  for (int trial = 0; trial < 400; trial++) {
+    int len, m = mgGaImp_compact(&k, &src, 0.01, &rng, &child, &len);
+    if (m == 1 && len == 2) pair++;
+    if (len == 1 && m != 1 && m != 2) single_short++;
+  }
+  ENSURE(pair > 0 && single_short > 0);
+  /* the back-and-forth pair wins every tournament it is in (drawn in ~23%) */
+  ENSURE(pair > 400 / 10);
+
+  mgCodec one = k;
+  one.moves = 1;
+  src.nbits = 24;
+  int len;
+  ENSURE(mgGaImp_compact(&one, &src, 0.01, &rng, &child, &len) == -1 && len == 0);
+}
+
+/* a fitness that creeps 0.02 mm better with every evaluation: 0.2 mm a
+ * generation, never 1 cm in 25 generations */
+static int creepEval(void *user, const mgChromosome *c, int n, double *fit, mgError *err) {
+  (void)c;
+  (void)err;
+  long *calls = user;
+  for (int i = 0; i < n; i++) fit[i] = 1.0 - 2e-5 * (double)(++*calls);
+  return 0;
+}
+
+static void testStallRestart(void) {
+  mgGaDef def = mgGa_defaultDef();
+  def.algorithm = MG_GA_MICROGA;
+  def.generations = 100;
+  def.seed = 1;
+  long calls = 0;
+  mgGaImp *ga;
+  mgError err = {0};
+  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
+  /* creeping gains do not hold off a restart: one every ~26 generations,
+   * and the restarts' fresh plans still fit the 1,000-evaluation budget */
+  ENSURE(mgGaImp_restarts(ga) >= 3);
+  ENSURE(mgGaImp_evaluations(ga) == calls && calls <= 1000 && calls > 985);
+  mgGaImp_free(ga);
+  /* one generation is 15 evaluations (the 5 initial plans and 10 children),
+   * more than 10 x 1: the first generation always runs */
+  def.generations = 1;
+  calls = 0;
+  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
+  ENSURE(mgGaImp_generation(ga) == 1 && calls == 15);
+  mgGaImp_free(ga);
+}
+
 /* synthetic fitness: how far the decoded plan is from a target plan, in
  * metres-like units (turns / 360 deg, advances / 50 cm) */
 typedef struct Synth {
@@ -158,7 +263,9 @@ static void runSynth(uint64_t seed, int gens, mgChromosome *best, double *fit, l
   *evals = mgGaImp_evaluations(ga);
   *restarts = mgGaImp_restarts(ga);
   ENSURE(*evals == s.calls);
-  ENSURE(mgGaImp_generation(ga) == gens);
+  /* the budget is 10 evaluations a generation, never overspent */
+  ENSURE(mgGaImp_generation(ga) <= gens);
+  ENSURE(*evals <= 10L * gens && *evals > 10L * gens - 15);
   mgGaImp_free(ga);
 }
 
@@ -168,8 +275,6 @@ static void testRuns(void) {
   long ea, eb;
   int ra, rb;
   runSynth(3, 300, &a, &fa, &ea, &ra);
-  /* 5 at the start, 10 a generation, 4 fresh after every restart but the last */
-  ENSURE(ea == 5 + 300 * 10 + 4L * ra || ea == 5 + 300 * 10 + 4L * (ra - 1));
   /* twelve genes to match: the refinement homes in (random plans score ~6) */
   fprintf(stderr, "synthetic best %.4f after %ld evaluations, %d restarts\n", fa, ea, ra);
   ENSURE(fa < 0.05);
@@ -183,6 +288,8 @@ int main(void) {
   testGenes();
   testCrossover();
   testRefine();
+  testCompact();
+  testStallRestart();
   testRuns();
   puts("ga_improved: ok");
   return 0;
