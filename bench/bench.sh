@@ -11,7 +11,9 @@
 #   SCALE_COUNT          [50]  chromosomes per scaling row (moves 12 / 24, maze10x10)
 #   RUN_SEEDS            [5]   seeds 1..N of the 300-generation maze2 run
 #   GOAL_SEEDS           [10]  seeds 1..N of each time-to-goal world
-#   GENERATIONS          [300] generations of the paper and time-to-goal runs
+#   GENERATIONS          [300] generations of the paper run (and of the time-to-goal
+#                        runs with --quick; otherwise each algorithm runs with its own
+#                        default budget: paper 300 generations, microga 450)
 #   JOBS                 [2]   --jobs of the optimiser runs
 #   RESULTS              [<repo>/bench/results] where the CSV and table go
 #
@@ -35,7 +37,9 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 quick=0
 [ "${1:-}" = "--quick" ] && quick=1
+quick_goal=
 if [ $quick = 1 ]; then
+  quick_goal=1
   : "${EVAL_COUNT:=30}" "${SCALE_COUNT:=10}" "${RUN_SEEDS:=1}" "${GOAL_SEEDS:=2}" "${GENERATIONS:=20}"
 fi
 build=${BUILD_DIR:-$repo/build-benchmark}
@@ -112,7 +116,7 @@ optimise() { # SECTION WORLD SEED [ARGS...]
   shift 3
   local out=$work/$section-$world-$seed
   /usr/bin/time -f "%e %U %S %M" -o "$out.time" \
-    "$bin" --world "$world.world" --seed "$seed" --jobs "$jobs" --generations "$generations" --quiet --out "$out" "$@" > /dev/null
+    "$bin" --world "$world.world" --seed "$seed" --jobs "$jobs" --quiet --out "$out" "$@" > /dev/null
   python3 - "$out/summary.json" "$out.time" "$section" "$world" "$seed" >> "$csv" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -131,7 +135,7 @@ PY
 }
 
 echo "paper: $generations generations on maze2, seeds 1..$run_seeds, --jobs $jobs" >&2
-for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed"; done
+for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed" --generations "$generations"; done
 
 # which algorithm a run uses without --algorithm: the target is judged on it
 "$bin" --world maze2.world --generations 1 --quiet --out "$work/probe-default" > /dev/null
@@ -148,15 +152,20 @@ fi
 echo "goal: --stop-at-goal on obstacle1 obstacle2 maze2, seeds 1..$goal_seeds, ${algorithms[*]}" >&2
 for seed in $(seq 1 "$goal_seeds"); do
   for w in obstacle1 obstacle2 maze2; do
-    for alg in "${algorithms[@]}"; do optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg"; done
+    for alg in "${algorithms[@]}"; do
+      optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" \
+        ${quick_goal:+--generations "$generations"}
+    done
   done
 done
 meta load_end "\"$(loadavg)\"" loadavg
 
-python3 - "$csv" "$paper_wall_s" "$jobs" "$generations" > "$work/latest.md" <<'PY'
+python3 - "$csv" "$paper_wall_s" "$jobs" "$generations" "$quick" > "$work/latest.md" <<'PY'
 import csv, math, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 paper_wall_s, jobs, gens = float(sys.argv[2]), sys.argv[3], int(sys.argv[4])
+# time-to-goal budget: --quick gives every algorithm GENERATIONS, a full run its own default
+goal_budget = f"at most {gens} generations" if sys.argv[5] == "1" else "each algorithm's default budget: paper 300 generations, microga 450"
 # the paper's 115,200 s are for 300 generations: a shorter run is compared pro rata
 paper_wall_s *= gens / 300
 def get(section, metric, world="maze2.world", moves="6"):
@@ -214,7 +223,7 @@ print(f"| peak RSS: optimiser runs (GNU time, largest) / mgbench parent / mgbenc
       f"{max(rss) / 1024 if rss else math.nan:.1f} / {num('sim','parent_maxrss_kb') / 1024:.1f} / "
       f"{num('sim','child_maxrss_kb') / 1024:.1f} MB | |")
 print()
-print(f"Time to goal (--stop-at-goal, at most {gens} generations, jobs {jobs}): wall s until the best is within the tolerance; "
+print(f"Time to goal (--stop-at-goal, {goal_budget}, jobs {jobs}): wall s until the best is within the tolerance; "
       "a seed that never reaches it counts as never.\n")
 print("| algorithm | world | seeds | reached | median wall s | median CPU s | wall s of the reaching seeds | target |")
 print("|---|---|---|---|---|---|---|---|")
@@ -268,8 +277,8 @@ if g:
     gm, reached, seeds = g
     shown = "never" if gm == float("inf") else f"{gm:.1f} s"
     print(f"| median time-to-goal on maze2, default algorithm ({default_alg}) <= 5 s | {shown} "
-          f"({reached}/{seeds} seeds reached, at most {gens} generations) | "
-          f"{verdict(gm <= 5) if gens == 300 else 'not judged (needs up to 300 generations)'} |")
+          f"({reached}/{seeds} seeds reached, {goal_budget}) | "
+          f"{verdict(gm <= 5) if sys.argv[5] != '1' else 'not judged (--quick)'} |")
 oc, ow = num("sim", "pool_overhead_cpu_batch"), num("sim", "pool_overhead_wall_batch")
 print(f"| pool overhead <= 1.10x (batches of {num('sim','pool_batch_plans'):.0f}, CPU) | {oc:.2f}x CPU, "
       f"{ow:.2f}x wall | {verdict(oc <= 1.10)} |")
