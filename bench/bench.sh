@@ -135,7 +135,7 @@ PY
 }
 
 echo "paper: $generations generations on maze2, seeds 1..$run_seeds, --jobs $jobs" >&2
-for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed" --generations "$generations"; done
+for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed" --algorithm paper --generations "$generations"; done
 
 # which algorithm a run uses without --algorithm: the target is judged on it
 "$bin" --world maze2.world --generations 1 --quiet --out "$work/probe-default" > /dev/null
@@ -208,7 +208,7 @@ ev = per_seed("paper", "maze2.world", "evaluations")
 sims = per_seed("paper", "maze2.world", "simulations")
 rss = per_seed("paper", "maze2.world", "tree_maxrss_kb")
 n = len(wall)
-print(f"| {gens}-generation maze2 run, jobs {jobs}: wall s, median of {n} | {med(wall):.1f} s "
+print(f"| {gens}-generation maze2 run, --algorithm paper, jobs {jobs}: wall s, median of {n} | {med(wall):.1f} s "
       f"({paper_wall_s / med(wall):,.0f}x the paper's {paper_wall_s:,.0f} s) | <= 15 s (>= 7,000x) at 300 |")
 print(f"| same run: CPU s (parent + children), median | {med(cpu):.1f} s "
       f"(CPU / {jobs} = {med(cpu) / float(jobs):.1f} s) | |")
