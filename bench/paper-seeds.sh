@@ -20,7 +20,7 @@ mkdir -p "$out"
 for seed in $(seq "$first" "$last"); do
   for w in "${worlds[@]}"; do
     [ -f "$out/$w-$seed/summary.json" ] && continue
-    "$bin" --world "$w.world" --seed "$seed" --quiet --out "$out/$w-$seed" > /dev/null
+    "$bin" --world "$w.world" --algorithm paper --seed "$seed" --quiet --out "$out/$w-$seed" > /dev/null
   done
 done
 python3 - "$out" "$first" "$last" "${worlds[@]}" <<'PY'
