@@ -53,7 +53,7 @@ typedef struct RunOptions {
   uint64_t seed;
   int jobs;               /* 0 = online CPUs */
   const char *out;        /* NULL = runs/<world>-<seed> */
-  long generations;       /* 0 = cycles x cycle */
+  long generations;       /* 0 = the algorithm's default (runGenerations) */
   long cycle;
   long moves;
   int has_goal;
@@ -370,6 +370,14 @@ static void allowSecondSignal(void) {
   sigprocmask(SIG_UNBLOCK, &stop, NULL);
 }
 
+/* the run's generation budget: --generations, else the algorithm's default
+ * (microga 450, at most 4,500 evaluations; paper 30 cycles of --cycle) */
+static long runGenerations(const RunOptions *o) {
+  if (o->generations) return o->generations;
+  return o->algorithm == MG_GA_MICROGA ? MG_RUN_MICROGA_GENERATIONS
+                                       : mgGa_defaultDef().cycles * o->cycle;
+}
+
 /* *stopped = the stop signal that interrupted the run (its best so far is
  * then written), else 0 */
 static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
@@ -378,10 +386,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   mgGaDef def = mgGa_defaultDef();
   def.algorithm = opt->algorithm;
   def.generations_per_cycle = (int)opt->cycle;
-  def.generations = (int)opt->generations;
-  if (def.generations == 0)
-    def.generations = def.algorithm == MG_GA_MICROGA ? MG_RUN_MICROGA_GENERATIONS
-                                                     : def.cycles * def.generations_per_cycle;
+  def.generations = (int)runGenerations(opt);
   def.codec.moves = (int)opt->moves;
   def.restart = opt->restart;
   def.stop_at_goal = opt->stop_at_goal;
@@ -551,7 +556,7 @@ static int checkpointDef(const RunOptions *o, const mgWorld *world, uint64_t see
   d->seed = seed;
   d->algorithm = o->algorithm;
   d->restart = o->restart;
-  d->generations = o->generations ? o->generations : mgGa_defaultDef().cycles * o->cycle;
+  d->generations = runGenerations(o);
   d->cycle = o->cycle;
   d->moves = o->moves;
   d->has_goal = o->has_goal;

@@ -4,7 +4,8 @@
 # its first checkpoint and resumed (with another --jobs): the same
 # best.chromosome and best.plan bytes, the same convergence.csv bytes apart
 # from the elapsed_s column, the same summary apart from timing, and no
-# checkpoint once the run has finished. For paper also: --resume refuses
+# checkpoint once the run has finished; a run without --generations
+# records its algorithm's default budget. For paper also: --resume refuses
 # other options (2), a missing or garbled checkpoint and a changed world (3).
 set -euo pipefail
 bin=$1
@@ -52,6 +53,19 @@ for k in ("wall_seconds", "jobs"):
     a.pop(k), b.pop(k)
 assert a == b, (a, b)
 PY
+# without --generations the checkpoint records the algorithm's own default
+# budget (microga 450; paper 30 cycles of --cycle), which --resume then runs to
+"$bin" --world w.world --algorithm "$alg" --seed 31 --cycle 4 --moves 3 --quiet --out dflt &
+pid=$!
+for _ in $(seq 1200); do
+  [ -e dflt/checkpoint ] && break
+  sleep 0.05
+done
+kill -TERM $pid
+wait $pid || true
+want=450
+[ "$alg" = paper ] && want=120
+grep -qx "generations $want" dflt/checkpoint || fail "default budget: $(grep '^generations' dflt/checkpoint), want $want"
 [ "$alg" = paper ] || { echo "resume $alg: ok"; exit 0; }
 
 "$bin" --help | grep -q -- "--resume RUN_DIR" || fail "--help does not list --resume"
