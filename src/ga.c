@@ -255,30 +255,41 @@ void mgGa_free(mgGa *ga) {
 }
 
 /* evaluates n chromosomes, sanitises the answers and tracks the best */
-static int evaluateBatch(mgGa *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
+int mgGa_evaluateTracked(mgGaEvaluateFn evaluate, void *user, const mgChromosome *c, int n,
+                         double *fit, long *evaluations, mgChromosome *best, double *best_fit,
+                         int *have_best, mgError *err) {
   if (n == 0) return 0;
-  if (ga->evaluate(ga->user, c, n, fit, err) != 0) {
-    ga->broken = 1;
-    return -1;
-  }
-  ga->evaluations += n;
+  if (evaluate(user, c, n, fit, err) != 0) return -1;
+  *evaluations += n;
   for (int i = 0; i < n; i++) {
     if (!isfinite(fit[i])) fit[i] = DBL_MAX; /* an evaluator bug must not poison ranking */
-    if (!ga->have_best || fit[i] < ga->best_fit) {
-      ga->best = c[i];
-      ga->best_fit = fit[i];
-      ga->have_best = 1;
+    if (!*have_best || fit[i] < *best_fit) {
+      *best = c[i];
+      *best_fit = fit[i];
+      *have_best = 1;
     }
   }
   return 0;
 }
 
-double mgGa_diversity(const mgGa *ga) {
-  if (ga->imp) return mgGaImp_diversity(ga->imp);
+double mgGa_populationDiversity(const mgChromosome *pop, int nbits) {
   long differ = 0;
   for (int i = 1; i < MG_GA_POPULATION; i++)
-    for (int b = 0; b < ga->nbits; b++) differ += ga->pop[i].bit[b] != ga->pop[0].bit[b];
-  return (double)differ / ((double)(MG_GA_POPULATION - 1) * ga->nbits);
+    for (int b = 0; b < nbits; b++) differ += pop[i].bit[b] != pop[0].bit[b];
+  return (double)differ / ((double)(MG_GA_POPULATION - 1) * nbits);
+}
+
+static int evaluateBatch(mgGa *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
+  if (mgGa_evaluateTracked(ga->evaluate, ga->user, c, n, fit, &ga->evaluations, &ga->best,
+                           &ga->best_fit, &ga->have_best, err) == 0)
+    return 0;
+  ga->broken = 1;
+  return -1;
+}
+
+double mgGa_diversity(const mgGa *ga) {
+  if (ga->imp) return mgGaImp_diversity(ga->imp);
+  return mgGa_populationDiversity(ga->pop, ga->nbits);
 }
 
 int mgGa_done(const mgGa *ga) {

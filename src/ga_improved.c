@@ -271,35 +271,16 @@ int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa
 
 void mgGaImp_free(mgGaImp *ga) { free(ga); }
 
-/* evaluates n chromosomes, sanitises the answers, tracks the best */
 static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
-  if (n == 0) return 0;
-  if (ga->evaluate(ga->user, c, n, fit, err) != 0) {
-    ga->broken = 1;
-    return -1;
-  }
-  ga->evaluations += n;
-  for (int i = 0; i < n; i++) {
-    if (!isfinite(fit[i])) fit[i] = DBL_MAX;
-    if (!ga->have_best || fit[i] < ga->best_fit) {
-      ga->best = c[i];
-      ga->best_fit = fit[i];
-      ga->have_best = 1;
-    }
-  }
-  return 0;
-}
-
-static int hamming(const mgChromosome *a, const mgChromosome *b) {
-  int d = 0;
-  for (int i = 0; i < a->nbits; i++) d += a->bit[i] != b->bit[i];
-  return d;
+  if (mgGa_evaluateTracked(ga->evaluate, ga->user, c, n, fit, &ga->evaluations, &ga->best,
+                           &ga->best_fit, &ga->have_best, err) == 0)
+    return 0;
+  ga->broken = 1;
+  return -1;
 }
 
 double mgGaImp_diversity(const mgGaImp *ga) {
-  long differ = 0;
-  for (int i = 1; i < MG_GA_POPULATION; i++) differ += hamming(&ga->pop[i], &ga->pop[0]);
-  return (double)differ / ((double)(MG_GA_POPULATION - 1) * ga->nbits);
+  return mgGa_populationDiversity(ga->pop, ga->nbits);
 }
 
 int mgGaImp_done(const mgGaImp *ga) {

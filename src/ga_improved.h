@@ -26,6 +26,18 @@ int mgGaImp_restarts(const mgGaImp *ga);
 void mgGaImp_saveState(const mgGaImp *ga, FILE *fp);
 int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err);
 
+/* --- shared by both micro-GAs (defined in src/ga.c) --- */
+
+/* hands n chromosomes to evaluate (nothing when n is 0), replaces
+ * non-finite answers by DBL_MAX, adds n to *evaluations and keeps the first
+ * strictly better one in *best / *best_fit (*have_best = 1); -1 when the
+ * evaluator failed */
+int mgGa_evaluateTracked(mgGaEvaluateFn evaluate, void *user, const mgChromosome *c, int n,
+                         double *fit, long *evaluations, mgChromosome *best, double *best_fit,
+                         int *have_best, mgError *err);
+/* the mgGa_diversity measure of a population of 5 */
+double mgGa_populationDiversity(const mgChromosome *pop, int nbits);
+
 /* --- operators, exposed for tests --- */
 
 /* genes of a codec: 2 per move (turn, then advance); gene g starts at bit
