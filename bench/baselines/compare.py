@@ -41,6 +41,7 @@ usage: compare.py [--worlds obstacle1,obstacle2,maze2,generated] [--seeds 0-9]
 """
 import argparse
 import csv
+import hashlib
 import json
 import os
 import statistics
@@ -122,11 +123,22 @@ def read_run(alg, run_dir):
             "wall_seconds": s["wall_seconds"], "best_chromosome": s["best_chromosome"]}
 
 
-def run_settings(alg, args):
+def world_sha256(world_arg):
+    """The world file's hash, so a kept run of an older world is redone. A
+    bare name is looked up as microga does last: among the bundled worlds."""
+    path = world_arg if os.path.exists(world_arg) else os.path.join(REPO, "worlds", world_arg)
+    with open(path, "rb") as fp:
+        return hashlib.sha256(fp.read()).hexdigest()
+
+
+def run_settings(alg, world_arg, args):
     """What a kept run must have been run with to be reused."""
+    want = {"world_sha256": world_sha256(world_arg), "stop_at_goal": not args.full_budget}
     if alg in SCRIPTS:
-        return {"budget": args.budget, "stop_at_goal": not args.full_budget}
-    return {"generations": generations(alg, args), "stop_at_goal": not args.full_budget}
+        want["budget"] = args.budget
+    else:
+        want["generations"] = generations(alg, args)
+    return want
 
 
 def generations(alg, args):
@@ -136,7 +148,7 @@ def generations(alg, args):
 def run_one(alg, world_arg, seed, run_dir, args):
     """Runs one (algorithm, world, seed) unless it is already done; returns its row."""
     settings_path = os.path.join(run_dir, "compare-settings.json")
-    want = run_settings(alg, args)
+    want = run_settings(alg, world_arg, args)
     if os.path.exists(settings_path) and json.load(open(settings_path)) == want:
         row = read_run(alg, run_dir)
         if row:
