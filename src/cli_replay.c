@@ -32,7 +32,7 @@
 #define MG_RAD_TO_DEG (180.0 / 3.14159265358979323846)
 /* replay logs every step: a trajectory to look at, not a fitness */
 #define MG_REPLAY_RECORD_PERIOD 1
-/* the collision rule's penalty, in robot bounding radii (DESIGN.md section 5) */
+/* the collision rule's penalty, in robot bounding radii (include/microga/fitness.h) */
 #define MG_COLLISION_PENALTY_RADII 3.0
 /* report clearance at the final pose up to this far (m) */
 #define MG_REPLAY_CLEARANCE_MAX_M 1.0

@@ -1,4 +1,4 @@
-/* `microga --world FILE ...`: the optimiser run (DESIGN.md sections 9, 10).
+/* `microga --world FILE ...`: the optimiser run (README: Optimising).
  *
  *   parse flags -> load world -> pool + cache + GA -> run, with progress
  *   on stderr -> best.log re-simulation -> run directory files -> extra

@@ -1,4 +1,4 @@
-/* The paper's micro-GA (DESIGN.md section 5) as an explicit state machine.
+/* The paper's micro-GA (its Algorithm 3) as an explicit state machine.
  *
  * One generation, population P of 5 with known fitness (after the first
  * evaluation):

@@ -296,7 +296,7 @@ static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mg
   dWorldSetContactMaxCorrectingVel(sd->world, MG_SIM_MAX_CORRECT_MPS);
   if (w->physics.solver == MG_SOLVER_QUICK)
     dWorldSetQuickStepNumIterations(sd->world, w->physics.iters > 0 ? w->physics.iters : MG_DEFAULT_ITERS);
-  /* a handful of geoms a side: simple spaces beat hashing (DESIGN.md section 6) */
+  /* a handful of geoms a side: simple spaces beat hashing */
   sd->robot_space = dSimpleSpaceCreate(0);
   sd->static_space = dSimpleSpaceCreate(0);
   sd->contact_group = dJointGroupCreate(0);

@@ -1,4 +1,4 @@
-/* State log writer and reader (DESIGN.md section 8).
+/* State log writer and reader.
  *
  * One text file per simulation, lines ending in '\n', fields separated by
  * single spaces, every number printed with %.17g so it reads back to the

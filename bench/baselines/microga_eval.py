@@ -17,7 +17,7 @@ Bookkeeping shared by every baseline, so they count alike:
   evaluations_to_goal  the 1-based index of the first reached evaluation
 The budget is hard: a request past it is not evaluated and Stop is raised,
 as it is at the goal when stop_at_goal is set. Chromosome bits are LSB
-first per gene (DESIGN.md section 4); encode_genes() maps [0,1] genes onto them.
+first per gene (include/microga/plan.h); encode_genes() maps [0,1] genes onto them.
 """
 import json
 import os

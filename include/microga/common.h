@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* exit statuses of the command line (DESIGN.md section 9) */
+/* exit statuses of the command line (README: Usage) */
 enum {
   MG_EXIT_OK = 0,
   MG_EXIT_RUNTIME = 1, /* runtime failure: I/O, simulation, out of memory */

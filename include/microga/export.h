@@ -3,7 +3,7 @@
  * drives the real Parrot Tuk-Tuk (ARSDK3 C, or JavaScript for node-sumo).
  *
  *   format     extension  what it is
- *   text       .plan      the plan file (DESIGN.md section 4) with a '#' header;
+ *   text       .plan      the plan file (plan.h) with a '#' header;
  *                         reads back with mgPlan_read to exactly the same plan
  *   json       .json      commands with units and calibrated durations, provenance
  *   arsdk      .c         a C program for Parrot's libARController (Jumping Sumo API)

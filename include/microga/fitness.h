@@ -1,4 +1,4 @@
-/* Fitness of one simulated plan (DESIGN.md section 5), and the record of one
+/* Fitness of one simulated plan, and the record of one
  * evaluation that the pool, the cache and the command line pass around.
  *
  * fitness (m, minimised) =

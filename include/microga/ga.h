@@ -1,4 +1,4 @@
-/* The micro genetic algorithm (DESIGN.md section 5; the paper's Algorithm 3).
+/* The micro genetic algorithm (the paper's Algorithm 3).
  *
  * The GA knows nothing of ODE: it hands batches of chromosomes to an
  * evaluator callback and gets one fitness each back (minimised). The run is
@@ -30,7 +30,7 @@
 #define MG_GA_POPULATION 5 /* the paper's micro population (fixed) */
 
 typedef enum mgGaAlgorithm {
-  MG_GA_PAPER = 0, /* the paper's algorithm exactly as DESIGN.md section 5 */
+  MG_GA_PAPER = 0, /* the paper's algorithm exactly as src/ga.c describes */
   MG_GA_MICROGA    /* the improved micro-GA of the same shape (src/ga_improved.c); its
                       evaluator should score the geodesic distance (distfield.h).
                       10 children a generation, 4 fresh members after a restart */

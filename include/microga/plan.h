@@ -1,6 +1,6 @@
 /* Plans (turn / advance command sequences) and the chromosomes that encode them.
  *
- * Chromosome layout (DESIGN.md section 4), for the default codec:
+ * Chromosome layout, for the default codec:
  *
  *   bit 0                                                         bit 143
  *   | turn 14 | adv 10 | turn 14 | adv 10 | ... 6 moves ... | turn 14 | adv 10 |

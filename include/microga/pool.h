@@ -1,4 +1,4 @@
-/* Evaluation pool: runs simulations in forked workers (DESIGN.md section 7).
+/* Evaluation pool: runs simulations in forked workers.
  *
  * Each batch forks at most `jobs` workers and feeds them one plan at a time.
  * A worker inherits the immutable world, runs mgSim_run in optimiser mode,

@@ -1,4 +1,4 @@
-/* State log: the text record of one simulation (DESIGN.md section 8).
+/* State log: the text record of one simulation.
  * The exact line format is documented at the top of src/statelog.c.
  *
  * The writer is what a simulation (in a forked child or in-process) writes;
