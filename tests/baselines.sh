@@ -64,7 +64,7 @@ assert all(t["world"] == "obstacle1" for t in table)
 md = open(f"{tmp}/table.md").read().splitlines()
 assert md[0].startswith("| algorithm | world | reached |") and len(md) == 2 + len(table), md
 mg = table[1]
-assert mg["reached"] == "not built" or mg["reached"].endswith("/1"), mg
+assert mg["reached"].endswith("/1"), mg
 
 best = [json.loads(l) for l in open(f"{tmp}/best.json")]
 for k, alg in enumerate(["paper", "deap-ga", "deap-cmaes"]):

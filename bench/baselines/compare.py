@@ -5,8 +5,7 @@ one table and two CSV files.
 Algorithms
   paper       `microga --algorithm paper` (the paper's micro-GA, 300 generations)
   microga     `microga --algorithm microga` (the improved micro-GA, 450
-              generations = at most 4,500 evaluations; shown as
-              "not built" while microga refuses it, and retried on every call)
+              generations = at most 4,500 evaluations)
   deap-ga     deap_ga.py     (eaSimple, population 50, two-point, bit flip)
   deap-cmaes  deap_cmaes.py  (CMA-ES, mirrored bounds, IPOP restarts)
 Worlds: names microga resolves (obstacle1, obstacle2, maze2) and `generated`,
@@ -174,15 +173,6 @@ def run_one(alg, world_arg, seed, run_dir, args):
     return read_run(alg, run_dir)
 
 
-def not_built(microga, alg):
-    """True while microga refuses --algorithm ALG as not built yet (it says so
-    while parsing flags, before it needs a world)."""
-    if alg in SCRIPTS:
-        return False
-    p = subprocess.run([microga, "--algorithm", alg], capture_output=True, text=True)
-    return p.returncode == 2 and "not built" in p.stderr
-
-
 def median(values):
     return statistics.median(values) if values else None
 
@@ -270,16 +260,12 @@ def main():
     worlds = resolve_worlds(args.worlds.split(","), args)
     generated = {name for name, path in worlds if os.path.isabs(path) and
                  os.path.dirname(path) == os.path.abspath(os.path.join(args.runs, "worlds"))}
-    missing = {a for a in algs if not_built(args.microga, a)}
     rows = []
     for name, world_arg in worlds:
         for alg in algs:
             for seed in seeds:
                 t0 = time.monotonic()
-                if alg in missing:
-                    row = {"status": "not built"}
-                else:
-                    row = run_one(alg, world_arg, seed, os.path.join(args.runs, alg, f"{name}-{seed}"), args)
+                row = run_one(alg, world_arg, seed, os.path.join(args.runs, alg, f"{name}-{seed}"), args)
                 row.update({"algorithm": alg, "world": name, "seed": seed,
                             "generated": name in generated, "generated_count": len(generated)})
                 rows.append(row)
