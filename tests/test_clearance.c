@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/clearance.h"
 
 static mgGeom box(double x, double y, double z) {
@@ -91,16 +92,8 @@ int main(void) {
   }
 
   /* the robot in maze2 */
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/worlds/maze2.world", src);
-  mgWorld *w;
+  mgWorld *w = loadBundledWorld("maze2.world");
   mgError err = {0};
-  if (mgWorld_load(path, &w, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 1;
-  }
   mgClearanceResult c;
   mgPose start = at(0, 0, 0, 0, 0, 0);
   ENSURE(mgClearance_robot(w, &start, 1.0, &c, &err) == 0);

@@ -7,21 +7,15 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/export.h"
 #include "microga/sim.h"
 #include "microga/world.h"
 
 int main(void) {
+  mgWorld *world = loadBundledWorld("maze2.world");
   const char *srcdir = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(srcdir != NULL);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/worlds/maze2.world", srcdir);
-  mgWorld *world = NULL;
   mgError err = {0};
-  if (mgWorld_load(path, &world, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    ENSURE(0);
-  }
   char bitsPath[4096];
   snprintf(bitsPath, sizeof bitsPath, "%s/tests/data/export/sample.chromosome", srcdir);
   mgChromosome c;

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/pool.h"
 #include "microga/rng.h"
 
@@ -34,16 +35,8 @@ static void noChildren(void) {
 }
 
 int main(void) {
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/worlds/maze2.world", src);
+  mgWorld *world = loadBundledWorld("maze2.world");
   mgError err = {0};
-  mgWorld *world = NULL;
-  if (mgWorld_load(path, &world, &err) != 0) {
-    fprintf(stderr, "cannot load %s: %s\n", path, err.msg);
-    return 1;
-  }
   mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m, 3.0,
                                    world->robot.bounding_radius_m);
   /* random chromosomes, and a plan that does nothing (ends at the start) */

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/render.h"
 
 /* is a library whose file name contains name mapped into this process? */
@@ -47,16 +48,8 @@ static void ensureFails(const mgWorld *world, const char *fragment) {
 
 int main(void) {
   unsetenv("DISPLAY");
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char world_path[4096];
-  snprintf(world_path, sizeof world_path, "%s/worlds/maze2.world", src);
+  mgWorld *world = loadBundledWorld("maze2.world");
   mgError err = {0};
-  mgWorld *world = NULL;
-  if (mgWorld_load(world_path, &world, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 1;
-  }
   ENSURE(!mapped("libOSMesa"));
 
   ENSURE(setenv("MICROGA_OSMESA_LIBRARY", "libmicroga-no-such-osmesa.so.0", 1) == 0);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "render_pixels.h"
 #include "microga/plan.h"
 #include "microga/render.h"
@@ -17,16 +18,8 @@
 
 int main(void) {
   unsetenv("DISPLAY");
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char world_path[4096];
-  snprintf(world_path, sizeof world_path, "%s/worlds/maze2.world", src);
+  mgWorld *world = loadBundledWorld("maze2.world");
   mgError err = {0};
-  mgWorld *world = NULL;
-  if (mgWorld_load(world_path, &world, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 1;
-  }
   /* up, over inner wall 1's end, down between the walls, under inner wall 2, to the goal */
   const char *text = "turn 90\nadvance 40\nturn -90\nadvance 75\nturn -90\nadvance 80\n"
                      "turn 90\nadvance 75\nturn 38.66\nadvance 64\n";

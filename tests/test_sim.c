@@ -16,25 +16,12 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/sim.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 
 static char tmpdir[256];
-
-static mgWorld *loadWorld(const char *name) {
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/worlds/%s", src, name);
-  mgWorld *w;
-  mgError err = {0};
-  if (mgWorld_load(path, &w, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    exit(1);
-  }
-  return w;
-}
 
 static mgPlan planOf(const char *text) {
   mgPlan p;
@@ -267,7 +254,7 @@ int main(void) {
   const char *t = getenv("TMPDIR");
   snprintf(tmpdir, sizeof tmpdir, "%s/mg-sim-XXXXXX", t && *t ? t : "/tmp");
   ENSURE(mkdtemp(tmpdir) != NULL);
-  mgWorld *empty = loadWorld("empty.world"), *maze = loadWorld("maze2.world");
+  mgWorld *empty = loadBundledWorld("empty.world"), *maze = loadBundledWorld("maze2.world");
   testTables(empty);
   testDurations(empty);
   testStepConvergence(empty, maze);

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "world_fixture.h"
 #include "microga/clearance.h"
 #include "microga/sim.h"
 
@@ -281,23 +282,9 @@ static void bench(const mgWorld *w, const mgWorld *empty) {
 
 int main(int argc, char **argv) {
   ENSURE(argc == 2);
-  const char *src = getenv("MICROGA_SOURCE_DIR");
-  ENSURE(src != NULL);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/worlds/maze2.world", src);
-  mgWorld *w;
-  mgError err = {0};
-  if (mgWorld_load(path, &w, &err) != 0) {
-    fprintf(stderr, "%s\n", err.msg);
-    return 1;
-  }
+  mgWorld *w = loadBundledWorld("maze2.world");
   if (strcmp(argv[1], "bench") == 0) {
-    snprintf(path, sizeof path, "%s/worlds/empty.world", src);
-    mgWorld *empty;
-    if (mgWorld_load(path, &empty, &err) != 0) {
-      fprintf(stderr, "%s\n", err.msg);
-      return 1;
-    }
+    mgWorld *empty = loadBundledWorld("empty.world");
     bench(w, empty);
     mgWorld_free(empty);
   } else if (strcmp(argv[1], "optimiser") == 0) {
