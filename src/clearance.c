@@ -276,7 +276,7 @@ int mgClearance_robot(const mgWorld *world, const mgPose *model_pose, double max
                       mgClearanceResult *out, mgError *err) {
   const mgRobotModel *r = &world->robot;
   double layer = mgDrive_param(&r->drive, "obstacleBitmask", MG_CLEARANCE_MASK_ALL);
-  unsigned mask = layer >= 1 && layer <= MG_CLEARANCE_MASK_ALL ? (unsigned)layer : 0xffffu;
+  unsigned mask = layer >= 1 && layer <= MG_CLEARANCE_MASK_ALL ? (unsigned)layer : MG_COLLIDE_BITMASK_ALL;
   out->distance_m = max_m;
   out->link = out->geom = out->obstacle = -1;
   for (int l = 0; l < r->nlinks; l++) {

@@ -30,7 +30,6 @@
 
 #define MG_EVAL_BATCH 64
 #define MG_EVAL_LINE_MAX (1 << 20) /* bytes; a longer line is reported and skipped */
-#define MG_RAD_TO_DEG (180.0 / 3.14159265358979323846)
 
 typedef struct LineReader {
   char *buf;
@@ -92,7 +91,7 @@ static void printResult(const mgEvaluation *ev) {
   printf("{\"fitness\":%.17g,\"distance_m\":%.17g,\"collided\":%s,\"final_x\":%.17g,"
          "\"final_y\":%.17g,\"final_yaw_deg\":%.17g,\"sim_seconds\":%.17g,\"reached\":%s",
          ev->fitness, ev->distance_m, ev->collided ? "true" : "false", ev->sim.final_pos[0],
-         ev->sim.final_pos[1], ev->sim.final_rpy[2] * MG_RAD_TO_DEG, ev->sim.sim_seconds,
+         ev->sim.final_pos[1], ev->sim.final_rpy[2] * MG_DEG_PER_RAD, ev->sim.sim_seconds,
          ev->reached ? "true" : "false");
   if (ev->failure != MG_EVAL_OK) printf(",\"failure\":\"%s\"", mgEvalFailure_name(ev->failure));
   fputs("}\n", stdout);

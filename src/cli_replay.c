@@ -29,7 +29,6 @@
 #include "microga/plan.h"
 #include "microga/sim.h"
 
-#define MG_RAD_TO_DEG (180.0 / 3.14159265358979323846)
 /* replay logs every step: a trajectory to look at, not a fitness */
 #define MG_REPLAY_RECORD_PERIOD 1
 /* the collision rule's penalty, in robot bounding radii (include/microga/fitness.h) */
@@ -126,7 +125,7 @@ static int writePng(const mgWorld *world, const char *log_path, const char *png_
 static void printJson(const mgSimResult *r, double distance_m) {
   printf("{\"final_x\":%.17g,\"final_y\":%.17g,\"final_yaw_deg\":%.17g,\"distance_m\":%.17g,"
          "\"collided\":%s,\"sim_seconds\":%.17g}\n",
-         r->final_pos[0], r->final_pos[1], r->final_rpy[2] * MG_RAD_TO_DEG, distance_m,
+         r->final_pos[0], r->final_pos[1], r->final_rpy[2] * MG_DEG_PER_RAD, distance_m,
          r->collided ? "true" : "false", r->sim_seconds);
 }
 
@@ -136,8 +135,8 @@ static void printSummary(const mgWorld *w, const mgPlan *plan, const mgSimResult
   printf("plan %d commands: %.1f cm of advance, %.1f deg of turning\n", plan->n,
          mgPlan_advanceCm(plan), mgPlan_turnDeg(plan));
   printf("final pose x %.4f m, y %.4f m, z %.4f m, yaw %.2f deg (roll %.2f, pitch %.2f deg)%s\n",
-         r->final_pos[0], r->final_pos[1], r->final_pos[2], r->final_rpy[2] * MG_RAD_TO_DEG,
-         r->final_rpy[0] * MG_RAD_TO_DEG, r->final_rpy[1] * MG_RAD_TO_DEG,
+         r->final_pos[0], r->final_pos[1], r->final_pos[2], r->final_rpy[2] * MG_DEG_PER_RAD,
+         r->final_rpy[0] * MG_DEG_PER_RAD, r->final_rpy[1] * MG_DEG_PER_RAD,
          r->tipped ? " TIPPED OVER" : "");
   printf("distance to goal (%.3f, %.3f) %.4f m: %s (tolerance %.3f m)\n", w->goal[0], w->goal[1],
          distance_m, distance_m <= w->goal_tolerance_m ? "reached" : "not reached",

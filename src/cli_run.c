@@ -310,7 +310,7 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
     info.has_prediction = 1;
     info.final_x_m = o->best->sim.final_pos[0];
     info.final_y_m = o->best->sim.final_pos[1];
-    info.final_yaw_deg = o->best->sim.final_rpy[2] * 180.0 / 3.14159265358979323846;
+    info.final_yaw_deg = o->best->sim.final_rpy[2] * 180.0 / MG_PI;
     info.distance_m = o->best->distance_m;
     info.collided = o->best->collided;
     char name[64], path[4200];

@@ -25,7 +25,6 @@
 #include <stddef.h>
 #include <string.h>
 
-#define MG_PI 3.14159265358979323846
 
 /* a controller parameter that must be a positive number */
 typedef struct mgDriveParamSpec {
@@ -57,13 +56,12 @@ static const mgDriveParamSpec mgDriveSpecs[] = {
 };
 
 /* a collide_bitmask layer: SDF masks are 16 bits */
-#define MG_MASK_ALL 0xffffu
 
 static int readLayer(const mgRobotModel *robot, const char *key, unsigned *out, mgError *err) {
-  double v = mgDrive_param(&robot->drive, key, (double)MG_MASK_ALL);
-  if (!(v >= 1 && v <= MG_MASK_ALL) || v != floor(v))
+  double v = mgDrive_param(&robot->drive, key, (double)MG_COLLIDE_BITMASK_ALL);
+  if (!(v >= 1 && v <= MG_COLLIDE_BITMASK_ALL) || v != floor(v))
     return mgError_set(err, MG_EXIT_INPUT, "%s: drive plugin: %s must be a bitmask from 1 to %u",
-                       robot->path, key, MG_MASK_ALL);
+                       robot->path, key, MG_COLLIDE_BITMASK_ALL);
   *out = (unsigned)v;
   return 0;
 }
@@ -131,7 +129,7 @@ void mgDrive_start(const mgDriveDef *def, mgDriveState *st, const mgCommand *cmd
   st->turned_rad = 0;
   st->elapsed_s = 0;
   if (cmd->type == MG_CMD_TURN) {
-    st->target = cmd->value * (MG_PI / 180.0);
+    st->target = cmd->value * MG_RAD_PER_DEG;
     st->time_limit_s = profileTime(st->target, def->max_yaw_rate_radps, def->max_yaw_accel_radps2);
   } else {
     st->target = cmd->value / 100.0;

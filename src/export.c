@@ -32,7 +32,6 @@
 #define MICROGA_VERSION "unknown"
 #endif
 
-#define MG_DEG_PER_RAD (180.0 / 3.14159265358979323846)
 
 typedef struct {
   const char *name;

@@ -194,7 +194,7 @@ static double geneValue(const mgCodec *codec, const mgChromosome *c, int g) {
 static double netAdvanceCm(const mgCodec *codec, const mgChromosome *c, int m, int len) {
   double heading = 0.0, x = 0.0, y = 0.0;
   for (int i = m; i < m + len; i++) {
-    heading += geneValue(codec, c, 2 * i) * 3.14159265358979323846 / 180.0;
+    heading += geneValue(codec, c, 2 * i) * MG_PI / 180.0;
     double a = geneValue(codec, c, 2 * i + 1);
     x += a * cos(heading);
     y += a * sin(heading);

@@ -151,7 +151,6 @@ static void unloadGl(mgGl *gl) {
 #define SPHERE_STACKS 16
 #define ALL_BITS_MASK 65535.0 /* SDF's default collide_bitmask */
 
-static const double kPi = 3.14159265358979323846;
 
 static void color(const mgGl *gl, unsigned rgb) {
   gl->Color3ub((GLubyte)(rgb >> 16), (GLubyte)(rgb >> 8 & 0xff), (GLubyte)(rgb & 0xff));
@@ -187,7 +186,7 @@ static void drawCylinder(const mgGl *gl, double r, double len) {
   double h = len / 2;
   gl->Begin(GL_QUAD_STRIP);
   for (int i = 0; i <= ROUND_SEGMENTS; i++) {
-    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    double a = 2 * MG_PI * i / ROUND_SEGMENTS;
     gl->Normal3d(cos(a), sin(a), 0);
     gl->Vertex3d(r * cos(a), r * sin(a), h);
     gl->Vertex3d(r * cos(a), r * sin(a), -h);
@@ -198,7 +197,7 @@ static void drawCylinder(const mgGl *gl, double r, double len) {
     gl->Normal3d(0, 0, cap);
     gl->Vertex3d(0, 0, cap * h);
     for (int i = 0; i <= ROUND_SEGMENTS; i++) {
-      double a = 2 * kPi * i / ROUND_SEGMENTS * cap;
+      double a = 2 * MG_PI * i / ROUND_SEGMENTS * cap;
       gl->Vertex3d(r * cos(a), r * sin(a), cap * h);
     }
     gl->End();
@@ -207,10 +206,10 @@ static void drawCylinder(const mgGl *gl, double r, double len) {
 
 static void drawSphere(const mgGl *gl, double r) {
   for (int s = 0; s < SPHERE_STACKS; s++) {
-    double a0 = kPi * s / SPHERE_STACKS - kPi / 2, a1 = kPi * (s + 1) / SPHERE_STACKS - kPi / 2;
+    double a0 = MG_PI * s / SPHERE_STACKS - MG_PI / 2, a1 = MG_PI * (s + 1) / SPHERE_STACKS - MG_PI / 2;
     gl->Begin(GL_QUAD_STRIP);
     for (int i = 0; i <= ROUND_SEGMENTS; i++) {
-      double b = 2 * kPi * i / ROUND_SEGMENTS;
+      double b = 2 * MG_PI * i / ROUND_SEGMENTS;
       gl->Normal3d(cos(a1) * cos(b), cos(a1) * sin(b), sin(a1));
       gl->Vertex3d(r * cos(a1) * cos(b), r * cos(a1) * sin(b), r * sin(a1));
       gl->Normal3d(cos(a0) * cos(b), cos(a0) * sin(b), sin(a0));
@@ -251,7 +250,7 @@ static void drawGeomEdges(const mgGl *gl, const mgGeom *g) {
     int cyl = g->type == MG_SHAPE_CYLINDER;
     double r = g->radius, h = cyl ? g->length / 2 : 0;
     for (int i = 0; i < ROUND_SEGMENTS; i++) {
-      double a0 = 2 * kPi * i / ROUND_SEGMENTS, a1 = 2 * kPi * (i + 1) / ROUND_SEGMENTS;
+      double a0 = 2 * MG_PI * i / ROUND_SEGMENTS, a1 = 2 * MG_PI * (i + 1) / ROUND_SEGMENTS;
       for (int side = -1; side <= 1; side += 2) {
         gl->Vertex3d(r * cos(a0), r * sin(a0), side * h);
         gl->Vertex3d(r * cos(a1), r * sin(a1), side * h);
@@ -274,7 +273,7 @@ static void drawDisc(const mgGl *gl, double cx, double cy, double z, double r) {
   gl->Begin(GL_TRIANGLE_FAN);
   gl->Vertex3d(cx, cy, z);
   for (int i = 0; i <= ROUND_SEGMENTS; i++) {
-    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    double a = 2 * MG_PI * i / ROUND_SEGMENTS;
     gl->Vertex3d(cx + r * cos(a), cy + r * sin(a), z);
   }
   gl->End();
@@ -283,7 +282,7 @@ static void drawDisc(const mgGl *gl, double cx, double cy, double z, double r) {
 static void drawCircle(const mgGl *gl, double cx, double cy, double z, double r) {
   gl->Begin(GL_LINE_LOOP);
   for (int i = 0; i < ROUND_SEGMENTS; i++) {
-    double a = 2 * kPi * i / ROUND_SEGMENTS;
+    double a = 2 * MG_PI * i / ROUND_SEGMENTS;
     gl->Vertex3d(cx + r * cos(a), cy + r * sin(a), z);
   }
   gl->End();
@@ -339,9 +338,9 @@ static void drawRobot(const mgGl *gl, const mgWorld *world, const mgLog *log, in
     /* R = Rz(yaw) Ry(pitch) Rx(roll), as SDF and the log define it */
     const double *p = log->result.final_pos, *rpy = log->result.final_rpy;
     gl->Translated(p[0], p[1], p[2]);
-    gl->Rotated(rpy[2] * 180 / kPi, 0, 0, 1);
-    gl->Rotated(rpy[1] * 180 / kPi, 0, 1, 0);
-    gl->Rotated(rpy[0] * 180 / kPi, 1, 0, 0);
+    gl->Rotated(rpy[2] * 180 / MG_PI, 0, 0, 1);
+    gl->Rotated(rpy[1] * 180 / MG_PI, 0, 1, 0);
+    gl->Rotated(rpy[0] * 180 / MG_PI, 1, 0, 0);
   } else {
     multPose(gl, &world->start);
   }

@@ -27,7 +27,6 @@
 #define LOG_START_TOLERANCE_M 0.25
 #define LOG_OUTSIDE_LIMIT_M 5.0
 
-static const double kPi = 3.14159265358979323846;
 
 mgRenderDef mgRender_defaultDef(void) {
   mgRenderDef def;
@@ -216,7 +215,7 @@ static void perspectiveAt(mgCamera *cam, const mgWorld *world, double cx, double
                           double dist) {
   double aspect = (double)cam->width_px / cam->height_px;
   double start_yaw = atan2(world->start.rot[3], world->start.rot[0]);
-  double elev = PERSPECTIVE_ELEVATION_DEG * kPi / 180;
+  double elev = PERSPECTIVE_ELEVATION_DEG * MG_PI / 180;
   double at[3] = {cx, cy, 0.25 * cam->zmax_m};
   double eye[3] = {at[0] - dist * cos(elev) * cos(start_yaw),
                    at[1] - dist * cos(elev) * sin(start_yaw), at[2] + dist * sin(elev)};
@@ -224,7 +223,7 @@ static void perspectiveAt(mgCamera *cam, const mgWorld *world, double cx, double
   matLookAt(cam->modelview, eye, at, up);
   double near_m = dist - 2 * radius, far_m = dist + 4 * radius;
   if (near_m < 0.01 * dist) near_m = 0.01 * dist;
-  matPerspective(cam->proj, PERSPECTIVE_FOV_DEG * kPi / 180, aspect, near_m, far_m);
+  matPerspective(cam->proj, PERSPECTIVE_FOV_DEG * MG_PI / 180, aspect, near_m, far_m);
 }
 
 void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgCamera *cam) {
@@ -260,7 +259,7 @@ void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *
    * move in while the corners of the extent's box (margin included, ground
    * to highest point) all stay inside the picture */
   double radius = sqrt(half_w * half_w + half_h * half_h + 0.25 * cam->zmax_m * cam->zmax_m);
-  double fovy = PERSPECTIVE_FOV_DEG * kPi / 180;
+  double fovy = PERSPECTIVE_FOV_DEG * MG_PI / 180;
   double fov_narrow = aspect >= 1 ? fovy : 2 * atan(tan(fovy / 2) * aspect);
   double far_dist = radius / sin(fov_narrow / 2), near_dist = 0.1 * far_dist;
   double corners[8][3];

@@ -31,10 +31,8 @@
 #include "sdf.h"
 
 /* SDF's default <collide_bitmask> */
-#define MG_BITMASK_DEFAULT 0xffffu
 /* cap circles of a cylinder are sampled this finely for its reach */
 #define MG_CYLINDER_SAMPLES 720
-#define MG_PI 3.14159265358979323846
 
 double mgDrive_param(const mgDrive *drive, const char *key, double fallback) {
   for (int i = 0; i < drive->nparams; i++)
@@ -120,7 +118,7 @@ static int parseCollision(const mgSdfDoc *doc, const xmlNode *c, const char *mod
   if (g->type == MG_SHAPE_PLANE)
     return mgSdf_fail(doc, c, err, "collision '%s': a robot cannot have <plane> geometry",
                       g->name);
-  g->collide_bitmask = MG_BITMASK_DEFAULT;
+  g->collide_bitmask = MG_COLLIDE_BITMASK_ALL;
   xmlNode *mask = mgSdf_child(mgSdf_child(mgSdf_child(c, "surface"), "contact"),
                               "collide_bitmask");
   if (mask) {
@@ -325,12 +323,12 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
   if (parseDrive(doc, plugin, r, err) != 0) return -1;
   /* only geometry that can touch an obstacle counts: ground-only layers
    * (e.g. wheel spheres wider than the real tyre) never meet a wall */
-  double layer = mgDrive_param(&r->drive, "obstacleBitmask", MG_BITMASK_DEFAULT);
+  double layer = mgDrive_param(&r->drive, "obstacleBitmask", MG_COLLIDE_BITMASK_ALL);
   /* checked before the cast: a double outside unsigned's range is undefined there */
-  if (!(layer >= 1 && layer <= MG_BITMASK_DEFAULT) || layer != floor(layer))
+  if (!(layer >= 1 && layer <= MG_COLLIDE_BITMASK_ALL) || layer != floor(layer))
     return mgSdf_fail(doc, mgSdf_child(plugin, "obstacleBitmask"), err,
                       "<obstacleBitmask> must be a bitmask from 1 to %u, not %g",
-                      MG_BITMASK_DEFAULT, layer);
+                      MG_COLLIDE_BITMASK_ALL, layer);
   unsigned obstacle_mask = (unsigned)layer;
   int ngeoms = 0;
   for (int i = 0; i < r->nlinks; i++) {

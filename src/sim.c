@@ -35,7 +35,6 @@
 
 #include "drive.h"
 
-#define MG_PI 3.14159265358979323846
 /* solver constants of microga's physics (not robot numbers) */
 #define MG_SIM_ERP 0.2                  /* error reduction per step */
 #define MG_SIM_CFM 1e-5                 /* constraint force mixing (ODE's default) */

@@ -240,7 +240,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       snprintf(g.model, sizeof g.model, "%s", name);
       g.pose = mgPose_compose(&lw, &cp);
       g.line = mgSdf_line(c);
-      g.collide_bitmask = 0xffffu; /* SDF's default; walls collide with everything */
+      g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
       if (addStatic(L, &g, err) != 0) return -1;
     }
   }
@@ -258,7 +258,7 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
   g.type = MG_SHAPE_PLANE;
   g.normal[2] = 1.0;
   g.pose = *frame;
-  g.collide_bitmask = 0xffffu;
+  g.collide_bitmask = MG_COLLIDE_BITMASK_ALL;
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
   snprintf(g.name, sizeof g.name, "collision");

@@ -9,6 +9,14 @@
 #include <stddef.h>
 #include <stdio.h>
 
+/* angles: microga's files and messages use degrees, ODE and the maths radians */
+#define MG_PI 3.14159265358979323846
+#define MG_DEG_PER_RAD (180.0 / MG_PI)
+#define MG_RAD_PER_DEG (MG_PI / 180.0)
+
+/* SDF's default collide_bitmask: a geometry collides with every other */
+#define MG_COLLIDE_BITMASK_ALL 0xffffu
+
 /* exit statuses of the command line (README: Usage) */
 enum {
   MG_EXIT_OK = 0,
