@@ -21,8 +21,29 @@ int mgCli_parseLong(const char *flag, const char *text, long min, long max, long
 int mgCli_parseDouble(const char *flag, const char *text, double min, double max, double *out);
 /* "X,Y" */
 int mgCli_parseXY(const char *flag, const char *text, double xy[2]);
+/* one option of a subcommand, for mgCli_parseArgs */
+typedef struct mgCliOption {
+  const char *name;   /* long name, without "--" */
+  int short_name;     /* e.g. 'o' for -o, or 0 */
+  const char **value; /* receives the option's value; NULL for a switch */
+  int *set;           /* a switch (value NULL): set to 1 when given */
+} mgCliOption;
+#define MG_CLI_OPTIONS_MAX 32
+#define MG_CLI_NOPTS(opts) ((int)(sizeof(opts) / sizeof((opts)[0])))
+
+/* Parses argv[1..] with getopt_long against opts[0..n) and --help/-h. Every
+ * value is given as "--name VALUE" or "--name=VALUE" and may not be empty;
+ * an option given twice, an abbreviated name and a stray argument are usage
+ * errors. Returns -1 when the command goes on; otherwise the exit status
+ * after printing usage on stdout (--help, MG_EXIT_OK) or a one-line error
+ * on stderr (MG_EXIT_USAGE). */
+int mgCli_parseArgs(const char *command, int argc, char **argv, const mgCliOption *opts, int n,
+                    void (*usage)(FILE *fp));
 /* the value after a flag, or an error when argv[i+1] is missing */
 int mgCli_value(int argc, char **argv, int *i, const char **value);
+/* 1 when both names exist and are the same file (device and inode), so an
+ * output would overwrite that input */
+int mgCli_sameFile(const char *a, const char *b);
 /* prints err as "microga: <msg>" and returns its status (MG_EXIT_RUNTIME if unset) */
 int mgCli_fail(const mgError *err);
 /* resolves and loads --world; prints the error and returns its status, 0 on success */

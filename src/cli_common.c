@@ -1,10 +1,12 @@
-/* Helpers shared by the subcommands: checked number parsing, flag values,
- * error printing and world loading (see cli.h). */
+/* Helpers shared by the subcommands: option parsing, checked number
+ * parsing, error printing and world loading (see cli.h). */
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 
@@ -59,6 +61,124 @@ int mgCli_parseXY(const char *flag, const char *text, double xy[2]) {
   return 0;
 }
 
+/* getopt_long's val for opts[k] without a short name; above any char */
+#define LONG_ONLY_VAL 256
+
+/* the option as typed, up to any "=value": "--world", or "-o" (c is the
+ * short option's character) */
+static void optionText(const char *arg, int c, char *out, size_t size) {
+  if (strncmp(arg, "--", 2) != 0 && c > 0 && c < LONG_ONLY_VAL) {
+    snprintf(out, size, "-%c", c);
+    return;
+  }
+  size_t len = strcspn(arg, "=");
+  if (len >= size) len = size - 1;
+  memcpy(out, arg, len);
+  out[len] = '\0';
+}
+
+/* opts[k] for getopt_long's value c, or -1 */
+static int optionIndex(const mgCliOption *opts, int n, int c) {
+  if (c <= 0) return -1;
+  if (c >= LONG_ONLY_VAL) return c - LONG_ONLY_VAL < n ? c - LONG_ONLY_VAL : -1;
+  for (int k = 0; k < n; k++)
+    if (opts[k].short_name == c) return k;
+  return -1;
+}
+
+/* getopt_long accepts unique abbreviations (--wor for --world); refused, so
+ * that adding an option later never changes what a script's flag means */
+static int abbreviated(const char *typed, const char *name) {
+  return strncmp(typed, "--", 2) == 0 && strcmp(typed + 2, name) != 0;
+}
+
+/* getopt_long's tables for opts: long options and the short option string */
+static void optionTables(const mgCliOption *opts, int n, struct option *longopts,
+                         char *shortopts) {
+  size_t ns = 0;
+  shortopts[ns++] = '+'; /* stop at the first non-option, never reorder argv */
+  shortopts[ns++] = ':'; /* report a missing value as ':' */
+  shortopts[ns++] = 'h';
+  for (int k = 0; k < n; k++) {
+    int c = opts[k].short_name ? opts[k].short_name : LONG_ONLY_VAL + k;
+    longopts[k] = (struct option){opts[k].name, opts[k].value ? required_argument : no_argument,
+                                  NULL, c};
+    if (opts[k].short_name) {
+      shortopts[ns++] = (char)opts[k].short_name;
+      if (opts[k].value) shortopts[ns++] = ':';
+    }
+  }
+  shortopts[ns] = '\0';
+  longopts[n] = (struct option){"help", no_argument, NULL, 'h'};
+  longopts[n + 1] = (struct option){NULL, 0, NULL, 0};
+}
+
+static int parseOptions(const char *command, int argc, char **argv, const mgCliOption *opts,
+                        int n) {
+  struct option longopts[MG_CLI_OPTIONS_MAX + 2];
+  char shortopts[2 * MG_CLI_OPTIONS_MAX + 4];
+  int seen[MG_CLI_OPTIONS_MAX] = {0}, help = 0; /* 1 after --help, returned when all parsed */
+  if (n > MG_CLI_OPTIONS_MAX) {
+    fprintf(stderr, "microga: %s: too many options (%d)\n", command, n);
+    return -1;
+  }
+  optionTables(opts, n, longopts, shortopts);
+  opterr = 0; /* the messages below instead of getopt's */
+  optind = 0; /* glibc: start afresh, as each call parses a new argv */
+  for (;;) {
+    int at = optind > 0 ? optind : 1; /* the element getopt_long reads next */
+    int c = getopt_long(argc, argv, shortopts, longopts, NULL);
+    if (c == -1) break;
+    const char *arg = at < argc ? argv[at] : "";
+    int k = optionIndex(opts, n, c == '?' || c == ':' ? optopt : c);
+    char typed[64];
+    optionText(arg, c == '?' || c == ':' ? optopt : c, typed, sizeof typed);
+    if (c == ':') {
+      fprintf(stderr, "microga: %s needs a value\n", typed);
+      return -1;
+    }
+    if (c == '?' && k >= 0 && !opts[k].value && strncmp(arg, "--", 2) == 0) {
+      fprintf(stderr, "microga: %s takes no value\n", typed); /* --json=1 */
+      return -1;
+    }
+    if (c == '?' || abbreviated(typed, c == 'h' ? "help" : opts[k].name)) {
+      fprintf(stderr, "microga: %s: unknown option '%s' (try microga %s --help)\n", command,
+              c == '?' && strncmp(arg, "--", 2) != 0 ? typed : arg, command);
+      return -1;
+    }
+    if (c == 'h') {
+      help = 1;
+      continue;
+    }
+    if (seen[k]++) {
+      fprintf(stderr, "microga: %s given twice\n", typed);
+      return -1;
+    }
+    if (!opts[k].value) {
+      *opts[k].set = 1;
+    } else if (optarg[0] == '\0') {
+      fprintf(stderr, "microga: %s needs a value, not an empty string\n", typed);
+      return -1;
+    } else {
+      *opts[k].value = optarg;
+    }
+  }
+  if (optind < argc) {
+    fprintf(stderr, "microga: %s: unexpected argument '%s' (try microga %s --help)\n", command,
+            argv[optind], command);
+    return -1;
+  }
+  return help;
+}
+
+int mgCli_parseArgs(const char *command, int argc, char **argv, const mgCliOption *opts, int n,
+                    void (*usage)(FILE *fp)) {
+  int rc = parseOptions(command, argc, argv, opts, n);
+  if (rc <= 0) return rc == 0 ? -1 : MG_EXIT_USAGE; /* the error is one line, as the run's */
+  usage(stdout);
+  return MG_EXIT_OK;
+}
+
 int mgCli_value(int argc, char **argv, int *i, const char **value) {
   if (*i + 1 >= argc) {
     fprintf(stderr, "microga: %s needs a value\n", argv[*i]);
@@ -66,6 +186,12 @@ int mgCli_value(int argc, char **argv, int *i, const char **value) {
   }
   *value = argv[++*i];
   return 0;
+}
+
+int mgCli_sameFile(const char *a, const char *b) {
+  struct stat sa, sb;
+  return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
 }
 
 int mgCli_fail(const mgError *err) {

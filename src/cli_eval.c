@@ -103,41 +103,40 @@ static void printError(const char *msg) {
   fputs("}\n", stdout);
 }
 
+static void usage(FILE *fp) {
+  fputs("usage: microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
+        "Reads one candidate a line from stdin (a 144-bit chromosome, or with\n"
+        "--format plan commands separated by ';') and writes one JSON object a line.\n"
+        "Exit status: 0 at end of input, 1 runtime failure, 2 usage error, 3 bad world file.\n",
+        fp);
+}
+
+/* -1 to go on, or the exit status (after --help or a usage error) */
 static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *plan_format) {
+  const char *jobs_text = NULL, *format = NULL;
   *world = NULL;
   *jobs = 0;
   *plan_format = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *v;
-    long n;
-    if (strcmp(argv[i], "--world") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0) return -1;
-      *world = v;
-    } else if (strcmp(argv[i], "--jobs") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0 ||
-          mgCli_parseLong("--jobs", v, 1, MG_POOL_JOBS_MAX, &n) != 0)
-        return -1;
-      *jobs = (int)n;
-    } else if (strcmp(argv[i], "--format") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0) return -1;
-      if (strcmp(v, "plan") == 0) {
-        *plan_format = 1;
-      } else if (strcmp(v, "chromosome") == 0) {
-        *plan_format = 0;
-      } else {
-        fprintf(stderr, "microga: --format expects chromosome or plan, not '%s'\n", v);
-        return -1;
-      }
-    } else {
-      fprintf(stderr, "microga: eval: unknown option '%s' (try --help)\n", argv[i]);
-      return -1;
-    }
+  const mgCliOption opts[] = {
+      {"world", 0, world, NULL}, {"jobs", 0, &jobs_text, NULL}, {"format", 0, &format, NULL}};
+  int rc = mgCli_parseArgs("eval", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
+  if (rc >= 0) return rc;
+  long n;
+  if (jobs_text) {
+    if (mgCli_parseLong("--jobs", jobs_text, 1, MG_POOL_JOBS_MAX, &n) != 0) return MG_EXIT_USAGE;
+    *jobs = (int)n;
+  }
+  if (format && strcmp(format, "plan") == 0) {
+    *plan_format = 1;
+  } else if (format && strcmp(format, "chromosome") != 0) {
+    fprintf(stderr, "microga: --format expects chromosome or plan, not '%s'\n", format);
+    return MG_EXIT_USAGE;
   }
   if (!*world) {
     fprintf(stderr, "microga: eval: --world FILE is required\n");
-    return -1;
+    return MG_EXIT_USAGE;
   }
-  return 0;
+  return -1;
 }
 
 /* parses one input line into plan, or fills line->error */
@@ -173,7 +172,8 @@ static void parseLine(const char *text, const mgCodec *codec, int plan_format, E
 int mgCli_eval(int argc, char **argv) {
   const char *world_name;
   int jobs, plan_format;
-  if (parseArgs(argc, argv, &world_name, &jobs, &plan_format) != 0) return MG_EXIT_USAGE;
+  int rc = parseArgs(argc, argv, &world_name, &jobs, &plan_format);
+  if (rc >= 0) return rc;
   mgWorld *world = NULL;
   int status = mgCli_loadWorld(world_name, &world);
   if (status != 0) return status;

@@ -24,6 +24,7 @@ static void exportUsage(FILE *fp) {
   fputs("usage: microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
         "         [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
         "         [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]\n"
+        "         (-o FILE is also --output FILE; -o - is stdout)\n"
         "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js)\n",
         fp);
 }
@@ -35,44 +36,35 @@ typedef struct {
   double advance_speed_cm_s;          /* 0 = not requested */
 } ExportArgs;
 
-/* parses the flags; returns 0, or an exit status (help prints and returns -1) */
+/* parses the flags; returns -1 to go on, or the exit status (after --help
+ * or a usage error) */
 static int parseArgs(int argc, char **argv, ExportArgs *a) {
+  const char *moves = NULL, *advance_percent = NULL, *turn_percent = NULL, *advance_speed = NULL;
   memset(a, 0, sizeof *a);
   a->moves = mgCodec_default().moves;
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i], *v = NULL;
-    if (strcmp(f, "--help") == 0 || strcmp(f, "-h") == 0) {
-      exportUsage(stdout);
-      return -1;
-    }
-    int known = strcmp(f, "--chromosome") == 0 || strcmp(f, "--plan") == 0 ||
-                strcmp(f, "--format") == 0 || strcmp(f, "--calibration") == 0 ||
-                strcmp(f, "-o") == 0 || strcmp(f, "--world") == 0 || strcmp(f, "--seed") == 0 ||
-                strcmp(f, "--moves") == 0 || strcmp(f, "--advance-percent") == 0 ||
-                strcmp(f, "--turn-percent") == 0 || strcmp(f, "--advance-speed") == 0;
-    if (!known) {
-      fprintf(stderr, "microga: export: unknown option '%s'\n", f);
-      exportUsage(stderr);
-      return MG_EXIT_USAGE;
-    }
-    if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
-    if (strcmp(f, "--chromosome") == 0) a->chromosome = v;
-    else if (strcmp(f, "--plan") == 0) a->plan = v;
-    else if (strcmp(f, "--format") == 0) a->format = v;
-    else if (strcmp(f, "--calibration") == 0) a->calibration = v;
-    else if (strcmp(f, "-o") == 0) a->out = v;
-    else if (strcmp(f, "--world") == 0) a->world = v;
-    else if (strcmp(f, "--seed") == 0) a->seed = v;
-    else if (strcmp(f, "--moves") == 0) {
-      if (mgCli_parseLong(f, v, 1, MG_PLAN_MAX / 2, &a->moves) != 0) return MG_EXIT_USAGE;
-    } else if (strcmp(f, "--advance-percent") == 0) {
-      if (mgCli_parseLong(f, v, 1, 100, &a->advance_percent) != 0) return MG_EXIT_USAGE;
-    } else if (strcmp(f, "--turn-percent") == 0) {
-      if (mgCli_parseLong(f, v, 1, 100, &a->turn_percent) != 0) return MG_EXIT_USAGE;
-    } else if (mgCli_parseDouble(f, v, 1e-6, 1e6, &a->advance_speed_cm_s) != 0) {
-      return MG_EXIT_USAGE;
-    }
-  }
+  const mgCliOption opts[] = {
+      {"chromosome", 0, &a->chromosome, NULL},
+      {"plan", 0, &a->plan, NULL},
+      {"format", 0, &a->format, NULL},
+      {"calibration", 0, &a->calibration, NULL},
+      {"output", 'o', &a->out, NULL},
+      {"world", 0, &a->world, NULL},
+      {"seed", 0, &a->seed, NULL},
+      {"moves", 0, &moves, NULL},
+      {"advance-percent", 0, &advance_percent, NULL},
+      {"turn-percent", 0, &turn_percent, NULL},
+      {"advance-speed", 0, &advance_speed, NULL},
+  };
+  int rc = mgCli_parseArgs("export", argc, argv, opts, MG_CLI_NOPTS(opts), exportUsage);
+  if (rc >= 0) return rc;
+  if ((moves && mgCli_parseLong("--moves", moves, 1, MG_PLAN_MAX / 2, &a->moves) != 0) ||
+      (advance_percent &&
+       mgCli_parseLong("--advance-percent", advance_percent, 1, 100, &a->advance_percent) != 0) ||
+      (turn_percent &&
+       mgCli_parseLong("--turn-percent", turn_percent, 1, 100, &a->turn_percent) != 0) ||
+      (advance_speed &&
+       mgCli_parseDouble("--advance-speed", advance_speed, 1e-6, 1e6, &a->advance_speed_cm_s) != 0))
+    return MG_EXIT_USAGE;
   if ((a->chromosome != NULL) == (a->plan != NULL)) {
     fprintf(stderr, "microga: export needs exactly one of --chromosome or --plan\n");
     return MG_EXIT_USAGE;
@@ -85,7 +77,7 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
     fprintf(stderr, "microga: give --advance-percent or --advance-speed, not both\n");
     return MG_EXIT_USAGE;
   }
-  return 0;
+  return -1;
 }
 
 /* the plan from --plan, or decoded from --chromosome; chrom_text gets the bits */
@@ -134,7 +126,7 @@ static int loadCalibration(const ExportArgs *a, mgCalibration *cal, mgError *err
 int mgCli_export(int argc, char **argv) {
   ExportArgs a;
   int rc = parseArgs(argc, argv, &a);
-  if (rc != 0) return rc < 0 ? MG_EXIT_OK : rc;
+  if (rc >= 0) return rc;
 
   mgError err = {0};
   mgExportFormat fmt;

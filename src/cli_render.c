@@ -23,7 +23,7 @@ static void usage(FILE *fp) {
         "                      [--goal X,Y] [--tolerance R]\n"
         "  --world FILE   world to draw (SDF); found like `microga --world`\n"
         "  --log FILE     state log whose trajectory, contacts and final pose to draw\n"
-        "  -o FILE.png    output picture (written atomically)\n"
+        "  -o FILE.png    output picture, written atomically (also --output FILE.png)\n"
         "  --view V       top (orthographic map, default) or perspective\n"
         "  --size WxH     picture size in pixels, each 16..8192 (default 1024x768)\n"
         "  --goal X,Y     draw the goal here (m) instead of the world's, as a run\n"
@@ -36,43 +36,29 @@ int mgCli_render(int argc, char **argv) {
   const char *world_name = NULL, *log_name = NULL, *out = NULL;
   mgRenderDef def = mgRender_defaultDef();
   double goal[2] = {0, 0}, tolerance_m = 0; /* overrides, as the optimiser run takes them */
-  int have_goal = 0;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v;
-    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-      usage(stdout);
-      return MG_EXIT_OK;
-    } else if (strcmp(a, "--world") == 0) {
-      if (mgCli_value(argc, argv, &i, &world_name) != 0) return MG_EXIT_USAGE;
-    } else if (strcmp(a, "--log") == 0) {
-      if (mgCli_value(argc, argv, &i, &log_name) != 0) return MG_EXIT_USAGE;
-    } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-      if (mgCli_value(argc, argv, &i, &out) != 0) return MG_EXIT_USAGE;
-    } else if (strcmp(a, "--goal") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0 || mgCli_parseXY(a, v, goal) != 0)
-        return MG_EXIT_USAGE;
-      have_goal = 1;
-    } else if (strcmp(a, "--tolerance") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0 ||
-          mgCli_parseDouble(a, v, MIN_TOLERANCE_M, MAX_TOLERANCE_M, &tolerance_m) != 0)
-        return MG_EXIT_USAGE;
-    } else if (strcmp(a, "--view") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
-      if (mgRender_parseView(v, &def.view) != 0) {
-        fprintf(stderr, "microga: --view expects top or perspective, not '%s'\n", v);
-        return MG_EXIT_USAGE;
-      }
-    } else if (strcmp(a, "--size") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0) return MG_EXIT_USAGE;
-      if (mgRender_parseSize(v, &def.width_px, &def.height_px) != 0) {
-        fprintf(stderr, "microga: --size expects WxH with each %d..%d pixels, not '%s'\n",
-                MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX, v);
-        return MG_EXIT_USAGE;
-      }
-    } else {
-      fprintf(stderr, "microga: render: unknown argument '%s' (try render --help)\n", a);
-      return MG_EXIT_USAGE;
-    }
+  int have_goal;
+  const char *goal_text = NULL, *tolerance_text = NULL, *view_text = NULL, *size_text = NULL;
+  const mgCliOption opts[] = {
+      {"world", 0, &world_name, NULL},     {"log", 0, &log_name, NULL},
+      {"output", 'o', &out, NULL},         {"goal", 0, &goal_text, NULL},
+      {"tolerance", 0, &tolerance_text, NULL}, {"view", 0, &view_text, NULL},
+      {"size", 0, &size_text, NULL},
+  };
+  int rc = mgCli_parseArgs("render", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
+  if (rc >= 0) return rc;
+  if (goal_text && mgCli_parseXY("--goal", goal_text, goal) != 0) return MG_EXIT_USAGE;
+  have_goal = goal_text != NULL;
+  if (tolerance_text && mgCli_parseDouble("--tolerance", tolerance_text, MIN_TOLERANCE_M,
+                                          MAX_TOLERANCE_M, &tolerance_m) != 0)
+    return MG_EXIT_USAGE;
+  if (view_text && mgRender_parseView(view_text, &def.view) != 0) {
+    fprintf(stderr, "microga: --view expects top or perspective, not '%s'\n", view_text);
+    return MG_EXIT_USAGE;
+  }
+  if (size_text && mgRender_parseSize(size_text, &def.width_px, &def.height_px) != 0) {
+    fprintf(stderr, "microga: --size expects WxH with each %d..%d pixels, not '%s'\n",
+            MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX, size_text);
+    return MG_EXIT_USAGE;
   }
   if (!world_name || !out) {
     fprintf(stderr, "microga: render needs --world FILE and -o FILE.png\n");

@@ -51,37 +51,44 @@ static void usage(FILE *fp) {
         fp);
 }
 
+/* -1 to go on, or the exit status (after --help or a usage error) */
 static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
   memset(a, 0, sizeof *a);
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i];
-    const char **slot = strcmp(f, "--world") == 0        ? &a->world
-                        : strcmp(f, "--chromosome") == 0 ? &a->chromosome
-                        : strcmp(f, "--plan") == 0       ? &a->plan
-                        : strcmp(f, "--log") == 0        ? &a->log
-                        : strcmp(f, "--png") == 0        ? &a->png
-                                                         : NULL;
-    if (slot) {
-      if (*slot) {
-        fprintf(stderr, "microga: replay: %s given twice\n", f);
-        return -1;
-      }
-      if (mgCli_value(argc, argv, &i, slot) != 0) return -1;
-    } else if (strcmp(f, "--json") == 0) {
-      a->json = 1;
-    } else {
-      fprintf(stderr, "microga: replay: unknown argument '%s'\n", f);
-      return -1;
-    }
-  }
+  const mgCliOption opts[] = {
+      {"world", 0, &a->world, NULL}, {"chromosome", 0, &a->chromosome, NULL},
+      {"plan", 0, &a->plan, NULL},   {"log", 0, &a->log, NULL},
+      {"png", 0, &a->png, NULL},     {"json", 0, NULL, &a->json},
+  };
+  int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
+  if (rc >= 0) return rc;
   if (!a->world) {
     fprintf(stderr, "microga: replay: --world FILE is required\n");
-    return -1;
+    usage(stderr);
+    return MG_EXIT_USAGE;
   }
   if (!a->chromosome == !a->plan) {
     fprintf(stderr, "microga: replay: give exactly one of --chromosome and --plan\n");
-    return -1;
+    usage(stderr);
+    return MG_EXIT_USAGE;
   }
+  return -1;
+}
+
+/* 0, or a usage error when the output file out (flag) is one of the inputs:
+ * writing it would replace what this replay reads */
+static int checkNotInput(const char *flag, const char *out, const mgReplayArgs *a,
+                         const mgWorld *world) {
+  if (!out) return 0;
+  const char *inputs[][2] = {{"--world", world->path},
+                             {"--chromosome", a->chromosome},
+                             {"--plan", a->plan},
+                             {"--log", a->log}};
+  for (size_t i = 0; i < sizeof inputs / sizeof inputs[0]; i++)
+    if (inputs[i][1] && inputs[i][1] != out && mgCli_sameFile(out, inputs[i][1])) {
+      fprintf(stderr, "microga: replay: %s %s is the %s input; refusing to overwrite it\n", flag,
+              out, inputs[i][0]);
+      return -1;
+    }
   return 0;
 }
 
@@ -167,21 +174,19 @@ static void printSummary(const mgWorld *w, const mgPlan *plan, const mgSimResult
 
 int mgCli_replay(int argc, char **argv) {
   mgReplayArgs a;
-  for (int i = 1; i < argc; i++)
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      usage(stdout);
-      return MG_EXIT_OK;
-    }
-  if (parseArgs(argc, argv, &a) != 0) {
-    usage(stderr);
-    return MG_EXIT_USAGE;
-  }
+  int status = parseArgs(argc, argv, &a);
+  if (status >= 0) return status;
   mgError err = {0};
   mgPlan plan;
   if (loadPlan(&a, &plan, &err) != 0) return mgCli_fail(&err);
   mgWorld *world;
-  int status = mgCli_loadWorld(a.world, &world);
+  status = mgCli_loadWorld(a.world, &world);
   if (status != 0) return status;
+  if (checkNotInput("--log", a.log, &a, world) != 0 ||
+      checkNotInput("--png", a.png, &a, world) != 0) {
+    mgWorld_free(world);
+    return MG_EXIT_USAGE;
+  }
 
   /* --png without --log still needs the trajectory: a temporary log */
   char tmp_log[4096] = "";

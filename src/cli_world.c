@@ -17,18 +17,9 @@ static void usage(FILE *fp) {
 
 int mgCli_world(int argc, char **argv) {
   const char *name = NULL;
-  for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      usage(stdout);
-      return MG_EXIT_OK;
-    } else if (strcmp(argv[i], "--world") == 0) {
-      if (mgCli_value(argc, argv, &i, &name) != 0) return MG_EXIT_USAGE;
-    } else {
-      fprintf(stderr, "microga: world: unknown argument '%s'\n", argv[i]);
-      usage(stderr);
-      return MG_EXIT_USAGE;
-    }
-  }
+  const mgCliOption opts[] = {{"world", 0, &name, NULL}};
+  int rc = mgCli_parseArgs("world", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
+  if (rc >= 0) return rc;
   if (!name) {
     fprintf(stderr, "microga: world: --world FILE is required\n");
     usage(stderr);

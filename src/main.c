@@ -8,10 +8,16 @@
 
 int main(int argc, char **argv) {
   int status;
-  if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+  int help = argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0);
+  int version = argc >= 2 && strcmp(argv[1], "--version") == 0;
+  if ((help || version) && argc > 2) {
+    fprintf(stderr, "microga: %s takes no other arguments, not '%s' (try --help)\n", argv[1],
+            argv[2]);
+    status = MG_EXIT_USAGE;
+  } else if (help) {
     mgCli_usage(stdout);
     status = MG_EXIT_OK;
-  } else if (argc >= 2 && strcmp(argv[1], "--version") == 0) {
+  } else if (version) {
     printf("microga %s\n", MICROGA_VERSION);
     status = MG_EXIT_OK;
   } else if (argc >= 2 && strcmp(argv[1], "world") == 0) {

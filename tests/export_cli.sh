@@ -128,6 +128,19 @@ expect_error 2 "exactly one of --chromosome or --plan" --format json
 expect_error 2 "exactly one of --chromosome or --plan" --plan p.plan --chromosome "$bits" --format text
 expect_error 2 "unknown option '--bogus'" --plan p.plan --format text --bogus
 expect_error 2 "needs a value" --plan p.plan --format
+expect_error 2 "^microga: --format given twice$" --plan p.plan --format text --format=json
+expect_error 2 "^microga: --seed given twice$" --plan p.plan --format text --seed 1 --seed 1
+expect_error 2 "-o needs a value, not an empty string" --plan p.plan --format text -o ''
+expect_error 2 "--world needs a value, not an empty string" --plan p.plan --format text --world=
+expect_error 2 "unexpected argument 'p.plan'" --format text --plan p.plan p.plan
+# --opt=value is --opt value
+"$microga" export --plan=p.plan --format=json --seed=3 --advance-percent=100 >eq.json
+"$microga" export --plan p.plan --format json --seed 3 --advance-percent 100 >sp.json
+cmp -s eq.json sp.json || fail "--opt=value differs from --opt value"
+grep -q '"seed": 3' eq.json || fail "--seed=3 not used"
+"$microga" export --help >help.txt 2>err.txt || fail "export --help exited $?"
+grep -q '^usage: microga export' help.txt || fail "export --help: no usage on stdout"
+[[ ! -s err.txt ]] || fail "export --help wrote to stderr"
 expect_error 2 "cannot reach 400 cm/s: the speed table tops out at 361 cm/s" \
   --plan p.plan --format json --advance-speed 400
 expect_error 2 "advance percent 90 is outside the speed table \(10% to 80%\)" \

@@ -36,6 +36,12 @@ cmp -s small.png small2.png || fail "two renders of one scene differ"
 render --world maze2.world -o goal.png --size 16x16 --goal 1.5,0.5 --tolerance 0.5
 ! cmp -s small.png goal.png || fail "--goal did not move the goal"
 rm small2.png goal.png
+# --opt=value and an attached -oFILE give the same picture as --opt value
+render --world=maze2.world --output=small3.png --size=16x16
+render --world maze2.world -osmall4.png --size 16x16
+cmp -s small.png small3.png || fail "--opt=value gave another picture"
+cmp -s small.png small4.png || fail "-oFILE gave another picture"
+rm small3.png small4.png
 
 expect() { # status message-fragment args...
   local want=$1 msg=$2; shift 2
@@ -56,6 +62,12 @@ expect 2 "unknown" --world maze2.world -o bad.png --frobnicate
 expect 2 "needs" --world maze2.world
 expect 2 "needs" -o bad.png
 expect 2 "needs a value" --world maze2.world -o
+expect 2 "empty string" --world maze2.world -o ''
+expect 2 "empty string" --world '' -o bad.png
+expect 2 "^microga: -o given twice$" --world maze2.world -o bad.png -o bad.png
+expect 2 "^microga: --output given twice$" --world maze2.world -o bad.png --output=bad.png
+expect 2 "^microga: --view given twice$" --world maze2.world -o bad.png --view top --view=top
+expect 2 "unknown option '--siz'" --world maze2.world -o bad.png --siz 16x16
 expect 3 "no-such.world" --world no-such.world -o bad.png
 expect 3 "missing.log" --world maze2.world --log missing.log -o bad.png
 

@@ -93,7 +93,14 @@ expect 3 'no-such.world' -- "$bin" replay --world no-such.world --plan c.plan
 expect 2 'exactly one of' -- "$bin" replay --world maze2.world
 expect 2 'exactly one of' -- "$bin" replay --world maze2.world --plan c.plan --chromosome "$bits"
 expect 2 'required' -- "$bin" replay --plan c.plan
-expect 2 'unknown argument' -- "$bin" replay --world maze2.world --plan c.plan --fast
+expect 2 'unknown option' -- "$bin" replay --world maze2.world --plan c.plan --fast
+expect 2 'unknown option' -- "$bin" replay --wor maze2.world --plan c.plan
+expect 2 'unexpected argument' -- "$bin" replay --world maze2.world --plan c.plan extra
+expect 2 '^microga: --plan given twice$' -- "$bin" replay --world maze2.world --plan c.plan --plan=c.plan
+expect 2 '^microga: --json given twice$' -- "$bin" replay --world maze2.world --plan c.plan --json --json
+expect 2 'takes no value' -- "$bin" replay --world maze2.world --plan c.plan --json=yes
+expect 2 'empty string' -- "$bin" replay --world '' --plan c.plan
+expect 2 'empty string' -- "$bin" replay --world maze2.world --plan c.plan --log=''
 expect 2 'needs a value' -- "$bin" replay --world maze2.world --plan
 # an unwritable log: runtime failure, nothing left behind
 expect 1 'no-dir/x.log' -- "$bin" replay --world maze2.world --plan c.plan --log no-dir/x.log
@@ -108,5 +115,40 @@ cmp -s a.png b.png || fail "the picture depends on --log"
 [[ -z "$(ls | grep -v -e '^a\.' -e '^b\.' -e '\.plan$' -e '\.chromosome$' -e '\.txt$' -e '\.json$' -e '\.log$' || true)" ]] ||
   fail "left behind: $(ls)"
 expect 1 'no-dir/x.png' -- "$bin" replay --world maze2.world --plan c.plan --png no-dir/x.png
-"$bin" replay --help | grep -q 'usage: microga replay' || fail "--help"
+"$bin" replay --help >out.txt 2>err.txt || fail "--help exited $?"
+grep -q 'usage: microga replay' out.txt || fail "--help: no usage on stdout"
+[[ ! -s err.txt ]] || fail "--help wrote to stderr"
+expect 2 'unknown option' -- "$bin" replay --help --fast
+# --opt=value is --opt value
+"$bin" replay --world=maze2.world --plan=c.plan --json >eq.json || fail "--opt=value"
+"$bin" replay --world maze2.world --plan c.plan --json >sp.json || fail "--opt value"
+cmp -s eq.json sp.json || fail "--world=maze2.world differs from --world maze2.world"
+
+# --log (or --png) naming one of the replay's inputs is refused before
+# anything is written: the input keeps its bytes
+cp "$src/worlds/maze2.world" own.world
+cp c.plan keep.plan
+cp c.chromosome keep.chromosome
+ln -s keep.plan plan.link
+ln own.world world.hardlink
+refuse() { # refuse WHAT FILE -- command...
+  local what=$1 file=$2
+  shift 3
+  cp "$file" before.bak
+  expect 2 "is the $what input" -- "$@"
+  cmp -s before.bak "$file" || fail "$*: overwrote $file"
+}
+refuse --plan keep.plan -- "$bin" replay --world maze2.world --plan keep.plan --log keep.plan
+refuse --plan keep.plan -- "$bin" replay --world maze2.world --plan keep.plan --log plan.link
+refuse --plan keep.plan -- "$bin" replay --world maze2.world --plan ./keep.plan --log="$tmp/keep.plan"
+refuse --chromosome keep.chromosome -- \
+  "$bin" replay --world maze2.world --chromosome keep.chromosome --log keep.chromosome
+refuse --world own.world -- "$bin" replay --world own.world --plan keep.plan --log own.world
+refuse --world own.world -- "$bin" replay --world own.world --plan keep.plan --log world.hardlink
+refuse --world own.world -- "$bin" replay --world own.world --plan keep.plan --png own.world
+refuse --log b.log -- "$bin" replay --world maze2.world --plan keep.plan --log b.log --png b.log
+# a log that is another file, existing or not, is written
+cp b.log other.log
+"$bin" replay --world own.world --plan keep.plan --log other.log >/dev/null || fail "--log other.log"
+head -c 64 other.log | grep -q . || fail "other.log empty"
 echo "replay ok"

@@ -55,6 +55,17 @@ grep -q "usage: microga world --world FILE" out.txt || fail "--help text"
 [ $? -eq 2 ] || fail "a missing --world must exit 2"
 "$bin" world --world >/dev/null 2>err.txt
 [ $? -eq 2 ] || fail "--world without a value must exit 2"
+"$bin" world --world '' >out.txt 2>err.txt
+[ $? -eq 2 ] || fail "--world '' must exit 2"
+grep -qx "microga: --world needs a value, not an empty string" err.txt || fail "--world '': $(cat err.txt)"
+"$bin" world --world maze2.world --world=maze2.world >out.txt 2>err.txt
+[ $? -eq 2 ] || fail "--world given twice must exit 2"
+grep -qx "microga: --world given twice" err.txt || fail "--world twice: $(cat err.txt)"
+[ -s out.txt ] && fail "a usage error wrote to stdout"
+"$bin" world --world=maze2.world >out.txt 2>err.txt || fail "--world=maze2.world: $(cat err.txt)"
+grep -qxF "obstacles 6" out.txt || fail "--world=maze2.world did not load maze2"
+"$bin" world --help >out.txt 2>err.txt || fail "--help exit $?"
+[ -s err.txt ] && fail "--help wrote to stderr"
 
 # --- bad files: exit 3, "microga: FILE:LINE: ..." or "microga: FILE: ..." ---
 # bad NAME PATTERN: runs on NAME (bounded by a timeout: the hostile files
