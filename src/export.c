@@ -311,10 +311,12 @@ static void programHeader(FILE *fp, const char *prefix, const char *what, const 
           prefix, prefix, prefix);
 }
 
-static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCalibration *cal,
-                       FILE *fp) {
+/* ARSDK program, part 1: the header comment, includes and the tuning
+ * constants taken from the calibration */
+static void arsdkPrologue(const mgPlan *plan, const mgExportInfo *info, const mgCalibration *cal,
+                          FILE *fp) {
   double cm_s, deg_s;
-  char num[32], num2[32];
+  char num[32];
   rates(cal, &cm_s, &deg_s);
   fputs("/*\n", fp);
   programHeader(fp, " * ", "program for ARSDK3 (libARController)", plan, info, cal);
@@ -347,6 +349,13 @@ static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCal
           "#define MAX_OFFSET_RAD 1.5707963267948966\n"
           "\n",
           shortest(cal->settle_s, num), cal->advance_percent, cm_s);
+}
+
+/* part 2: the plan as a table of steps, each with its plan line in a comment */
+static void arsdkSteps(const mgPlan *plan, const mgCalibration *cal, FILE *fp) {
+  double cm_s, deg_s;
+  char num[32], num2[32];
+  rates(cal, &cm_s, &deg_s);
   fputs("enum { TURN, ADVANCE };\n"
         "\n"
         "/* one plan command: a turn (rad, + = counter-clockwise) or an advance, and\n"
@@ -372,8 +381,12 @@ static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCal
       fprintf(fp, "    {ADVANCE, 0.0, %s}, /* command %d of %d: %s (cm) at %.6g cm/s */\n",
               shortest(s, num), i + 1, plan->n, text, cm_s);
   }
-  fputs("};\n"
-        "\n"
+  fputs("};\n", fp);
+}
+
+/* part 3: interrupt handling, waiting, and the turn and advance motions */
+static void arsdkMotions(FILE *fp) {
+  fputs("\n"
         "/* set by Ctrl-C: the robot stops instead of finishing the plan blind */\n"
         "static volatile sig_atomic_t interrupted;\n"
         "\n"
@@ -422,8 +435,13 @@ static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCal
         "  if (js->setPilotingPCMD(js, 0, 0, 0) != ARCONTROLLER_OK) return -1;\n"
         "  return rc != 0 ? -1 : waitSeconds(SETTLE_S);\n"
         "}\n"
-        "\n"
-        "int main(void) {\n"
+        "\n",
+        fp);
+}
+
+/* part 4: main(): connect, run the steps, stop in every case */
+static void arsdkMain(FILE *fp) {
+  fputs("int main(void) {\n"
         "  struct sigaction sa;\n"
         "  memset(&sa, 0, sizeof sa);\n"
         "  sa.sa_handler = onInterrupt;\n"
@@ -488,6 +506,14 @@ static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCal
         "  return status;\n"
         "}\n",
         fp);
+}
+
+static void writeArsdk(const mgPlan *plan, const mgExportInfo *info, const mgCalibration *cal,
+                       FILE *fp) {
+  arsdkPrologue(plan, info, cal, fp);
+  arsdkSteps(plan, cal, fp);
+  arsdkMotions(fp);
+  arsdkMain(fp);
 }
 
 static void writeNodeSumo(const mgPlan *plan, const mgExportInfo *info, const mgCalibration *cal,
