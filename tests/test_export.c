@@ -106,7 +106,10 @@ static void testJson(void) {
   /* shortest form that reads back to 50 / 180.5 exactly */
   ENSURE(strstr(json, "{\"index\": 2, \"type\": \"advance\", \"centimetres\": 50, "
                       "\"duration_s\": 0.2770083102493075}"));
-  ENSURE(strtod("0.2770083102493075", NULL) == 50.0 / 180.5);
+  /* and the digits written read back to the exact seconds the calibration gives */
+  const char *d = strstr(json, "\"centimetres\": 50, \"duration_s\": ");
+  ENSURE(d && strtod(d + strlen("\"centimetres\": 50, \"duration_s\": "), NULL) ==
+                  mgCalibration_advanceSeconds(&cal, 50));
   ENSURE(strstr(json, "{\"index\": 3, \"type\": \"turn\", \"degrees\": -45, \"duration_s\": 0.225}"));
   ENSURE(strstr(json, "\"total_duration_s\": 0.9520083102493074,"));
   ENSURE(strstr(json, "{\"index\": 4, \"type\": \"advance\", \"centimetres\": 0, \"duration_s\": 0}"));
@@ -128,7 +131,9 @@ static void testRobotPrograms(void) {
   char *c = exportString(MG_EXPORT_ARSDK, &plan, &info, &cal);
   ENSURE(strstr(c, "world: maze * / int x; /* .world") != NULL); /* the comment stays shut */
   ENSURE(strstr(c, "{TURN, -3.490658503988659, 1}, /* command 1 of 3: turn -200 (deg)"));
-  ENSURE(strtod("-3.490658503988659", NULL) == -200.0 * 3.14159265358979323846 / 180.0);
+  /* the radians written read back to the exact turn the plan asks for */
+  const char *r = strstr(c, "{TURN, ");
+  ENSURE(r && strtod(r + strlen("{TURN, "), NULL) == -200.0 / MG_DEG_PER_RAD);
   ENSURE(strstr(c, "{ADVANCE, 0.0, 0.2}, /* command 2 of 3: advance 36.1 (cm)"));
   ENSURE(strstr(c, "{TURN, 0.5235987755982988, 0.15}, /* command 3 of 3: turn 30 (deg)"));
   ENSURE(strstr(c, "ARDISCOVERY_Device_InitWifi(device, ARDISCOVERY_PRODUCT_JS, \"JS\""));
