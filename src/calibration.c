@@ -127,20 +127,20 @@ int mgCalibration_usePercents(mgCalibration *cal, int advance_percent, int turn_
   return 0;
 }
 
+/* seconds to cover |amount| (cm or deg) at the rate table's value for
+ * percent; 0 for no motion or no positive rate */
+static double secondsFor(const mgCalPoint *table, int n, int percent, double amount) {
+  double rate = 0;
+  if (amount == 0 || interpolate(table, n, percent, &rate) != 0 || !(rate > 0)) return 0;
+  return fabs(amount) / rate;
+}
+
 double mgCalibration_advanceSeconds(const mgCalibration *cal, double advance_cm) {
-  double cm_s = 0;
-  if (advance_cm == 0 || interpolate(cal->speed, cal->nspeed, cal->advance_percent, &cm_s) != 0 ||
-      !(cm_s > 0))
-    return 0;
-  return fabs(advance_cm) / cm_s;
+  return secondsFor(cal->speed, cal->nspeed, cal->advance_percent, advance_cm);
 }
 
 double mgCalibration_turnSeconds(const mgCalibration *cal, double turn_deg) {
-  double deg_s = 0;
-  if (turn_deg == 0 || interpolate(cal->turn, cal->nturn, cal->turn_percent, &deg_s) != 0 ||
-      !(deg_s > 0))
-    return 0;
-  return fabs(turn_deg) / deg_s;
+  return secondsFor(cal->turn, cal->nturn, cal->turn_percent, turn_deg);
 }
 
 void mgCalibration_builtin(mgCalibration *cal) {

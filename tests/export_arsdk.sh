@@ -6,14 +6,7 @@
 # after each command and settle, then stop and delete the controller.
 # usage: export_arsdk.sh MICROGA SOURCE_DIR
 set -euo pipefail
-microga=$1
-src=$2
-data=$src/tests/data/export
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-py=/usr/bin/python3
-[[ -x $py ]] || py=python3
+source "$2/tests/export_setup.sh"
 
 run_plan() { # plan-file calibration-args...
   local plan=$1

@@ -5,14 +5,7 @@
 # -o writes atomically, and every error has its exit status and message.
 # usage: export_cli.sh MICROGA SOURCE_DIR
 set -euo pipefail
-microga=$1
-src=$2
-data=$src/tests/data/export
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-py=/usr/bin/python3
-[[ -x $py ]] || py=python3
+source "$2/tests/export_setup.sh"
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 

@@ -7,18 +7,11 @@
 # CTest's SKIP_RETURN_CODE) with a message, never passed silently.
 # usage: export_node.sh MICROGA SOURCE_DIR
 set -euo pipefail
-microga=$1
-src=$2
-data=$src/tests/data/export
 if ! command -v node >/dev/null 2>&1; then
   echo "SKIP: node is not installed, so the node-sumo export cannot be checked" >&2
   exit 77
 fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-py=/usr/bin/python3
-[[ -x $py ]] || py=python3
+source "$2/tests/export_setup.sh"
 
 run_plan() { # plan-file export-args...
   local plan=$1

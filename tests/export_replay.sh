@@ -5,15 +5,8 @@
 # `microga replay` does not work, rather than passing without checking.
 # usage: export_replay.sh MICROGA SOURCE_DIR
 set -euo pipefail
-microga=$1
-src=$2
-data=$src/tests/data/export
+source "$2/tests/export_setup.sh"
 world=$src/worlds/maze2.world
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-py=/usr/bin/python3
-[[ -x $py ]] || py=python3
 
 replay() { # output-file replay-args...
   local out=$1 rc=0

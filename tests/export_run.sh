@@ -5,13 +5,7 @@
 # must compile against the stand-in ARSDK headers.
 # usage: export_run.sh MICROGA SOURCE_DIR
 set -euo pipefail
-microga=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-py=/usr/bin/python3
-[[ -x $py ]] || py=python3
+source "$2/tests/export_setup.sh"
 
 "$microga" --world "$src/worlds/maze2.world" --seed 3 --generations 1 --jobs 2 --export json \
   --out run --quiet
