@@ -20,21 +20,18 @@ run_plan() { # plan-file calibration-args...
 check() { # plan-file advance-cm/s turn-deg/s advance-percent settle-s
   "$py" - "$@" calls.txt <<'EOF'
 import math, sys
+from export_calls import Calls, read_plan
 plan_path, cm_s, deg_s, percent, settle = sys.argv[1:6]
 cm_s, deg_s, percent, settle = float(cm_s), float(deg_s), int(percent), float(settle)
-plan = [l.split('#')[0].split() for l in open(plan_path)]
-plan = [(w[0], float(w[1])) for w in plan if w]
-calls = [l.split() for l in open(sys.argv[6])]
-head = [c[0] for c in calls[:6]]
+plan = read_plan(plan_path)
+c = Calls(sys.argv[6])
+calls = c.calls
+head = [call[0] for call in calls[:6]]
 assert head == ['discovery_new', 'init_wifi', 'controller_new', 'discovery_delete',
                 'add_callback', 'start'], head
 assert calls[1][1:] == ['2306', 'JS', '192.168.2.1', '44444'], calls[1]
-i = calls.index(['running']) + 1
-def take(name):
-    global i
-    assert calls[i][0] == name, (i, calls[i], name)
-    i += 1
-    return [float(x) for x in calls[i - 1][1:]]
+c.i = calls.index(['running']) + 1
+take = c.take
 for kind, value in plan:
     if kind == 'turn':
         want = math.radians(value)
@@ -51,8 +48,8 @@ for kind, value in plan:
         assert abs(wait - value / cm_s) < 1e-6, (wait, value)
         assert take('pcmd') == [0, 0, 0]
         assert take('sleep') == [settle] or settle == 0
-assert [c[0] for c in calls[i:]] == ['pcmd', 'stop', 'controller_delete'], calls[i:]
-assert calls[i][1:] == ['0', '0', '0']
+assert [call[0] for call in c.rest()] == ['pcmd', 'stop', 'controller_delete'], c.rest()
+assert c.rest()[0][1:] == ['0', '0', '0']
 EOF
 }
 

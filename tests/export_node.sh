@@ -24,19 +24,15 @@ run_plan() { # plan-file export-args...
 check() { # plan-file cm/s deg/s advance-percent turn-percent settle-s
   "$py" - "$@" calls.txt <<'EOF'
 import sys
+from export_calls import Calls, read_plan
 plan_path = sys.argv[1]
 cm_s, deg_s = float(sys.argv[2]), float(sys.argv[3])
 adv_pct, turn_pct, settle_ms = int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]) * 1000
-plan = [l.split('#')[0].split() for l in open(plan_path)]
-plan = [(w[0], float(w[1])) for w in plan if w]
-calls = [l.split() for l in open(sys.argv[7])]
-assert calls[:4] == [['createClient'], ['wait', '10000'], ['connect'], ['cancel']], calls[:4]
-i = 4
-def take(name):
-    global i
-    assert calls[i][0] == name, (i, calls[i], name)
-    i += 1
-    return [float(x) for x in calls[i - 1][1:]]
+plan = read_plan(plan_path)
+c = Calls(sys.argv[7])
+assert c.calls[:4] == [['createClient'], ['wait', '10000'], ['connect'], ['cancel']], c.calls[:4]
+c.i = 4
+take = c.take
 for kind, value in plan:
     if value == 0:
         continue
@@ -50,7 +46,7 @@ for kind, value in plan:
         assert abs(ms - value / cm_s * 1000) < 1e-6, (ms, value)
     take('stop')
     assert take('wait') == [settle_ms]
-assert calls[i:] == [['stop'], ['wait', '%g' % settle_ms], ['exit', '0']], calls[i:]
+assert c.rest() == [['stop'], ['wait', '%g' % settle_ms], ['exit', '0']], c.rest()
 EOF
 }
 

@@ -9,3 +9,6 @@ trap 'rm -rf "$work"' EXIT
 cd "$work"
 py=/usr/bin/python3
 [[ -x $py ]] || py=python3
+# the robot-program checks import tests/export_calls.py, without leaving
+# bytecode in the source tree
+export PYTHONPATH=$src/tests PYTHONDONTWRITEBYTECODE=1
