@@ -95,35 +95,14 @@ bad mesh.world "mesh\.world:4: unsupported geometry <mesh>"
 printf '<sdf version="1.6">\n<world name="w">\n<include><uri>model://tuktuk</uri>\n<pose>0 0 0 0 0</pose></include>\n</world></sdf>\n' >pose5.world
 bad pose5.world "pose5\.world:4: <pose> needs 6 values, found 5"
 
-# billion laughs: ten levels of ten, 10^10 "lol"s if anything expanded them
-{
-  echo '<?xml version="1.0"?>'
-  echo '<!DOCTYPE lolz ['
-  echo ' <!ENTITY lol0 "lol">'
-  for i in 1 2 3 4 5 6 7 8 9; do
-    p=$((i - 1))
-    echo " <!ENTITY lol$i \"&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;&lol$p;\">"
-  done
-  echo ']>'
-  echo '<sdf version="1.6"><world name="&lol9;"/></sdf>'
-} >laughs.world
-start=$(date +%s%N)
-bad laughs.world "laughs\.world:2: invalid XML: <!DOCTYPE> is not allowed"
-elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
-echo "billion laughs rejected in ${elapsed_ms} ms"
+# entity expansion (billion laughs) and a 100 MB file are refused in
+# tests/fuzz/hostile.sh, which also bounds their time and memory
 
 # an external entity pointing at a local file: rejected, never read
 echo "SECRET-$$-CONTENT" >secret.txt
 printf '<?xml version="1.0"?>\n<!DOCTYPE sdf [ <!ENTITY xxe SYSTEM "file://%s/secret.txt"> ]>\n<sdf version="1.6"><world name="&xxe;"><model name="&xxe;"/></world></sdf>\n' "$tmp" >xxe.world
 bad xxe.world "xxe\.world:2: invalid XML: <!DOCTYPE> is not allowed"
 grep -q "SECRET-$$-CONTENT" out.txt err.txt && fail "xxe.world: the local file's content leaked"
-
-# a 100 MB file (sparse: costs no disk) is refused by its size, unread
-truncate -s 100M huge.world
-start=$(date +%s%N)
-bad huge.world "huge\.world: file too large \(104857600 bytes"
-elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
-echo "100 MB file rejected in ${elapsed_ms} ms"
 
 # an unreadable file (meaningless as root, who can read anything)
 if [ "$(id -u)" -ne 0 ]; then
