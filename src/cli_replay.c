@@ -12,6 +12,8 @@
  * position to the goal centre -- in replay mode, not the optimiser's
  * collision-rule fitness, which the human summary also shows).
  * --log FILE writes the state log with a record every step, atomically.
+ * A --log or --png naming one of the inputs (the same file, also through a
+ * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
  * anything else is a file to read (a readable file always is).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
