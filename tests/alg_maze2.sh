@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# End-to-end regression of the improved micro-GA, the default algorithm, on
-# maze2: a fixed seed run with the default algorithm and budget must reach
-# the goal through the S-passage, with the recorded evaluations, and the
-# summary must report the plain straight-line distance (which replay of the
-# best chromosome confirms) and name the algorithm that ran. When the
-# algorithm changes on purpose, rerun
-#   microga --world maze2.world --seed SEED --stop-at-goal
-# and record the new values here (and say why in the commit).
+# Golden pin of the default algorithm (the improved micro-GA) on maze2. It
+# pins the evaluation count (345) at which seed 11, with the default budget
+# and --stop-at-goal, reaches the goal through the S-passage, and checks that
+# the summary reports the plain straight-line distance (which a replay of the
+# best chromosome confirms) and names the algorithm that ran. Why: the
+# default's results must stay bit-identical unless the algorithm changes on
+# purpose, and the count moves with any change to its operators, its RNG
+# draws, the fitness or the simulation. To re-record, run
+#   microga --world maze2.world --seed 11 --stop-at-goal --out DIR
+# and copy `evaluations` from DIR/summary.json into want_evaluations below,
+# saying why in the commit.
 set -euo pipefail
 bin=$1
 seed=11

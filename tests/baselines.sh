@@ -63,8 +63,10 @@ assert [t["algorithm"] for t in table] == ["paper", "microga", "deap-ga", "deap-
 assert all(t["world"] == "obstacle1" for t in table)
 md = open(f"{tmp}/table.md").read().splitlines()
 assert md[0].startswith("| algorithm | world | reached |") and len(md) == 2 + len(table), md
+# one seed: "1/1" exactly when the run's best is within the tolerance
 mg = table[1]
-assert mg["reached"].endswith("/1"), mg
+ms = json.load(open(f"{tmp}/runs/microga/obstacle1-0/summary.json"))
+assert mg["reached"] == ("1/1" if ms["best_distance_m"] <= ms["goal_tolerance_m"] else "0/1"), (mg, ms)
 
 best = [json.loads(l) for l in open(f"{tmp}/best.json")]
 for k, alg in enumerate(["paper", "deap-ga", "deap-cmaes"]):
@@ -75,7 +77,8 @@ for k, alg in enumerate(["paper", "deap-ga", "deap-cmaes"]):
     # the reported best is exactly what microga eval says of the best chromosome
     assert best[k]["fitness"] == s["best_distance_m"], (alg, best[k], s["best_distance_m"])
     assert float(row["best_distance_m"]) == s["best_distance_m"]
-    assert float(t["min_best_distance_m"]) == s["best_distance_m"] and t["reached"] in ("0/1", "1/1")
+    assert float(t["min_best_distance_m"]) == s["best_distance_m"]
+    assert t["reached"] == ("1/1" if s["best_distance_m"] <= 0.2 else "0/1"), (alg, t["reached"])
     assert (row["reached_goal"] == "True") == (s["best_distance_m"] <= 0.2), row
     assert len(s["best_chromosome"]) == 144 and set(s["best_chromosome"]) <= {"0", "1"}
     conv = list(csv.DictReader(open(f"{d}/convergence.csv")))

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# CI regression: a fixed seed on obstacle1 must keep giving the recorded best
-# distance, evaluations, simulations and chromosome. A change in the GA, the
-# decoder or the simulation moves these; when the change is intended, rerun
-#   microga --world obstacle1.world --algorithm paper --seed 20221 --generations 8 --cycle 4
-# and record the new values here (and say why in the commit).
+# Golden pin of `--algorithm paper`. It pins the best distance, the
+# evaluation and simulation counts and the best chromosome of one short run
+# (obstacle1, seed 20221, 8 generations in cycles of 4). Why: the paper's
+# algorithm must stay bit-identical, and any change to its RNG draw order,
+# the decoder, the fitness or the simulation moves at least one of these.
+# When such a change is intended, re-record with
+#   microga --world obstacle1.world --algorithm paper --seed 20221 --generations 8 --cycle 4 --out DIR
+# and copy best_distance_m, evaluations, simulations and best_chromosome from
+# DIR/summary.json here, saying why in the commit.
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
