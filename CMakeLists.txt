@@ -47,7 +47,10 @@ target_include_directories(microga PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(microga PRIVATE microga_core)
 target_compile_definitions(microga PRIVATE MICROGA_VERSION="${PROJECT_VERSION}")
 
+# the binary, its man page and the worlds it finds at MICROGA_INSTALL_WORLDS
+# (or, relocated, at <prefix>/bin/../share/microga/worlds)
 install(TARGETS microga RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES docs/microga.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(DIRECTORY worlds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/microga/worlds)
 
 if(MICROGA_TESTS)
