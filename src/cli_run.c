@@ -1,4 +1,4 @@
-/* `microga --world FILE ...`: the optimiser run (README: Optimising).
+/* `microga --world FILE ...`: the optimiser run (docs/optimiser.md).
  *
  *   parse flags -> load world -> pool + cache + GA -> run, with progress
  *   on stderr -> best.log re-simulation -> run directory files -> extra
@@ -121,7 +121,7 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 
 static int parseOptions(int argc, char **argv, RunOptions *o) {
   memset(o, 0, sizeof *o);
-  o->algorithm = MG_GA_MICROGA; /* measured better than paper on every shipped world (README) */
+  o->algorithm = MG_GA_MICROGA; /* measured better than paper on every shipped world (docs/benchmarks.md) */
   o->cycle = 10;
   o->moves = mgCodec_default().moves;
   for (int i = 1; i < argc; i++) {

@@ -1,4 +1,4 @@
-/* The paper's fitness with its collision rule (see include/microga/fitness.h).
+/* The paper's fitness with the authors' program's collision rule (include/microga/fitness.h).
  * Distances are measured in the ground plane (x, y) only: the robot's height
  * above the floor says nothing about how close it came to the goal. */
 #include "microga/fitness.h"

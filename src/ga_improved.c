@@ -4,12 +4,12 @@
  * binary chromosomes, 10 children a generation, the paper's ranking and
  * self-regulation (elitism + genetic drift), restarts with stochastic
  * noise. What changed, each for a measured reason (the decision log is in
- * the improved-algorithm README section):
+ * docs/optimiser.md):
  *
  *   rank P ──> r0..r4
  *   children 0..5  gene-boundary crossover of pairs (r0,r1) (r0,r2) (r0,r3)
  *                  (r0,r4) (r1,r2) (r1,r3): whole genes from the other parent,
- *                  then the paper's per-bit mutation (1/144)
+ *                  then the per-bit mutation (1/144, the authors' program's)
  *   children 6..9  local refinement of the anchor (the best initial plan,
  *                  then its best refinement so far). Child 6 compacts it:
  *                  a run of 1-2 moves that gets the robot least far (of two

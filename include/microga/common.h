@@ -17,7 +17,7 @@
 /* SDF's default collide_bitmask: a geometry collides with every other */
 #define MG_COLLIDE_BITMASK_ALL 0xffffu
 
-/* exit statuses of the command line (README: Usage) */
+/* exit statuses of the command line (README: Exit statuses; docs/microga.1) */
 enum {
   MG_EXIT_OK = 0,
   MG_EXIT_RUNTIME = 1, /* runtime failure: I/O, simulation, out of memory */

@@ -5,7 +5,7 @@
  *   no contact:  |final position - goal|            (ground plane, x y)
  *   contact:     |position at first contact - goal| + collision penalty
  *   failed run:  MG_FITNESS_FAILED                   (crash, hang, bad log, NaN)
- * The collision penalty is penalty_radii (3) x the robot's bounding radius.
+ * Collision penalty: penalty_radii (3) x bounding radius, from the authors' Micro AG.c.
  * reached = no contact and distance <= tolerance. */
 #ifndef MICROGA_FITNESS_H
 #define MICROGA_FITNESS_H

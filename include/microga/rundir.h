@@ -1,4 +1,4 @@
-/* The run directory (README: Optimising): what an optimiser run leaves.
+/* The run directory (docs/optimiser.md): what an optimiser run leaves.
  *
  *   <dir>/summary.json      one JSON object (fields below)
  *   <dir>/convergence.csv   generation,cycle,best_distance_m,mean_distance_m,evaluations,elapsed_s
