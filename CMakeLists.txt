@@ -11,6 +11,7 @@ endif()
 option(MICROGA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MICROGA_TESTS "Build the test suite" ON)
 option(MICROGA_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+option(MICROGA_MPI "Spread `microga batch` over MPI ranks (needs an MPI such as Open MPI)" OFF)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -30,6 +31,9 @@ endif()
 # every module in src/ except the entry point forms the core library
 file(GLOB MICROGA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
+if(NOT MICROGA_MPI)
+  list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/cli_batch_mpi.c)
+endif()
 add_library(microga_core STATIC ${MICROGA_SOURCES})
 target_include_directories(microga_core PUBLIC ${CMAKE_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -41,6 +45,11 @@ target_compile_definitions(microga_core PRIVATE
 target_include_directories(microga_core PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2
                                           PkgConfig::PNG m ${CMAKE_DL_LIBS})
+if(MICROGA_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_compile_definitions(microga_core PUBLIC MICROGA_MPI=1)
+  target_link_libraries(microga_core PUBLIC MPI::MPI_C)
+endif()
 
 add_executable(microga src/main.c)
 target_include_directories(microga PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_batch.h"
 
 int main(int argc, char **argv) {
   int status;
@@ -22,6 +23,8 @@ int main(int argc, char **argv) {
     status = mgCli_eval(argc - 1, argv + 1);
   } else if (argc >= 2 && strcmp(argv[1], "export") == 0) {
     status = mgCli_export(argc - 1, argv + 1);
+  } else if (argc >= 2 && strcmp(argv[1], "batch") == 0) {
+    status = mgCli_batch(argc - 1, argv + 1);
   } else if (argc >= 2 && strcmp(argv[1], "render") == 0) {
     status = mgCli_render(argc - 1, argv + 1);
   } else if (argc >= 2 && argv[1][0] != '-') {

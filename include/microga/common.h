@@ -22,7 +22,8 @@ enum {
   MG_EXIT_OK = 0,
   MG_EXIT_RUNTIME = 1, /* runtime failure: I/O, simulation, out of memory */
   MG_EXIT_USAGE = 2,   /* bad command line */
-  MG_EXIT_INPUT = 3    /* bad input file */
+  MG_EXIT_INPUT = 3,   /* bad input file */
+  MG_EXIT_REGRESSION = 4 /* `batch --expect` / `--expect-reach`: results changed */
 };
 
 typedef struct mgError {

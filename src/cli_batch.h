@@ -1,0 +1,121 @@
+/* `microga batch`: internals shared by cli_batch.c (options, the run list,
+ * keep/resume decisions, the local scheduler), cli_batch_report.c
+ * (batch.csv, batch.md, --expect, convergence.png) and cli_batch_mpi.c
+ * (the MPI dispatcher, only in a -DMICROGA_MPI=ON build).
+ *
+ * A batch is a list of runs (algorithm x world x seed) in canonical order:
+ * algorithms as given, then worlds as given, then seeds as given. Every
+ * rank builds the same list from the same arguments, so a run is named on
+ * the wire by its index in it. */
+#ifndef MICROGA_CLI_BATCH_H
+#define MICROGA_CLI_BATCH_H
+
+#include <stdint.h>
+#include <sys/types.h>
+
+#include "microga/common.h"
+
+#define MG_BATCH_RUNS_MAX 1000000 /* runs in one batch */
+#define MG_BATCH_PASS_MAX 16      /* run option words passed to every run */
+#define MG_BATCH_SETTINGS_NAME "batch.run" /* in each run directory: what a kept run must match */
+#define MG_BATCH_ERR_NAME "batch.err"      /* in each run directory: the run's stderr */
+#define MG_BATCH_HOST_NAME "batch.host"    /* in each run directory: the host that ran it */
+
+typedef struct mgBatchWorld {
+  const char *arg;       /* as given in --worlds (what each run gets as --world) */
+  char name[256];        /* file name without directory and extension */
+  uint64_t world_hash;   /* FNV-1a 64 of the world file (checkpoint.h) */
+  uint64_t model_hash;   /* FNV-1a 64 of its robot model file */
+} mgBatchWorld;
+
+typedef struct mgBatchRun {
+  int algorithm;         /* index into mgBatchOptions.algorithms */
+  int world;             /* index into mgBatchOptions.worlds */
+  uint64_t seed;
+  char dir[4200];        /* OUT/<algorithm>/<world name>-<seed> */
+  double cost;           /* relative length estimate: longest runs start first */
+} mgBatchRun;
+
+typedef struct mgBatchOptions {
+  mgBatchWorld *worlds;
+  int nworlds;
+  uint64_t *seeds;
+  int nseeds;
+  const char *algorithms[2]; /* "microga" and/or "paper" */
+  int nalgorithms;
+  const char *out;
+  int jobs;                  /* runs at once on this rank */
+  const char *expect;        /* --expect FILE, or NULL */
+  int has_reach;
+  long reach_n, reach_m;     /* --expect-reach N/M */
+  int quiet;
+  long generations;          /* 0 = each algorithm's default budget */
+  long cycle;
+  /* canonical run options, as words, passed to every fresh run */
+  char pass_buf[MG_BATCH_PASS_MAX][64];
+  int npass;
+} mgBatchOptions;
+
+typedef struct mgBatch {
+  mgBatchOptions opt;
+  mgBatchRun *runs;          /* canonical order */
+  int nruns;
+  char self[4096];           /* this binary, for the child runs */
+  double start_s;            /* monotonic clock at the start */
+} mgBatch;
+
+typedef enum mgBatchAction { MG_BATCH_KEEP, MG_BATCH_RESUME, MG_BATCH_FRESH } mgBatchAction;
+
+/* ------------------------------------------------------ cli_batch.c */
+
+int mgCli_batch(int argc, char **argv); /* microga batch ... (the entry point) */
+
+double mgBatch_now(void); /* monotonic seconds */
+/* what to do with run i: keep it, resume it from its checkpoint, or start it afresh */
+mgBatchAction mgBatch_decide(const mgBatch *b, int i);
+/* prepares run i's directory for its action and starts the child run;
+ * its stderr goes to <dir>/batch.err. Returns the child's pid, -1 on error */
+pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err);
+/* the child's wait status as a batch status: 0, 128 + signal for a run
+ * that was interrupted or killed, else its exit status */
+int mgBatch_childStatus(int wstatus);
+/* prints run i's failure and the end of its batch.err */
+void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who);
+
+/* a source of runs for the scheduler: next() gives the next run index to
+ * start (1), or says there is none left (0); done() is told about each
+ * finished run; poll() is called between events (may be NULL) */
+typedef struct mgBatchSource {
+  void *ctx;
+  int (*next)(void *ctx, int *run);
+  void (*done)(void *ctx, int run, int status, double wall_s);
+  void (*poll)(void *ctx);
+  int (*stopping)(void *ctx); /* no new runs once true (may be NULL) */
+} mgBatchSource;
+
+/* runs up to b->opt.jobs children at once, from src, until src has no more
+ * and every child has finished. Stop signals are forwarded to the children
+ * and end the loop once they have exited; *signal_out is that signal or 0.
+ * Returns 0, or the first failing run's status (no new runs after it) */
+int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out);
+
+/* the progress line of a finished run (stderr) */
+void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double wall_s);
+
+/* ----------------------------------------------- cli_batch_report.c */
+
+/* reads every run's summary.json and convergence.csv, writes OUT/batch.csv,
+ * OUT/batch.md and (with gnuplot) OUT/convergence.png, then checks
+ * --expect / --expect-reach. Returns the batch's exit status */
+int mgBatch_report(const mgBatch *b);
+/* the best distance and reached flag in run i's summary.json (for progress) */
+int mgBatch_readBest(const mgBatch *b, int i, double *distance_m, int *reached);
+
+/* -------------------------------------------------- cli_batch_mpi.c */
+
+/* 1 when this process was started by an MPI launcher (mpirun, srun) */
+int mgBatch_mpiLaunched(void);
+/* runs the batch over the MPI ranks (rank 0 dispatches and reports) */
+int mgBatch_runMpi(mgBatch *b, const int *todo, int ntodo);
+
+#endif
