@@ -665,6 +665,15 @@ static int runBatch(mgBatch *b) {
     free(todo);
     return status;
   }
+#else
+  /* R copies of a serial batch would redo and overwrite each other's runs */
+  const char *ranks = getenv("OMPI_COMM_WORLD_SIZE");
+  if (ranks && atoi(ranks) > 1) {
+    fprintf(stderr, "microga: batch: started on %s MPI ranks, but this microga was built without "
+                    "MPI (configure with -DMICROGA_MPI=ON)\n", ranks);
+    free(todo);
+    return MG_EXIT_USAGE;
+  }
 #endif
   {
     if (!b->opt.quiet && ntodo < b->nruns)

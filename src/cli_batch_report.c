@@ -375,7 +375,7 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
   fprintf(gp, "set terminal pngcairo size %d,%d\nset output ", 640 * cols, 440 * rows);
   gpString(gp, tmp);
   fprintf(gp, "\nset datafile separator ','\nset logscale y\nset xlabel 'evaluations'\n"
-              "set ylabel 'best distance (m)'\nset key top right\n"
+              "set ylabel 'best distance (m)'\nset xrange [0:*]\nset key top right\n"
               "set multiplot layout %d,%d\n", rows, cols);
   for (int w = 0; w < o->nworlds; w++) {
     fputs("set title ", gp);
