@@ -537,6 +537,16 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
           (unsigned long long)r->seed, dist, reached ? ", goal reached" : "", wall_s, eta);
 }
 
+void mgBatch_writeHost(const mgBatch *b, int run) {
+  char host[256] = "", path[4400];
+  gethostname(host, sizeof host - 1);
+  size_t len = strlen(host);
+  host[len] = '\n';
+  snprintf(path, sizeof path, "%s/%s", b->runs[run].dir, MG_BATCH_HOST_NAME);
+  /* only a column of batch.csv: a failure here must not fail the run */
+  mgFile_writeAtomic(path, host, len + 1, NULL);
+}
+
 /* ---------------------------------------------------------- scheduler */
 
 typedef struct Slot {
@@ -572,7 +582,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
       if (pid < 0) {
         mgCli_fail(&err);
         failure = err.status ? err.status : MG_EXIT_RUNTIME;
-        src->done(src->ctx, run, failure, 0.0);
+        src->done(src->ctx, run, failure, 0, 0.0);
         no_more = 1;
         break;
       }
@@ -595,8 +605,9 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
       slots[s].pid = 0;
       running--;
       /* an interrupted run is not a failure: a rerun resumes it */
-      if (status != 0 && !(stop && status == 128 + stop) && !failure) failure = status;
-      src->done(src->ctx, slots[s].run, status, wall_s);
+      int interrupted = stop && status == 128 + stop;
+      if (status != 0 && !interrupted && !failure) failure = status;
+      src->done(src->ctx, slots[s].run, status, interrupted, wall_s);
     }
     if (src->poll) src->poll(src->ctx);
   }
@@ -620,18 +631,13 @@ static int serialNext(void *ctx, int *run) {
   return 1;
 }
 
-static void serialDone(void *ctx, int run, int status, double wall_s) {
+static void serialDone(void *ctx, int run, int status, int interrupted, double wall_s) {
   Serial *s = ctx;
   s->finished++;
   if (status == 0) {
-    char host[256] = "", path[4400];
-    gethostname(host, sizeof host - 1);
-    size_t len = strlen(host);
-    host[len] = '\n';
-    snprintf(path, sizeof path, "%s/%s", s->b->runs[run].dir, MG_BATCH_HOST_NAME);
-    mgFile_writeAtomic(path, host, len + 1, NULL);
+    mgBatch_writeHost(s->b, run);
     mgBatch_progress(s->b, run, s->finished, s->ntodo, wall_s);
-  } else if (status < 128) {
+  } else if (!interrupted) {
     mgBatch_reportFailure(s->b, run, status, NULL);
   }
 }

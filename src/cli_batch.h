@@ -88,7 +88,8 @@ void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who)
 typedef struct mgBatchSource {
   void *ctx;
   int (*next)(void *ctx, int *run);
-  void (*done)(void *ctx, int run, int status, double wall_s);
+  /* interrupted: the run stopped because the batch forwarded a stop signal */
+  void (*done)(void *ctx, int run, int status, int interrupted, double wall_s);
   void (*poll)(void *ctx);
   int (*stopping)(void *ctx); /* no new runs once true (may be NULL) */
 } mgBatchSource;
@@ -99,6 +100,8 @@ typedef struct mgBatchSource {
  * Returns 0, or the first failing run's status (no new runs after it) */
 int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out);
 
+/* <dir>/batch.host: this machine's name, for batch.csv's host column */
+void mgBatch_writeHost(const mgBatch *b, int run);
 /* the progress line of a finished run (stderr) */
 void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double wall_s);
 

@@ -9,7 +9,7 @@
  *   REQ ------------------------------>  pops the queue
  *       <------------------------------ JOB  run index, or -1: no more
  *   (runs it as a child, like serial)
- *   DONE {run, status, wall s} ------->  progress line; a failure stops the queue
+ *   DONE {run, status, interrupted, wall s} ->   progress line; a failure stops the queue
  *   ... one REQ per free --jobs slot ...
  *   BYE ------------------------------>  after its last child has exited
  *
@@ -45,15 +45,6 @@ int mgBatch_mpiLaunched(void) {
   return 0;
 }
 
-static void writeHost(const mgBatch *b, int run) {
-  char host[256] = "", path[4400];
-  gethostname(host, sizeof host - 1);
-  size_t len = strlen(host);
-  host[len] = '\n';
-  snprintf(path, sizeof path, "%s/%s", b->runs[run].dir, MG_BATCH_HOST_NAME);
-  mgFile_writeAtomic(path, host, len + 1, NULL);
-}
-
 /* ------------------------------------------------------------ rank 0 */
 
 typedef struct Root {
@@ -69,11 +60,11 @@ static int rootNext(void *ctx, int *run) {
   return 1;
 }
 
-static void rootDone(Root *r, int run, int status, double wall_s, int rank) {
+static void rootDone(Root *r, int run, int status, int interrupted, double wall_s, int rank) {
   r->finished++;
   if (status == 0) {
     mgBatch_progress(r->b, run, r->finished, r->ntodo, wall_s);
-  } else if (status < 128 || !r->stop) {
+  } else if (!interrupted) {
     char who[32];
     snprintf(who, sizeof who, "rank %d", rank);
     mgBatch_reportFailure(r->b, run, status, who);
@@ -81,9 +72,9 @@ static void rootDone(Root *r, int run, int status, double wall_s, int rank) {
   }
 }
 
-static void rootLocalDone(void *ctx, int run, int status, double wall_s) {
-  if (status == 0) writeHost(((Root *)ctx)->b, run);
-  rootDone(ctx, run, status, wall_s, 0);
+static void rootLocalDone(void *ctx, int run, int status, int interrupted, double wall_s) {
+  if (status == 0) mgBatch_writeHost(((Root *)ctx)->b, run);
+  rootDone(ctx, run, status, interrupted, wall_s, 0);
 }
 
 /* serves every message waiting */
@@ -100,9 +91,9 @@ static void rootPoll(void *ctx) {
       if (!rootNext(r, &run)) run = -1;
       MPI_Send(&run, 1, MPI_INT, st.MPI_SOURCE, TAG_JOB, MPI_COMM_WORLD);
     } else if (st.MPI_TAG == TAG_DONE) {
-      double msg[3]; /* run, status, wall s */
-      MPI_Recv(msg, 3, MPI_DOUBLE, st.MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      rootDone(r, (int)msg[0], (int)msg[1], msg[2], st.MPI_SOURCE);
+      double msg[4]; /* run, status, interrupted, wall s */
+      MPI_Recv(msg, 4, MPI_DOUBLE, st.MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      rootDone(r, (int)msg[0], (int)msg[1], (int)msg[2], msg[3], st.MPI_SOURCE);
     } else {
       int dummy;
       MPI_Recv(&dummy, 1, MPI_INT, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
@@ -170,11 +161,11 @@ static int workerNext(void *ctx, int *run) {
   return 1;
 }
 
-static void workerDone(void *ctx, int run, int status, double wall_s) {
+static void workerDone(void *ctx, int run, int status, int interrupted, double wall_s) {
   Worker *w = ctx;
-  if (status == 0) writeHost(w->b, run);
-  double msg[3] = {run, status, wall_s};
-  MPI_Send(msg, 3, MPI_DOUBLE, 0, TAG_DONE, MPI_COMM_WORLD);
+  if (status == 0) mgBatch_writeHost(w->b, run);
+  double msg[4] = {run, status, interrupted, wall_s};
+  MPI_Send(msg, 4, MPI_DOUBLE, 0, TAG_DONE, MPI_COMM_WORLD);
 }
 
 static int runWorker(mgBatch *b) {

@@ -174,19 +174,21 @@ static void csvField(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-static int writeCsv(const char *path, Row *rows, int n, mgError *err) {
-  mgAtomicFile af;
-  if (mgAtomicFile_open(&af, path, err) != 0) return -1;
-  for (int c = 0; c < C_COUNT; c++) fprintf(af.fp, "%s%s", c ? "," : "", kColumns[c]);
-  fputc('\n', af.fp);
+/* batch.csv's bytes into a malloc'd buffer */
+static int formatCsv(Row *rows, int n, char **out, size_t *len, mgError *err) {
+  FILE *fp = open_memstream(out, len);
+  if (!fp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  for (int c = 0; c < C_COUNT; c++) fprintf(fp, "%s%s", c ? "," : "", kColumns[c]);
+  fputc('\n', fp);
   for (int i = 0; i < n; i++) {
     for (int c = 0; c < C_COUNT; c++) {
-      if (c) fputc(',', af.fp);
-      csvField(af.fp, rows[i].v[c]);
+      if (c) fputc(',', fp);
+      csvField(fp, rows[i].v[c]);
     }
-    fputc('\n', af.fp);
+    fputc('\n', fp);
   }
-  return mgAtomicFile_commit(&af, err);
+  if (fclose(fp) != 0) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  return 0;
 }
 
 /* splits one CSV record at *p (quotes as csvField writes them) into
@@ -517,15 +519,25 @@ int mgBatch_report(const mgBatch *b) {
   if (status == 0 && b->opt.expect &&
       mgFile_read(b->opt.expect, MG_BATCH_CSV_MAX_BYTES, &expected, &len, &err) != 0)
     status = mgCli_fail(&err);
-  if (status == 0) {
-    snprintf(path, sizeof path, "%s/batch.csv", b->opt.out);
-    if (writeCsv(path, rows, b->nruns, &err) != 0) status = mgCli_fail(&err);
-  }
-  if (status == 0) {
-    snprintf(path, sizeof path, "%s/batch.md", b->opt.out);
-    if (writeMarkdown(b, path, rows, &err) != 0 || writeConvergencePng(b, &err) != 0)
-      status = mgCli_fail(&err);
-  }
+  /* every run kept and the same batch.csv: the summaries need no redrawing */
+  char *csv = NULL, *old = NULL, png[4400];
+  size_t csv_len = 0, old_len = 0;
+  struct stat st;
+  snprintf(path, sizeof path, "%s/batch.csv", b->opt.out);
+  snprintf(png, sizeof png, "%s/convergence.png", b->opt.out);
+  if (status == 0 && formatCsv(rows, b->nruns, &csv, &csv_len, &err) != 0) status = mgCli_fail(&err);
+  mgError ignore = {0};
+  int same = status == 0 && mgFile_read(path, MG_BATCH_CSV_MAX_BYTES, &old, &old_len, &ignore) == 0 &&
+             old_len == csv_len && memcmp(old, csv, csv_len) == 0;
+  free(old);
+  if (status == 0 && !same && mgFile_writeAtomic(path, csv, csv_len, &err) != 0)
+    status = mgCli_fail(&err);
+  free(csv);
+  snprintf(path, sizeof path, "%s/batch.md", b->opt.out);
+  if (status == 0 && (!same || stat(path, &st) != 0) && writeMarkdown(b, path, rows, &err) != 0)
+    status = mgCli_fail(&err);
+  if (status == 0 && (!same || stat(png, &st) != 0) && writeConvergencePng(b, &err) != 0)
+    status = mgCli_fail(&err);
   if (status == 0 && !b->opt.quiet)
     printf("batch: %d runs, %d reached the goal; %s/batch.csv, %s/batch.md\n", b->nruns, reached,
            b->opt.out, b->opt.out);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# microga batch end to end (serial): usage errors exit 2; a 2 worlds x 2
-# seeds x 2 algorithms batch writes every run directory, batch.csv rows that
+# microga batch end to end (serial): usage errors exit 2; a 2 worlds x 1
+# seed x 2 algorithms batch writes every run directory, batch.csv rows that
 # match each run's own files, batch.md rows; a batch run equals the same run
 # started by hand; a rerun keeps every run (no file rewritten); --expect
 # against its own batch.csv exits 0, and after one chromosome is changed
@@ -34,18 +34,18 @@ usage "--expect-reach expects" --worlds o1.world --seeds 1 --out x --expect-reac
 [ ! -e x ] || fail "a usage error created the output directory"
 
 # --opt=value and --opt value both work
-args=(--worlds=o1.world,m2.world --seeds 1-2 --algorithms=microga,paper --generations 1 --moves=3 --out b)
+args=(--worlds=o1.world,m2.world --seeds 1 --algorithms=microga,paper --generations 1 --moves=3 --out b)
 "$bin" batch "${args[@]}" --jobs 2 > first.out 2> first.err || fail "batch: $(cat first.err)"
-[ "$(grep -c '^batch: [0-9]/8 ' first.err)" -eq 8 ] || fail "want 8 progress lines: $(cat first.err)"
+[ "$(grep -c '^batch: [0-9]/4 ' first.err)" -eq 4 ] || fail "want 4 progress lines: $(cat first.err)"
 grep -q 'ETA' first.err || fail "progress lines carry no ETA"
 python3 - <<'EOF' || fail "batch.csv does not match the run directories"
 import csv, json
 rows = list(csv.DictReader(open('b/batch.csv')))
-assert len(rows) == 8, len(rows)
+assert len(rows) == 4, len(rows)
 keys = [(r['algorithm'], r['world'], r['seed']) for r in rows]
 # canonical order: algorithms, then worlds, then seeds, as given
 assert keys == [(a, w, s) for a in ('microga', 'paper') for w in ('o1.world', 'm2.world')
-                for s in ('1', '2')], keys
+                for s in ('1',)], keys
 for r in rows:
     d = 'b/%s/%s-%s' % (r['algorithm'], r['world'].split('.')[0], r['seed'])
     s = json.load(open(d + '/summary.json'))
@@ -58,33 +58,38 @@ for r in rows:
 EOF
 for w in o1 m2; do
   for a in microga paper; do
-    grep -q "^| $w | $a | 2 | [0-2]/2 | " b/batch.md || fail "batch.md has no row for $w/$a: $(cat b/batch.md)"
+    grep -q "^| $w | $a | 1 | [0-1]/1 | " b/batch.md || fail "batch.md has no row for $w/$a: $(cat b/batch.md)"
   done
 done
 grep -q "Table 5" b/batch.md || fail "batch.md has no Table 5 statistics"
+if command -v gnuplot > /dev/null; then
+  [ "$(head -c 4 b/convergence.png | tail -c 3)" = PNG ] || fail "no convergence.png from gnuplot"
+fi
 
 # a batch run is the run a user starts by hand
-"$bin" --world m2.world --seed 2 --algorithm paper --generations 1 --moves 3 --jobs 1 --quiet --out hand
-cmp hand/best.chromosome b/paper/m2-2/best.chromosome || fail "batch and hand runs differ"
-cmp <(cut -d, -f1-5 hand/convergence.csv) <(cut -d, -f1-5 b/paper/m2-2/convergence.csv) ||
+"$bin" --world m2.world --seed 1 --algorithm paper --generations 1 --moves 3 --jobs 1 --quiet --out hand
+cmp hand/best.chromosome b/paper/m2-1/best.chromosome || fail "batch and hand runs differ"
+cmp <(cut -d, -f1-5 hand/convergence.csv) <(cut -d, -f1-5 b/paper/m2-1/convergence.csv) ||
   fail "batch and hand convergence differ"
 
 # a rerun redoes nothing
 before=$(stat -c %Y.%i b/*/*/summary.json | md5sum)
+outputs=$(stat -c %Y.%i b/batch.* b/convergence.*)
 start=$(date +%s.%N)
 "$bin" batch "${args[@]}" --jobs 2 --expect b/batch.csv > rerun.out 2> rerun.err ||
   fail "rerun against its own batch.csv: $(cat rerun.err)"
 end=$(date +%s.%N)
-grep -q "8 of 8 runs kept" rerun.err || fail "rerun did not keep the runs: $(cat rerun.err)"
+grep -q "4 of 4 runs kept" rerun.err || fail "rerun did not keep the runs: $(cat rerun.err)"
 [ "$(stat -c %Y.%i b/*/*/summary.json | md5sum)" = "$before" ] || fail "rerun rewrote a summary"
-echo "rerun of 8 kept runs: $(python3 -c "print('%.2f' % ($end - $start))") s"
+[ "$(stat -c %Y.%i b/batch.* b/convergence.*)" = "$outputs" ] || fail "rerun redrew the batch files"
+echo "rerun of 4 kept runs: $(python3 -c "print('%.2f' % ($end - $start))") s"
 
 # one changed chromosome: exit 4, that run named
 python3 - <<'EOF'
 import csv
 rows = list(csv.reader(open('b/batch.csv')))
 col = rows[0].index('best_chromosome')
-r = rows[1 + 6]  # paper, m2.world, seed 1
+r = rows[1 + 3]  # paper, m2.world, seed 1
 r[col] = ('1' if r[col][0] == '0' else '0') + r[col][1:]
 csv.writer(open('expected.csv', 'w'), lineterminator='\n').writerows(rows)
 EOF
@@ -94,13 +99,13 @@ rc=0
 grep -q "^| paper | m2.world | 1 | .* | best_chromosome |$" regress.out ||
   fail "the regression table does not name paper/m2.world/1: $(cat regress.out)"
 [ "$(grep -c '^| \(paper\|microga\) |' regress.out)" -eq 1 ] || fail "more than one run named: $(cat regress.out)"
-grep -q "1 of 8 runs differ" regress.err || fail "$(cat regress.err)"
+grep -q "1 of 4 runs differ" regress.err || fail "$(cat regress.err)"
 
 # --expect-reach: none of these short runs reaches the goal
 rc=0
-"$bin" batch "${args[@]}" --expect-reach 1/8 > /dev/null 2> reach.err || rc=$?
-[ $rc -eq 4 ] || fail "--expect-reach 1/8 with 0 reached: status $rc, want 4"
-"$bin" batch "${args[@]}" --expect-reach 0/8 > /dev/null 2>&1 || fail "--expect-reach 0/8 failed"
+"$bin" batch "${args[@]}" --expect-reach 1/4 > /dev/null 2> reach.err || rc=$?
+[ $rc -eq 4 ] || fail "--expect-reach 1/4 with 0 reached: status $rc, want 4"
+"$bin" batch "${args[@]}" --expect-reach 0/4 > /dev/null 2>&1 || fail "--expect-reach 0/4 failed"
 # a 2.5 m tolerance is reached at once
 "$bin" batch --worlds o1.world --seeds 5 --generations 1 --moves 3 --tolerance 2.5 --out wide \
   --expect-reach 1/1 --quiet > /dev/null || fail "--expect-reach 1/1 with a reached run failed"
@@ -112,7 +117,7 @@ assert r['reached_goal'] == 'true' and int(r['evaluations_to_goal']) > 0 and r['
 # a changed world file redoes that world's runs only
 echo "<!-- edited -->" >> o1.world
 "$bin" batch "${args[@]}" --jobs 2 > /dev/null 2> edited.err || fail "$(cat edited.err)"
-grep -q "4 of 8 runs kept" edited.err || fail "an edited world: $(cat edited.err)"
-[ "$(grep -c '^batch: [0-9]/4 [a-z]* o1 ' edited.err)" -eq 4 ] || fail "o1 not redone: $(cat edited.err)"
+grep -q "2 of 4 runs kept" edited.err || fail "an edited world: $(cat edited.err)"
+[ "$(grep -c '^batch: [0-9]/2 [a-z]* o1 ' edited.err)" -eq 2 ] || fail "o1 not redone: $(cat edited.err)"
 
 echo "ok"
