@@ -642,13 +642,17 @@ static void serialDone(void *ctx, int run, int status, int interrupted, double w
   }
 }
 
-/* longest first; equal estimates in canonical order */
-static const mgBatch *sortBatch;
+/* a run to do with its estimate, for sorting longest first; equal
+ * estimates stay in canonical order */
+typedef struct Todo {
+  double cost;
+  int run;
+} Todo;
+
 static int byCost(const void *pa, const void *pb) {
-  int a = *(const int *)pa, b = *(const int *)pb;
-  double ca = sortBatch->runs[a].cost, cb = sortBatch->runs[b].cost;
-  if (ca != cb) return ca > cb ? -1 : 1;
-  return a - b;
+  const Todo *a = pa, *b = pb;
+  if (a->cost != b->cost) return a->cost > b->cost ? -1 : 1;
+  return a->run - b->run;
 }
 
 static int runBatch(mgBatch *b) {
@@ -657,13 +661,18 @@ static int runBatch(mgBatch *b) {
     fprintf(stderr, "microga: batch: out of memory\n");
     return MG_EXIT_RUNTIME;
   }
+  Todo *order = malloc(sizeof *order * (size_t)b->nruns);
+  if (!order) {
+    free(todo);
+    fprintf(stderr, "microga: batch: out of memory\n");
+    return MG_EXIT_RUNTIME;
+  }
   int ntodo = 0;
   for (int i = 0; i < b->nruns; i++)
-    if (mgBatch_decide(b, i) != MG_BATCH_KEEP) todo[ntodo++] = i;
-  /* qsort has no context argument; the file-scope pointer lives only for this call */
-  sortBatch = b;
-  qsort(todo, (size_t)ntodo, sizeof *todo, byCost);
-  sortBatch = NULL;
+    if (mgBatch_decide(b, i) != MG_BATCH_KEEP) order[ntodo++] = (Todo){b->runs[i].cost, i};
+  qsort(order, (size_t)ntodo, sizeof *order, byCost);
+  for (int k = 0; k < ntodo; k++) todo[k] = order[k].run;
+  free(order);
   int status;
 #ifdef MICROGA_MPI
   if (mgBatch_mpiLaunched()) {
