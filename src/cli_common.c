@@ -228,8 +228,12 @@ void mgCli_usage(FILE *fp) {
       "          FORMAT: text, json, arsdk, node-sumo\n"
       "  microga render --world FILE [--log FILE] -o FILE.png [--view top|perspective]\n"
       "          [--size WxH] [--goal X,Y] [--tolerance R]\n"
+      "  microga batch --worlds W1,W2,... --seeds A-B[,C...] --algorithms microga,paper\n"
+      "          --out DIR [--jobs N] [--expect FILE.csv] [--expect-reach N/M] [run options]\n"
+      "  microga SUBCOMMAND --help    that subcommand's options\n"
       "  microga --help | --version\n"
       "\n"
-      "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file.\n",
+      "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file,\n"
+      "4 a changed result (batch --expect).\n",
       fp);
 }
