@@ -61,6 +61,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "microga/prefix.h"
+#include "prefix_wire.h"
+
 #define MG_POOL_FAULTS_MAX 64
 #define MG_CHILD_EXIT_SIM 1 /* a worker's exit status for a broken request or socket */
 /* time limit: a fixed allowance plus generous per-command and per-motion
@@ -99,6 +102,7 @@ struct mgPool {
   FaultAt faults[MG_POOL_FAULTS_MAX];
   double fault_limit_s; /* > 0: limit:S from the fault spec (faulted simulations only) */
   int stop_signal;      /* the stop signal a batch ended on; 0 = none */
+  mgPrefixCache *prefix; /* NULL: reuse off */
 };
 
 static double nowSeconds(void) {
@@ -116,6 +120,8 @@ mgPoolDef mgPool_defaultDef(void) {
   d.time_limit_s = 0.0;
   d.scratch_parent = NULL;
   d.faults = NULL;
+  const char *reuse = getenv("MICROGA_PREFIX_REUSE");
+  d.prefix_cache_bytes = reuse && strcmp(reuse, "0") == 0 ? 0 : MG_PREFIX_DEFAULT_BYTES;
   return d;
 }
 
@@ -213,6 +219,10 @@ int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot make a scratch directory: %s", parent,
                        strerror(e));
   }
+  if (def->prefix_cache_bytes > 0 && mgPrefix_create(def->prefix_cache_bytes, &pool->prefix, err) != 0) {
+    mgPool_free(pool);
+    return -1;
+  }
   *out = pool;
   return 0;
 }
@@ -220,12 +230,14 @@ int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef
 void mgPool_free(mgPool *pool) {
   if (!pool) return;
   removeScratch(pool->scratch);
+  mgPrefix_free(pool->prefix);
   free(pool);
 }
 
 const mgPoolStats *mgPool_stats(const mgPool *pool) { return &pool->stats; }
 int mgPool_jobs(const mgPool *pool) { return pool->def.jobs; }
 const char *mgPool_scratchDir(const mgPool *pool) { return pool->scratch; }
+const mgPrefixCache *mgPool_prefixCache(const mgPool *pool) { return pool->prefix; }
 int mgPool_stopSignal(const mgPool *pool) { return pool->stop_signal; }
 void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) { pool->stats = *stats; }
 
@@ -262,6 +274,7 @@ typedef struct Request {
   long sim;  /* simulation number (names the log) */
   int fault; /* Fault for this simulation (test-only) */
   int n;     /* commands that follow */
+  int resume_size; /* bytes of the snapshot that follows the commands (0: none) */
 } Request;
 
 /* a worker's one-byte reply: the log is written (or why not) */
@@ -291,7 +304,7 @@ static void logPath(const mgPool *pool, long sim, char *buf, size_t size) {
 /* one simulation in the worker: writes its log, returns the reply byte
  * (or does not return, for the faults that kill the worker) */
 static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *log_path,
-                           Fault fault) {
+                           Fault fault, mgSimPrefix *px) {
   switch (fault) {
     case F_CRASH: dieOf(SIGSEGV); break;
     case F_ABORT: dieOf(SIGABRT); break;
@@ -311,7 +324,7 @@ static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *l
   mgError err = {0};
   mgSimResult res;
   memset(&res, 0, sizeof res);
-  if (mgSim_run(pool->world, plan, &pool->def.sim, NULL, &res, &err) != 0) {
+  if (mgSim_runPrefix(pool->world, plan, &pool->def.sim, px, &res, &err) != 0) {
     fprintf(stderr, "microga: simulation failed: %s\n", err.msg);
     return MG_REPLY_SIM;
   }
@@ -367,17 +380,27 @@ static int sendFull(int fd, const void *buf, size_t size) {
  * the socket; never returns */
 static void workerMain(const mgPool *pool, int fd) {
   static mgPlan plan; /* 8 kB */
+  static unsigned char resume[MG_SNAPSHOT_WIRE_MAX];
+  mgPrefixRecorder rec;
+  memset(&rec, 0, sizeof rec);
   for (;;) {
     Request rq;
     if (readFull(fd, &rq, sizeof rq) != 0) _exit(0); /* the batch is over */
     if (rq.n < 0 || rq.n > MG_PLAN_MAX ||
-        readFull(fd, plan.cmd, sizeof plan.cmd[0] * (size_t)rq.n) != 0)
+        readFull(fd, plan.cmd, sizeof plan.cmd[0] * (size_t)rq.n) != 0 || rq.resume_size < 0 ||
+        rq.resume_size > (int)sizeof resume || readFull(fd, resume, (size_t)rq.resume_size) != 0)
       _exit(MG_CHILD_EXIT_SIM);
     plan.n = rq.n;
     char log_path[4200];
     logPath(pool, rq.sim, log_path, sizeof log_path);
-    char reply = workerSimulate(pool, &plan, log_path, (Fault)rq.fault);
-    if (sendFull(fd, &reply, 1) != 0) _exit(MG_CHILD_EXIT_SIM);
+    /* the last boundary is the whole plan: only a duplicate could use it */
+    rec.nsnaps = 0;
+    rec.len = 0;
+    rec.max_ncmds = plan.n - 1;
+    mgSimPrefix px = {rq.resume_size ? resume : NULL, (size_t)rq.resume_size,
+                      pool->prefix ? mgPrefixRecorder_save : NULL, &rec, 0, 0, 0};
+    char reply = workerSimulate(pool, &plan, log_path, (Fault)rq.fault, &px);
+    if (mgPrefixWire_sendReply(fd, reply, &px, &rec) != 0) _exit(MG_CHILD_EXIT_SIM);
   }
 }
 
@@ -454,6 +477,11 @@ static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
   rq.sim = sim;
   rq.fault = (int)fault;
   rq.n = plan->n;
+  const void *resume = NULL;
+  size_t resume_size = 0;
+  if (pool->prefix && fault == F_NONE)
+    mgPrefix_lookup(pool->prefix, plan, plan->n, &resume, &resume_size);
+  rq.resume_size = (int)resume_size;
   /* copy field by field into zeroed memory: struct padding in the caller's
    * plan is indeterminate and must not go over the wire */
   mgCommand cmd[MG_PLAN_MAX];
@@ -463,7 +491,8 @@ static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
     cmd[i].value = plan->cmd[i].value;
   }
   if (sendFull(w->fd, &rq, sizeof rq) != 0 ||
-      sendFull(w->fd, cmd, sizeof cmd[0] * (size_t)plan->n) != 0)
+      sendFull(w->fd, cmd, sizeof cmd[0] * (size_t)plan->n) != 0 ||
+      (resume_size && sendFull(w->fd, resume, resume_size) != 0))
     return -1;
   pool->stats.simulations = sim;
   /* a fault's own limit applies to faulted simulations only, so a slow
@@ -571,10 +600,14 @@ static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluatio
           /* the worker stays for the next request */
           w->busy = 0;
           busy--;
+          int synced = mgPrefixWire_receive(w->fd, pool->prefix, &plans[w->index],
+                                            reply == MG_REPLY_OK, &pool->stats.simulated_steps,
+                                            &pool->stats.reused_steps) == 0;
           finish(pool, w->log, reply == MG_REPLY_OK    ? MG_EVAL_OK
                                : reply == MG_REPLY_NAN ? MG_EVAL_NAN
                                                        : MG_EVAL_EXIT,
                  &out[w->index]);
+          if (!synced) reap(w, 1, &status); /* a broken trailer: a new worker goes on */
           continue;
         }
         /* end of stream: the worker died during the simulation */

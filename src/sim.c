@@ -34,6 +34,7 @@
 #include <string.h>
 
 #include "drive.h"
+#include "snapshot.h"
 
 /* solver constants of microga's physics (not robot numbers) */
 #define MG_SIM_ERP 0.2                  /* error reduction per step */
@@ -397,13 +398,31 @@ mgSimDef mgSim_defaultDef(void) {
   return d;
 }
 
-/* the stepping loop over the plan, on a built simulation */
+static mgSimView simView(const mgSimData *sd) {
+  mgSimView v = {sd->robot_space, sd->model->robot.nlinks, sd->bodies, {sd->hinge[0], sd->hinge[1]}};
+  return v;
+}
+
+/* hands the state after the plan's first c commands to px->save */
+static void saveSnapshot(const mgSimData *sd, mgSimPrefix *px, int c, long steps, int was_touching,
+                         const mgDriveState *st, const mgSimResult *res) {
+  mgSimProgress p = {c, steps, was_touching, *st, res->collided, res->contact_t_s,
+                     {res->contact_pos[0], res->contact_pos[1], res->contact_pos[2]}};
+  mgSimView v = simView(sd);
+  unsigned char buf[MG_SNAPSHOT_MAX_BYTES];
+  size_t size = mgSnapshot_capture(&v, &p, buf, sizeof buf);
+  if (size > 0) px->save(px->user, c, buf, size);
+}
+
+/* the stepping loop over the plan, on a built simulation; from the state
+ * of a snapshot when from is not NULL, with snapshots to px->save */
 static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, double dt,
-                   mgStatelogWriter *log, mgSimResult *res, mgError *err) {
+                   mgStatelogWriter *log, const mgSimProgress *from, mgSimPrefix *px,
+                   mgSimResult *res, mgError *err) {
   int period = def->record_period >= 1 ? def->record_period : 1;
-  long steps = 0;
-  double t = 0;
-  int was_touching = 0, stop = 0, recorded_last = 1;
+  long steps = from ? from->steps : 0;
+  double t = steps * dt;
+  int was_touching = from ? from->was_touching : 0, stop = 0, recorded_last = 1;
   mgLogRecord rec;
   if (log) {
     poseRecord(sd, t, 0, &rec);
@@ -411,9 +430,18 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
   }
   mgDriveState st;
   mgDrive_init(&st);
-  for (int c = 0; c < plan->n && !stop; c++) {
+  int first = 0;
+  if (from) {
+    st = from->drive;
+    first = from->ncmds;
+    res->collided = from->collided;
+    res->contact_t_s = from->contact_t_s;
+    memcpy(res->contact_pos, from->contact_pos, sizeof res->contact_pos);
+  }
+  for (int c = first; c < plan->n && !stop; c++) {
     mgDriveSense s;
     double wheel[2];
+    if (px && px->save && c > first) saveSnapshot(sd, px, c, steps, was_touching, &st, res);
     sense(sd, &s);
     mgDrive_start(sd->drive, &st, &plan->cmd[c], &s);
     for (;;) {
@@ -459,6 +487,12 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
       }
     }
   }
+  if (px) {
+    if (px->save && !stop && plan->n > first)
+      saveSnapshot(sd, px, plan->n, steps, was_touching, &st, res);
+    px->reused_steps = from ? from->steps : 0;
+    px->simulated_steps = steps - px->reused_steps;
+  }
   poseRecord(sd, t, 0, &rec);
   if (log && !recorded_last && mgStatelog_record(log, &rec, err) != 0) return -1;
   memcpy(res->final_pos, rec.pos, sizeof res->final_pos);
@@ -468,8 +502,9 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
   return 0;
 }
 
-int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
-              mgStatelogWriter *log, mgSimResult *res, mgError *err) {
+/* mgSim_run, and with px (no log) mgSim_runPrefix */
+static int simulate(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+                    mgStatelogWriter *log, mgSimPrefix *px, mgSimResult *res, mgError *err) {
   mgDriveDef drive;
   mgSimDef d = def ? *def : mgSim_defaultDef();
   memset(res, 0, sizeof *res);
@@ -500,12 +535,35 @@ int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
   dRandSetSeed(0);
   mgSimData sd;
   int rc = buildSim(&sd, world, &drive, err);
+  mgSimProgress from;
+  int resumed = 0;
+  if (rc == 0 && px && px->resume) {
+    mgSimView v = simView(&sd);
+    resumed = mgSnapshot_restore(&v, px->resume, px->resume_size, &from) == 0 &&
+              from.ncmds >= 1 && from.ncmds <= plan->n;
+    if (!resumed) { /* not this model's: the restore may have moved things, so build again */
+      destroySim(&sd);
+      dRandSetSeed(0);
+      rc = buildSim(&sd, world, &drive, err);
+    }
+  }
+  if (px) px->resumed_ncmds = resumed ? from.ncmds : 0;
   if (rc == 0) {
-    rc = runPlan(&sd, plan, &d, dt, log, res, err);
+    rc = runPlan(&sd, plan, &d, dt, log, resumed ? &from : NULL, px, res, err);
     destroySim(&sd);
   }
   dCloseODE();
   dSetMessageHandler(ode_messages);
   if (rc == 0 && log) rc = mgStatelog_end(log, res, err);
   return rc;
+}
+
+int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+              mgStatelogWriter *log, mgSimResult *res, mgError *err) {
+  return simulate(world, plan, def, log, NULL, res, err);
+}
+
+int mgSim_runPrefix(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+                    mgSimPrefix *px, mgSimResult *res, mgError *err) {
+  return simulate(world, plan, def, NULL, px, res, err);
 }

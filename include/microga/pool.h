@@ -20,6 +20,7 @@
 #include "microga/common.h"
 #include "microga/fitness.h"
 #include "microga/plan.h"
+#include "microga/prefix.h"
 #include "microga/sim.h"
 #include "microga/world.h"
 
@@ -31,9 +32,12 @@ typedef struct mgPoolDef {
   double time_limit_s;        /* wall-clock limit per simulation (s); 0 = mgPool_timeLimit */
   const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
   const char *faults;         /* test-only fault spec (see src/pool.c), NULL in normal use */
+  size_t prefix_cache_bytes;  /* prefix reuse (include/microga/prefix.h): the cache's bound; 0 = off */
 } mgPoolDef;
 
-/* jobs 0 (online CPUs), optimiser-mode simulation, limit from the plan */
+/* jobs 0 (online CPUs), optimiser-mode simulation, limit from the plan,
+ * prefix reuse with MG_PREFIX_DEFAULT_BYTES (off when the environment has
+ * MICROGA_PREFIX_REUSE=0) */
 mgPoolDef mgPool_defaultDef(void);
 
 /* the default wall-clock limit for one simulation of plan (s): a generous
@@ -44,6 +48,8 @@ typedef struct mgPoolStats {
   long simulations;                   /* simulations started */
   long failed[MG_EVAL_FAILURE_KINDS]; /* by kind; failed[MG_EVAL_OK] stays 0 */
   long failed_total;
+  long simulated_steps;               /* physics steps the workers ran */
+  long reused_steps;                  /* physics steps taken from the prefix cache instead */
 } mgPoolStats;
 
 typedef struct mgPool mgPool;
@@ -65,6 +71,8 @@ int mgPool_stopSignal(const mgPool *pool);
 /* sets the counters, for a run resumed from a checkpoint (simulation
  * numbers, and so test faults, continue where they stopped) */
 void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats);
+/* the prefix cache, NULL when reuse is off (for tests and the benchmark) */
+const mgPrefixCache *mgPool_prefixCache(const mgPool *pool);
 /* the scratch directory (for tests) */
 const char *mgPool_scratchDir(const mgPool *pool);
 

@@ -26,4 +26,23 @@ mgSimDef mgSim_defaultDef(void);
 int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
               mgStatelogWriter *log, mgSimResult *res, mgError *err);
 
+/* Prefix reuse (no log): a run may start from a snapshot that an earlier
+ * run of the same world and mgSimDef took after its first k commands, when
+ * those equal this plan's first k, and reports a snapshot at every later
+ * command boundary (k + 1 .. plan->n, unless it stops at contact first).
+ * The result is bit-identical to mgSim_run's. Snapshots are opaque bytes,
+ * valid in this build for the same world and def only. */
+typedef void (*mgSimSnapshotFn)(void *user, int ncmds, const void *snap, size_t size);
+typedef struct mgSimPrefix {
+  const void *resume;    /* snapshot to start from, or NULL */
+  size_t resume_size;    /* bytes */
+  mgSimSnapshotFn save;  /* receives each boundary's snapshot; NULL = none */
+  void *user;
+  int resumed_ncmds;     /* out: commands taken from the snapshot (0: it did not apply) */
+  long simulated_steps;  /* out: physics steps this call ran */
+  long reused_steps;     /* out: physics steps the snapshot stood for */
+} mgSimPrefix;
+int mgSim_runPrefix(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+                    mgSimPrefix *px, mgSimResult *res, mgError *err);
+
 #endif
