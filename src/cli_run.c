@@ -348,6 +348,9 @@ static void printSummary(const char *dir, const mgEvaluation *best,
            plan->cmd[i].value, plan->cmd[i].type == MG_CMD_TURN ? "deg" : "cm");
   printf("\nevaluations: %ld, simulations: %ld, failed: %ld\n", evaluations, ps->simulations,
          ps->failed_total);
+  long steps = ps->simulated_steps + ps->reused_steps;
+  printf("physics steps: %ld simulated, %ld reused from the prefix cache (%.1f%%)\n",
+         ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
   printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
 }
 
@@ -509,6 +512,8 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   s.generations = mgGa_generation(ga);
   s.evaluations = mgGa_evaluations(ga);
   s.simulations = ps->simulations;
+  s.simulated_steps = ps->simulated_steps;
+  s.reused_steps = ps->reused_steps;
   s.goal[0] = goal[0];
   s.goal[1] = goal[1];
   s.goal_tolerance_m = def.goal_tolerance_m;

@@ -111,6 +111,8 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
   fprintf(fp, "  \"interrupted\": %s,\n", jsonBool(s->interrupted));
   fprintf(fp, "  \"generations\": %d,\n  \"evaluations\": %ld,\n  \"simulations\": %ld,\n",
           s->generations, s->evaluations, s->simulations);
+  fprintf(fp, "  \"simulated_steps\": %ld,\n  \"reused_steps\": %ld,\n", s->simulated_steps,
+          s->reused_steps);
   fprintf(fp, "  \"best_distance_m\": %.17g,\n  \"goal\": [%.17g, %.17g],\n", s->best->fitness,
           s->goal[0], s->goal[1]);
   fprintf(fp, "  \"goal_tolerance_m\": %.17g,\n  \"reached_goal\": %s,\n  \"collided\": %s,\n",

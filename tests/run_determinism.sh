@@ -24,12 +24,17 @@ python3 - "$tmp" <<'PY'
 import csv, json, sys
 tmp = sys.argv[1]
 want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
-        "evaluations", "simulations", "best_distance_m", "goal", "goal_tolerance_m",
+        "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
         "wall_seconds", "failed_evaluations", "failed_by_kind", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())
-strip = lambda d: {k: v for k, v in d.items() if k not in ("wall_seconds", "jobs")}
+# which prefixes are cached when a plan is dispatched depends on the order
+# in which a batch's results arrive; only the total is fixed
+steps = lambda d: d["simulated_steps"] + d["reused_steps"]
+assert steps(s["a"]) == steps(s["b"]) == steps(s["c"]) > 0
+strip = lambda d: {k: v for k, v in d.items()
+                   if k not in ("wall_seconds", "jobs", "simulated_steps", "reused_steps")}
 assert strip(s["a"]) == strip(s["b"]) == strip(s["c"]), (s["a"], s["c"])
 assert s["a"]["jobs"] == 2 and s["c"]["jobs"] == 1
 a = s["a"]

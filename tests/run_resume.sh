@@ -49,7 +49,9 @@ python3 - full/summary.json part/summary.json <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert b["interrupted"] is False
-for k in ("wall_seconds", "jobs"):
+# the physics step counters cover this process only (the prefix cache is
+# not in the checkpoint, so a resumed run simulates more of its steps)
+for k in ("wall_seconds", "jobs", "simulated_steps", "reused_steps"):
     a.pop(k), b.pop(k)
 assert a == b, (a, b)
 PY

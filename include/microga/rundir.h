@@ -53,6 +53,8 @@ typedef struct mgRunSummary {
   int generations;            /* generations completed */
   long evaluations;           /* fitness requests */
   long simulations;           /* simulations actually run (cache misses) */
+  long simulated_steps;       /* physics steps those simulations ran */
+  long reused_steps;          /* physics steps resumed from the prefix cache instead */
   double goal[2];             /* m */
   double goal_tolerance_m;
   const mgChromosome *best_chromosome;
