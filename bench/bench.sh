@@ -25,6 +25,9 @@
 #   paper   the paper's 300-generation run on maze2 (summary.json counters,
 #           wall and CPU time of the process and its children, peak RSS)
 #   memory  microga eval's parent and one worker, read from /proc
+#   reuse   bench/reuse.sh: prefix reuse off and on back to back (paper
+#           300-generation run and a default microga run on maze2), with
+#           its own targets (bench/results/reuse.csv)
 #   goal    --stop-at-goal runs: wall seconds until the best is within the
 #           tolerance; unreached seeds count as never (median over all seeds),
 #           for --algorithm paper and microga (when built); the target is
@@ -287,6 +290,10 @@ print(f"| peak RSS of the parent <= 50 MB | {parent_mb:.1f} MB (largest of micro
       f"the optimiser runs) | {verdict(parent_mb <= 50)} |")
 print(f"| peak RSS per child <= 20 MB | {mem('worker_VmHWM'):.1f} MB | {verdict(mem('worker_VmHWM') <= 20)} |")
 PY
+# prefix reuse off / on back to back (its own table and targets)
+echo "reuse: off / on back to back" >&2
+{ echo; REUSE_SEEDS=${REUSE_SEEDS:-$run_seeds} GENERATIONS=$generations JOBS=$jobs RESULTS=$results \
+    bash "$repo/bench/reuse.sh" "$bin"; } >> "$work/latest.md"
 cp "$csv" "$results/bench.csv"
 cp "$work/latest.md" "$results/latest.md"
 cat "$work/latest.md"
