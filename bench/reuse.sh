@@ -97,7 +97,7 @@ print("|---|---|---|")
 print(f"| paper {gens}-generation maze2 run: >= 40% fewer simulated steps per evaluation | "
       f"{100 * cut:.1f}% fewer ({per('paper', '0'):.0f} -> {per('paper', '1'):.0f}) | {verdict(cut >= 0.40)} |")
 print(f"| same run <= 10 s wall, jobs {jobs} | {pw_on:.1f} s (off: {pw_off:.1f} s, {pw_off / pw_on:.2f}x) | "
-      ff"{verdict(pw_on <= 10) if gens == 300 else 'not judged (needs 300 generations)'} |")
+      f"{verdict(pw_on <= 10) if gens == 300 else 'not judged (needs 300 generations)'} |")
 print(f"| (same run, CPU s of the process tree) | {pc_on:.1f} s (off: {pc_off:.1f} s, {pc_off / pc_on:.2f}x) | |")
 print(f"| default microga run, full budget, maze2 <= 12 s | {mw_on:.1f} s (off: {mw_off:.1f} s, "
       f"{mw_off / mw_on:.2f}x) | {verdict(mw_on <= 12)} |")
