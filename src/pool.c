@@ -23,6 +23,15 @@
  * No worker outlives its batch. Simulations are numbered 1, 2, ... in
  * launch order, which is input order, over the pool's whole life.
  *
+ * Prefix reuse (mgPoolDef.prefix_cache_bytes > 0): the parent owns the
+ * prefix cache. A request carries the snapshot of the plan's longest cached
+ * prefix, and the reply byte is followed by the snapshots of the boundaries
+ * the worker simulated, which the parent stores (src/prefix_wire.h). The
+ * parent looks up at dispatch rather than the worker in its forked copy,
+ * because the parent's cache already holds the earlier results of the same
+ * batch. Which prefixes are cached, and so the step counters, depend on
+ * the order in which results arrive; the results do not.
+ *
  * Test-only fault injection: mgPoolDef.faults (the CLI passes the
  * environment variable MICROGA_TEST_FAULT) is a comma-separated list of
  * KIND:N, making the worker running simulation N misbehave:

@@ -13,7 +13,11 @@
  * or broken log costs that simulation only: it is reaped, its candidate gets
  * MG_FITNESS_FAILED, the failure is counted by kind and a new worker takes
  * the next plan. Every worker is waited for before mgPool_evaluate returns;
- * no scratch file outlives mgPool_free, on error paths too. */
+ * no scratch file outlives mgPool_free, on error paths too.
+ *
+ * A plan resumes from the longest prefix of its commands simulated before
+ * (prefix reuse, include/microga/prefix.h), bit-identical to a run from
+ * t = 0; the stats count the physics steps simulated and reused. */
 #ifndef MICROGA_POOL_H
 #define MICROGA_POOL_H
 
