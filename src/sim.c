@@ -405,8 +405,8 @@ static mgSimView simView(const mgSimData *sd) {
 
 /* hands the state after the plan's first c commands to px->save */
 static void saveSnapshot(const mgSimData *sd, mgSimPrefix *px, int c, long steps, int was_touching,
-                         const mgDriveState *st, const mgSimResult *res) {
-  mgSimProgress p = {c, steps, was_touching, *st, res->collided, res->contact_t_s,
+                         int stopped, const mgDriveState *st, const mgSimResult *res) {
+  mgSimProgress p = {c, steps, was_touching, stopped, *st, res->collided, res->contact_t_s,
                      {res->contact_pos[0], res->contact_pos[1], res->contact_pos[2]}};
   mgSimView v = simView(sd);
   unsigned char buf[MG_SNAPSHOT_MAX_BYTES];
@@ -437,11 +437,12 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
     res->collided = from->collided;
     res->contact_t_s = from->contact_t_s;
     memcpy(res->contact_pos, from->contact_pos, sizeof res->contact_pos);
+    stop = res->stopped_at_contact = from->stopped;
   }
   for (int c = first; c < plan->n && !stop; c++) {
     mgDriveSense s;
     double wheel[2];
-    if (px && px->save && c > first) saveSnapshot(sd, px, c, steps, was_touching, &st, res);
+    if (px && px->save && c > first) saveSnapshot(sd, px, c, steps, was_touching, 0, &st, res);
     sense(sd, &s);
     mgDrive_start(sd->drive, &st, &plan->cmd[c], &s);
     for (;;) {
@@ -463,6 +464,8 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
         if (def->stop_at_contact) {
           res->stopped_at_contact = 1;
           stop = 1;
+          /* any plan with these leading commands ends here the same way */
+          if (px && px->save) saveSnapshot(sd, px, c + 1, steps, was_touching, 1, &st, res);
           dJointGroupEmpty(sd->contact_group);
           break;
         }
@@ -489,7 +492,7 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
   }
   if (px) {
     if (px->save && !stop && plan->n > first)
-      saveSnapshot(sd, px, plan->n, steps, was_touching, &st, res);
+      saveSnapshot(sd, px, plan->n, steps, was_touching, 0, &st, res);
     px->reused_steps = from ? from->steps : 0;
     px->simulated_steps = steps - px->reused_steps;
   }

@@ -87,6 +87,7 @@ size_t mgSnapshot_capture(const mgSimView *v, const mgSimProgress *p, void *buf,
   putU(&w, (uint64_t)ngeoms);
   putU(&w, (uint64_t)p->steps);
   putU(&w, (uint64_t)p->was_touching);
+  putU(&w, (uint64_t)p->stopped);
   putU(&w, (uint64_t)p->collided);
   putU(&w, (uint64_t)dRandGetSeed());
   putD(&w, p->contact_t_s);
@@ -144,6 +145,7 @@ int mgSnapshot_restore(const mgSimView *v, const void *snap, size_t size, mgSimP
   if (getU(&w) != (uint64_t)v->nbodies || ngeoms < 0 || getU(&w) != (uint64_t)ngeoms) return -1;
   p->steps = (long)getU(&w);
   p->was_touching = (int)getU(&w);
+  p->stopped = (int)getU(&w);
   p->collided = (int)getU(&w);
   dRandSetSeed((unsigned long)getU(&w));
   p->contact_t_s = getD(&w);

@@ -4,13 +4,17 @@
  * A snapshot is a flat array of 64-bit words (no padding, so equal states
  * give equal bytes):
  *
- *   magic, ncmds, nbodies, ngeoms, steps, was_touching, collided, rng seed
+ *   magic, ncmds, nbodies, ngeoms, steps, was_touching, stopped, collided, rng seed
  *   contact_t_s, contact_pos[3], hinge velocity commands[2]
  *   drive state: type, target, start_axle[2], start_yaw, turned, last_yaw,
  *                elapsed, time_limit, v_cmd, w_cmd, wheel_cmd[2]
  *   per body (link order): pos[3], quaternion[4], rotation[12], lvel[3], avel[3]
  *   per robot geom: its ordinal (body order, then the body's geom list),
  *                   in the robot space's current order
+ *
+ * A run stopped at first contact in its command k leaves a snapshot of
+ * k + 1 commands marked stopped: every plan with those leading commands
+ * stops there too, with the same result, and resumes straight to the end.
  *
  * Why the geom order: ODE moves a geom to the front of its space when its
  * body moves, and the next collision pass visits geoms in that order, which
@@ -44,6 +48,7 @@ typedef struct mgSimProgress {
   int ncmds;            /* commands completed */
   long steps;           /* physics steps so far */
   int was_touching;     /* the last collision pass touched an obstacle */
+  int stopped;          /* the run ended here at first contact (optimiser mode) */
   mgDriveState drive;   /* ramps carry over between commands */
   int collided;         /* first-contact record */
   double contact_t_s;

@@ -153,12 +153,14 @@ static void testSim(int count, size_t cache_bytes) {
     /* the same boundaries reported, but for those the resume skipped */
     ENSURE(reuse.last_ncmds == -1 ? scratch.last_ncmds <= have
                                   : scratch.last_ncmds == reuse.last_ncmds);
-    if (!a.stopped_at_contact && have < plan.n) {
-      ENSURE(scratch.last_ncmds == plan.n);
+    /* the whole final state (the end of the plan or the stop at contact),
+     * when the resumed run reported it */
+    if (reuse.last_ncmds != -1) {
       ENSURE(scratch.last_size == reuse.last_size);
       ENSURE(memcmp(scratch.last, reuse.last, scratch.last_size) == 0);
       whole++;
     }
+    ENSURE(a.stopped_at_contact || scratch.last_ncmds == plan.n);
     ENSURE(on.simulated_steps + on.reused_steps == off.simulated_steps);
     steps_off += off.simulated_steps;
     steps_on += on.simulated_steps;
@@ -173,7 +175,7 @@ static void testSim(int count, size_t cache_bytes) {
     }
   }
   const mgPrefixStats *st = mgPrefix_stats(cache);
-  printf("%d plans: %ld resumed, %ld ran to the end (final state compared), steps %ld from "
+  printf("%d plans: %ld resumed, %ld final states compared, steps %ld from "
          "scratch, %ld with reuse (%ld reused); cache %ld entries, %zu bytes, %ld evicted\n",
          count * (MUTANTS + 1), resumed, whole, steps_off, steps_on, reused_steps, st->entries,
          st->bytes, st->evicted);

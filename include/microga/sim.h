@@ -29,7 +29,9 @@ int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
 /* Prefix reuse (no log): a run may start from a snapshot that an earlier
  * run of the same world and mgSimDef took after its first k commands, when
  * those equal this plan's first k, and reports a snapshot at every later
- * command boundary (k + 1 .. plan->n, unless it stops at contact first).
+ * command boundary (k + 1 .. plan->n; a run that stops at first contact in
+ * command j reports the stopped state as j + 1, which every plan sharing
+ * those j + 1 commands ends in).
  * The result is bit-identical to mgSim_run's. Snapshots are opaque bytes,
  * valid in this build for the same world and def only. */
 typedef void (*mgSimSnapshotFn)(void *user, int ncmds, const void *snap, size_t size);
