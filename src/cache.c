@@ -11,6 +11,8 @@
  * until an empty slot; a match needs equal hash and equal words. */
 #include "microga/cache.h"
 
+#include "microga/hash.h"
+
 #include <stdlib.h>
 #include <string.h>
 
@@ -38,15 +40,11 @@ static void pack(const mgChromosome *c, int words, uint64_t *out) {
 }
 
 uint64_t mgCache_hash(const mgChromosome *c) {
-  const uint64_t offset = 0xcbf29ce484222325ull, prime = 0x100000001b3ull;
-  uint64_t h = offset;
-  for (int i = 0; i < c->nbits; i += 8) {
-    unsigned byte = 0;
-    for (int k = 0; k < 8 && i + k < c->nbits; k++) byte |= (unsigned)(c->bit[i + k] & 1u) << k;
-    h ^= byte;
-    h *= prime;
-  }
-  return h;
+  unsigned char bytes[(MG_CHROM_MAX + 7) / 8];
+  size_t n = (size_t)(c->nbits + 7) / 8;
+  memset(bytes, 0, n);
+  for (int i = 0; i < c->nbits; i++) bytes[i / 8] |= (unsigned char)((c->bit[i] & 1u) << (i % 8));
+  return mgFnv1a64(MG_FNV1A64_OFFSET, bytes, n);
 }
 
 static int allocate(mgCache *cache, long cap, mgError *err) {
