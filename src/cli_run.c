@@ -30,12 +30,13 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "microga/algorithms.h"
 #include "microga/cache.h"
 #include "microga/checkpoint.h"
 #include "microga/distfield.h"
 #include "microga/export.h"
 #include "microga/fitness.h"
-#include "microga/ga.h"
+#include "microga/optimiser.h"
 #include "microga/pool.h"
 #include "microga/render.h"
 #include "microga/rundir.h"
@@ -45,7 +46,6 @@
 #define MG_RUN_TOLERANCE_MAX_M 1000.0
 #define MG_RUN_BATCH_MAX 16 /* the GA asks for at most 15 at once */
 #define MG_RUN_CHECKPOINT_EVERY 10 /* generations between checkpoints at most */
-#define MG_RUN_MICROGA_GENERATIONS 450 /* the default algorithm's budget: 4,500 evaluations */
 
 typedef struct RunOptions {
   const char *world;
@@ -61,7 +61,7 @@ typedef struct RunOptions {
   int has_tolerance;
   double tolerance_m;
   int stop_at_goal;
-  mgGaAlgorithm algorithm;
+  const mgOptimiserClass *algorithm;
   mgGaRestart restart;
   const char *export_format; /* NULL = none */
   int png;
@@ -121,7 +121,7 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 
 static int parseOptions(int argc, char **argv, RunOptions *o) {
   memset(o, 0, sizeof *o);
-  o->algorithm = MG_GA_MICROGA; /* measured better than paper on every shipped world (README) */
+  o->algorithm = mgAlgorithms_find(MG_ALGORITHM_DEFAULT);
   o->cycle = 10;
   o->moves = mgCodec_default().moves;
   for (int i = 1; i < argc; i++) {
@@ -181,12 +181,10 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
         }
         o->has_tolerance = 1;
       } else if (strcmp(a, "--algorithm") == 0) {
-        if (strcmp(v, "paper") == 0) {
-          o->algorithm = MG_GA_PAPER;
-        } else if (strcmp(v, "microga") == 0) {
-          o->algorithm = MG_GA_MICROGA;
-        } else {
-          fprintf(stderr, "microga: --algorithm expects paper or microga, not '%s'\n", v);
+        if (!(o->algorithm = mgAlgorithms_find(v))) {
+          char names[256];
+          mgAlgorithms_names(names, sizeof names);
+          fprintf(stderr, "microga: --algorithm expects %s, not '%s'\n", names, v);
           return -1;
         }
       } else if (strcmp(a, "--restart") == 0) {
@@ -373,9 +371,10 @@ static void allowSecondSignal(void) {
 /* the run's generation budget: --generations, else the algorithm's default
  * (microga 450, at most 4,500 evaluations; paper 30 cycles of --cycle) */
 static long runGenerations(const RunOptions *o) {
-  if (o->generations) return o->generations;
-  return o->algorithm == MG_GA_MICROGA ? MG_RUN_MICROGA_GENERATIONS
-                                       : mgGa_defaultDef().cycles * o->cycle;
+  mgGaDef def = mgGa_defaultDef();
+  def.generations = (int)o->generations;
+  def.generations_per_cycle = (int)o->cycle;
+  return mgOptimiser_budget(o->algorithm, &def);
 }
 
 /* *stopped = the stop signal that interrupted the run (its best so far is
@@ -384,7 +383,6 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
                         uint64_t seed, double start_s, RunCheckpoint *ck, int *stopped,
                         mgError *err) {
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = opt->algorithm;
   def.generations_per_cycle = (int)opt->cycle;
   def.generations = (int)runGenerations(opt);
   def.codec.moves = (int)opt->moves;
@@ -402,7 +400,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   pdef.faults = getenv("MICROGA_TEST_FAULT");
   RunEval re = {0};
   RunProgress prog = {0};
-  mgGa *ga = NULL;
+  mgOptimiser *ga = NULL;
   int rc = -1;
   re.codec = &def.codec;
   re.plans = malloc(sizeof *re.plans * MG_RUN_BATCH_MAX);
@@ -412,7 +410,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
     mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
     goto done;
   }
-  if (def.algorithm == MG_GA_MICROGA) {
+  if (opt->algorithm->geodesic) {
     /* built once here, before any evaluation forks */
     mgDistfieldDef fdef = mgDistfield_defaultDef();
     fdef.inflate_m = world->robot.bounding_radius_m;
@@ -421,7 +419,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   }
   if (mgGa_validate(&def, err) != 0 || mgCache_create(mgCodec_bits(&def.codec), &re.cache, err) != 0 ||
       mgPool_create(world, &fit, &pdef, &re.pool, err) != 0 ||
-      mgGa_create(&def, evaluate, &re, &ga, err) != 0)
+      mgOptimiser_create(opt->algorithm, &def, evaluate, &re, &ga, err) != 0)
     goto done;
 
   prog.quiet = opt->quiet;
@@ -442,9 +440,9 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   if (!ck->resume) unlink(ck->path);
   int since_checkpoint = 0;
   *stopped = 0;
-  while (!mgGa_done(ga)) {
+  while (!mgOptimiser_done(ga)) {
     mgGaReport r;
-    if (mgGa_step(ga, &r, err) != 0) {
+    if (mgOptimiser_step(ga, &r, err) != 0) {
       if ((*stopped = mgPool_stopSignal(re.pool)) == 0) goto done;
       allowSecondSignal();
       break;
@@ -454,7 +452,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
       *err = prog.err;
       goto done;
     }
-    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY || mgGa_done(ga)) &&
+    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY || mgOptimiser_done(ga)) &&
         mgCheckpoint_write(ck->path, &ck->def, ga, re.cache, mgPool_stats(re.pool), &prog.conv,
                            err) != 0)
       goto done;
@@ -470,7 +468,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
 
   mgChromosome best;
   double best_fit;
-  mgGa_best(ga, &best, &best_fit);
+  mgOptimiser_best(ga, &best, &best_fit);
   const mgEvaluation *found = mgCache_find(re.cache, &best);
   if (!found && *stopped) {
     mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d before any plan was evaluated",
@@ -483,7 +481,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   }
   if (*stopped && !opt->quiet)
     fprintf(stderr, "microga: interrupted by signal %d after %d generations; writing the best so far\n",
-            *stopped, mgGa_generation(ga));
+            *stopped, mgOptimiser_counters(ga).generation);
   mgEvaluation ev = *found;
   mgPlan *plan = &re.plans[0];
   mgCodec_decode(&def.codec, &best, plan);
@@ -502,12 +500,12 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   mgRunSummary s = {0};
   s.world = opt->world;
   s.seed = seed;
-  s.algorithm = def.algorithm == MG_GA_MICROGA ? "microga" : "paper";
+  s.algorithm = opt->algorithm->name;
   s.restart = def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
   s.stop_at_goal = def.stop_at_goal;
   s.jobs = jobs;
-  s.generations = mgGa_generation(ga);
-  s.evaluations = mgGa_evaluations(ga);
+  s.generations = mgOptimiser_counters(ga).generation;
+  s.evaluations = mgOptimiser_counters(ga).evaluations;
   s.simulations = ps->simulations;
   s.goal[0] = goal[0];
   s.goal[1] = goal[1];
@@ -532,7 +530,7 @@ static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char 
   if (!*stopped) unlink(ck->path);
   rc = 0;
 done:
-  mgGa_free(ga);
+  mgOptimiser_free(ga);
   mgPool_free(re.pool);
   mgCache_free(re.cache);
   mgDistfield_free(re.field);

@@ -35,7 +35,7 @@
  * run whatever the evaluator does. */
 #include "ga_improved.h"
 
-#include "microga/checkpoint.h"
+#include "microga/statedoc.h"
 
 #include <float.h>
 #include <limits.h>
@@ -60,10 +60,11 @@
 
 static const int kPairs[IMP_CROSS][2] = {{0, 1}, {0, 2}, {0, 3}, {0, 4}, {1, 2}, {1, 3}};
 
-struct mgGaImp {
+_Static_assert(IMP_POOL <= MG_GA_POOL_MAX, "the shared operators rank at most 15");
+
+typedef struct mgGaImp {
   mgGaDef def;
-  mgGaEvaluateFn evaluate;
-  void *user;
+  mgGaTrack track;             /* evaluator, evaluations, best so far */
   mgRng rng;
   int nbits, total;
   double rate;                 /* per-bit mutation probability */
@@ -75,15 +76,12 @@ struct mgGaImp {
   double fit[MG_GA_POPULATION];
   int known[MG_GA_POPULATION];
   int generation, restarts, since_restart, stall;
-  long evaluations;
-  mgChromosome best;
-  double best_fit;
-  int have_best, reached, broken;
+  int reached;
   long budget;                 /* evaluations a run may spend: IMP_CHILDREN x generations, >= 15 */
   double stall_best, stall_anchor; /* best_fit and anchor_fit at the last progress (m) */
   mgChromosome pool[IMP_POOL];
   double pool_fit[IMP_POOL];
-};
+} mgGaImp;
 
 int mgGaImp_geneSpan(const mgCodec *codec, int g, int *first, int *nbits) {
   int block = codec->turn_bits + codec->advance_bits, turn = (g % 2) == 0;
@@ -240,76 +238,52 @@ int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma,
   return drop;
 }
 
-static void randomChromosome(mgRng *rng, int nbits, mgChromosome *c) {
-  c->nbits = nbits;
-  for (int i = 0; i < nbits; i++) c->bit[i] = (uint8_t)(mgRng_next(rng) >> 63);
-}
-
-int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGaImp **out,
-                   mgError *err) {
-  *out = NULL;
+static int impCreate(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, void **state,
+                     mgError *err) {
   mgGaImp *ga = calloc(1, sizeof *ga);
   if (!ga) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   ga->def = *def;
-  ga->evaluate = evaluate;
-  ga->user = user;
+  mgGaTrack_init(&ga->track, evaluate, user);
   ga->nbits = mgCodec_bits(&def->codec);
-  ga->rate = def->mutation_rate < 0.0 ? 1.0 / ga->nbits : def->mutation_rate;
+  ga->rate = mgGa_mutationRate(def);
   ga->total = mgGa_totalGenerations(def);
   ga->sigma = IMP_SIGMA0;
-  ga->best_fit = DBL_MAX;
   ga->anchor_known = 0;
   /* at least the first generation (its 5 initial plans and 10 children) */
   ga->budget = (long)IMP_CHILDREN * ga->total;
   if (ga->budget < MG_GA_POPULATION + IMP_CHILDREN) ga->budget = MG_GA_POPULATION + IMP_CHILDREN;
   ga->stall_best = ga->stall_anchor = DBL_MAX;
   mgRng_seed(&ga->rng, def->seed);
-  for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
-  *out = ga;
+  for (int i = 0; i < MG_GA_POPULATION; i++)
+    mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+  *state = ga;
   return 0;
 }
 
-void mgGaImp_free(mgGaImp *ga) { free(ga); }
+static void impDestroy(void *state) { free(state); }
 
-static int evaluateBatch(mgGaImp *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
-  if (mgGa_evaluateTracked(ga->evaluate, ga->user, c, n, fit, &ga->evaluations, &ga->best,
-                           &ga->best_fit, &ga->have_best, err) == 0)
-    return 0;
-  ga->broken = 1;
-  return -1;
-}
-
-double mgGaImp_diversity(const mgGaImp *ga) {
-  return mgGa_populationDiversity(ga->pop, ga->nbits);
-}
-
-int mgGaImp_done(const mgGaImp *ga) {
-  if (ga->broken || ga->reached || ga->generation >= ga->total) return 1;
+static int impDone(const void *state) {
+  const mgGaImp *ga = state;
+  if (ga->track.broken || ga->reached || ga->generation >= ga->total) return 1;
   /* the next step must fit in the budget: its fresh members and 10 children */
   long next = IMP_CHILDREN;
   for (int i = 0; i < MG_GA_POPULATION; i++) next += !ga->known[i];
-  return ga->evaluations + next > ga->budget;
+  return ga->track.evaluations + next > ga->budget;
 }
 
-int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
-  if (mgGaImp_done(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
-  mgChromosome fresh[MG_GA_POPULATION];
-  double fresh_fit[MG_GA_POPULATION];
-  int fresh_idx[MG_GA_POPULATION], nfresh = 0;
-  for (int i = 0; i < MG_GA_POPULATION; i++)
-    if (!ga->known[i]) {
-      fresh_idx[nfresh] = i;
-      fresh[nfresh++] = ga->pop[i];
-    }
-  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, err) != 0) return -1;
+static int impStep(void *state, mgGaReport *report, mgError *err) {
+  mgGaImp *ga = state;
+  if (impDone(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
+  int fresh_idx[MG_GA_POPULATION];
+  int nfresh = mgGaTrack_evaluateUnknown(&ga->track, ga->pop, ga->fit, ga->known, fresh_idx, err);
+  if (nfresh < 0) return -1;
   for (int k = 0; k < nfresh; k++) {
-    ga->fit[fresh_idx[k]] = fresh_fit[k];
-    ga->known[fresh_idx[k]] = 1;
     /* at the start and after a restart the refinement starts over from
      * the best fresh plan, not from the plan that stalled */
-    if (!ga->anchor_known && (k == 0 || fresh_fit[k] < ga->anchor_fit)) {
-      ga->anchor = fresh[k];
-      ga->anchor_fit = fresh_fit[k];
+    const int i = fresh_idx[k];
+    if (!ga->anchor_known && (k == 0 || ga->fit[i] < ga->anchor_fit)) {
+      ga->anchor = ga->pop[i];
+      ga->anchor_fit = ga->fit[i];
     }
   }
   if (nfresh > 0) ga->anchor_known = 1;
@@ -325,8 +299,7 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     mgChromosome *child = &ga->pool[c];
     mgGaImp_geneCrossover(&ga->def.codec, &ga->pool[kPairs[p][0]], &ga->pool[kPairs[p][1]],
                           IMP_TAKE, &ga->rng, child);
-    for (int b = 0; b < ga->nbits; b++)
-      if (mgRng_double(&ga->rng) < ga->rate) child->bit[b] ^= 1u;
+    mgGa_mutate(child, ga->rate, &ga->rng);
   }
   int dropped;
   /* the first refinement child compacts the anchor when it has a short
@@ -335,8 +308,8 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c],
                                  &dropped) < 0)
       mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
-  if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
-                    &ga->pool_fit[MG_GA_POPULATION], err) != 0)
+  if (mgGaTrack_evaluate(&ga->track, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
+                         &ga->pool_fit[MG_GA_POPULATION], err) != 0)
     return -1;
 
   /* (1+4) evolution strategy on the anchor: the best refinement replaces
@@ -363,24 +336,24 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
   r.generation_in_cycle = ga->since_restart;
   r.serial = 0;
   r.fragment = -1;
-  r.best = ga->best_fit;
+  r.best = ga->track.best_fit;
   r.mean = mean;
-  r.diversity = mgGaImp_diversity(ga);
+  r.diversity = mgGa_populationDiversity(ga->pop, ga->nbits);
 
   ga->generation++;
   ga->since_restart++;
   /* stall counts generations since the best or the anchor last got 1 cm
    * better: creeping gains of a fraction of a millimetre do not hold off a
    * restart (measured: runs sat within 5 cm for 200-400 generations) */
-  if (ga->best_fit < ga->stall_best - IMP_PROGRESS_M ||
+  if (ga->track.best_fit < ga->stall_best - IMP_PROGRESS_M ||
       ga->anchor_fit < ga->stall_anchor - IMP_PROGRESS_M) {
     ga->stall = 0;
-    ga->stall_best = ga->best_fit;
+    ga->stall_best = ga->track.best_fit;
     ga->stall_anchor = ga->anchor_fit;
   } else {
     ga->stall++;
   }
-  if (ga->def.stop_at_goal && ga->best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
+  if (ga->def.stop_at_goal && ga->track.best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
   int restart = ga->stall >= IMP_STALL ||
                 (ga->def.restart == MG_GA_RESTART_DIVERSITY && r.diversity < ga->def.diversity_min);
   if (restart) {
@@ -391,33 +364,36 @@ int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err) {
     ga->stall_anchor = DBL_MAX; /* the fresh anchor's climb counts as progress */
     ga->sigma = IMP_SIGMA0;
     ga->anchor_known = 0;
-    if (!mgGaImp_done(ga)) {
+    if (!impDone(ga)) {
       /* a true restart: only the best survives */
-      ga->pop[0] = ga->best;
-      ga->fit[0] = ga->best_fit;
+      ga->pop[0] = ga->track.best;
+      ga->fit[0] = ga->track.best_fit;
       for (int i = 1; i < MG_GA_POPULATION; i++) {
-        randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+        mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
         ga->known[i] = 0;
       }
     }
   }
-  r.evaluations = ga->evaluations;
+  r.evaluations = ga->track.evaluations;
   if (report) *report = r;
   return 0;
 }
 
-void mgGaImp_best(const mgGaImp *ga, mgChromosome *best, double *fitness) {
-  if (best) *best = ga->best;
-  if (fitness) *fitness = ga->best_fit;
+static void impBest(const void *state, mgChromosome *best, double *fitness) {
+  const mgGaImp *ga = state;
+  if (best) *best = ga->track.best;
+  if (fitness) *fitness = ga->track.best_fit;
 }
 
-long mgGaImp_evaluations(const mgGaImp *ga) { return ga->evaluations; }
+static void impCounters(const void *state, mgOptimiserCounters *c) {
+  const mgGaImp *ga = state;
+  c->evaluations = ga->track.evaluations;
+  c->generation = ga->generation;
+  c->restarts = ga->restarts;
+}
 
-int mgGaImp_generation(const mgGaImp *ga) { return ga->generation; }
-
-int mgGaImp_restarts(const mgGaImp *ga) { return ga->restarts; }
-
-void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, int *known) {
+static void impPopulation(const void *state, mgChromosome *pop, double *fitness, int *known) {
+  const mgGaImp *ga = state;
   for (int i = 0; i < MG_GA_POPULATION; i++) {
     if (pop) pop[i] = ga->pop[i];
     if (fitness) fitness[i] = ga->fit[i];
@@ -428,7 +404,7 @@ void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, i
 /* ---------------------------------------------------------------------
  * Checkpoint state: one row per field of struct mgGaImp that changes
  * between generations (def, evaluator and derived sizes come from
- * mgGaImp_create; pool/pool_fit are one generation's scratch). A new
+ * impCreate; pool/pool_fit are one generation's scratch). A new
  * state field needs one row here, nothing else. */
 
 #define IMP_FIELD(name, type, count, min, max) \
@@ -448,24 +424,43 @@ static const mgStateField kImpState[] = {
     IMP_FIELD(stall, MG_STATE_INT, 1, 0, INT_MAX),
     IMP_FIELD(stall_best, MG_STATE_DOUBLE, 1, 0, 0),
     IMP_FIELD(stall_anchor, MG_STATE_DOUBLE, 1, 0, 0),
-    IMP_FIELD(evaluations, MG_STATE_LONG, 1, 0, LONG_MAX),
-    IMP_FIELD(best, MG_STATE_CHROM, 1, 0, 0),
-    IMP_FIELD(best_fit, MG_STATE_DOUBLE, 1, 0, 0),
-    IMP_FIELD(have_best, MG_STATE_INT, 1, 0, 1),
+    {"evaluations", MG_STATE_LONG, offsetof(mgGaImp, track.evaluations), 1, 0, LONG_MAX},
+    {"best", MG_STATE_CHROM, offsetof(mgGaImp, track.best), 1, 0, 0},
+    {"best_fit", MG_STATE_DOUBLE, offsetof(mgGaImp, track.best_fit), 1, 0, 0},
+    {"have_best", MG_STATE_INT, offsetof(mgGaImp, track.have_best), 1, 0, 1},
     IMP_FIELD(reached, MG_STATE_INT, 1, 0, 1),
 };
 #undef IMP_FIELD
 #define IMP_NSTATE ((int)(sizeof kImpState / sizeof kImpState[0]))
 
-void mgGaImp_saveState(const mgGaImp *ga, FILE *fp) {
-  mgState_write(fp, "imp.", kImpState, IMP_NSTATE, ga);
+static void impSave(const void *state, FILE *fp) {
+  mgState_write(fp, "imp.", kImpState, IMP_NSTATE, state);
 }
 
-int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err) {
-  mgGaImp tmp = *ga; /* ga stays as it was when a value is bad */
-  if (mgState_read(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, &tmp, err) != 0) return -1;
-  if (tmp.generation > tmp.total)
-    return mgState_fail(doc, "imp.generation", "beyond the run's generation budget", err);
-  *ga = tmp;
-  return 0;
+static int impLoad(void *state, mgStateDoc *doc, mgError *err) {
+  mgGaImp *ga = state;
+  mgGaImp *tmp = malloc(sizeof *tmp); /* ga stays as it was when a value is bad */
+  if (!tmp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  *tmp = *ga;
+  int rc = mgState_read(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, tmp, err);
+  if (rc == 0 && tmp->generation > tmp->total)
+    rc = mgState_fail(doc, "imp.generation", "beyond the run's generation budget", err);
+  if (rc == 0) *ga = *tmp;
+  free(tmp);
+  return rc;
 }
+
+const mgOptimiserClass mgGaImproved_class = {
+    .name = "microga",
+    .geodesic = 1,            /* selection by the way round the walls */
+    .default_generations = 450, /* at most 4,500 evaluations */
+    .create = impCreate,
+    .destroy = impDestroy,
+    .step = impStep,
+    .done = impDone,
+    .best = impBest,
+    .counters = impCounters,
+    .population = impPopulation,
+    .save = impSave,
+    .load = impLoad,
+};

@@ -1,42 +1,13 @@
-/* The improved micro-GA (--algorithm microga), internal to the core library:
- * src/ga.c forwards mgGa_* calls here when def->algorithm is MG_GA_MICROGA.
- * The shape and the algorithm are described at the top of ga_improved.c. */
+/* The improved micro-GA (--algorithm microga), a peer of the paper's
+ * (ga_paper.h) behind the optimiser interface (optimiser.h). The shape and
+ * the algorithm are described at the top of ga_improved.c. */
 #ifndef MICROGA_GA_IMPROVED_H
 #define MICROGA_GA_IMPROVED_H
 
 #include "microga/ga.h"
+#include "microga/optimiser.h"
 
-typedef struct mgGaImp mgGaImp;
-
-/* def must already be valid (mgGa_validate); draws the initial 5 */
-int mgGaImp_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGaImp **out,
-                   mgError *err);
-void mgGaImp_free(mgGaImp *ga);
-/* one generation (10 children, plus the fresh members' evaluations) */
-int mgGaImp_step(mgGaImp *ga, mgGaReport *report, mgError *err);
-int mgGaImp_done(const mgGaImp *ga);
-void mgGaImp_best(const mgGaImp *ga, mgChromosome *best, double *fitness);
-long mgGaImp_evaluations(const mgGaImp *ga);
-int mgGaImp_generation(const mgGaImp *ga);
-void mgGaImp_population(const mgGaImp *ga, mgChromosome *pop, double *fitness, int *known);
-double mgGaImp_diversity(const mgGaImp *ga);
-int mgGaImp_restarts(const mgGaImp *ga);
-/* checkpoint support (the block at the end of ga_improved.c): the whole
- * state as "imp." lines, and back */
-void mgGaImp_saveState(const mgGaImp *ga, FILE *fp);
-int mgGaImp_loadState(mgGaImp *ga, mgStateDoc *doc, mgError *err);
-
-/* --- shared by both micro-GAs (defined in src/ga.c) --- */
-
-/* hands n chromosomes to evaluate (nothing when n is 0), replaces
- * non-finite answers by DBL_MAX, adds n to *evaluations and keeps the first
- * strictly better one in *best / *best_fit (*have_best = 1); -1 when the
- * evaluator failed */
-int mgGa_evaluateTracked(mgGaEvaluateFn evaluate, void *user, const mgChromosome *c, int n,
-                         double *fit, long *evaluations, mgChromosome *best, double *best_fit,
-                         int *have_best, mgError *err);
-/* the mgGa_diversity measure of a population of 5 */
-double mgGa_populationDiversity(const mgChromosome *pop, int nbits);
+extern const mgOptimiserClass mgGaImproved_class;
 
 /* --- operators, exposed for tests --- */
 

@@ -1,4 +1,4 @@
-/* The paper's micro-GA (its Algorithm 3) as an explicit state machine.
+/* The paper's micro-GA (--algorithm paper; its Algorithm 3) as an explicit state machine.
  *
  * One generation, population P of 5 with known fitness (after the first
  * evaluation):
@@ -15,15 +15,12 @@
  * positions, second block, its positions, mutation; then the 3 selection
  * draws; then noise), so a seed fixes the whole run regardless of how the
  * evaluator computes fitness. */
-#include "microga/ga.h"
+#include "ga_paper.h"
 
-#include "ga_improved.h"
-#include "microga/checkpoint.h"
+#include "microga/statedoc.h"
 
-#include <float.h>
 #include <limits.h>
 #include <stddef.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,11 +30,11 @@
 #define MG_GA_SERIAL_LOW 6                  /* the paper's crossover range 6..23 */
 #define MG_GA_SERIAL_HIGH 23
 
-struct mgGa {
-  mgGaImp *imp;                     /* MG_GA_MICROGA: every call forwards here */
+_Static_assert(MG_GA_POOL <= MG_GA_POOL_MAX, "the shared operators rank at most 15");
+
+typedef struct Paper {
   mgGaDef def;
-  mgGaEvaluateFn evaluate;
-  void *user;
+  mgGaTrack track;                  /* evaluator, evaluations, best so far */
   mgRng rng;
   int nbits;
   int block_bits;
@@ -49,60 +46,11 @@ struct mgGa {
   int generation;                   /* generations completed */
   int cycle;                        /* current cycle (0-based) */
   int gic;                          /* generations completed in the current cycle */
-  long evaluations;
-  mgChromosome best;
-  double best_fit;
-  int have_best;
   int reached;                      /* stop_at_goal fired */
-  int broken;                       /* the evaluator failed */
   /* scratch for one generation */
   mgChromosome pool[MG_GA_POOL];
   double pool_fit[MG_GA_POOL];
-};
-
-mgGaDef mgGa_defaultDef(void) {
-  mgGaDef d;
-  memset(&d, 0, sizeof d);
-  d.algorithm = MG_GA_PAPER;
-  d.population = MG_GA_POPULATION;
-  d.cycles = 30;
-  d.generations_per_cycle = 10;
-  d.generations = 0;
-  d.codec = mgCodec_default();
-  d.mutation_rate = -1.0;
-  d.collision_penalty_radii = 3.0;
-  d.restart = MG_GA_RESTART_NONE;
-  d.diversity_min = 0.05;
-  d.stop_at_goal = 0;
-  d.goal_tolerance_m = 0.2;
-  d.seed = 0;
-  return d;
-}
-
-int mgGa_totalGenerations(const mgGaDef *def) {
-  if (def->generations > 0) return def->generations;
-  return def->cycles * def->generations_per_cycle;
-}
-
-int mgGa_validate(const mgGaDef *def, mgError *err) {
-  if (def->algorithm != MG_GA_PAPER && def->algorithm != MG_GA_MICROGA)
-    return mgError_set(err, MG_EXIT_USAGE, "unknown algorithm %d", (int)def->algorithm);
-  if (def->population != MG_GA_POPULATION)
-    return mgError_set(err, MG_EXIT_USAGE, "the micro-GA population must be %d",
-                       MG_GA_POPULATION);
-  if (def->generations_per_cycle < 1)
-    return mgError_set(err, MG_EXIT_USAGE, "generations per cycle must be at least 1");
-  if (def->generations < 0 || (def->generations == 0 && def->cycles < 1))
-    return mgError_set(err, MG_EXIT_USAGE, "the run needs at least one generation");
-  if (mgCodec_validate(&def->codec, err) != 0) return -1;
-  if (def->mutation_rate > 1.0 || isnan(def->mutation_rate))
-    return mgError_set(err, MG_EXIT_USAGE, "mutation rate must be at most 1");
-  if (!(def->diversity_min >= 0.0 && def->diversity_min <= 1.0))
-    return mgError_set(err, MG_EXIT_USAGE, "diversity threshold must be in [0, 1]");
-  if (def->stop_at_goal && !(def->goal_tolerance_m > 0.0))
-    return mgError_set(err, MG_EXIT_USAGE, "goal tolerance must be positive");
-  return 0;
-}
+} Paper;
 
 int mgGa_serial(int cycle, int generation_in_cycle, int block_bits) {
   int s = ((cycle + 1) % 2 == 0) ? MG_GA_SERIAL_LOW + generation_in_cycle
@@ -112,28 +60,6 @@ int mgGa_serial(int cycle, int generation_in_cycle, int block_bits) {
   if (s > MG_GA_SERIAL_HIGH) s = MG_GA_SERIAL_HIGH;
   if (s > block_bits) s = block_bits;
   return s;
-}
-
-void mgGa_rank(const double *fitness, int n, int *order) {
-  /* insertion sort: n <= 15, stable, so equal fitness keeps index order */
-  for (int i = 0; i < n; i++) order[i] = i;
-  for (int i = 1; i < n; i++) {
-    int k = order[i], j = i - 1;
-    while (j >= 0 && fitness[order[j]] > fitness[k]) {
-      order[j + 1] = order[j];
-      j--;
-    }
-    order[j + 1] = k;
-  }
-}
-
-static int sameBits(const mgChromosome *a, const mgChromosome *b) {
-  return a->nbits == b->nbits && memcmp(a->bit, b->bit, (size_t)a->nbits) == 0;
-}
-
-static void randomChromosome(mgRng *rng, int nbits, mgChromosome *c) {
-  c->nbits = nbits;
-  for (int i = 0; i < nbits; i++) c->bit[i] = (uint8_t)(mgRng_next(rng) >> 63);
 }
 
 /* copies serial distinct random positions of block from src into child
@@ -166,156 +92,42 @@ void mgGa_crossover(const mgChromosome *dominant, const mgChromosome *other, int
   }
   takeBits(other, b2, block_bits, serial, rng, child);
   if (second) *second = b2;
-  if (rate > 0.0)
-    for (int i = 0; i < child->nbits; i++)
-      if (mgRng_double(rng) < rate) child->bit[i] ^= 1u;
+  mgGa_mutate(child, rate, rng);
 }
 
-void mgGa_selfRegulate(const mgChromosome *ranked, int n, mgRng *rng, int chosen[5]) {
-  int taken[MG_GA_POOL] = {0};
-  int nchosen = 0;
-  chosen[nchosen++] = 0;
-  taken[0] = 1;
-  int second = n > 1 ? 1 : 0;
-  for (int j = 1; j < n; j++)
-    if (!sameBits(&ranked[j], &ranked[0])) {
-      second = j;
-      break;
-    }
-  chosen[nchosen++] = second;
-  taken[second] = 1;
-  while (nchosen < MG_GA_POPULATION) {
-    int cand[MG_GA_POOL], ncand = 0;
-    /* genetic drift: prefer candidates unlike every member chosen so far */
-    for (int j = 0; j < n; j++) {
-      if (taken[j]) continue;
-      int distinct = 1;
-      for (int k = 0; k < nchosen && distinct; k++)
-        if (sameBits(&ranked[j], &ranked[chosen[k]])) distinct = 0;
-      if (distinct) cand[ncand++] = j;
-    }
-    if (ncand == 0)
-      for (int j = 0; j < n; j++)
-        if (!taken[j]) cand[ncand++] = j;
-    if (ncand == 0) break; /* n < 5: cannot happen with 15 candidates */
-    int pick = cand[mgRng_below(rng, (uint64_t)ncand)];
-    chosen[nchosen++] = pick;
-    taken[pick] = 1;
-  }
-}
-
-double mgGa_regulate(const mgChromosome *cand, const double *cand_fit, int n, mgRng *rng,
-                     mgChromosome pop[5], double fit[5]) {
-  mgChromosome ranked[MG_GA_POOL];
-  double ranked_fit[MG_GA_POOL];
-  int order[MG_GA_POOL], chosen[MG_GA_POPULATION];
-  mgGa_rank(cand_fit, n, order);
-  for (int i = 0; i < n; i++) {
-    ranked[i] = cand[order[i]];
-    ranked_fit[i] = cand_fit[order[i]];
-  }
-  mgGa_selfRegulate(ranked, n, rng, chosen);
-  double sum = 0.0;
-  for (int i = 0; i < MG_GA_POPULATION; i++) {
-    pop[i] = ranked[chosen[i]];
-    fit[i] = ranked_fit[chosen[i]];
-    sum += fit[i];
-  }
-  return sum / MG_GA_POPULATION;
-}
-
-int mgGa_create(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, mgGa **out,
-                mgError *err) {
-  *out = NULL;
-  if (mgGa_validate(def, err) != 0) return -1;
-  if (!evaluate) return mgError_set(err, MG_EXIT_RUNTIME, "the GA needs an evaluator");
-  mgGa *ga = calloc(1, sizeof *ga);
+static int paperCreate(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, void **state,
+                       mgError *err) {
+  Paper *ga = calloc(1, sizeof *ga);
   if (!ga) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   ga->def = *def;
-  if (def->algorithm == MG_GA_MICROGA && mgGaImp_create(def, evaluate, user, &ga->imp, err) != 0) {
-    free(ga);
-    return -1;
-  }
-  ga->evaluate = evaluate;
-  ga->user = user;
+  mgGaTrack_init(&ga->track, evaluate, user);
   ga->nbits = mgCodec_bits(&def->codec);
   ga->block_bits = def->codec.turn_bits + def->codec.advance_bits;
-  ga->rate = def->mutation_rate < 0.0 ? 1.0 / ga->nbits : def->mutation_rate;
+  ga->rate = mgGa_mutationRate(def);
   ga->total = mgGa_totalGenerations(def);
-  ga->best_fit = DBL_MAX;
   mgRng_seed(&ga->rng, def->seed);
-  for (int i = 0; i < MG_GA_POPULATION; i++) randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
-  *out = ga;
+  for (int i = 0; i < MG_GA_POPULATION; i++)
+    mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+  *state = ga;
   return 0;
 }
 
-void mgGa_free(mgGa *ga) {
-  if (ga) mgGaImp_free(ga->imp);
-  free(ga);
+static void paperDestroy(void *state) { free(state); }
+
+static int paperDone(const void *state) {
+  const Paper *ga = state;
+  return ga->track.broken || ga->reached || ga->generation >= ga->total;
 }
 
-/* evaluates n chromosomes, sanitises the answers and tracks the best */
-int mgGa_evaluateTracked(mgGaEvaluateFn evaluate, void *user, const mgChromosome *c, int n,
-                         double *fit, long *evaluations, mgChromosome *best, double *best_fit,
-                         int *have_best, mgError *err) {
-  if (n == 0) return 0;
-  if (evaluate(user, c, n, fit, err) != 0) return -1;
-  *evaluations += n;
-  for (int i = 0; i < n; i++) {
-    if (!isfinite(fit[i])) fit[i] = DBL_MAX; /* an evaluator bug must not poison ranking */
-    if (!*have_best || fit[i] < *best_fit) {
-      *best = c[i];
-      *best_fit = fit[i];
-      *have_best = 1;
-    }
-  }
-  return 0;
-}
-
-double mgGa_populationDiversity(const mgChromosome *pop, int nbits) {
-  long differ = 0;
-  for (int i = 1; i < MG_GA_POPULATION; i++)
-    for (int b = 0; b < nbits; b++) differ += pop[i].bit[b] != pop[0].bit[b];
-  return (double)differ / ((double)(MG_GA_POPULATION - 1) * nbits);
-}
-
-static int evaluateBatch(mgGa *ga, const mgChromosome *c, int n, double *fit, mgError *err) {
-  if (mgGa_evaluateTracked(ga->evaluate, ga->user, c, n, fit, &ga->evaluations, &ga->best,
-                           &ga->best_fit, &ga->have_best, err) == 0)
-    return 0;
-  ga->broken = 1;
-  return -1;
-}
-
-double mgGa_diversity(const mgGa *ga) {
-  if (ga->imp) return mgGaImp_diversity(ga->imp);
-  return mgGa_populationDiversity(ga->pop, ga->nbits);
-}
-
-int mgGa_done(const mgGa *ga) {
-  if (ga->imp) return mgGaImp_done(ga->imp);
-  return ga->broken || ga->reached || ga->generation >= ga->total;
-}
-
-int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
-  if (ga->imp) return mgGaImp_step(ga->imp, report, err);
-  if (mgGa_done(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
+static int paperStep(void *state, mgGaReport *report, mgError *err) {
+  Paper *ga = state;
+  if (paperDone(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
   const int nblocks = ga->def.codec.moves;
 
   /* evaluate members whose fitness is unknown (initial population, noise) */
-  mgChromosome fresh[MG_GA_POPULATION];
-  double fresh_fit[MG_GA_POPULATION];
-  int fresh_idx[MG_GA_POPULATION], nfresh = 0;
-  for (int i = 0; i < MG_GA_POPULATION; i++)
-    if (!ga->known[i]) {
-      fresh_idx[nfresh] = i;
-      fresh[nfresh++] = ga->pop[i];
-    }
-  if (evaluateBatch(ga, fresh, nfresh, fresh_fit, err) != 0) return -1;
-  for (int k = 0; k < nfresh; k++) {
-    ga->fit[fresh_idx[k]] = fresh_fit[k];
-    ga->known[fresh_idx[k]] = 1;
-  }
+  int fresh_idx[MG_GA_POPULATION];
+  if (mgGaTrack_evaluateUnknown(&ga->track, ga->pop, ga->fit, ga->known, fresh_idx, err) < 0)
+    return -1;
 
   /* rank the parents; they open the pool of 15 in rank order */
   int order[MG_GA_POOL];
@@ -332,8 +144,8 @@ int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
     for (int b = a + 1; b < MG_GA_POPULATION; b++, c++)
       mgGa_crossover(&ga->pool[a], &ga->pool[b], ga->block_bits, nblocks, fragment, serial,
                      ga->rate, &ga->rng, &ga->pool[c], NULL);
-  if (evaluateBatch(ga, &ga->pool[MG_GA_POPULATION], MG_GA_CHILDREN,
-                    &ga->pool_fit[MG_GA_POPULATION], err) != 0)
+  if (mgGaTrack_evaluate(&ga->track, &ga->pool[MG_GA_POPULATION], MG_GA_CHILDREN,
+                         &ga->pool_fit[MG_GA_POPULATION], err) != 0)
     return -1;
 
   /* rank the 15 and self-regulate back to 5 */
@@ -347,13 +159,13 @@ int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
   r.generation_in_cycle = ga->gic;
   r.serial = serial;
   r.fragment = fragment;
-  r.best = ga->best_fit;
+  r.best = ga->track.best_fit;
   r.mean = mean;
-  r.diversity = mgGa_diversity(ga);
+  r.diversity = mgGa_populationDiversity(ga->pop, ga->nbits);
 
   ga->generation++;
   ga->gic++;
-  if (ga->def.stop_at_goal && ga->best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
+  if (ga->def.stop_at_goal && ga->track.best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
   int cycle_end = ga->gic >= ga->def.generations_per_cycle ||
                   (ga->def.restart == MG_GA_RESTART_DIVERSITY &&
                    r.diversity < ga->def.diversity_min);
@@ -364,47 +176,32 @@ int mgGa_step(mgGa *ga, mgGaReport *report, mgError *err) {
     /* stochastic noise: self-regulation put the best and the best distinct
      * member first; keep them, draw 3 new (evaluated next generation, and
      * only if there is one) */
-    if (!mgGa_done(ga))
+    if (!paperDone(ga))
       for (int i = MG_GA_KEEP; i < MG_GA_POPULATION; i++) {
-        randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+        mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
         ga->known[i] = 0;
       }
   }
-  r.evaluations = ga->evaluations;
+  r.evaluations = ga->track.evaluations;
   if (report) *report = r;
   return 0;
 }
 
-int mgGa_run(mgGa *ga, void (*progress)(void *user, const mgGaReport *r), void *user,
-             mgError *err) {
-  while (!mgGa_done(ga)) {
-    mgGaReport r;
-    if (mgGa_step(ga, &r, err) != 0) return -1;
-    if (progress) progress(user, &r);
-  }
-  return 0;
+static void paperBest(const void *state, mgChromosome *best, double *fitness) {
+  const Paper *ga = state;
+  if (best) *best = ga->track.best;
+  if (fitness) *fitness = ga->track.best_fit;
 }
 
-void mgGa_best(const mgGa *ga, mgChromosome *best, double *fitness) {
-  if (ga->imp) {
-    mgGaImp_best(ga->imp, best, fitness);
-    return;
-  }
-  if (best) *best = ga->best;
-  if (fitness) *fitness = ga->best_fit;
+static void paperCounters(const void *state, mgOptimiserCounters *c) {
+  const Paper *ga = state;
+  c->evaluations = ga->track.evaluations;
+  c->generation = ga->generation;
+  c->restarts = ga->cycle;
 }
 
-long mgGa_evaluations(const mgGa *ga) {
-  return ga->imp ? mgGaImp_evaluations(ga->imp) : ga->evaluations;
-}
-
-int mgGa_generation(const mgGa *ga) { return ga->imp ? mgGaImp_generation(ga->imp) : ga->generation; }
-
-void mgGa_population(const mgGa *ga, mgChromosome *pop, double *fitness, int *known) {
-  if (ga->imp) {
-    mgGaImp_population(ga->imp, pop, fitness, known);
-    return;
-  }
+static void paperPopulation(const void *state, mgChromosome *pop, double *fitness, int *known) {
+  const Paper *ga = state;
   for (int i = 0; i < MG_GA_POPULATION; i++) {
     if (pop) pop[i] = ga->pop[i];
     if (fitness) fitness[i] = ga->fit[i];
@@ -413,38 +210,51 @@ void mgGa_population(const mgGa *ga, mgChromosome *pop, double *fitness, int *kn
 }
 
 /* checkpoint state: every field that changes between generations (the
- * definition, evaluator and derived sizes come from mgGa_create) */
-static const mgStateField kGaState[] = {
-    {"rng", MG_STATE_RNG, offsetof(mgGa, rng), 1, 0, 0},
-    {"pop", MG_STATE_CHROM, offsetof(mgGa, pop), MG_GA_POPULATION, 0, 0},
-    {"fit", MG_STATE_DOUBLE, offsetof(mgGa, fit), MG_GA_POPULATION, 0, 0},
-    {"known", MG_STATE_INT, offsetof(mgGa, known), MG_GA_POPULATION, 0, 1},
-    {"generation", MG_STATE_INT, offsetof(mgGa, generation), 1, 0, INT_MAX},
-    {"cycle", MG_STATE_INT, offsetof(mgGa, cycle), 1, 0, INT_MAX},
-    {"gic", MG_STATE_INT, offsetof(mgGa, gic), 1, 0, INT_MAX},
-    {"evaluations", MG_STATE_LONG, offsetof(mgGa, evaluations), 1, 0, LONG_MAX},
-    {"best", MG_STATE_CHROM, offsetof(mgGa, best), 1, 0, 0},
-    {"best_fit", MG_STATE_DOUBLE, offsetof(mgGa, best_fit), 1, 0, 0},
-    {"have_best", MG_STATE_INT, offsetof(mgGa, have_best), 1, 0, 1},
-    {"reached", MG_STATE_INT, offsetof(mgGa, reached), 1, 0, 1},
+ * definition, evaluator and derived sizes come from paperCreate) */
+static const mgStateField kPaperState[] = {
+    {"rng", MG_STATE_RNG, offsetof(Paper, rng), 1, 0, 0},
+    {"pop", MG_STATE_CHROM, offsetof(Paper, pop), MG_GA_POPULATION, 0, 0},
+    {"fit", MG_STATE_DOUBLE, offsetof(Paper, fit), MG_GA_POPULATION, 0, 0},
+    {"known", MG_STATE_INT, offsetof(Paper, known), MG_GA_POPULATION, 0, 1},
+    {"generation", MG_STATE_INT, offsetof(Paper, generation), 1, 0, INT_MAX},
+    {"cycle", MG_STATE_INT, offsetof(Paper, cycle), 1, 0, INT_MAX},
+    {"gic", MG_STATE_INT, offsetof(Paper, gic), 1, 0, INT_MAX},
+    {"evaluations", MG_STATE_LONG, offsetof(Paper, track.evaluations), 1, 0, LONG_MAX},
+    {"best", MG_STATE_CHROM, offsetof(Paper, track.best), 1, 0, 0},
+    {"best_fit", MG_STATE_DOUBLE, offsetof(Paper, track.best_fit), 1, 0, 0},
+    {"have_best", MG_STATE_INT, offsetof(Paper, track.have_best), 1, 0, 1},
+    {"reached", MG_STATE_INT, offsetof(Paper, reached), 1, 0, 1},
 };
+#define PAPER_NSTATE ((int)(sizeof kPaperState / sizeof kPaperState[0]))
 
-void mgGa_saveState(const mgGa *ga, FILE *fp) {
-  if (ga->imp) {
-    mgGaImp_saveState(ga->imp, fp);
-    return;
-  }
-  mgState_write(fp, "ga.", kGaState, (int)(sizeof kGaState / sizeof kGaState[0]), ga);
+static void paperSave(const void *state, FILE *fp) {
+  mgState_write(fp, "ga.", kPaperState, PAPER_NSTATE, state);
 }
 
-int mgGa_loadState(mgGa *ga, mgStateDoc *doc, mgError *err) {
-  if (ga->imp) return mgGaImp_loadState(ga->imp, doc, err);
-  mgGa tmp = *ga; /* ga stays as it was when a value is bad */
-  if (mgState_read(doc, "ga.", kGaState, (int)(sizeof kGaState / sizeof kGaState[0]), ga->nbits,
-                   &tmp, err) != 0)
-    return -1;
-  if (tmp.generation > tmp.total)
-    return mgState_fail(doc, "ga.generation", "beyond the run's generation budget", err);
-  *ga = tmp;
-  return 0;
+static int paperLoad(void *state, mgStateDoc *doc, mgError *err) {
+  Paper *ga = state;
+  Paper *tmp = malloc(sizeof *tmp); /* ga stays as it was when a value is bad */
+  if (!tmp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  *tmp = *ga;
+  int rc = mgState_read(doc, "ga.", kPaperState, PAPER_NSTATE, ga->nbits, tmp, err);
+  if (rc == 0 && tmp->generation > tmp->total)
+    rc = mgState_fail(doc, "ga.generation", "beyond the run's generation budget", err);
+  if (rc == 0) *ga = *tmp;
+  free(tmp);
+  return rc;
 }
+
+const mgOptimiserClass mgGaPaper_class = {
+    .name = "paper",
+    .geodesic = 0,
+    .default_generations = 0, /* 30 cycles of --cycle */
+    .create = paperCreate,
+    .destroy = paperDestroy,
+    .step = paperStep,
+    .done = paperDone,
+    .best = paperBest,
+    .counters = paperCounters,
+    .population = paperPopulation,
+    .save = paperSave,
+    .load = paperLoad,
+};

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "ga_improved.h"
+#include "ga_paper.h"
 #include "microga/checkpoint.h"
 
 typedef struct Fake {
@@ -43,7 +45,7 @@ static char g_dir[4096];
 
 static void path(const char *name, char *buf) { snprintf(buf, 4200, "%s/%s", g_dir, name); }
 
-static mgCheckpointDef sampleDef(mgGaAlgorithm alg) {
+static mgCheckpointDef sampleDef(const mgOptimiserClass *alg) {
   mgCheckpointDef d;
   memset(&d, 0, sizeof d);
   snprintf(d.world, sizeof d.world, "odd name\\with\nnewline.world");
@@ -65,9 +67,8 @@ static mgCheckpointDef sampleDef(mgGaAlgorithm alg) {
   return d;
 }
 
-static mgGaDef gaDef(mgGaAlgorithm alg) {
+static mgGaDef gaDef(void) {
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = alg;
   def.generations = 40;
   def.generations_per_cycle = 4;
   def.seed = 99;
@@ -100,17 +101,17 @@ static int compareEntry(void *user, const mgChromosome *c, const mgEvaluation *e
 
 /* runs 9 generations, checkpoints, restores into a new GA, and checks that
  * both continue identically to the end */
-static void roundTrip(mgGaAlgorithm alg, const char *file) {
+static void roundTrip(const mgOptimiserClass *alg, const char *file) {
   mgError err = {0};
-  mgGaDef def = gaDef(alg);
+  mgGaDef def = gaDef();
   Fake fa = {0}, fb = {0};
-  mgGa *a, *b;
+  mgOptimiser *a, *b;
   ENSURE(mgCache_create(144, &fa.cache, &err) == 0 && mgCache_create(144, &fb.cache, &err) == 0);
-  ENSURE(mgGa_create(&def, fakeEvaluate, &fa, &a, &err) == 0);
+  ENSURE(mgOptimiser_create(alg, &def, fakeEvaluate, &fa, &a, &err) == 0);
   mgConvergence conv = {0}, conv2 = {0};
   for (int g = 0; g < 9; g++) {
     mgGaReport r;
-    ENSURE(mgGa_step(a, &r, &err) == 0);
+    ENSURE(mgOptimiser_step(a, &r, &err) == 0);
     mgConvergenceRow row = {r.generation + 1, r.cycle, r.best, r.mean, r.evaluations, 0.125 * g};
     ENSURE(mgConvergence_add(&conv, &row, &err) == 0);
   }
@@ -131,7 +132,7 @@ static void roundTrip(mgGaAlgorithm alg, const char *file) {
   ENSURE(r->algorithm == alg && r->restart == d.restart && r->generations == 40 && r->cycle == 4);
   ENSURE(r->moves == 6 && r->has_goal && r->goal[0] == d.goal[0] && r->goal[1] == d.goal[1]);
   ENSURE(!r->has_tolerance && r->stop_at_goal == 1);
-  ENSURE(mgGa_create(&def, fakeEvaluate, &fb, &b, &err) == 0);
+  ENSURE(mgOptimiser_create(alg, &def, fakeEvaluate, &fb, &b, &err) == 0);
   ENSURE(mgCheckpoint_restore(ck, b, fb.cache, &stats2, &conv2, &err) == 0);
   mgCheckpoint_free(ck);
   ENSURE(memcmp(&stats, &stats2, sizeof stats) == 0);
@@ -140,26 +141,26 @@ static void roundTrip(mgGaAlgorithm alg, const char *file) {
   ENSURE(mgCache_count(fb.cache) == mgCache_count(fa.cache));
   mgCache_forEach(fa.cache, compareEntry, &cmp);
   ENSURE(cmp.n == mgCache_count(fa.cache) && cmp.n > 50);
-  ENSURE(mgGa_generation(b) == 9 && mgGa_evaluations(b) == mgGa_evaluations(a));
+  ENSURE(mgOptimiser_counters(b).generation == 9 && mgOptimiser_counters(b).evaluations == mgOptimiser_counters(a).evaluations);
 
   /* both continue to the end the same way */
-  while (!mgGa_done(a)) {
+  while (!mgOptimiser_done(a)) {
     mgGaReport ra, rb;
-    ENSURE(!mgGa_done(b));
-    ENSURE(mgGa_step(a, &ra, &err) == 0 && mgGa_step(b, &rb, &err) == 0);
+    ENSURE(!mgOptimiser_done(b));
+    ENSURE(mgOptimiser_step(a, &ra, &err) == 0 && mgOptimiser_step(b, &rb, &err) == 0);
     ENSURE(memcmp(&ra, &rb, sizeof ra) == 0);
   }
-  ENSURE(mgGa_done(b));
+  ENSURE(mgOptimiser_done(b));
   mgChromosome ba, bb, pa[5], pb[5];
   double fa_, fb_;
-  mgGa_best(a, &ba, &fa_);
-  mgGa_best(b, &bb, &fb_);
+  mgOptimiser_best(a, &ba, &fa_);
+  mgOptimiser_best(b, &bb, &fb_);
   ENSURE(fa_ == fb_ && memcmp(ba.bit, bb.bit, 144) == 0);
-  mgGa_population(a, pa, NULL, NULL);
-  mgGa_population(b, pb, NULL, NULL);
+  mgOptimiser_population(a, pa, NULL, NULL);
+  mgOptimiser_population(b, pb, NULL, NULL);
   for (int i = 0; i < 5; i++) ENSURE(memcmp(pa[i].bit, pb[i].bit, 144) == 0);
-  mgGa_free(a);
-  mgGa_free(b);
+  mgOptimiser_free(a);
+  mgOptimiser_free(b);
   mgCache_free(fa.cache);
   mgCache_free(fb.cache);
   mgConvergence_free(&conv);
@@ -167,7 +168,7 @@ static void roundTrip(mgGaAlgorithm alg, const char *file) {
 }
 
 /* reads and restores text as a checkpoint: 0, or -1 with err (status 3) */
-static int tryText(const char *text, size_t len, mgGaAlgorithm alg, mgError *err) {
+static int tryText(const char *text, size_t len, const mgOptimiserClass *alg, mgError *err) {
   char file[4200];
   path("garbled", file);
   FILE *fp = fopen(file, "wb");
@@ -175,16 +176,16 @@ static int tryText(const char *text, size_t len, mgGaAlgorithm alg, mgError *err
   memset(err, 0, sizeof *err);
   mgCheckpoint *ck;
   if (mgCheckpoint_read(file, &ck, err) != 0) return -1;
-  mgGaDef def = gaDef(alg);
+  mgGaDef def = gaDef();
   Fake f = {0};
-  mgGa *ga;
+  mgOptimiser *ga;
   mgPoolStats stats;
   mgConvergence conv = {0};
   ENSURE(mgCache_create(144, &f.cache, err) == 0);
-  ENSURE(mgGa_create(&def, fakeEvaluate, &f, &ga, err) == 0);
+  ENSURE(mgOptimiser_create(alg, &def, fakeEvaluate, &f, &ga, err) == 0);
   int rc = mgCheckpoint_restore(ck, ga, f.cache, &stats, &conv, err);
   mgCheckpoint_free(ck);
-  mgGa_free(ga);
+  mgOptimiser_free(ga);
   mgCache_free(f.cache);
   mgConvergence_free(&conv);
   return rc;
@@ -202,7 +203,7 @@ static char *withLine(const char *text, const char *key, const char *repl) {
   return out;
 }
 
-static void expectRejected(const char *text, mgGaAlgorithm alg, const char *msg) {
+static void expectRejected(const char *text, const mgOptimiserClass *alg, const char *msg) {
   mgError err;
   ENSURE(tryText(text, strlen(text), alg, &err) != 0);
   if (err.status != MG_EXIT_INPUT || !strstr(err.msg, msg) || !strstr(err.msg, "garbled:")) {
@@ -211,7 +212,7 @@ static void expectRejected(const char *text, mgGaAlgorithm alg, const char *msg)
   }
 }
 
-static void garbled(mgGaAlgorithm alg, const char *file) {
+static void garbled(const mgOptimiserClass *alg, const char *file) {
   char *text;
   size_t len;
   mgError err;
@@ -223,7 +224,7 @@ static void garbled(mgGaAlgorithm alg, const char *file) {
     ENSURE(err.status == MG_EXIT_INPUT && strstr(err.msg, "garbled"));
   }
   expectRejected("", alg, "empty file");
-  const char *pre = alg == MG_GA_PAPER ? "ga." : "imp.";
+  const char *pre = alg == &mgGaPaper_class ? "ga." : "imp.";
   char key[64], *t;
   t = withLine(text, "microga-checkpoint", "microga-checkpoint 2");
   expectRejected(t, alg, ":1: checkpoint format version 2; this microga reads version 1");
@@ -241,28 +242,28 @@ static void garbled(mgGaAlgorithm alg, const char *file) {
   expectRejected(t, alg, "bad algorithm");
   free(t);
   snprintf(key, sizeof key, "%sfit", pre);
-  t = withLine(text, key, alg == MG_GA_PAPER ? "ga.fit 0.5 0.5 abc 0.5 0.5" : "imp.fit 0.5 0.5 abc 0.5 0.5");
+  t = withLine(text, key, alg == &mgGaPaper_class ? "ga.fit 0.5 0.5 abc 0.5 0.5" : "imp.fit 0.5 0.5 abc 0.5 0.5");
   expectRejected(t, alg, "bad value for");
   free(t);
-  t = withLine(text, key, alg == MG_GA_PAPER ? "ga.fit 0.5 0.5 nan 0.5 0.5" : "imp.fit 0.5 0.5 nan 0.5 0.5");
+  t = withLine(text, key, alg == &mgGaPaper_class ? "ga.fit 0.5 0.5 nan 0.5 0.5" : "imp.fit 0.5 0.5 nan 0.5 0.5");
   expectRejected(t, alg, "bad value for");
   free(t);
-  t = withLine(text, key, alg == MG_GA_PAPER ? "ga.fit 0.5 0.5 0.5 0.5" : "imp.fit 0.5 0.5 0.5 0.5");
+  t = withLine(text, key, alg == &mgGaPaper_class ? "ga.fit 0.5 0.5 0.5 0.5" : "imp.fit 0.5 0.5 0.5 0.5");
   expectRejected(t, alg, "bad value for");
   free(t);
   snprintf(key, sizeof key, "%sknown", pre);
-  t = withLine(text, key, alg == MG_GA_PAPER ? "ga.known 1 1 2 1 1" : "imp.known 1 1 2 1 1");
+  t = withLine(text, key, alg == &mgGaPaper_class ? "ga.known 1 1 2 1 1" : "imp.known 1 1 2 1 1");
   expectRejected(t, alg, "bad value for");
   free(t);
   snprintf(key, sizeof key, "%srng", pre);
   t = withLine(text, key,
-               alg == MG_GA_PAPER
+               alg == &mgGaPaper_class
                    ? "ga.rng 0000000000000000 0000000000000000 0000000000000000 0000000000000000"
                    : "imp.rng 0000000000000000 0000000000000000 0000000000000000 0000000000000000");
   expectRejected(t, alg, "4 non-zero 16-digit hex words");
   free(t);
   snprintf(key, sizeof key, "%sgeneration", pre);
-  t = withLine(text, key, alg == MG_GA_PAPER ? "ga.generation 41" : "imp.generation 41");
+  t = withLine(text, key, alg == &mgGaPaper_class ? "ga.generation 41" : "imp.generation 41");
   expectRejected(t, alg, "generation budget");
   free(t);
   t = withLine(text, "pool.simulations", "pool.simulations 1e3");
@@ -305,10 +306,10 @@ int main(void) {
   path("paper", paper);
   path("imp", imp);
   path("garbled", garbled_file);
-  roundTrip(MG_GA_PAPER, paper);
-  roundTrip(MG_GA_MICROGA, imp);
-  garbled(MG_GA_PAPER, paper);
-  garbled(MG_GA_MICROGA, imp);
+  roundTrip(&mgGaPaper_class, paper);
+  roundTrip(&mgGaImproved_class, imp);
+  garbled(&mgGaPaper_class, paper);
+  garbled(&mgGaImproved_class, imp);
   mgError err;
   mgCheckpoint *ck;
   ENSURE(mgCheckpoint_read(g_dir, &ck, &err) != 0 && err.status == MG_EXIT_INPUT);

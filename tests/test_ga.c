@@ -9,7 +9,10 @@
 
 #include "ensure.h"
 #include "microga/cache.h"
+#include "ga_paper.h"
+#include "microga/algorithms.h"
 #include "microga/ga.h"
+#include "microga/optimiser.h"
 
 #define PI 3.14159265358979323846
 
@@ -189,16 +192,16 @@ static long runChecked(uint64_t seed, mgCache *cache, mgGaReport *reports, mgChr
   s.cache = cache;
   mgGaDef def = mgGa_defaultDef();
   def.seed = seed;
-  mgGa *ga;
+  mgOptimiser *ga;
   mgError err = {0};
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
   ENSURE(mgGa_totalGenerations(&def) == 300);
   int g = 0;
   double prev_best = INFINITY;
-  while (!mgGa_done(ga)) {
+  while (!mgOptimiser_done(ga)) {
     mgGaReport r;
     long before = s.requests;
-    ENSURE(mgGa_step(ga, &r, &err) == 0);
+    ENSURE(mgOptimiser_step(ga, &r, &err) == 0);
     long asked = s.requests - before;
     /* 5 fresh at the start, 3 fresh after a cycle end, then 10 children */
     ENSURE(asked == (g == 0 ? 15 : (g % 10 == 0 ? 13 : 10)));
@@ -213,11 +216,11 @@ static long runChecked(uint64_t seed, mgCache *cache, mgGaReport *reports, mgChr
     mgChromosome pop[5];
     double fit[5];
     int known[5];
-    mgGa_population(ga, pop, fit, known);
+    mgOptimiser_population(ga, pop, fit, known);
     double bf;
-    mgGa_best(ga, NULL, &bf);
+    mgOptimiser_best(ga, NULL, &bf);
     ENSURE(fit[0] == bf); /* the best member is the best so far */
-    if (r.cycle_ended && !mgGa_done(ga)) {
+    if (r.cycle_ended && !mgOptimiser_done(ga)) {
       /* cycle end: the 2 best kept (known), 3 new random (unknown) */
       ENSURE(known[0] && known[1] && !known[2] && !known[3] && !known[4]);
       ENSURE(fit[1] >= fit[0]);
@@ -229,13 +232,13 @@ static long runChecked(uint64_t seed, mgCache *cache, mgGaReport *reports, mgChr
     g++;
   }
   ENSURE(g == 300);
-  long evals = mgGa_evaluations(ga);
+  long evals = mgOptimiser_counters(ga).evaluations;
   ENSURE(evals == s.requests);
-  mgGa_best(ga, best, best_fit);
+  mgOptimiser_best(ga, best, best_fit);
   ENSURE(fabs(deadReckon(&s.codec, best) - *best_fit) == 0.0);
   if (computed) *computed = s.computed;
-  ENSURE(mgGa_step(ga, NULL, &err) == -1); /* done: no more steps */
-  mgGa_free(ga);
+  ENSURE(mgOptimiser_step(ga, NULL, &err) == -1); /* done: no more steps */
+  mgOptimiser_free(ga);
   return evals;
 }
 
@@ -270,41 +273,52 @@ static void testOptions(void) {
   Synth s;
   memset(&s, 0, sizeof s);
   s.codec = mgCodec_default();
-  mgGa *ga;
-  /* an unknown algorithm is a usage error (MG_GA_MICROGA is tested in test_ga_improved) */
+  mgOptimiser *ga;
+  /* the table of algorithms: both by name, an unknown name is not there,
+   * and no class is a usage error */
+  ENSURE(mgAlgorithms_find("paper") == &mgGaPaper_class);
+  ENSURE(mgAlgorithms_find("microga") != NULL && mgAlgorithms_find("microga")->geodesic);
+  ENSURE(mgAlgorithms_find("Paper") == NULL && mgAlgorithms_find("") == NULL);
+  char names[64];
+  mgAlgorithms_names(names, sizeof names);
+  ENSURE(strcmp(names, "paper or microga") == 0);
+  ENSURE(strcmp(mgAlgorithms_find(MG_ALGORITHM_DEFAULT)->name, "microga") == 0);
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = (mgGaAlgorithm)(MG_GA_MICROGA + 1);
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == -1 && err.status == MG_EXIT_USAGE);
-  ENSURE(strstr(err.msg, "algorithm") != NULL);
+  ENSURE(mgOptimiser_create(NULL, &def, synthEval, &s, &ga, &err) == -1 &&
+         err.status == MG_EXIT_USAGE);
+  /* the paper's budget without --generations is its 30 cycles */
+  def.generations_per_cycle = 4;
+  ENSURE(mgOptimiser_budget(&mgGaPaper_class, &def) == 120);
+  ENSURE(mgOptimiser_budget(mgAlgorithms_find("microga"), &def) == 450);
 
   /* a short last cycle: 25 generations with cycles of 10 */
   def = mgGa_defaultDef();
   def.generations = 25;
   def.seed = 3;
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
   int ends = 0;
   mgGaReport r;
-  while (!mgGa_done(ga)) {
-    ENSURE(mgGa_step(ga, &r, &err) == 0);
+  while (!mgOptimiser_done(ga)) {
+    ENSURE(mgOptimiser_step(ga, &r, &err) == 0);
     ends += r.cycle_ended;
   }
-  ENSURE(mgGa_generation(ga) == 25 && r.cycle == 2 && r.generation_in_cycle == 4);
+  ENSURE(mgOptimiser_counters(ga).generation == 25 && r.cycle == 2 && r.generation_in_cycle == 4);
   ENSURE(ends == 2);
-  ENSURE(mgGa_evaluations(ga) == 5 + 250 + 2 * 3);
-  mgGa_free(ga);
+  ENSURE(mgOptimiser_counters(ga).evaluations == 5 + 250 + 2 * 3);
+  mgOptimiser_free(ga);
 
   /* stop at goal: ends as soon as the best is within the tolerance */
   def = mgGa_defaultDef();
   def.seed = 2024;
   def.stop_at_goal = 1;
   def.goal_tolerance_m = 0.3;
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
-  ENSURE(mgGa_run(ga, NULL, NULL, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_run(ga, NULL, NULL, &err) == 0);
   double bf;
-  mgGa_best(ga, NULL, &bf);
+  mgOptimiser_best(ga, NULL, &bf);
   ENSURE(bf <= 0.3);
-  ENSURE(mgGa_generation(ga) < 300);
-  mgGa_free(ga);
+  ENSURE(mgOptimiser_counters(ga).generation < 300);
+  mgOptimiser_free(ga);
 
   /* diversity restart: with a threshold of 1 every generation is "converged",
    * so every cycle lasts one generation and noise arrives each time */
@@ -313,23 +327,23 @@ static void testOptions(void) {
   def.generations = 20;
   def.restart = MG_GA_RESTART_DIVERSITY;
   def.diversity_min = 1.0;
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
   int g = 0;
-  while (!mgGa_done(ga)) {
-    ENSURE(mgGa_step(ga, &r, &err) == 0);
+  while (!mgOptimiser_done(ga)) {
+    ENSURE(mgOptimiser_step(ga, &r, &err) == 0);
     ENSURE(r.cycle == g && r.generation_in_cycle == 0 && r.cycle_ended);
     ENSURE(r.serial == ((g + 1) % 2 == 0 ? 6 : 23));
     g++;
   }
-  ENSURE(mgGa_evaluations(ga) == 5 + 200 + 19 * 3);
-  mgGa_free(ga);
+  ENSURE(mgOptimiser_counters(ga).evaluations == 5 + 200 + 19 * 3);
+  mgOptimiser_free(ga);
   /* threshold 0: never restarts early (diversity is never negative) */
   def.diversity_min = 0.0;
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
-  ENSURE(mgGa_run(ga, NULL, NULL, &err) == 0);
-  ENSURE(mgGa_evaluations(ga) == 5 + 200 + 1 * 3);
-  ENSURE(mgGa_diversity(ga) >= 0.0 && mgGa_diversity(ga) <= 1.0);
-  mgGa_free(ga);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_run(ga, NULL, NULL, &err) == 0);
+  ENSURE(mgOptimiser_counters(ga).evaluations == 5 + 200 + 1 * 3);
+  ENSURE(mgOptimiser_diversity(ga) >= 0.0 && mgOptimiser_diversity(ga) <= 1.0);
+  mgOptimiser_free(ga);
 
   /* --moves 3 and narrower genes: fragments stay inside 3 blocks of 12 bits */
   def = mgGa_defaultDef();
@@ -338,13 +352,13 @@ static void testOptions(void) {
   def.codec.advance_bits = 5;
   def.generations = 20;
   s.codec = def.codec;
-  ENSURE(mgGa_create(&def, synthEval, &s, &ga, &err) == 0);
-  while (!mgGa_done(ga)) {
-    ENSURE(mgGa_step(ga, &r, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaPaper_class, &def, synthEval, &s, &ga, &err) == 0);
+  while (!mgOptimiser_done(ga)) {
+    ENSURE(mgOptimiser_step(ga, &r, &err) == 0);
     ENSURE(r.fragment >= 0 && r.fragment < 3 && r.serial <= 12);
     ENSURE(s.first[0].nbits == 36);
   }
-  mgGa_free(ga);
+  mgOptimiser_free(ga);
   ENSURE(mgGa_serial(0, 0, 12) == 12 && mgGa_serial(1, 0, 24) == 6 && mgGa_serial(0, 9, 24) == 14);
 }
 

@@ -189,27 +189,26 @@ static int creepEval(void *user, const mgChromosome *c, int n, double *fit, mgEr
 
 static void testStallRestart(void) {
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = MG_GA_MICROGA;
   def.generations = 100;
   def.seed = 1;
   long calls = 0;
-  mgGaImp *ga;
+  mgOptimiser *ga;
   mgError err = {0};
-  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
-  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaImproved_class, &def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgOptimiser_done(ga)) ENSURE(mgOptimiser_step(ga, NULL, &err) == 0);
   /* creeping gains do not hold off a restart: one every ~26 generations,
    * and the restarts' fresh plans still fit the 1,000-evaluation budget */
-  ENSURE(mgGaImp_restarts(ga) >= 3);
-  ENSURE(mgGaImp_evaluations(ga) == calls && calls <= 1000 && calls > 985);
-  mgGaImp_free(ga);
+  ENSURE(mgOptimiser_counters(ga).restarts >= 3);
+  ENSURE(mgOptimiser_counters(ga).evaluations == calls && calls <= 1000 && calls > 985);
+  mgOptimiser_free(ga);
   /* one generation is 15 evaluations (the 5 initial plans and 10 children),
    * more than 10 x 1: the first generation always runs */
   def.generations = 1;
   calls = 0;
-  ENSURE(mgGaImp_create(&def, creepEval, &calls, &ga, &err) == 0);
-  while (!mgGaImp_done(ga)) ENSURE(mgGaImp_step(ga, NULL, &err) == 0);
-  ENSURE(mgGaImp_generation(ga) == 1 && calls == 15);
-  mgGaImp_free(ga);
+  ENSURE(mgOptimiser_create(&mgGaImproved_class, &def, creepEval, &calls, &ga, &err) == 0);
+  while (!mgOptimiser_done(ga)) ENSURE(mgOptimiser_step(ga, NULL, &err) == 0);
+  ENSURE(mgOptimiser_counters(ga).generation == 1 && calls == 15);
+  mgOptimiser_free(ga);
 }
 
 /* synthetic fitness: how far the decoded plan is from a target plan, in
@@ -245,28 +244,27 @@ static void runSynth(uint64_t seed, int gens, mgChromosome *best, double *fit, l
   for (int i = 0; i < 144; i++) t.bit[i] = (uint8_t)(mgRng_next(&rng) >> 63);
   mgCodec_decode(&s.codec, &t, &s.target);
   mgGaDef def = mgGa_defaultDef();
-  def.algorithm = MG_GA_MICROGA;
   def.generations = gens;
   def.seed = seed;
-  mgGaImp *ga;
+  mgOptimiser *ga;
   mgError err = {0};
-  ENSURE(mgGaImp_create(&def, synthEval, &s, &ga, &err) == 0);
+  ENSURE(mgOptimiser_create(&mgGaImproved_class, &def, synthEval, &s, &ga, &err) == 0);
   double last = 1e9;
-  while (!mgGaImp_done(ga)) {
+  while (!mgOptimiser_done(ga)) {
     mgGaReport r;
-    ENSURE(mgGaImp_step(ga, &r, &err) == 0);
+    ENSURE(mgOptimiser_step(ga, &r, &err) == 0);
     ENSURE(r.best <= last); /* elitism: the best never gets worse */
     last = r.best;
   }
-  ENSURE(mgGaImp_step(ga, NULL, &err) != 0); /* finished */
-  mgGaImp_best(ga, best, fit);
-  *evals = mgGaImp_evaluations(ga);
-  *restarts = mgGaImp_restarts(ga);
+  ENSURE(mgOptimiser_step(ga, NULL, &err) != 0); /* finished */
+  mgOptimiser_best(ga, best, fit);
+  *evals = mgOptimiser_counters(ga).evaluations;
+  *restarts = mgOptimiser_counters(ga).restarts;
   ENSURE(*evals == s.calls);
   /* the budget is 10 evaluations a generation, never overspent */
-  ENSURE(mgGaImp_generation(ga) <= gens);
+  ENSURE(mgOptimiser_counters(ga).generation <= gens);
   ENSURE(*evals <= 10L * gens && *evals > 10L * gens - 15);
-  mgGaImp_free(ga);
+  mgOptimiser_free(ga);
 }
 
 static void testRuns(void) {
