@@ -224,6 +224,17 @@ static void garbled(const mgOptimiserClass *alg, const char *file) {
     ENSURE(err.status == MG_EXIT_INPUT && strstr(err.msg, "garbled"));
   }
   expectRejected("", alg, "empty file");
+  /* a NUL byte is refused wherever it is, also after the 'end' line, where
+   * a reader that stops at the first NUL would see a whole checkpoint */
+  {
+    char *nul = malloc(len + 8);
+    ENSURE(nul);
+    memcpy(nul, text, len);
+    memcpy(nul + len, "\0junk\n", 7);
+    ENSURE(tryText(nul, len + 7, alg, &err) != 0 && err.status == MG_EXIT_INPUT);
+    ENSURE(strstr(err.msg, "garbled:1: not a text file (NUL byte at offset") != NULL);
+    free(nul);
+  }
   const char *pre = alg == &mgGaPaper_class ? "ga." : "imp.";
   char key[64], *t;
   t = withLine(text, "microga-checkpoint", "microga-checkpoint 2");
