@@ -120,6 +120,9 @@ double mgGa_regulate(const mgChromosome *cand, const double *cand_fit, int n, mg
   mgChromosome ranked[MG_GA_POOL_MAX];
   double ranked_fit[MG_GA_POOL_MAX];
   int order[MG_GA_POOL_MAX], chosen[MG_GA_POPULATION];
+  /* fewer than 5 cannot fill the population (self-regulation would leave
+   * chosen[] short): the callers always rank 15 */
+  if (n < MG_GA_POPULATION || n > MG_GA_POOL_MAX) return NAN;
   mgGa_rank(cand_fit, n, order);
   for (int i = 0; i < n; i++) {
     ranked[i] = cand[order[i]];

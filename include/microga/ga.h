@@ -81,8 +81,9 @@ void mgGa_rank(const double *fitness, int n, int *order);
  * 0, the first that differs bitwise from candidate 0 (or 1 when none does),
  * then 3 random others, bitwise-distinct from those chosen where possible */
 void mgGa_selfRegulate(const mgChromosome *ranked, int n, mgRng *rng, int chosen[5]);
-/* ranks n (<= MG_GA_POOL_MAX) candidates and self-regulates them into the 5
- * members pop[] with their fitnesses fit[]; returns the members' mean fitness */
+/* ranks n (5..MG_GA_POOL_MAX) candidates and self-regulates them into the 5
+ * members pop[] with their fitnesses fit[]; returns the members' mean
+ * fitness, or NaN (pop and fit untouched) for another n */
 double mgGa_regulate(const mgChromosome *cand, const double *cand_fit, int n, mgRng *rng,
                      mgChromosome pop[5], double fit[5]);
 /* fraction of bits, over the 4 non-best members, that differ from member 0:
