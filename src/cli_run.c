@@ -20,6 +20,7 @@
  * leave a "<name>.tmp.<pid>" beside the outputs. A finished run removes
  * its checkpoint. */
 #include <errno.h>
+#include <getopt.h>
 #include <limits.h>
 #include <math.h>
 #include <signal.h>
@@ -119,118 +120,189 @@ static int drawSeed(uint64_t *seed, mgError *err) {
   return 0;
 }
 
-static int parseOptions(int argc, char **argv, RunOptions *o) {
-  memset(o, 0, sizeof *o);
-  o->algorithm = mgAlgorithms_find(MG_ALGORITHM_DEFAULT);
-  o->cycle = 10;
-  o->moves = mgCodec_default().moves;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i], *v = NULL;
-    long n;
-    if (strcmp(a, "--stop-at-goal") == 0) {
-      o->stop_at_goal = 1;
-      o->defining = 1;
-    } else if (strcmp(a, "--png") == 0) {
-      o->png = 1;
-    } else if (strcmp(a, "--quiet") == 0) {
-      o->quiet = 1;
-    } else if (strcmp(a, "--world") == 0 || strcmp(a, "--seed") == 0 ||
-               strcmp(a, "--jobs") == 0 || strcmp(a, "--out") == 0 ||
-               strcmp(a, "--generations") == 0 || strcmp(a, "--cycle") == 0 ||
-               strcmp(a, "--moves") == 0 || strcmp(a, "--goal") == 0 ||
-               strcmp(a, "--tolerance") == 0 || strcmp(a, "--algorithm") == 0 ||
-               strcmp(a, "--restart") == 0 || strcmp(a, "--export") == 0 ||
-               strcmp(a, "--resume") == 0) {
-      if (mgCli_value(argc, argv, &i, &v) != 0) return -1;
-      if (strcmp(a, "--jobs") != 0 && strcmp(a, "--export") != 0 && strcmp(a, "--resume") != 0)
-        o->defining = 1;
-      if (strcmp(a, "--resume") == 0) {
-        if (!v[0]) {
-          fprintf(stderr, "microga: --resume needs a run directory\n");
-          return -1;
-        }
-        o->resume = v;
-      } else if (strcmp(a, "--world") == 0) {
-        o->world = v;
-      } else if (strcmp(a, "--seed") == 0) {
-        if (parseSeed(v, &o->seed) != 0) return -1;
-        o->has_seed = 1;
-      } else if (strcmp(a, "--jobs") == 0) {
-        if (mgCli_parseLong(a, v, 1, MG_POOL_JOBS_MAX, &n) != 0) return -1;
-        o->jobs = (int)n;
-      } else if (strcmp(a, "--out") == 0) {
-        if (!v[0]) {
-          fprintf(stderr, "microga: --out needs a directory name\n");
-          return -1;
-        }
-        o->out = v;
-      } else if (strcmp(a, "--generations") == 0) {
-        if (mgCli_parseLong(a, v, 1, MG_RUN_GENERATIONS_MAX, &o->generations) != 0) return -1;
-      } else if (strcmp(a, "--cycle") == 0) {
-        if (mgCli_parseLong(a, v, 1, MG_RUN_GENERATIONS_MAX, &o->cycle) != 0) return -1;
-      } else if (strcmp(a, "--moves") == 0) {
-        if (mgCli_parseLong(a, v, 1, MG_RUN_MOVES_MAX, &o->moves) != 0) return -1;
-      } else if (strcmp(a, "--goal") == 0) {
-        if (mgCli_parseXY(a, v, o->goal) != 0) return -1;
-        o->has_goal = 1;
-      } else if (strcmp(a, "--tolerance") == 0) {
-        if (mgCli_parseDouble(a, v, 0.0, MG_RUN_TOLERANCE_MAX_M, &o->tolerance_m) != 0) return -1;
-        if (!(o->tolerance_m > 0.0)) {
-          fprintf(stderr, "microga: --tolerance must be greater than 0 metres\n");
-          return -1;
-        }
-        o->has_tolerance = 1;
-      } else if (strcmp(a, "--algorithm") == 0) {
-        if (!(o->algorithm = mgAlgorithms_find(v))) {
-          char names[256];
-          mgAlgorithms_names(names, sizeof names);
-          fprintf(stderr, "microga: --algorithm expects %s, not '%s'\n", names, v);
-          return -1;
-        }
-      } else if (strcmp(a, "--restart") == 0) {
-        if (strcmp(v, "diversity") == 0) {
-          o->restart = MG_GA_RESTART_DIVERSITY;
-        } else if (strcmp(v, "none") == 0) {
-          o->restart = MG_GA_RESTART_NONE;
-        } else {
-          fprintf(stderr, "microga: --restart expects diversity or none, not '%s'\n", v);
-          return -1;
-        }
-      } else {
-        mgError err = {0};
-        mgExportFormat fmt;
-        if (mgExport_parseFormat(v, &fmt, &err) != 0) {
-          mgCli_fail(&err);
-          return -1;
-        }
-        o->export_format = v;
-      }
-    } else {
-      fprintf(stderr, "microga: unknown option '%s' (try --help)\n", a);
-      return -1;
-    }
+/* the run's flags; the values double as getopt_long's return values */
+typedef enum RunFlag {
+  F_WORLD = 1, F_SEED, F_JOBS, F_OUT, F_GENERATIONS, F_CYCLE, F_MOVES, F_GOAL, F_TOLERANCE,
+  F_STOP_AT_GOAL, F_ALGORITHM, F_RESTART, F_EXPORT, F_PNG, F_QUIET, F_RESUME, F_COUNT
+} RunFlag;
+
+static const struct option kRunFlags[] = {
+    {"world", required_argument, NULL, F_WORLD},
+    {"seed", required_argument, NULL, F_SEED},
+    {"jobs", required_argument, NULL, F_JOBS},
+    {"out", required_argument, NULL, F_OUT},
+    {"generations", required_argument, NULL, F_GENERATIONS},
+    {"cycle", required_argument, NULL, F_CYCLE},
+    {"moves", required_argument, NULL, F_MOVES},
+    {"goal", required_argument, NULL, F_GOAL},
+    {"tolerance", required_argument, NULL, F_TOLERANCE},
+    {"stop-at-goal", no_argument, NULL, F_STOP_AT_GOAL},
+    {"algorithm", required_argument, NULL, F_ALGORITHM},
+    {"restart", required_argument, NULL, F_RESTART},
+    {"export", required_argument, NULL, F_EXPORT},
+    {"png", no_argument, NULL, F_PNG},
+    {"quiet", no_argument, NULL, F_QUIET},
+    {"resume", required_argument, NULL, F_RESUME},
+    {NULL, 0, NULL, 0},
+};
+
+/* the most moves a chromosome of the default gene widths holds (85 of
+ * 24 bits in MG_CHROM_MAX), and never more than a plan's commands allow */
+static long maxMoves(void) {
+  mgCodec codec = mgCodec_default();
+  long by_bits = MG_CHROM_MAX / (codec.turn_bits + codec.advance_bits);
+  return by_bits < MG_RUN_MOVES_MAX ? by_bits : MG_RUN_MOVES_MAX;
+}
+
+/* the options a --resume takes; every other one defines the run and comes
+ * from the checkpoint */
+static int resumable(int flag) {
+  return flag == F_JOBS || flag == F_EXPORT || flag == F_PNG || flag == F_QUIET ||
+         flag == F_RESUME;
+}
+
+static int parseChoice(const char *flag, const char *v, RunOptions *o) {
+  if (strcmp(flag, "--algorithm") == 0) {
+    if ((o->algorithm = mgAlgorithms_find(v))) return 0;
+    char names[256];
+    mgAlgorithms_names(names, sizeof names);
+    fprintf(stderr, "microga: --algorithm expects %s, not '%s'\n", names, v);
+    return -1;
   }
+  if (strcmp(v, "diversity") == 0) o->restart = MG_GA_RESTART_DIVERSITY;
+  else if (strcmp(v, "none") == 0) o->restart = MG_GA_RESTART_NONE;
+  else {
+    fprintf(stderr, "microga: --restart expects diversity or none, not '%s'\n", v);
+    return -1;
+  }
+  return 0;
+}
+
+/* a file or directory name: never empty */
+static int parseName(const char *flag, const char *v, const char *what, const char **out) {
+  if (!v[0]) {
+    fprintf(stderr, "microga: %s needs a %s, not an empty string\n", flag, what);
+    return -1;
+  }
+  *out = v;
+  return 0;
+}
+
+/* one flag's value into o; -1 after printing why it is bad */
+static int applyFlag(int flag, const char *v, RunOptions *o) {
+  char name[32];
+  snprintf(name, sizeof name, "--%s", kRunFlags[flag - F_WORLD].name);
+  long n;
+  mgError err = {0};
+  mgExportFormat fmt;
+  switch ((RunFlag)flag) {
+    case F_WORLD: return parseName(name, v, "world file", &o->world);
+    case F_OUT: return parseName(name, v, "directory name", &o->out);
+    case F_RESUME: return parseName(name, v, "run directory", &o->resume);
+    case F_SEED: o->has_seed = 1; return parseSeed(v, &o->seed);
+    case F_JOBS:
+      if (mgCli_parseLong(name, v, 1, MG_POOL_JOBS_MAX, &n) != 0) return -1;
+      o->jobs = (int)n;
+      return 0;
+    case F_GENERATIONS: return mgCli_parseLong(name, v, 1, MG_RUN_GENERATIONS_MAX, &o->generations);
+    case F_CYCLE: return mgCli_parseLong(name, v, 1, MG_RUN_GENERATIONS_MAX, &o->cycle);
+    case F_MOVES: return mgCli_parseLong(name, v, 1, maxMoves(), &o->moves);
+    case F_GOAL: o->has_goal = 1; return mgCli_parseXY(name, v, o->goal);
+    case F_TOLERANCE:
+      if (mgCli_parseDouble(name, v, 0.0, MG_RUN_TOLERANCE_MAX_M, &o->tolerance_m) != 0) return -1;
+      if (!(o->tolerance_m > 0.0)) {
+        fprintf(stderr, "microga: --tolerance must be greater than 0 metres\n");
+        return -1;
+      }
+      o->has_tolerance = 1;
+      return 0;
+    case F_ALGORITHM:
+    case F_RESTART: return parseChoice(name, v, o);
+    case F_EXPORT:
+      if (mgExport_parseFormat(v, &fmt, &err) != 0) {
+        mgCli_fail(&err);
+        return -1;
+      }
+      o->export_format = v;
+      return 0;
+    case F_STOP_AT_GOAL: o->stop_at_goal = 1; return 0;
+    case F_PNG: o->png = 1; return 0;
+    case F_QUIET: o->quiet = 1; return 0;
+    case F_COUNT: break;
+  }
+  return -1;
+}
+
+/* the flag text of the option getopt_long just returned: the whole
+ * argument, which must name it in full (getopt_long also takes any
+ * unambiguous abbreviation, which would make scripts depend on which
+ * other flags exist) */
+static int checkFullName(int argc, char **argv, int flag) {
+  const char *name = kRunFlags[flag - F_WORLD].name;
+  int at = optind - 1;
+  if (optarg && at > 0 && optarg == argv[at]) at--; /* "--flag value" */
+  const char *text = at < argc ? argv[at] : "";
+  size_t len = strlen(name);
+  if (strncmp(text, "--", 2) == 0 && strncmp(text + 2, name, len) == 0 &&
+      (text[2 + len] == '\0' || text[2 + len] == '='))
+    return 0;
+  fprintf(stderr, "microga: unknown option '%s' (try --help; did you mean --%s?)\n", text, name);
+  return -1;
+}
+
+/* getopt_long's complaint about argv[optind - 1], as one line */
+static void reportBadFlag(int argc, char **argv, int rc) {
+  const char *text = optind - 1 < argc ? argv[optind - 1] : "";
+  if (rc == ':') fprintf(stderr, "microga: %s needs a value\n", text);
+  else if (optopt >= F_WORLD && optopt < F_COUNT && strchr(text, '='))
+    fprintf(stderr, "microga: --%s takes no value\n", kRunFlags[optopt - F_WORLD].name);
+  else fprintf(stderr, "microga: unknown option '%s' (try --help)\n", text);
+}
+
+/* what the options leave to check once all are read */
+static int checkOptions(RunOptions *o, int defining) {
   if (o->resume) {
     /* the run's definition comes from its checkpoint */
-    if (o->defining) {
-      fprintf(stderr, "microga: --resume takes only --jobs, --quiet, --png and --export; the "
-                      "other options come from the checkpoint\n");
-      return -1;
-    }
-    return 0;
+    if (!defining) return 0;
+    fprintf(stderr, "microga: --resume takes only --jobs, --quiet, --png and --export; the "
+                    "other options come from the checkpoint\n");
+    return -1;
   }
   if (!o->world) {
     fprintf(stderr, "microga: --world FILE is required (try --help)\n");
     return -1;
   }
-  mgCodec codec = mgCodec_default();
-  codec.moves = (int)o->moves;
-  mgError err = {0};
-  if (mgCodec_validate(&codec, &err) != 0) {
-    fprintf(stderr, "microga: --moves %ld: %s\n", o->moves, err.msg);
+  return 0;
+}
+
+/* the main run's command line (argv[0] is the program); every flag at
+ * most once, "--flag value" or "--flag=value"; -1 after printing one line */
+static int parseOptions(int argc, char **argv, RunOptions *o) {
+  memset(o, 0, sizeof *o);
+  o->algorithm = mgAlgorithms_find(MG_ALGORITHM_DEFAULT);
+  o->cycle = 10;
+  o->moves = mgCodec_default().moves;
+  int seen[F_COUNT] = {0}, defining = 0, rc;
+  optind = 1;
+  opterr = 0; /* one message of ours instead of getopt's */
+  while ((rc = getopt_long(argc, argv, "+:", kRunFlags, NULL)) != -1) {
+    if (rc < F_WORLD || rc >= F_COUNT) {
+      reportBadFlag(argc, argv, rc);
+      return -1;
+    }
+    if (checkFullName(argc, argv, rc) != 0) return -1;
+    if (seen[rc]++) {
+      fprintf(stderr, "microga: --%s given twice\n", kRunFlags[rc - F_WORLD].name);
+      return -1;
+    }
+    if (!resumable(rc)) defining = 1;
+    if (applyFlag(rc, optarg, o) != 0) return -1;
+  }
+  if (optind < argc) {
+    fprintf(stderr, "microga: unexpected argument '%s' (try --help)\n", argv[optind]);
     return -1;
   }
-  return 0;
+  return checkOptions(o, defining);
 }
 
 /* the GA's evaluator: cache first, then the pool for the misses */
@@ -334,9 +406,10 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
   return 0;
 }
 
-static void printSummary(const char *dir, const mgEvaluation *best,
-                         const mgPlan *plan, long evaluations, const mgPoolStats *ps,
-                         double wall_s) {
+/* the summary on stdout; an error when stdout cannot take it (a full
+ * disk, /dev/full), as for every other output */
+static int printSummary(const char *dir, const mgEvaluation *best, const mgPlan *plan,
+                        long evaluations, const mgPoolStats *ps, double wall_s, mgError *err) {
   printf("best distance: %.6f m (%s%s)\n", best->fitness,
          best->reached ? "goal reached" : "goal not reached",
          best->collided ? ", collided: contact distance + penalty" : "");
@@ -347,6 +420,10 @@ static void printSummary(const char *dir, const mgEvaluation *best,
   printf("\nevaluations: %ld, simulations: %ld, failed: %ld\n", evaluations, ps->simulations,
          ps->failed_total);
   printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
+  if (fflush(stdout) != 0 || ferror(stdout))
+    return mgError_set(err, MG_EXIT_RUNTIME, "cannot write the summary to standard output: %s",
+                       strerror(errno ? errno : EIO));
+  return 0;
 }
 
 /* the run's checkpoint: its definition, its path, and the checkpoint a
@@ -377,167 +454,215 @@ static long runGenerations(const RunOptions *o) {
   return mgOptimiser_budget(o->algorithm, &def);
 }
 
-/* *stopped = the stop signal that interrupted the run (its best so far is
- * then written), else 0 */
-static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
-                        uint64_t seed, double start_s, RunCheckpoint *ck, int *stopped,
-                        mgError *err) {
-  mgGaDef def = mgGa_defaultDef();
-  def.generations_per_cycle = (int)opt->cycle;
-  def.generations = (int)runGenerations(opt);
-  def.codec.moves = (int)opt->moves;
-  def.restart = opt->restart;
-  def.stop_at_goal = opt->stop_at_goal;
-  def.goal_tolerance_m = opt->has_tolerance ? opt->tolerance_m : world->goal_tolerance_m;
-  def.seed = seed;
-  double goal[2] = {world->goal[0], world->goal[1]};
-  if (opt->has_goal) goal[0] = opt->goal[0], goal[1] = opt->goal[1];
-  mgFitnessDef fit = mgFitness_def(goal, def.goal_tolerance_m, def.collision_penalty_radii,
-                                   world->robot.bounding_radius_m);
+/* one optimiser run: what runOptimiser's phases share */
+typedef struct Run {
+  const RunOptions *opt;
+  const mgWorld *world;
+  const char *dir;
+  uint64_t seed;
+  double start_s;
+  RunCheckpoint *ck;
+  mgGaDef def;
+  double goal[2];         /* m */
+  mgFitnessDef fit;       /* the pool keeps a pointer to it */
+  mgPoolDef pdef;
+  RunEval re;
+  RunProgress prog;
+  mgOptimiser *ga;
+  mgPoolStats pstats;     /* the pool's counters once it is gone */
+  int jobs;
+  int stopped;            /* the stop signal that interrupted the run, else 0 */
+} Run;
 
-  mgPoolDef pdef = mgPool_defaultDef();
-  pdef.jobs = opt->jobs;
-  pdef.faults = getenv("MICROGA_TEST_FAULT");
-  RunEval re = {0};
-  RunProgress prog = {0};
-  mgOptimiser *ga = NULL;
-  int rc = -1;
-  re.codec = &def.codec;
-  re.plans = malloc(sizeof *re.plans * MG_RUN_BATCH_MAX);
-  re.evs = malloc(sizeof *re.evs * MG_RUN_BATCH_MAX);
-  re.slot = malloc(sizeof *re.slot * MG_RUN_BATCH_MAX);
-  if (!re.plans || !re.evs || !re.slot) {
-    mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
-    goto done;
-  }
+/* the GA definition, evaluator, cache, pool and optimiser of a run; for
+ * --resume with the checkpoint's state put back */
+static int runSetup(Run *run, mgError *err) {
+  const RunOptions *opt = run->opt;
+  const mgWorld *world = run->world;
+  mgGaDef *def = &run->def;
+  *def = mgGa_defaultDef();
+  def->generations_per_cycle = (int)opt->cycle;
+  def->generations = (int)runGenerations(opt);
+  def->codec.moves = (int)opt->moves;
+  def->restart = opt->restart;
+  def->stop_at_goal = opt->stop_at_goal;
+  def->goal_tolerance_m = opt->has_tolerance ? opt->tolerance_m : world->goal_tolerance_m;
+  def->seed = run->seed;
+  run->goal[0] = opt->has_goal ? opt->goal[0] : world->goal[0];
+  run->goal[1] = opt->has_goal ? opt->goal[1] : world->goal[1];
+  run->fit = mgFitness_def(run->goal, def->goal_tolerance_m, def->collision_penalty_radii,
+                           world->robot.bounding_radius_m);
+  run->pdef = mgPool_defaultDef();
+  run->pdef.jobs = opt->jobs;
+  run->pdef.faults = getenv("MICROGA_TEST_FAULT");
+  RunEval *re = &run->re;
+  re->codec = &def->codec;
+  re->plans = malloc(sizeof *re->plans * MG_RUN_BATCH_MAX);
+  re->evs = malloc(sizeof *re->evs * MG_RUN_BATCH_MAX);
+  re->slot = malloc(sizeof *re->slot * MG_RUN_BATCH_MAX);
+  if (!re->plans || !re->evs || !re->slot) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   if (opt->algorithm->geodesic) {
     /* built once here, before any evaluation forks */
     mgDistfieldDef fdef = mgDistfield_defaultDef();
     fdef.inflate_m = world->robot.bounding_radius_m;
-    re.penalty_m = fit.penalty_m;
-    if (mgDistfield_build(world, goal, &fdef, &re.field, err) != 0) goto done;
+    re->penalty_m = run->fit.penalty_m;
+    if (mgDistfield_build(world, run->goal, &fdef, &re->field, err) != 0) return -1;
   }
-  if (mgGa_validate(&def, err) != 0 || mgCache_create(mgCodec_bits(&def.codec), &re.cache, err) != 0 ||
-      mgPool_create(world, &fit, &pdef, &re.pool, err) != 0 ||
-      mgOptimiser_create(opt->algorithm, &def, evaluate, &re, &ga, err) != 0)
-    goto done;
+  if (mgGa_validate(def, err) != 0 || mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
+      mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
+      mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)
+    return -1;
+  run->prog.quiet = opt->quiet;
+  run->prog.tty = isatty(STDERR_FILENO);
+  run->prog.total = mgGa_totalGenerations(def);
+  run->prog.start_s = run->start_s;
+  if (!run->ck->resume) {
+    /* an earlier run's checkpoint in this directory must not outlive the
+     * files this run replaces (a --resume would continue the other run) */
+    unlink(run->ck->path);
+    return 0;
+  }
+  /* the state, cache, counters and rows at the checkpoint; elapsed time
+   * goes on from the checkpoint's last row */
+  mgPoolStats stats;
+  mgConvergence *conv = &run->prog.conv;
+  if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, err) != 0) return -1;
+  mgPool_restoreStats(re->pool, &stats);
+  if (conv->n > 0) run->prog.start_s = monotonicSeconds() - conv->rows[conv->n - 1].elapsed_s;
+  return mgRundir_writeConvergence(run->dir, conv, err);
+}
 
-  prog.quiet = opt->quiet;
-  prog.tty = isatty(STDERR_FILENO);
-  prog.total = mgGa_totalGenerations(&def);
-  prog.start_s = start_s;
-  if (ck->resume) {
-    /* the state, cache, counters and rows at the checkpoint; elapsed time
-     * goes on from the checkpoint's last row */
-    mgPoolStats stats;
-    if (mgCheckpoint_restore(ck->resume, ga, re.cache, &stats, &prog.conv, err) != 0) goto done;
-    mgPool_restoreStats(re.pool, &stats);
-    if (prog.conv.n > 0) prog.start_s = monotonicSeconds() - prog.conv.rows[prog.conv.n - 1].elapsed_s;
-    if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0) goto done;
-  }
-  /* an earlier run's checkpoint in this directory must not outlive the
-   * files this run replaces (a --resume would continue the other run) */
-  if (!ck->resume) unlink(ck->path);
+/* generations until done or a stop signal, with checkpoints after every
+ * cycle end and at least every MG_RUN_CHECKPOINT_EVERY generations; the
+ * pool is freed at the end (its counters kept) */
+static int runLoop(Run *run, mgError *err) {
   int since_checkpoint = 0;
-  *stopped = 0;
-  while (!mgOptimiser_done(ga)) {
+  run->stopped = 0;
+  while (!mgOptimiser_done(run->ga)) {
     mgGaReport r;
-    if (mgOptimiser_step(ga, &r, err) != 0) {
-      if ((*stopped = mgPool_stopSignal(re.pool)) == 0) goto done;
+    if (mgOptimiser_step(run->ga, &r, err) != 0) {
+      if ((run->stopped = mgPool_stopSignal(run->re.pool)) == 0) return -1;
       allowSecondSignal();
       break;
     }
-    progress(&prog, &r);
-    if (prog.failed) {
-      *err = prog.err;
-      goto done;
+    progress(&run->prog, &r);
+    if (run->prog.failed) {
+      *err = run->prog.err;
+      return -1;
     }
-    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY || mgOptimiser_done(ga)) &&
-        mgCheckpoint_write(ck->path, &ck->def, ga, re.cache, mgPool_stats(re.pool), &prog.conv,
-                           err) != 0)
-      goto done;
+    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY ||
+         mgOptimiser_done(run->ga)) &&
+        mgCheckpoint_write(run->ck->path, &run->ck->def, run->ga, run->re.cache,
+                           mgPool_stats(run->re.pool), &run->prog.conv, err) != 0)
+      return -1;
     if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
   }
-  if (prog.tty && !prog.quiet) fputc('\n', stderr);
+  if (run->prog.tty && !run->prog.quiet) fputc('\n', stderr);
   /* no more simulations in workers: the scratch directory goes now, so a
    * second signal while the outputs are written leaves nothing in TMPDIR */
-  const mgPoolStats pstats = *mgPool_stats(re.pool);
-  const int jobs = mgPool_jobs(re.pool);
-  mgPool_free(re.pool);
-  re.pool = NULL;
+  run->pstats = *mgPool_stats(run->re.pool);
+  run->jobs = mgPool_jobs(run->re.pool);
+  mgPool_free(run->re.pool);
+  run->re.pool = NULL;
+  return 0;
+}
 
+/* the summary of the run whose best is ev (best.chromosome and best.plan) */
+static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const mgPlan *plan,
+                               const mgEvaluation *ev) {
+  mgOptimiserCounters n = mgOptimiser_counters(run->ga);
+  mgRunSummary s = {0};
+  s.world = run->opt->world;
+  s.seed = run->seed;
+  s.algorithm = run->opt->algorithm->name;
+  s.restart = run->def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
+  s.stop_at_goal = run->def.stop_at_goal;
+  s.jobs = run->jobs;
+  s.generations = n.generation;
+  s.evaluations = n.evaluations;
+  s.simulations = run->pstats.simulations;
+  s.goal[0] = run->goal[0];
+  s.goal[1] = run->goal[1];
+  s.goal_tolerance_m = run->def.goal_tolerance_m;
+  s.best_chromosome = best;
+  s.best_plan = plan;
+  s.best = ev;
+  s.wall_seconds = monotonicSeconds() - run->start_s;
+  s.failed_total = run->pstats.failed_total;
+  s.failed_by_kind = run->pstats.failed;
+  s.version = MICROGA_VERSION;
+  s.interrupted = run->stopped != 0;
+  return s;
+}
+
+/* the best so far into the run directory (best.log re-simulated, every
+ * file, the extra outputs), then the summary on stdout */
+static int runFinish(Run *run, mgError *err) {
   mgChromosome best;
   double best_fit;
-  mgOptimiser_best(ga, &best, &best_fit);
-  const mgEvaluation *found = mgCache_find(re.cache, &best);
-  if (!found && *stopped) {
-    mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d before any plan was evaluated",
-                *stopped);
-    goto done;
-  }
-  if (!found) {
-    mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
-    goto done;
-  }
-  if (*stopped && !opt->quiet)
-    fprintf(stderr, "microga: interrupted by signal %d after %d generations; writing the best so far\n",
-            *stopped, mgOptimiser_counters(ga).generation);
+  mgOptimiser_best(run->ga, &best, &best_fit);
+  const mgEvaluation *found = mgCache_find(run->re.cache, &best);
+  if (!found && run->stopped)
+    return mgError_set(err, MG_EXIT_RUNTIME,
+                       "interrupted by signal %d before any plan was evaluated", run->stopped);
+  if (!found)
+    return mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
+  if (run->stopped && !run->opt->quiet)
+    fprintf(stderr,
+            "microga: interrupted by signal %d after %d generations; writing the best so far\n",
+            run->stopped, mgOptimiser_counters(run->ga).generation);
   mgEvaluation ev = *found;
-  mgPlan *plan = &re.plans[0];
-  mgCodec_decode(&def.codec, &best, plan);
+  mgPlan *plan = &run->re.plans[0];
+  mgCodec_decode(&run->def.codec, &best, plan);
 
   /* best.log: the fitness's own semantics (stop at contact), every step */
-  mgSimDef logdef = pdef.sim;
+  mgSimDef logdef = run->pdef.sim;
   logdef.record_period = 1;
   mgSimResult again;
-  if (mgRundir_writeBestLog(dir, world, plan, &logdef, &again, err) != 0) goto done;
+  if (mgRundir_writeBestLog(run->dir, run->world, plan, &logdef, &again, err) != 0) return -1;
   if (ev.failure == MG_EVAL_OK &&
-      memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !opt->quiet)
+      memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !run->opt->quiet)
     fprintf(stderr, "microga: warning: best.log's final pose differs from the evaluation's\n");
 
-  const mgPoolStats *ps = &pstats;
-  double wall_s = monotonicSeconds() - start_s;
-  mgRunSummary s = {0};
-  s.world = opt->world;
-  s.seed = seed;
-  s.algorithm = opt->algorithm->name;
-  s.restart = def.restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none";
-  s.stop_at_goal = def.stop_at_goal;
-  s.jobs = jobs;
-  s.generations = mgOptimiser_counters(ga).generation;
-  s.evaluations = mgOptimiser_counters(ga).evaluations;
-  s.simulations = ps->simulations;
-  s.goal[0] = goal[0];
-  s.goal[1] = goal[1];
-  s.goal_tolerance_m = def.goal_tolerance_m;
-  s.best_chromosome = &best;
-  s.best_plan = plan;
-  s.best = &ev;
-  s.wall_seconds = wall_s;
-  s.failed_total = ps->failed_total;
-  s.failed_by_kind = ps->failed;
-  s.version = MICROGA_VERSION;
-  s.interrupted = *stopped != 0;
-  if (mgRundir_writeConvergence(dir, &prog.conv, err) != 0 || mgRundir_writeBest(dir, &s, err) != 0 ||
-      mgRundir_writeSummary(dir, &s, err) != 0)
-    goto done;
+  mgRunSummary s = runSummary(run, &best, plan, &ev);
+  if (mgRundir_writeConvergence(run->dir, &run->prog.conv, err) != 0 ||
+      mgRundir_writeBest(run->dir, &s, err) != 0 || mgRundir_writeSummary(run->dir, &s, err) != 0)
+    return -1;
   char bits[MG_CHROM_MAX + 1];
   mgChromosome_format(&best, bits);
-  RunOutputs outs = {opt, dir, world, plan, &ev, bits, seed};
-  if (writeExtraOutputs(&outs, err) != 0) goto done;
-  if (!opt->quiet) printSummary(dir, &ev, plan, s.evaluations, ps, wall_s);
+  RunOutputs outs = {run->opt, run->dir, run->world, plan, &ev, bits, run->seed};
+  if (writeExtraOutputs(&outs, err) != 0) return -1;
   /* a finished run needs no checkpoint; an interrupted one resumes from it */
-  if (!*stopped) unlink(ck->path);
-  rc = 0;
-done:
-  mgOptimiser_free(ga);
-  mgPool_free(re.pool);
-  mgCache_free(re.cache);
-  mgDistfield_free(re.field);
-  mgConvergence_free(&prog.conv);
-  free(re.plans);
-  free(re.evs);
-  free(re.slot);
+  if (!run->stopped) unlink(run->ck->path);
+  if (!run->opt->quiet)
+    return printSummary(run->dir, &ev, plan, s.evaluations, &run->pstats, s.wall_seconds, err);
+  return 0;
+}
+
+/* the whole optimiser run into dir; *stopped = the stop signal that
+ * interrupted it (its best so far is then written), else 0 */
+static int runOptimiser(const RunOptions *opt, const mgWorld *world, const char *dir,
+                        uint64_t seed, double start_s, RunCheckpoint *ck, int *stopped,
+                        mgError *err) {
+  Run run;
+  memset(&run, 0, sizeof run);
+  run.opt = opt;
+  run.world = world;
+  run.dir = dir;
+  run.seed = seed;
+  run.start_s = start_s;
+  run.ck = ck;
+  int rc = -1;
+  if (runSetup(&run, err) == 0 && runLoop(&run, err) == 0) rc = runFinish(&run, err);
+  *stopped = run.stopped;
+  mgOptimiser_free(run.ga);
+  mgPool_free(run.re.pool);
+  mgCache_free(run.re.cache);
+  mgDistfield_free(run.re.field);
+  mgConvergence_free(&run.prog.conv);
+  free(run.re.plans);
+  free(run.re.evs);
+  free(run.re.slot);
   return rc;
 }
 

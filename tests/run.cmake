@@ -7,3 +7,5 @@ microga_script_test(run_replay run_replay.sh)
 microga_script_test(run_interrupt run_interrupt.sh)
 microga_script_test(run_outputs run_outputs.sh)
 microga_script_test(run_regression run_regression.sh)
+# the optimiser run's own flags: getopt_long rules, limits, stdout failures
+microga_script_test(run_options run_options.sh)
