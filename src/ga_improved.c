@@ -271,6 +271,80 @@ static int impDone(const void *state) {
   return ga->track.evaluations + next > ga->budget;
 }
 
+/* the 10 children after the 5 ranked parents in pool[]: 6 by gene
+ * crossover and mutation, then 4 refinements of the anchor */
+static void breed(mgGaImp *ga) {
+  int c = MG_GA_POPULATION;
+  for (int p = 0; p < IMP_CROSS; p++, c++) {
+    mgChromosome *child = &ga->pool[c];
+    mgGaImp_geneCrossover(&ga->def.codec, &ga->pool[kPairs[p][0]], &ga->pool[kPairs[p][1]],
+                          IMP_TAKE, &ga->rng, child);
+    mgGa_mutate(child, ga->rate, &ga->rng);
+  }
+  int dropped;
+  /* the first refinement child compacts the anchor when it has a short
+   * advance to drop, freeing its last move for the rest of the way */
+  for (int k = 0; k < IMP_REFINE; k++, c++)
+    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c],
+                                 &dropped) < 0)
+      mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
+}
+
+static void evolveAnchor(mgGaImp *ga) {
+  /* (1+4) evolution strategy on the anchor: the best refinement replaces
+   * it when better; the step size follows that success */
+  int refined = 0;
+  for (int k = IMP_POOL - IMP_REFINE; k < IMP_POOL; k++)
+    if (ga->pool_fit[k] < ga->anchor_fit) {
+      if (ga->pool_fit[k] < ga->anchor_fit - IMP_GAIN_M) refined = 2;
+      else if (!refined) refined = 1;
+      ga->anchor = ga->pool[k];
+      ga->anchor_fit = ga->pool_fit[k];
+    }
+  ga->sigma *= refined ? IMP_SIGMA_UP : IMP_SIGMA_DOWN;
+  if (ga->sigma < IMP_SIGMA_MIN) ga->sigma = IMP_SIGMA_MIN;
+  if (ga->sigma > IMP_SIGMA_MAX) ga->sigma = IMP_SIGMA_MAX;
+}
+
+/* counters, stall and stop-at-goal after a generation whose population has
+ * diversity; returns 1 when it ends in a restart (new members drawn) */
+static int endGeneration(mgGaImp *ga, double diversity) {
+  ga->generation++;
+  ga->since_restart++;
+  /* stall counts generations since the best or the anchor last got 1 cm
+   * better: creeping gains of a fraction of a millimetre do not hold off a
+   * restart (measured: runs sat within 5 cm for 200-400 generations) */
+  if (ga->track.best_fit < ga->stall_best - IMP_PROGRESS_M ||
+      ga->anchor_fit < ga->stall_anchor - IMP_PROGRESS_M) {
+    ga->stall = 0;
+    ga->stall_best = ga->track.best_fit;
+    ga->stall_anchor = ga->anchor_fit;
+  } else {
+    ga->stall++;
+  }
+  if (ga->def.stop_at_goal && ga->track.best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
+  int restart = ga->stall >= IMP_STALL ||
+                (ga->def.restart == MG_GA_RESTART_DIVERSITY && diversity < ga->def.diversity_min);
+  if (restart) {
+    ga->restarts++;
+    ga->since_restart = 0;
+    ga->stall = 0;
+    ga->stall_anchor = DBL_MAX; /* the fresh anchor's climb counts as progress */
+    ga->sigma = IMP_SIGMA0;
+    ga->anchor_known = 0;
+    if (!impDone(ga)) {
+      /* a true restart: only the best survives */
+      ga->pop[0] = ga->track.best;
+      ga->fit[0] = ga->track.best_fit;
+      for (int i = 1; i < MG_GA_POPULATION; i++) {
+        mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+        ga->known[i] = 0;
+      }
+    }
+  }
+  return restart;
+}
+
 static int impStep(void *state, mgGaReport *report, mgError *err) {
   mgGaImp *ga = state;
   if (impDone(ga)) return mgError_set(err, MG_EXIT_RUNTIME, "the GA run is already finished");
@@ -294,37 +368,12 @@ static int impStep(void *state, mgGaReport *report, mgError *err) {
     ga->pool[i] = ga->pop[order[i]];
     ga->pool_fit[i] = ga->fit[order[i]];
   }
-  int c = MG_GA_POPULATION;
-  for (int p = 0; p < IMP_CROSS; p++, c++) {
-    mgChromosome *child = &ga->pool[c];
-    mgGaImp_geneCrossover(&ga->def.codec, &ga->pool[kPairs[p][0]], &ga->pool[kPairs[p][1]],
-                          IMP_TAKE, &ga->rng, child);
-    mgGa_mutate(child, ga->rate, &ga->rng);
-  }
-  int dropped;
-  /* the first refinement child compacts the anchor when it has a short
-   * advance to drop, freeing its last move for the rest of the way */
-  for (int k = 0; k < IMP_REFINE; k++, c++)
-    if (k > 0 || mgGaImp_compact(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c],
-                                 &dropped) < 0)
-      mgGaImp_refine(&ga->def.codec, &ga->anchor, ga->sigma, &ga->rng, &ga->pool[c]);
+  breed(ga);
   if (mgGaTrack_evaluate(&ga->track, &ga->pool[MG_GA_POPULATION], IMP_CHILDREN,
                          &ga->pool_fit[MG_GA_POPULATION], err) != 0)
     return -1;
 
-  /* (1+4) evolution strategy on the anchor: the best refinement replaces
-   * it when better; the step size follows that success */
-  int refined = 0;
-  for (int k = IMP_POOL - IMP_REFINE; k < IMP_POOL; k++)
-    if (ga->pool_fit[k] < ga->anchor_fit) {
-      if (ga->pool_fit[k] < ga->anchor_fit - IMP_GAIN_M) refined = 2;
-      else if (!refined) refined = 1;
-      ga->anchor = ga->pool[k];
-      ga->anchor_fit = ga->pool_fit[k];
-    }
-  ga->sigma *= refined ? IMP_SIGMA_UP : IMP_SIGMA_DOWN;
-  if (ga->sigma < IMP_SIGMA_MIN) ga->sigma = IMP_SIGMA_MIN;
-  if (ga->sigma > IMP_SIGMA_MAX) ga->sigma = IMP_SIGMA_MAX;
+  evolveAnchor(ga);
 
   double mean = mgGa_regulate(ga->pool, ga->pool_fit, IMP_POOL, &ga->rng, ga->pop, ga->fit);
   for (int i = 0; i < MG_GA_POPULATION; i++) ga->known[i] = 1;
@@ -340,40 +389,7 @@ static int impStep(void *state, mgGaReport *report, mgError *err) {
   r.mean = mean;
   r.diversity = mgGa_populationDiversity(ga->pop, ga->nbits);
 
-  ga->generation++;
-  ga->since_restart++;
-  /* stall counts generations since the best or the anchor last got 1 cm
-   * better: creeping gains of a fraction of a millimetre do not hold off a
-   * restart (measured: runs sat within 5 cm for 200-400 generations) */
-  if (ga->track.best_fit < ga->stall_best - IMP_PROGRESS_M ||
-      ga->anchor_fit < ga->stall_anchor - IMP_PROGRESS_M) {
-    ga->stall = 0;
-    ga->stall_best = ga->track.best_fit;
-    ga->stall_anchor = ga->anchor_fit;
-  } else {
-    ga->stall++;
-  }
-  if (ga->def.stop_at_goal && ga->track.best_fit <= ga->def.goal_tolerance_m) ga->reached = 1;
-  int restart = ga->stall >= IMP_STALL ||
-                (ga->def.restart == MG_GA_RESTART_DIVERSITY && r.diversity < ga->def.diversity_min);
-  if (restart) {
-    r.cycle_ended = 1;
-    ga->restarts++;
-    ga->since_restart = 0;
-    ga->stall = 0;
-    ga->stall_anchor = DBL_MAX; /* the fresh anchor's climb counts as progress */
-    ga->sigma = IMP_SIGMA0;
-    ga->anchor_known = 0;
-    if (!impDone(ga)) {
-      /* a true restart: only the best survives */
-      ga->pop[0] = ga->track.best;
-      ga->fit[0] = ga->track.best_fit;
-      for (int i = 1; i < MG_GA_POPULATION; i++) {
-        mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
-        ga->known[i] = 0;
-      }
-    }
-  }
+  r.cycle_ended = endGeneration(ga, r.diversity);
   r.evaluations = ga->track.evaluations;
   if (report) *report = r;
   return 0;
