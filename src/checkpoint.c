@@ -32,6 +32,7 @@
  *   cache <bits> failure fitness distance_m collided reached
  *         final_x y z roll pitch yaw sim_collided contact_t_s contact_x y z
  *         sim_seconds stopped_at_contact tipped          (one line)
+ *   checksum 5f0e...                      FNV-1a 64 of every byte above, 16 hex digits
  *   end                                   last line: a file without it is truncated
  *
  * Doubles are written with %.17g, so they read back to the same bits; a
@@ -116,12 +117,9 @@ int mgCheckpoint_hashFile(const char *path, uint64_t *hash, mgError *err) {
   return 0;
 }
 
-int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOptimiser *opt,
-                       const mgCache *cache, const mgPoolStats *stats,
-                       const mgConvergence *conv, mgError *err) {
-  mgAtomicFile af;
-  if (mgAtomicFile_open(&af, path, err) != 0) return -1;
-  FILE *fp = af.fp;
+/* the whole checkpoint before its checksum line */
+static void writeBody(FILE *fp, const mgCheckpointDef *def, const mgOptimiser *opt,
+                      const mgCache *cache, const mgPoolStats *stats, const mgConvergence *conv) {
   fprintf(fp, "%s %d\n# definition\n", MG_CK_MAGIC, MG_CHECKPOINT_VERSION);
   mgState_writeString(fp, "world", def->world);
   mgState_writeString(fp, "world_path", def->world_path);
@@ -148,7 +146,29 @@ int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOpt
   }
   fprintf(fp, "# fitness cache\ncache_entries %ld\n", mgCache_count(cache));
   mgCache_forEach(cache, writeCacheEntry, fp);
-  fputs("end\n", fp);
+}
+
+int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOptimiser *opt,
+                       const mgCache *cache, const mgPoolStats *stats,
+                       const mgConvergence *conv, mgError *err) {
+  /* the body goes to memory first: its checksum is written after it */
+  char *body = NULL;
+  size_t len = 0;
+  FILE *mem = open_memstream(&body, &len);
+  if (!mem) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
+  writeBody(mem, def, opt, cache, stats, conv);
+  if (fclose(mem) != 0 || !body) {
+    free(body);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
+  }
+  mgAtomicFile af;
+  if (mgAtomicFile_open(&af, path, err) != 0) {
+    free(body);
+    return -1;
+  }
+  fwrite(body, 1, len, af.fp);
+  mgState_writeChecksum(af.fp, body, len);
+  free(body);
   return mgAtomicFile_commit(&af, err);
 }
 
@@ -233,7 +253,7 @@ int mgCheckpoint_read(const char *path, mgCheckpoint **out, mgError *err) {
   }
   if (mgStateDoc_parse(&ck->doc, ck->path, text, len, MG_CK_MAGIC, MG_CK_WHAT,
                        MG_CHECKPOINT_VERSION, err) != 0 ||
-      parseDef(&ck->doc, &ck->def, err) != 0) {
+      mgStateDoc_checkChecksum(&ck->doc, err) != 0 || parseDef(&ck->doc, &ck->def, err) != 0) {
     mgCheckpoint_free(ck);
     return -1;
   }
@@ -262,6 +282,12 @@ static int restoreConvergence(mgStateDoc *doc, int generations, mgConvergence *c
       return mgStateDoc_error(doc, d->lineno, err, "bad convergence row (%s)", bad);
     if (row.generation != conv->n + 1)
       return mgStateDoc_error(doc, d->lineno, err, "convergence rows out of order");
+    /* the best so far never gets worse; every generation asks for plans */
+    const mgConvergenceRow *prev = conv->n ? &conv->rows[conv->n - 1] : NULL;
+    if (prev && (row.best_distance_m > prev->best_distance_m ||
+                 row.evaluations <= prev->evaluations))
+      return mgStateDoc_error(doc, d->lineno, err,
+                              "convergence row inconsistent with the one before it");
     if (mgConvergence_add(conv, &row, err) != 0) return -1;
   }
   if (conv->n != rows)
@@ -271,7 +297,8 @@ static int restoreConvergence(mgStateDoc *doc, int generations, mgConvergence *c
 }
 
 /* the cache lines: exactly cache_entries of them, each chromosome once */
-static int restoreCache(mgStateDoc *doc, mgCache *cache, mgError *err) {
+static int restoreCache(mgStateDoc *doc, mgCache *cache, const mgFitnessDef *fit,
+                        mgError *err) {
   const char *bad;
   long entries, seen = 0;
   mgStateLine *l = mgStateDoc_unique(doc, "cache_entries", err);
@@ -295,6 +322,18 @@ static int restoreCache(mgStateDoc *doc, mgCache *cache, mgError *err) {
       return mgStateDoc_error(doc, d->lineno, err, "bad cache entry (%s)", bad);
     if (mgCache_find(cache, &c))
       return mgStateDoc_error(doc, d->lineno, err, "cache entry repeated");
+    if (fit && ev.failure == MG_EVAL_OK) {
+      /* a simulated pose scores the same under the run's goal, tolerance
+       * and penalty as when it was cached */
+      mgEvaluation again;
+      mgFitness_score(fit, &ev.sim, &again);
+      if (again.failure != MG_EVAL_OK || again.fitness != ev.fitness ||
+          again.distance_m != ev.distance_m || again.collided != ev.collided ||
+          again.reached != ev.reached)
+        return mgStateDoc_error(doc, d->lineno, err,
+                                "cache entry does not score as its pose does under this run's "
+                                "goal and tolerance");
+    }
     if (mgCache_insert(cache, &c, &ev, err) != 0) return -1;
     seen++;
   }
@@ -304,16 +343,77 @@ static int restoreCache(mgStateDoc *doc, mgCache *cache, mgError *err) {
   return 0;
 }
 
+int mgCheckpoint_failAt(const mgCheckpoint *ck, const char *key, const char *msg, mgError *err) {
+  return mgState_fail(&ck->doc, key, msg, err);
+}
+
+/* "<prefix>name" of the optimiser's state lines */
+static const char *stateKey(const mgOptimiser *opt, const char *name, char *buf, size_t size) {
+  snprintf(buf, size, "%s%s", mgOptimiser_class(opt)->prefix, name);
+  return buf;
+}
+
+/* the restored state against the cache and the counters: a member's and
+ * the best's fitness are what the evaluator says for their chromosomes
+ * (all cache hits), no member beats the best, the last convergence row is
+ * the state's, the plans the seed starts from were evaluated */
+static int checkState(const mgCheckpoint *ck, const mgOptimiser *opt, const mgCache *cache,
+                      const mgChromosome initial[MG_GA_POPULATION], const mgPoolStats *stats,
+                      const mgConvergence *conv, const mgCheckpointCheck *check, mgError *err) {
+  char key[64];
+  mgOptimiserCounters n = mgOptimiser_counters(opt);
+  long failed = 0;
+  for (int k = 0; k < MG_EVAL_FAILURE_KINDS; k++) failed += stats->failed[k];
+  if (failed != stats->failed_total || stats->simulations < mgCache_count(cache))
+    return mgCheckpoint_failAt(ck, "pool.simulations", "counters disagree with the cache", err);
+  if (n.generation == 0) return 0;
+  for (int i = 0; i < MG_GA_POPULATION; i++)
+    if (!mgCache_find(cache, &initial[i]))
+      return mgCheckpoint_failAt(ck, "seed", "the plans this seed starts from are not in the "
+                                 "cache: not the seed this run was made with", err);
+  mgChromosome c[MG_GA_POPULATION + 1];
+  double fit[MG_GA_POPULATION + 1], want[MG_GA_POPULATION + 1];
+  int known[MG_GA_POPULATION], m = 0;
+  mgOptimiser_population(opt, c, fit, known);
+  for (int i = 0; i < MG_GA_POPULATION; i++)
+    if (known[i]) c[m] = c[i], fit[m++] = fit[i];
+  mgOptimiser_best(opt, &c[m], &fit[m]);
+  for (int i = 0; i <= m; i++)
+    if (!mgCache_find(cache, &c[i]))
+      return mgCheckpoint_failAt(ck, stateKey(opt, i < m ? "pop" : "best", key, sizeof key),
+                                 "a plan that is not in the cache", err);
+  if (check->evaluate(check->user, c, m + 1, want, err) != 0) return -1;
+  for (int i = 0; i <= m; i++)
+    if (fit[i] != want[i])
+      return mgCheckpoint_failAt(ck, stateKey(opt, i < m ? "fit" : "best_fit", key, sizeof key),
+                                 "not the fitness the cache gives its plan", err);
+  for (int i = 0; i < m; i++)
+    if (fit[i] < fit[m])
+      return mgCheckpoint_failAt(ck, stateKey(opt, "best_fit", key, sizeof key),
+                                 "a member is better than the best", err);
+  const mgConvergenceRow *last = &conv->rows[conv->n - 1];
+  if (last->evaluations != n.evaluations)
+    return mgCheckpoint_failAt(ck, stateKey(opt, "evaluations", key, sizeof key),
+                               "not the last convergence row's evaluations", err);
+  if (last->best_distance_m != fit[m])
+    return mgCheckpoint_failAt(ck, "conv", "the last row's best is not the state's best", err);
+  return 0;
+}
+
 int mgCheckpoint_restore(mgCheckpoint *ck, mgOptimiser *opt, mgCache *cache,
-                         mgPoolStats *stats, mgConvergence *conv, mgError *err) {
+                         mgPoolStats *stats, mgConvergence *conv,
+                         const mgCheckpointCheck *check, mgError *err) {
   mgStateDoc *doc = &ck->doc;
+  mgChromosome initial[MG_GA_POPULATION]; /* what the seed drew, before the state replaces it */
+  mgOptimiser_population(opt, initial, NULL, NULL);
   if (mgOptimiser_load(opt, doc, err) != 0) return -1;
   memset(stats, 0, sizeof *stats);
   if (mgState_read(doc, "pool.", kStats, COUNT(kStats), 0, stats, err) != 0 ||
       restoreConvergence(doc, mgOptimiser_counters(opt).generation, conv, err) != 0 ||
-      restoreCache(doc, cache, err) != 0)
+      restoreCache(doc, cache, check ? check->fit : NULL, err) != 0 ||
+      mgStateDoc_checkUsed(doc, err) != 0)
     return -1;
-  return mgStateDoc_checkUsed(doc, err);
+  return check ? checkState(ck, opt, cache, initial, stats, conv, check, err) : 0;
 }
 
 void mgCheckpoint_free(mgCheckpoint *ck) {

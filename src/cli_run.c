@@ -526,7 +526,9 @@ static int runSetup(Run *run, mgError *err) {
    * goes on from the checkpoint's last row */
   mgPoolStats stats;
   mgConvergence *conv = &run->prog.conv;
-  if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, err) != 0) return -1;
+  mgCheckpointCheck check = {&run->fit, evaluate, re};
+  if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, &check, err) != 0)
+    return -1;
   mgPool_restoreStats(re->pool, &stats);
   if (conv->n > 0) run->prog.start_s = monotonicSeconds() - conv->rows[conv->n - 1].elapsed_s;
   return mgRundir_writeConvergence(run->dir, conv, err);
@@ -700,6 +702,16 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
       mgCheckpoint_read(ck->path, &ck->resume, err) != 0)
     return mgCli_fail(err);
   const mgCheckpointDef *d = mgCheckpoint_def(ck->resume);
+  /* the limits the command line would have enforced */
+  const char *over = d->generations > MG_RUN_GENERATIONS_MAX ? "generations"
+                     : d->cycle > MG_RUN_GENERATIONS_MAX     ? "cycle"
+                     : d->moves > maxMoves()                 ? "moves"
+                     : d->has_tolerance && d->tolerance_m > MG_RUN_TOLERANCE_MAX_M ? "tolerance"
+                                                                                   : NULL;
+  if (over) {
+    mgCheckpoint_failAt(ck->resume, over, "beyond what the command line accepts", err);
+    return mgCli_fail(err);
+  }
   ck->def = *d;
   o->world = ck->def.world;
   o->has_seed = 1;

@@ -468,6 +468,7 @@ static int impLoad(void *state, mgStateDoc *doc, mgError *err) {
 
 const mgOptimiserClass mgGaImproved_class = {
     .name = "microga",
+    .prefix = "imp.",
     .geodesic = 1,            /* selection by the way round the walls */
     .default_generations = 450, /* at most 4,500 evaluations */
     .create = impCreate,

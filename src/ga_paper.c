@@ -246,6 +246,7 @@ static int paperLoad(void *state, mgStateDoc *doc, mgError *err) {
 
 const mgOptimiserClass mgGaPaper_class = {
     .name = "paper",
+    .prefix = "ga.",
     .geodesic = 0,
     .default_generations = 0, /* 30 cycles of --cycle */
     .create = paperCreate,

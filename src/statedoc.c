@@ -3,6 +3,8 @@
  * and values. */
 #include "microga/statedoc.h"
 
+#include "microga/hash.h"
+
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -291,8 +293,12 @@ int mgStateDoc_parse(mgStateDoc *doc, const char *path, char *text, size_t len,
     return mgStateDoc_error(doc, 1, err, "not a text file (NUL byte at offset %zu)",
                             (size_t)((const char *)memchr(text, '\0', len) - text));
   int cap = 0, lineno = 0;
+  uint64_t h = MG_FNV1A64_OFFSET; /* over the bytes before the current line */
   for (char *p = text; *p;) {
     char *nl = strchr(p, '\n');
+    if (strncmp(p, MG_STATE_CHECKSUM_KEY " ", strlen(MG_STATE_CHECKSUM_KEY) + 1) == 0)
+      doc->checksum_of = h;
+    h = mgFnv1a64(h, p, nl ? (size_t)(nl - p) + 1 : strlen(p));
     if (nl) *nl = '\0';
     char *line = p;
     p = nl ? nl + 1 : p + strlen(p);
@@ -317,6 +323,22 @@ int mgStateDoc_parse(mgStateDoc *doc, const char *path, char *text, size_t len,
   doc->last_line = doc->lines[doc->n - 1].lineno;
   doc->n--; /* "end" is not an entry */
   return 0;
+}
+
+int mgStateDoc_checkChecksum(mgStateDoc *doc, mgError *err) {
+  mgStateLine *l = doc->n > 0 ? &doc->lines[doc->n - 1] : NULL;
+  uint64_t want;
+  if (!l || strcmp(l->key, MG_STATE_CHECKSUM_KEY) != 0)
+    return mgStateDoc_error(doc, doc->last_line, err, "no checksum line before 'end'");
+  l->used = 1;
+  if (mgState_parseHex64(l->val, &want) != 0 || want != doc->checksum_of)
+    return mgStateDoc_error(doc, l->lineno, err, "checksum mismatch");
+  return 0;
+}
+
+void mgState_writeChecksum(FILE *fp, const void *body, size_t len) {
+  fprintf(fp, "%s %016llx\nend\n", MG_STATE_CHECKSUM_KEY,
+          (unsigned long long)mgFnv1a64(MG_FNV1A64_OFFSET, body, len));
 }
 
 void mgStateDoc_free(mgStateDoc *doc) {

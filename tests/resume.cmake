@@ -11,3 +11,5 @@ endforeach()
 # unwritable or full --out
 microga_unit_test(test_atomic test_atomic.c)
 microga_script_test(run_outfull run_outfull.sh)
+# hand-edited checkpoints: the checksum and the invariants behind it
+microga_script_test(resume_edits resume_edits.sh)

@@ -94,10 +94,17 @@ sed '1s/ 1$/ 2/' good > again/checkpoint
 rc=0
 "$bin" --resume again 2> err || rc=$?
 [ $rc -eq 3 ] && grep -q "again/checkpoint:1: checkpoint format version 2" err || fail "version: $rc $(cat err)"
-sed 's/^ga\.gic .*/ga.gic x1/' good > again/checkpoint
+# a hand edit without a matching checksum is refused at the checksum line;
+# re-signed (as a careful editor would), the bad number itself is named
+sed 's/^\(ga\.gic\|imp\.stall\) .*/\1 x1/' good > again/checkpoint
 rc=0
 "$bin" --resume again 2> err || rc=$?
-[ $rc -eq 3 ] && grep -q "again/checkpoint:[0-9]*: bad value for 'ga.gic'" err || fail "number: $rc $(cat err)"
+[ $rc -eq 3 ] && grep -q "again/checkpoint:[0-9]*: checksum mismatch" err || fail "checksum: $rc $(cat err)"
+python3 "$(dirname "$0")/resign_checkpoint.py" again/checkpoint
+rc=0
+"$bin" --resume again 2> err || rc=$?
+[ $rc -eq 3 ] && grep -q "again/checkpoint:[0-9]*: bad value for '\(ga.gic\|imp.stall\)'" err ||
+  fail "number: $rc $(cat err)"
 # the world changed under the checkpoint
 cp good again/checkpoint
 echo "<!-- edited -->" >> w.world

@@ -12,6 +12,7 @@
 #include "ga_improved.h"
 #include "ga_paper.h"
 #include "microga/checkpoint.h"
+#include "microga/hash.h"
 
 typedef struct Fake {
   mgCache *cache;
@@ -116,7 +117,7 @@ static void roundTrip(const mgOptimiserClass *alg, const char *file) {
     ENSURE(mgConvergence_add(&conv, &row, &err) == 0);
   }
   mgPoolStats stats = {0}, stats2;
-  stats.simulations = 77;
+  stats.simulations = 770; /* at least one per cache entry */
   stats.failed[MG_EVAL_TIMEOUT] = 3;
   stats.failed[MG_EVAL_NAN] = 1;
   stats.failed_total = 4;
@@ -133,7 +134,8 @@ static void roundTrip(const mgOptimiserClass *alg, const char *file) {
   ENSURE(r->moves == 6 && r->has_goal && r->goal[0] == d.goal[0] && r->goal[1] == d.goal[1]);
   ENSURE(!r->has_tolerance && r->stop_at_goal == 1);
   ENSURE(mgOptimiser_create(alg, &def, fakeEvaluate, &fb, &b, &err) == 0);
-  ENSURE(mgCheckpoint_restore(ck, b, fb.cache, &stats2, &conv2, &err) == 0);
+  mgCheckpointCheck check = {NULL, fakeEvaluate, &fb}; /* the fake's poses do not score */
+  ENSURE(mgCheckpoint_restore(ck, b, fb.cache, &stats2, &conv2, &check, &err) == 0);
   mgCheckpoint_free(ck);
   ENSURE(memcmp(&stats, &stats2, sizeof stats) == 0);
   ENSURE(conv2.n == 9 && memcmp(conv.rows, conv2.rows, sizeof conv.rows[0] * 9) == 0);
@@ -183,12 +185,25 @@ static int tryText(const char *text, size_t len, const mgOptimiserClass *alg, mg
   mgConvergence conv = {0};
   ENSURE(mgCache_create(144, &f.cache, err) == 0);
   ENSURE(mgOptimiser_create(alg, &def, fakeEvaluate, &f, &ga, err) == 0);
-  int rc = mgCheckpoint_restore(ck, ga, f.cache, &stats, &conv, err);
+  mgCheckpointCheck check = {NULL, fakeEvaluate, &f};
+  int rc = mgCheckpoint_restore(ck, ga, f.cache, &stats, &conv, &check, err);
   mgCheckpoint_free(ck);
   mgOptimiser_free(ga);
   mgCache_free(f.cache);
   mgConvergence_free(&conv);
   return rc;
+}
+
+/* text's checksum line rewritten to match its bytes, as a careful hand
+ * edit would: then the file's invariants alone must refuse the edit */
+static void resign(char *text) {
+  char *at = NULL;
+  for (char *p = strstr(text, "\nchecksum "); p; p = strstr(p + 1, "\nchecksum ")) at = p;
+  if (!at) return;
+  uint64_t h = mgFnv1a64(MG_FNV1A64_OFFSET, text, (size_t)(at + 1 - text));
+  char hex[17];
+  snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+  memcpy(at + 1 + strlen("checksum "), hex, 16);
 }
 
 /* text with the first line that starts with key replaced by repl */
@@ -203,9 +218,14 @@ static char *withLine(const char *text, const char *key, const char *repl) {
   return out;
 }
 
+/* text, re-signed (resign), is refused with msg */
 static void expectRejected(const char *text, const mgOptimiserClass *alg, const char *msg) {
   mgError err;
-  ENSURE(tryText(text, strlen(text), alg, &err) != 0);
+  char *signed_text = strdup(text);
+  ENSURE(signed_text);
+  resign(signed_text);
+  ENSURE(tryText(signed_text, strlen(signed_text), alg, &err) != 0);
+  free(signed_text);
   if (err.status != MG_EXIT_INPUT || !strstr(err.msg, msg) || !strstr(err.msg, "garbled:")) {
     fprintf(stderr, "want '%s', got (%d) %s\n", msg, err.status, err.msg);
     ENSURE(0);
@@ -242,6 +262,14 @@ static void garbled(const mgOptimiserClass *alg, const char *file) {
   free(t);
   t = withLine(text, "microga-checkpoint", "microga-state 1");
   expectRejected(t, alg, ":1: not a microga checkpoint");
+  free(t);
+  /* an edit without a matching checksum is refused at the checksum line */
+  t = withLine(text, "seed", "seed 5");
+  ENSURE(tryText(t, strlen(t), alg, &err) != 0 && err.status == MG_EXIT_INPUT);
+  ENSURE(strstr(err.msg, ": checksum mismatch") != NULL);
+  free(t);
+  t = withLine(text, "checksum", "end");
+  expectRejected(t, alg, "no checksum line before 'end'");
   free(t);
   t = withLine(text, "world_fnv1a64", "world_fnv1a64 12345");
   expectRejected(t, alg, "bad world hash");

@@ -67,16 +67,32 @@ int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOpt
 
 typedef struct mgCheckpoint mgCheckpoint;
 
-/* parses path: the version line, the end line and the definition; a
- * missing file is MG_EXIT_INPUT "no checkpoint", any other flaw is
- * MG_EXIT_INPUT "path:line: message" */
+/* parses path: the version line, the end line, the checksum (before
+ * anything else is used) and the definition; a missing file is
+ * MG_EXIT_INPUT "no checkpoint", any other flaw is MG_EXIT_INPUT
+ * "path:line: message" ("path:line: checksum mismatch" for an edited file) */
 int mgCheckpoint_read(const char *path, mgCheckpoint **out, mgError *err);
 const mgCheckpointDef *mgCheckpoint_def(const mgCheckpoint *ck);
-/* puts the saved state into opt (created from the same definition), an
- * empty cache, *stats and an empty *conv; then checks that every line of
- * the file was used */
+/* what a restored checkpoint must agree with, beyond its own structure */
+typedef struct mgCheckpointCheck {
+  const mgFitnessDef *fit;  /* the resumed run's: every cached pose scores as cached */
+  mgGaEvaluateFn evaluate;  /* the optimiser's evaluator (called on cached plans only) */
+  void *user;
+} mgCheckpointCheck;
+
+/* puts the saved state into opt (created from the same definition, not yet
+ * stepped), an empty cache, *stats and an empty *conv; checks that every
+ * line of the file was used, and with check (may be NULL) that the state
+ * is one a correct run reaches: cached poses score as cached under
+ * check->fit, the members' and the best's fitness are the evaluator's for
+ * their plans, the counters agree with the cache and the convergence rows,
+ * and the plans the seed draws first were evaluated. Every flaw is
+ * MG_EXIT_INPUT "path:line: message" */
 int mgCheckpoint_restore(mgCheckpoint *ck, mgOptimiser *opt, mgCache *cache,
-                         mgPoolStats *stats, mgConvergence *conv, mgError *err);
+                         mgPoolStats *stats, mgConvergence *conv,
+                         const mgCheckpointCheck *check, mgError *err);
+/* "path:line: key: msg" (MG_EXIT_INPUT) at the line of key; returns -1 */
+int mgCheckpoint_failAt(const mgCheckpoint *ck, const char *key, const char *msg, mgError *err);
 void mgCheckpoint_free(mgCheckpoint *ck);
 
 #endif

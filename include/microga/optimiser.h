@@ -32,6 +32,8 @@ typedef struct mgOptimiserCounters {
 
 typedef struct mgOptimiserClass {
   const char *name;        /* --algorithm NAME, the summary's and the checkpoint's "algorithm" */
+  const char *prefix;      /* of its state lines ("ga."); its fields "pop", "fit", "best",
+                              "best_fit" and "evaluations" are the ones checkpoints check */
   int geodesic;            /* its evaluator should score the geodesic distance (distfield.h) */
   int default_generations; /* budget without --generations; 0 = cycles x generations_per_cycle */
   /* def is valid (mgGa_validate); seeds the RNG and draws the initial

@@ -6,6 +6,7 @@
  *   <magic> <version>          first line
  *   # comment                  ignored, as are empty lines
  *   key value value ...        one entry a line, values separated by spaces
+ *   checksum 84c3f1e2a9b07d56  optional: FNV-1a 64 of every byte before this line
  *   end                        last line: a document without it is truncated
  *
  * A struct is saved through a field table (mgStateField), one row per
@@ -27,6 +28,7 @@
 #include "microga/rng.h"
 
 #define MG_STATE_TOKEN_MAX (MG_CHROM_MAX + 64) /* the longest value: a chromosome */
+#define MG_STATE_CHECKSUM_KEY "checksum"
 
 typedef enum mgStateType {
   MG_STATE_INT,        /* int, decimal, within [min, max] */
@@ -59,6 +61,7 @@ typedef struct mgStateDoc {
   mgStateLine *lines; /* entries, without the magic and "end" lines */
   int n;
   int last_line;      /* line number of "end" */
+  uint64_t checksum_of; /* FNV-1a 64 of the bytes before the last "checksum" line */
 } mgStateDoc;
 
 /* takes text (len bytes, malloc'ed, NUL-terminated at len) into doc and
@@ -69,6 +72,13 @@ typedef struct mgStateDoc {
 int mgStateDoc_parse(mgStateDoc *doc, const char *path, char *text, size_t len,
                      const char *magic, const char *what, int version, mgError *err);
 void mgStateDoc_free(mgStateDoc *doc);
+/* requires the last entry to be "checksum <16 hex digits>" matching the
+ * bytes before it: "path:line: checksum mismatch" otherwise. Call it
+ * before using any entry: a hand-edited document is refused whole */
+int mgStateDoc_checkChecksum(mgStateDoc *doc, mgError *err);
+/* writes body (len bytes, the whole document before it), then its
+ * "checksum" and "end" lines */
+void mgState_writeChecksum(FILE *fp, const void *body, size_t len);
 /* "path:line: message" (MG_EXIT_INPUT); returns -1 */
 int mgStateDoc_error(const mgStateDoc *doc, int line, mgError *err, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
