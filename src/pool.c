@@ -20,8 +20,11 @@
  * bit-identical either way. A worker that dies, hangs past a simulation's
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
  * that simulation only: it is reaped and a new worker takes the next plan.
+ * When the batch is done, its failed plans run once more, in input order,
+ * on freshly forked workers; only a failure that repeats is the result.
  * No worker outlives its batch. Simulations are numbered 1, 2, ... in
- * launch order, which is input order, over the pool's whole life.
+ * launch order over the pool's whole life: a batch's plans in input order,
+ * then its retries in input order.
  *
  * Test-only fault injection: mgPoolDef.faults (the CLI passes the
  * environment variable MICROGA_TEST_FAULT) is a comma-separated list of
@@ -34,7 +37,8 @@
  * and limit:S sets the time limit of the faulted simulations to S seconds
  * (so a hang test is quick; healthy simulations keep the normal limit). When faults is NULL none of this costs anything.
  *
- * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs;
+ * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs,
+ * in the workers too (a terminal's ^C reaches the whole process group);
  * the loop checks for them at least every 50 ms, kills and reaps every
  * worker, removes their logs and returns "interrupted by signal N", so the
  * caller can remove the scratch directory and exit. A signal that arrives
@@ -384,7 +388,7 @@ static void workerMain(const mgPool *pool, int fd) {
 /* ----------------------------------------------------------- the parent */
 
 /* scores the log of a finished simulation (kind MG_EVAL_OK) or records the
- * failure, and removes the log */
+ * failure (counted by the caller, after its retry), and removes the log */
 static void finish(mgPool *pool, const char *log, mgEvalFailure kind, mgEvaluation *out) {
   mgSimResult res;
   if (kind == MG_EVAL_OK) {
@@ -395,13 +399,10 @@ static void finish(mgPool *pool, const char *log, mgEvalFailure kind, mgEvaluati
       kind = MG_EVAL_NAN;
   }
   unlink(log);
-  if (kind == MG_EVAL_OK) {
+  if (kind == MG_EVAL_OK)
     mgFitness_score(pool->fit, &res, out);
-  } else {
+  else
     mgFitness_failed(kind, out);
-    pool->stats.failed[kind]++;
-    pool->stats.failed_total++;
-  }
 }
 
 /* why a worker that died during a simulation gave no reply */
@@ -411,7 +412,8 @@ static mgEvalFailure deathKind(int status) {
   return MG_EVAL_LOG; /* exited cleanly without a result */
 }
 
-static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
+/* forks the worker of slot (of nworkers, the batch's initialised slots) */
+static int spawn(mgPool *pool, Worker *workers, int nworkers, int slot, mgError *err) {
   int sv[2];
   if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
     return mgError_set(err, MG_EXIT_RUNTIME, "socketpair: %s", strerror(errno));
@@ -428,13 +430,16 @@ static int spawn(mgPool *pool, Worker *workers, int slot, mgError *err) {
     /* a worker dies with its parent, even of SIGKILL; the parent may have
      * died between fork and prctl, then the worker is already orphaned */
     if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(MG_CHILD_EXIT_SIM);
+    /* a terminal's ^C reaches the whole process group: the worker keeps the
+     * stop signals blocked (inherited from the batch) so that the parent,
+     * not the signal, ends it, and the simulation is not mistaken for a crash */
     sigset_t stop;
-    stopSignals(&stop); /* a worker dies of ^C like any program */
-    sigprocmask(SIG_UNBLOCK, &stop, NULL);
+    stopSignals(&stop);
+    sigprocmask(SIG_BLOCK, &stop, NULL);
     close(sv[0]);
     /* the other workers' sockets: holding them would keep those workers
      * from seeing the end of their batch */
-    for (int i = 0; i < pool->def.jobs; i++)
+    for (int i = 0; i < nworkers; i++)
       if (i != slot && workers[i].pid > 0) close(workers[i].fd);
     workerMain(pool, sv[1]);
   }
@@ -488,53 +493,130 @@ static void reap(Worker *w, int kill_it, int *status) {
   w->busy = 0;
 }
 
-static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
-                           mgError *err);
+/* one pass of a batch: the workers of a pass, the plans it runs */
+typedef struct Pass {
+  Worker *workers;
+  int nworkers;
+  const mgPlan *plans;
+  const int *index; /* plans[index[0..n-1]] run in this pass */
+  int n;
+  mgEvaluation *out; /* by input index */
+} Pass;
+
+static int runPass(mgPool *pool, const Pass *ps, mgError *err);
 
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err) {
+  if (n <= 0) return 0;
+  int *index = malloc(sizeof *index * (size_t)n);
+  Worker *workers = calloc((size_t)(pool->def.jobs < n ? pool->def.jobs : n), sizeof *workers);
+  if (!index || !workers) {
+    free(index);
+    free(workers);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (pool)");
+  }
+  for (int i = 0; i < n; i++) index[i] = i;
   /* SIGINT / SIGTERM / SIGHUP stay pending while workers run, so the
    * batch can kill and reap them and remove their logs; the signal is then
    * consumed and reported as an error and the caller cleans up the rest */
   sigset_t stop, old;
   stopSignals(&stop);
   sigprocmask(SIG_BLOCK, &stop, &old);
-  int rc = evaluateBlocked(pool, plans, n, out, err);
+  Pass ps = {workers, pool->def.jobs < n ? pool->def.jobs : n, plans, index, n, out};
+  int rc = runPass(pool, &ps, err);
+  /* a failure may be the machine's (a timeout under load, a worker killed
+   * from outside), not the plan's: each failed simulation runs once more,
+   * in a fresh worker and after the batch, so simulation numbers stay in
+   * input order; only a failure that repeats is the result */
+  int nretry = 0;
+  for (int i = 0; rc == 0 && i < n; i++)
+    if (out[i].failure != MG_EVAL_OK) index[nretry++] = i;
+  if (rc == 0 && nretry > 0) {
+    pool->stats.retried += nretry;
+    ps.n = nretry;
+    ps.nworkers = pool->def.jobs < nretry ? pool->def.jobs : nretry;
+    memset(workers, 0, sizeof *workers * (size_t)ps.nworkers);
+    rc = runPass(pool, &ps, err);
+    for (int k = 0; rc == 0 && k < nretry; k++)
+      if (out[index[k]].failure != MG_EVAL_OK) {
+        pool->stats.failed[out[index[k]].failure]++;
+        pool->stats.failed_total++;
+      }
+  }
   sigprocmask(SIG_SETMASK, &old, NULL);
+  free(index);
+  free(workers);
   return rc;
 }
 
-static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
-                           mgError *err) {
-  Worker workers[MG_POOL_JOBS_MAX];
+/* hands the idle worker of slot the plan of input index i, forking the
+ * worker first when the slot is empty or its worker is gone */
+static int feed(mgPool *pool, const Pass *ps, int slot, int i, mgError *err) {
+  Worker *w = &ps->workers[slot];
+  if (w->pid == 0 && spawn(pool, ps->workers, ps->nworkers, slot, err) != 0) return -1;
+  if (dispatch(pool, w, &ps->plans[i], i) == 0) return 0;
+  /* the idle worker is gone (killed from outside): replace it once */
+  int status;
+  reap(w, 1, &status);
+  if (spawn(pool, ps->workers, ps->nworkers, slot, err) != 0) return -1;
+  if (dispatch(pool, w, &ps->plans[i], i) != 0)
+    return mgError_set(err, MG_EXIT_RUNTIME, "a new worker did not take its request");
+  return 0;
+}
+
+/* takes the reply (or the death, or the overrun deadline) of each busy
+ * worker polled in fds[0..nfds-1]; returns how many finished */
+static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const int *slot_of,
+                   int nfds, int ready) {
+  double now = nowSeconds();
+  int done = 0;
+  for (int k = 0; k < nfds; k++) {
+    Worker *w = &ps->workers[slot_of[k]];
+    int status = 0;
+    if (ready > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
+      char reply;
+      ssize_t got;
+      do got = read(w->fd, &reply, 1);
+      while (got < 0 && errno == EINTR);
+      done++;
+      if (got == 1) {
+        /* the worker stays for the next request */
+        w->busy = 0;
+        finish(pool, w->log, reply == MG_REPLY_OK    ? MG_EVAL_OK
+                             : reply == MG_REPLY_NAN ? MG_EVAL_NAN
+                                                     : MG_EVAL_EXIT,
+               &ps->out[w->index]);
+        continue;
+      }
+      /* end of stream: the worker died during the simulation */
+      int index = w->index;
+      reap(w, 0, &status);
+      finish(pool, w->log, deathKind(status), &ps->out[index]);
+    } else if (now >= w->deadline) {
+      int index = w->index;
+      reap(w, 1, &status);
+      done++;
+      finish(pool, w->log, MG_EVAL_TIMEOUT, &ps->out[index]);
+    }
+  }
+  return done;
+}
+
+/* runs the plans of one pass on its workers (slots zeroed by the caller)
+ * and ends every worker before it returns */
+static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
   struct pollfd fds[MG_POOL_JOBS_MAX];
   int slot_of[MG_POOL_JOBS_MAX];
-  int nworkers = pool->def.jobs < n ? pool->def.jobs : n;
   int next = 0, busy = 0, rc = 0;
-  memset(workers, 0, sizeof workers[0] * (size_t)(nworkers > 0 ? nworkers : 1));
-  while (rc == 0 && (next < n || busy > 0)) {
+  while (rc == 0 && (next < ps->n || busy > 0)) {
     if ((pool->stop_signal = interrupted(err)) != 0) {
       rc = -1;
       break;
     }
-    for (int i = 0; i < nworkers && next < n && rc == 0; i++) {
-      Worker *w = &workers[i];
-      if (w->busy) continue;
-      if (w->pid == 0 && spawn(pool, workers, i, err) != 0) {
+    for (int i = 0; i < ps->nworkers && next < ps->n; i++) {
+      if (ps->workers[i].busy) continue;
+      if (feed(pool, ps, i, ps->index[next], err) != 0) {
         rc = -1;
         break;
-      }
-      if (dispatch(pool, w, &plans[next], next) != 0) {
-        /* the idle worker is gone (killed from outside): replace it once */
-        int status;
-        reap(w, 1, &status);
-        if (spawn(pool, workers, i, err) != 0) {
-          rc = -1;
-          break;
-        }
-        if (dispatch(pool, w, &plans[next], next) != 0) {
-          rc = mgError_set(err, MG_EXIT_RUNTIME, "a new worker did not take its request");
-          break;
-        }
       }
       next++;
       busy++;
@@ -542,13 +624,13 @@ static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluatio
     if (rc != 0) break;
     int nfds = 0;
     double now = nowSeconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
-    for (int i = 0; i < nworkers; i++) {
-      if (!workers[i].busy) continue;
-      fds[nfds].fd = workers[i].fd;
+    for (int i = 0; i < ps->nworkers; i++) {
+      if (!ps->workers[i].busy) continue;
+      fds[nfds].fd = ps->workers[i].fd;
       fds[nfds].events = POLLIN;
       fds[nfds].revents = 0;
       slot_of[nfds++] = i;
-      if (workers[i].deadline < soonest) soonest = workers[i].deadline;
+      if (ps->workers[i].deadline < soonest) soonest = ps->workers[i].deadline;
     }
     double wait_ms = (soonest - now) * 1000.0;
     /* wake at least every MG_POLL_MAX_MS to notice a pending stop signal */
@@ -558,42 +640,12 @@ static int evaluateBlocked(mgPool *pool, const mgPlan *plans, int n, mgEvaluatio
       rc = mgError_set(err, MG_EXIT_RUNTIME, "poll: %s", strerror(errno));
       break;
     }
-    now = nowSeconds();
-    for (int k = 0; k < nfds; k++) {
-      Worker *w = &workers[slot_of[k]];
-      int status = 0;
-      if (ready > 0 && (fds[k].revents & (POLLIN | POLLHUP | POLLERR))) {
-        char reply;
-        ssize_t got;
-        do got = read(w->fd, &reply, 1);
-        while (got < 0 && errno == EINTR);
-        if (got == 1) {
-          /* the worker stays for the next request */
-          w->busy = 0;
-          busy--;
-          finish(pool, w->log, reply == MG_REPLY_OK    ? MG_EVAL_OK
-                               : reply == MG_REPLY_NAN ? MG_EVAL_NAN
-                                                       : MG_EVAL_EXIT,
-                 &out[w->index]);
-          continue;
-        }
-        /* end of stream: the worker died during the simulation */
-        int index = w->index;
-        reap(w, 0, &status);
-        busy--;
-        finish(pool, w->log, deathKind(status), &out[index]);
-      } else if (now >= w->deadline) {
-        int index = w->index;
-        reap(w, 1, &status);
-        busy--;
-        finish(pool, w->log, MG_EVAL_TIMEOUT, &out[index]);
-      }
-    }
+    busy -= collect(pool, ps, fds, slot_of, nfds, ready);
   }
-  /* end of the batch (or the pool cannot go on): closing a worker's socket
+  /* end of the pass (or the pool cannot go on): closing a worker's socket
    * ends it; on an error every worker is killed and nothing is left behind */
-  for (int i = 0; i < nworkers; i++) {
-    Worker *w = &workers[i];
+  for (int i = 0; i < ps->nworkers; i++) {
+    Worker *w = &ps->workers[i];
     if (w->pid <= 0) continue;
     int status;
     int was_busy = w->busy;

@@ -1,8 +1,9 @@
 /* pool: forked simulations of maze2 plans. Results come back in input order
  * and are identical with 1 and 2 jobs; injected faults (crash, hang, abort,
  * garbage and truncated logs, NaN pose, kill, non-zero exit) become failed
- * evaluations of the right kind while the other candidates still score; no
- * child is left unreaped and no scratch file survives. */
+ * evaluations of the right kind when they repeat on the retry, and are
+ * retried away when they do not, while the other candidates still score; no child is left unreaped and no
+ * scratch file survives. */
 #include <dirent.h>
 #include <errno.h>
 #include <stdlib.h>
@@ -84,8 +85,11 @@ int main(void) {
   noChildren();
   for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
 
-  /* faults: simulation N is the Nth launched, in input order */
-  def.faults = "crash:2,hang:3,abort:4,garbage:5,truncate:6,nan:7,kill:8,exit:9,limit:1";
+  /* faults: simulation N is the Nth launched, a batch's plans in input
+   * order, then its retries (11..18 here) in input order; each fault repeats
+   * on the retry, so the failure is the result */
+  def.faults = "crash:2,hang:3,abort:4,garbage:5,truncate:6,nan:7,kill:8,exit:9,"
+               "crash:11,hang:12,abort:13,garbage:14,truncate:15,nan:16,kill:17,exit:18,limit:1";
   ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
   ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
   const mgEvalFailure want[NPLANS] = {MG_EVAL_OK,  MG_EVAL_CRASH, MG_EVAL_TIMEOUT, MG_EVAL_CRASH,
@@ -99,15 +103,28 @@ int main(void) {
       ENSURE(bad[i].fitness == MG_FITNESS_FAILED);
   }
   const mgPoolStats *s = mgPool_stats(pool);
-  ENSURE(s->simulations == NPLANS && s->failed_total == 8);
+  ENSURE(s->simulations == NPLANS + 8 && s->failed_total == 8 && s->retried == 8);
   ENSURE(s->failed[MG_EVAL_CRASH] == 3 && s->failed[MG_EVAL_TIMEOUT] == 1 &&
          s->failed[MG_EVAL_LOG] == 2 && s->failed[MG_EVAL_NAN] == 1 &&
          s->failed[MG_EVAL_EXIT] == 1);
   ENSURE(entries(mgPool_scratchDir(pool)) == 0);
   noChildren();
-  /* the counter goes on across batches: no fault is numbered 11..20 */
+  /* the counter goes on across batches: no fault is numbered 19..28 */
   ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
   for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+  ENSURE(s->simulations == 2 * NPLANS + 8 && s->retried == 8);
+  mgPool_free(pool);
+  noChildren();
+
+  /* a transient failure (no fault on the retry) is not the result: the
+   * candidates score as without faults; only the retries are counted */
+  def.faults = "crash:2,hang:3,kill:10,limit:1";
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, bad, &err) == 0);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+  s = mgPool_stats(pool);
+  ENSURE(s->simulations == NPLANS + 3 && s->retried == 3 && s->failed_total == 0);
+  ENSURE(entries(mgPool_scratchDir(pool)) == 0);
   mgPool_free(pool);
   noChildren();
 

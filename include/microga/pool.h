@@ -10,9 +10,11 @@
  *
  * A worker that crashes, exits, runs past a simulation's time limit (then
  * it is killed with SIGKILL), reports a non-finite pose, or leaves a missing
- * or broken log costs that simulation only: it is reaped, its candidate gets
- * MG_FITNESS_FAILED, the failure is counted by kind and a new worker takes
- * the next plan. Every worker is waited for before mgPool_evaluate returns;
+ * or broken log costs that simulation only: it is reaped and a new worker
+ * takes the next plan. After the batch each failed plan runs once more in a
+ * fresh worker (a timeout on a loaded machine is not the plan's fault); a
+ * failure that repeats gives its candidate MG_FITNESS_FAILED and is counted
+ * by kind. Every worker is waited for before mgPool_evaluate returns;
  * no scratch file outlives mgPool_free, on error paths too. */
 #ifndef MICROGA_POOL_H
 #define MICROGA_POOL_H
@@ -43,7 +45,8 @@ double mgPool_timeLimit(const mgPlan *plan);
 typedef struct mgPoolStats {
   long simulations;                   /* simulations started */
   long failed[MG_EVAL_FAILURE_KINDS]; /* by kind; failed[MG_EVAL_OK] stays 0 */
-  long failed_total;
+  long failed_total;                  /* failures that repeated on the retry (the results) */
+  long retried;                       /* failed simulations run a second time */
 } mgPoolStats;
 
 typedef struct mgPool mgPool;
