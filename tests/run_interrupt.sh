@@ -6,7 +6,9 @@
 # generation, the checkpoint stays for --resume, and no process of the run
 # (parent or worker) and no scratch file is left. A second SIGINT while the
 # best so far is written ends the run before it finishes, and every file
-# under its final name still parses. SIGKILL of the parent while a worker
+# under its final name still parses. SIGINT to the whole process group
+# (a terminal's ^C) kills no worker before the parent: no failed simulation,
+# and --resume ends with the uninterrupted run's result. SIGKILL of the parent while a worker
 # hangs: the worker dies with it (PR_SET_PDEATHSIG).
 set -euo pipefail
 set -m # background jobs keep SIGINT (without job control bash ignores it for them)
@@ -75,19 +77,64 @@ assert abs(e["fitness"] - s["best_distance_m"]) <= 1e-9, (e, s["best_distance_m"
 PY
 }
 
+# waits until at least one worker of the run $1 (a pid) is alive; its pids
+# in $workers. Workers live for one batch, so one look can find none
+workers_of() {
+  workers=
+  for _ in $(seq 400); do
+    workers=$(cat /proc/"$1"/task/*/children 2>/dev/null || true)
+    [ -n "$workers" ] && return 0
+    sleep 0.005
+  done
+  fail "no worker of $1 seen in 2 s"
+}
+
 for case in INT:130 TERM:143 HUP:129; do
   sig=${case%:*}
   start "$sig" --quiet
-  children=$(cat /proc/$pid/task/*/children 2>/dev/null || true)
+  workers_of $pid
   kill -"$sig" $pid
   finish "$sig" "${case#*:}"
-  for c in $children; do
+  for c in $workers; do
     [ ! -e "/proc/$c" ] || fail "$sig: worker $c outlived the run"
   done
   parses "$sig"
   replays "$sig"
   ls "$tmp/$sig" | grep -q '\.tmp\.' && fail "$sig: temporary file left: $(ls "$tmp/$sig")"
 done
+
+# ^C at a terminal: SIGINT to the whole process group, workers included,
+# while they simulate. No simulation counts as failed, and --resume ends
+# exactly where the uninterrupted run ends
+MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 30 --cycle 3 --jobs 2 \
+  --quiet --out "$tmp/whole" > /dev/null
+MICROGA_TEST_TAG=$tag setsid --wait "$bin" --world obstacle1.world --seed 5 --generations 30 \
+  --cycle 3 --jobs 2 --quiet --out "$tmp/group" > /dev/null 2> "$tmp/group.err" &
+pid=$!
+leader=
+for _ in $(seq 1200); do
+  leader=$(cat /proc/$pid/task/*/children 2>/dev/null | tr -d " \n" || true)
+  [ -n "$leader" ] && [ -e "$tmp/group/checkpoint" ] && break
+  sleep 0.05
+done
+[ -e "$tmp/group/checkpoint" ] || fail "group: no checkpoint after 60 s"
+workers_of "$leader"
+kill -INT -- -"$leader"
+finish group 130
+python3 - "$tmp/group/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["interrupted"] is True and s["failed_evaluations"] == 0, s
+assert s["generations"] < 30, s
+PY
+MICROGA_TEST_TAG=$tag "$bin" --resume "$tmp/group" --quiet > /dev/null
+python3 - "$tmp/whole/summary.json" "$tmp/group/summary.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["failed_evaluations"] == 0 and b["interrupted"] is False, b
+for k in ("generations", "evaluations", "simulations", "best_distance_m", "best_chromosome"):
+    assert a[k] == b[k], (k, a[k], b[k])
+PY
 
 # a second SIGINT while the best so far is written (the PNG render makes
 # that take a while) ends the run at once: no summary on stdout; what is
