@@ -25,9 +25,10 @@
  * interleave; their times never decrease. The reader rejects, with
  * "file:line: message" and MG_EXIT_INPUT: a missing or wrong version line,
  * a header line after data, a record with other than 7 numbers (plus the
- * optional word "contact"), a token that is not a finite number, time going
+ * optional word "contact"), a token that is not a finite number or exceeds
+ * 1e6 in magnitude (a subnormal is a number), time going
  * backwards, a missing final record, a last line without its newline, and
- * anything at all after the final record. */
+ * anything at all after the final record. Lines may end in "\r\n". */
 #include "microga/statelog.h"
 
 #include <errno.h>
@@ -40,6 +41,9 @@
 #define MG_STATELOG_MAGIC "# microga statelog "
 #define MG_FINAL_FIELDS 14
 #define MG_LINE_TOKENS_MAX 24
+/* no time (s), position (m) or angle (rad) of a simulation comes near this;
+ * a larger value is a damaged or foreign log, not one to draw or score */
+#define MG_STATELOG_VALUE_LIMIT 1.0e6
 
 /* ---------------------------------------------------------------- writer */
 
@@ -105,14 +109,20 @@ static int parseFail(const mgLogParser *p, const char *what) {
   return mgError_set(p->err, MG_EXIT_INPUT, "%s:%d: %s", p->path, p->line, what);
 }
 
-/* a whole token as a finite double */
+/* a whole token as a finite double within MG_STATELOG_VALUE_LIMIT; an
+ * underflow (ERANGE with a subnormal or zero result, as %.17g writes for
+ * a subnormal) is a number, an overflow is not */
 static int parseNumber(const mgLogParser *p, const char *tok, double *out) {
   char *end;
+  char msg[160];
   errno = 0;
   double v = strtod(tok, &end);
-  if (end == tok || *end != '\0' || errno == ERANGE || !isfinite(v)) {
-    char msg[160];
+  if (end == tok || *end != '\0' || !isfinite(v) || (errno == ERANGE && fabs(v) > 1.0)) {
     snprintf(msg, sizeof msg, "'%.60s' is not a finite number", tok);
+    return parseFail(p, msg);
+  }
+  if (fabs(v) > MG_STATELOG_VALUE_LIMIT) {
+    snprintf(msg, sizeof msg, "'%.60s' is out of range (limit %g)", tok, MG_STATELOG_VALUE_LIMIT);
     return parseFail(p, msg);
   }
   *out = v;
@@ -226,6 +236,7 @@ static int parseLog(char *text, size_t len, const char *path, int keep, mgLog *l
     char *nl = strchr(line, '\n');
     if (!nl) return parseFail(&p, "last line is not terminated (truncated log)");
     *nl = '\0';
+    if (nl > line && nl[-1] == '\r') nl[-1] = '\0'; /* a log that went through CRLF tools */
     if (have_final) return parseFail(&p, "text after the final record");
     if (p.line == 1) {
       size_t m = strlen(MG_STATELOG_MAGIC);

@@ -145,6 +145,49 @@ static void expectRejected(const char *name, const char *from, const char *to, i
   }
 }
 
+/* a subnormal written by the writer's own %.17g reads back exactly, and the
+ * same log with CRLF line ends reads as the LF one */
+static void testSubnormalAndCrlf(const char *good) {
+  char path[512];
+  pathIn(path, sizeof path, "subnormal.log");
+  FILE *fp = fopen(path, "w");
+  ENSURE(fp != NULL);
+  mgStatelogWriter w = {0};
+  mgLogHeader h = {.version = MG_STATELOG_VERSION, .step_s = 0.002, .record_period = 1};
+  mgError err = {0};
+  ENSURE(mgStatelog_begin(&w, fp, &h, &err) == 0);
+  mgSimResult res = sampleResult();
+  res.final_pos[2] = 4.9406564584124654e-324; /* the smallest subnormal */
+  res.final_rpy[0] = -2.2250738585072009e-308;
+  ENSURE(mgStatelog_end(&w, &res, &err) == 0);
+  ENSURE(fclose(fp) == 0);
+  mgSimResult back;
+  ENSURE(mgStatelog_readResult(path, &back, &err) == 0);
+  ENSURE(sameResult(&back, &res));
+
+  const char *text = readText(good);
+  static char crlf[1 << 17];
+  size_t at = 0;
+  for (const char *c = text; *c && at + 2 < sizeof crlf; c++) {
+    if (*c == '\n') crlf[at++] = '\r';
+    crlf[at++] = *c;
+  }
+  crlf[at] = '\0';
+  pathIn(path, sizeof path, "crlf.log");
+  writeText(path, crlf);
+  mgLog a, b;
+  ENSURE(mgStatelog_read(good, &a, &err) == 0);
+  if (mgStatelog_read(path, &b, &err) != 0) {
+    fprintf(stderr, "crlf: %s\n", err.msg);
+    exit(1);
+  }
+  ENSURE(strcmp(a.header.world, b.header.world) == 0 && strcmp(a.header.plan, b.header.plan) == 0);
+  ENSURE(a.header.step_s == b.header.step_s && a.nrecords == b.nrecords);
+  ENSURE(a.records[2].pos[0] == b.records[2].pos[0] && sameResult(&a.result, &b.result));
+  mgLog_free(&a);
+  mgLog_free(&b);
+}
+
 int main(void) {
   const char *tmp = getenv("TMPDIR");
   snprintf(dir, sizeof dir, "%s/mg-statelog-XXXXXX", tmp && *tmp ? tmp : "/tmp");
@@ -183,6 +226,10 @@ int main(void) {
   expectRejected("version.log", "statelog 1", "statelog 2", 1, "unsupported state log version");
   expectRejected("magic.log", "# microga statelog", "# something else", 1, "not a microga state log");
   expectRejected("empty.log", NULL, "", 1, "empty state log");
+  /* 1e308 is finite but no simulation's value: refused, named, in few digits */
+  testSubnormalAndCrlf(good);
+  expectRejected("huge.log", "0.02 ", "1e308 ", 8, "'1e308' is out of range (limit 1e+06)");
+  expectRejected("over.log", "0.02 ", "1e309 ", 8, "'1e309' is not a finite number");
   expectRejected("ctrl.log", "contact 0.5", "cont\001act 0.04", 10, "record has 5 fields");
   {
     /* a NUL byte inside the file */
