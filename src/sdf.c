@@ -403,6 +403,17 @@ static int isDir(const char *path) {
   return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+/* whether a relative path has a ".." component (and so can leave its directory) */
+static int hasDotDot(const char *path) {
+  for (const char *c = path; *c;) {
+    size_t n = strcspn(c, "/");
+    if (n == 2 && c[0] == '.' && c[1] == '.') return 1;
+    c += n;
+    while (*c == '/') c++;
+  }
+  return 0;
+}
+
 /* the SDF file of a model directory, from its model.config */
 static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
   char config[4096], file[1024] = "model.sdf";
@@ -420,7 +431,7 @@ static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
       if (is16) break;
     }
     int rc = pick ? mgSdf_text(&cfg, pick, file, sizeof file, err) : 0;
-    if (rc == 0 && pick && (!file[0] || file[0] == '/'))
+    if (rc == 0 && pick && (!file[0] || file[0] == '/' || hasDotDot(file)))
       rc = mgSdf_fail(&cfg, pick, err, "<sdf> must name a file inside the model directory");
     mgSdf_free(&cfg);
     if (rc != 0) return -1;

@@ -192,6 +192,14 @@ static void testFiles(const char *data) {
   ENSURE(mgWorld_loadString(xml, strlen(xml), "test.world", &w, &err) == -1);
   snprintf(path, sizeof path, "%s/models/badcrate/model.sdf:7: unsupported geometry <mesh>", data);
   ENSURE(strncmp(err.msg, path, strlen(path)) == 0);
+  /* a model.config whose <sdf> leaves the model's directory */
+  xml = HEAD "<include><uri>model://escape</uri></include>\n" ROBOT GOAL TAIL;
+  memset(&err, 0, sizeof err);
+  ENSURE(mgWorld_loadString(xml, strlen(xml), "test.world", &w, &err) == -1);
+  snprintf(path, sizeof path,
+           "%s/models/escape/model.config:4: <sdf> must name a file inside the model directory", data);
+  if (strcmp(err.msg, path) != 0) fprintf(stderr, "escape: got '%s'\n", err.msg);
+  ENSURE(strcmp(err.msg, path) == 0 && err.status == MG_EXIT_INPUT);
   /* an empty buffer */
   memset(&err, 0, sizeof err);
   ENSURE(mgWorld_loadString("", 0, "test.world", &w, &err) == -1);
