@@ -50,9 +50,6 @@ static const mgDriveParamSpec mgDriveSpecs[] = {
     MG_DRIVE_FIELD("settleSpeed", settle_speed_mps),
     MG_DRIVE_FIELD("settleYawRate", settle_yaw_rate_radps),
     MG_DRIVE_FIELD("settleTimeout", settle_timeout_s),
-    MG_DRIVE_FIELD("wheelMu", wheel_mu),
-    MG_DRIVE_FIELD("skidMu", skid_mu),
-    MG_DRIVE_FIELD("obstacleMu", obstacle_mu),
 };
 
 /* a collide_bitmask layer: SDF masks are 16 bits */

@@ -29,7 +29,6 @@ typedef struct mgDriveDef {
   double settle_speed_mps;     /* settleSpeed */
   double settle_yaw_rate_radps;/* settleYawRate */
   double settle_timeout_s;     /* settleTimeout */
-  double wheel_mu, skid_mu, obstacle_mu; /* Coulomb friction coefficients */
   unsigned ground_layer;       /* groundBitmask (65535 when absent: plain SDF masks) */
   unsigned obstacle_layer;     /* obstacleBitmask (65535 when absent) */
 } mgDriveDef;

@@ -119,6 +119,7 @@ static int parseCollision(const mgSdfDoc *doc, const xmlNode *c, const char *mod
     return mgSdf_fail(doc, c, err, "collision '%s': a robot cannot have <plane> geometry",
                       g->name);
   g->collide_bitmask = MG_COLLIDE_BITMASK_ALL;
+  if (mgSdf_surfaceMu(doc, c, &g->mu, err) != 0) return -1;
   xmlNode *mask = mgSdf_child(mgSdf_child(mgSdf_child(c, "surface"), "contact"),
                               "collide_bitmask");
   if (mask) {

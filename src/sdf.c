@@ -311,6 +311,14 @@ int mgSdf_childPositive(const mgSdfDoc *doc, const xmlNode *parent, const char *
   return 0;
 }
 
+int mgSdf_surfaceMu(const mgSdfDoc *doc, const xmlNode *collision, double *mu, mgError *err) {
+  xmlNode *ode = mgSdf_child(mgSdf_child(mgSdf_child(collision, "surface"), "friction"), "ode");
+  if (mgSdf_childNumber(doc, ode, "mu", MG_DEFAULT_MU, mu, err) != 0) return -1;
+  if (!(*mu >= 0))
+    return mgSdf_fail(doc, mgSdf_child(ode, "mu"), err, "<mu> must not be negative, not %g", *mu);
+  return 0;
+}
+
 int mgSdf_bool(const mgSdfDoc *doc, const xmlNode *node, int *out, mgError *err) {
   char s[16];
   if (mgSdf_text(doc, node, s, sizeof s, err) != 0) return -1;

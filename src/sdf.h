@@ -53,6 +53,8 @@ int mgSdf_childNumber(const mgSdfDoc *doc, const xmlNode *parent, const char *na
 /* as mgSdf_childNumber, and the value must be > 0 */
 int mgSdf_childPositive(const mgSdfDoc *doc, const xmlNode *parent, const char *name,
                         double fallback, double *out, mgError *err);
+/* a <collision>'s <surface><friction><ode><mu>: >= 0, MG_DEFAULT_MU when absent */
+int mgSdf_surfaceMu(const mgSdfDoc *doc, const xmlNode *collision, double *mu, mgError *err);
 /* true|false|1|0 in node's text */
 int mgSdf_bool(const mgSdfDoc *doc, const xmlNode *node, int *out, mgError *err);
 /* parent's <pose> child: 6 numbers, identity when absent; xyzrpy and

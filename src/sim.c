@@ -16,8 +16,10 @@
  * Contacts: a robot geom touches a static geom when their collide_bitmasks
  * share a bit of that static geom's layer (the drive plugin's groundBitmask
  * for the ground, obstacleBitmask for obstacles), so the wheel spheres roll
- * on the ground and the true-width wheel cylinders meet the walls. Friction
- * comes from the drive plugin (wheelMu, skidMu, obstacleMu). The first
+ * on the ground and the true-width wheel cylinders meet the walls. A
+ * contact's friction is the smaller <mu> of its two collisions' <surface>,
+ * the solver's ERP, CFM and contact limits come from the world's
+ * <physics><ode><constraints> (defaults in world.h). The first
  * robot-obstacle contact is recorded with the robot's pose at that moment;
  * in optimiser mode (stop_at_contact) the run ends there, before the step.
  *
@@ -35,11 +37,6 @@
 
 #include "drive.h"
 
-/* solver constants of microga's physics (not robot numbers) */
-#define MG_SIM_ERP 0.2                  /* error reduction per step */
-#define MG_SIM_CFM 1e-5                 /* constraint force mixing (ODE's default) */
-#define MG_SIM_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
-#define MG_SIM_MAX_CORRECT_MPS 1.0      /* contact depenetration speed limit */
 #define MG_SIM_CONTACTS_PER_PAIR 8
 #define MG_SIM_TIPPED_RAD (45.0 * MG_PI / 180.0)
 
@@ -49,7 +46,7 @@ typedef enum mgPartKind { MG_PART_ROBOT, MG_PART_GROUND, MG_PART_OBSTACLE } mgPa
 typedef struct mgGeomTag {
   mgPartKind kind;
   unsigned mask; /* collide_bitmask */
-  int wheel;     /* robot geom on a drive wheel link */
+  double mu;     /* the surface's Coulomb friction */
 } mgGeomTag;
 
 /* the mutable side of one run (the world model stays const) */
@@ -126,11 +123,11 @@ static void rotRpy(const double r[9], double rpy[3]) {
 
 /* ---------------------------------------------------------------- build */
 
-static mgGeomTag *newTag(mgSimData *sd, mgPartKind kind, unsigned mask, int wheel) {
+static mgGeomTag *newTag(mgSimData *sd, mgPartKind kind, const mgGeom *g) {
   mgGeomTag *t = &sd->tags[sd->ntags++];
   t->kind = kind;
-  t->mask = mask;
-  t->wheel = wheel;
+  t->mask = g->collide_bitmask;
+  t->mu = g->mu;
   return t;
 }
 
@@ -161,7 +158,7 @@ static void addStatic(mgSimData *sd, const mgGeom *g, mgPartKind kind) {
     dGeomSetPosition(geom, g->pose.pos[0], g->pose.pos[1], g->pose.pos[2]);
     dGeomSetRotation(geom, R);
   }
-  dGeomSetData(geom, newTag(sd, kind, g->collide_bitmask, 0));
+  dGeomSetData(geom, newTag(sd, kind, g));
 }
 
 static int linkIndex(const mgRobotModel *r, const char *name) {
@@ -195,8 +192,6 @@ static int buildRobot(mgSimData *sd, mgError *err) {
     if (drive_joint[k] < 0)
       return mgError_set(err, MG_EXIT_INPUT, "%s: drive plugin joint '%s' is not a joint of the model",
                          r->path, k ? r->drive.right_joint : r->drive.left_joint);
-  int wheel_link[2] = {linkIndex(r, r->joints[drive_joint[0]].child),
-                       linkIndex(r, r->joints[drive_joint[1]].child)};
 
   for (int i = 0; i < r->nlinks; i++) {
     const mgLink *l = &r->links[i];
@@ -222,7 +217,6 @@ static int buildRobot(mgSimData *sd, mgError *err) {
       sd->model_in_body = poseInv(&com_model);
     }
     mgPose body_from_link = poseInv(&l->inertial_pose);
-    int wheel = i == wheel_link[0] || i == wheel_link[1];
     for (int g = 0; g < l->ngeoms; g++) {
       const mgGeom *geom = &l->geoms[g];
       if (geom->type == MG_SHAPE_PLANE)
@@ -234,7 +228,7 @@ static int buildRobot(mgSimData *sd, mgError *err) {
       dGeomSetOffsetPosition(gid, off.pos[0], off.pos[1], off.pos[2]);
       toOde(off.rot, R);
       dGeomSetOffsetRotation(gid, R);
-      dGeomSetData(gid, newTag(sd, MG_PART_ROBOT, geom->collide_bitmask, wheel));
+      dGeomSetData(gid, newTag(sd, MG_PART_ROBOT, geom));
     }
   }
 
@@ -289,10 +283,10 @@ static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mg
   }
   sd->world = dWorldCreate();
   dWorldSetGravity(sd->world, w->physics.gravity[0], w->physics.gravity[1], w->physics.gravity[2]);
-  dWorldSetERP(sd->world, MG_SIM_ERP);
-  dWorldSetCFM(sd->world, MG_SIM_CFM);
-  dWorldSetContactSurfaceLayer(sd->world, MG_SIM_SURFACE_LAYER_M);
-  dWorldSetContactMaxCorrectingVel(sd->world, MG_SIM_MAX_CORRECT_MPS);
+  dWorldSetERP(sd->world, w->physics.erp);
+  dWorldSetCFM(sd->world, w->physics.cfm);
+  dWorldSetContactSurfaceLayer(sd->world, w->physics.contact_surface_layer_m);
+  dWorldSetContactMaxCorrectingVel(sd->world, w->physics.contact_max_correcting_mps);
   if (w->physics.solver == MG_SOLVER_QUICK)
     dWorldSetQuickStepNumIterations(sd->world, w->physics.iters > 0 ? w->physics.iters : MG_DEFAULT_ITERS);
   /* a handful of geoms a side: simple spaces beat hashing */
@@ -324,9 +318,7 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
   dContactGeom cg[MG_SIM_CONTACTS_PER_PAIR];
   int n = dCollide(a, b, MG_SIM_CONTACTS_PER_PAIR, cg, sizeof cg[0]);
   if (n <= 0) return;
-  double mu = tb->kind == MG_PART_OBSTACLE ? sd->drive->obstacle_mu
-              : ta->wheel                  ? sd->drive->wheel_mu
-                                           : sd->drive->skid_mu;
+  double mu = fmin(ta->mu, tb->mu); /* Gazebo's ODE takes the smaller */
   if (tb->kind == MG_PART_OBSTACLE) sd->touching = 1;
   for (int i = 0; i < n; i++) {
     dContact c;

@@ -4,7 +4,9 @@
  *     <world name="maze2">
  *       <physics type="ode">                 optional; defaults in world.h
  *         <max_step_size>0.003</max_step_size>
- *         <ode><solver><type>world</type><iters>50</iters></solver></ode>
+ *         <ode><solver><type>world</type><iters>50</iters></solver>
+ *           <constraints><erp/><cfm/><contact_surface_layer/>
+ *             <contact_max_correcting_vel/></constraints></ode>
  *       </physics>
  *       <gravity>0 0 -9.8</gravity>          optional
  *       <include><uri>model://ground_plane</uri></include>   built in: z = 0
@@ -70,8 +72,28 @@ static int addStatic(Loader *L, const mgGeom *g, mgError *err) {
   return addObstacle(L, g, err);
 }
 
+/* <ode><constraints>: ERP in [0, 1], the others >= 0 (c may be NULL) */
+static int parseConstraints(const mgSdfDoc *doc, const xmlNode *c, mgPhysics *ph, mgError *err) {
+  const struct { const char *name; double *out; double max; } keys[] = {
+      {"erp", &ph->erp, 1.0},
+      {"cfm", &ph->cfm, INFINITY},
+      {"contact_surface_layer", &ph->contact_surface_layer_m, INFINITY},
+      {"contact_max_correcting_vel", &ph->contact_max_correcting_mps, INFINITY}};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (mgSdf_childNumber(doc, c, keys[i].name, *keys[i].out, keys[i].out, err) != 0) return -1;
+    if (!(*keys[i].out >= 0 && *keys[i].out <= keys[i].max))
+      return mgSdf_fail(doc, mgSdf_child(c, keys[i].name), err, "<%s> %g is out of range (0 to %g)",
+                        keys[i].name, *keys[i].out, keys[i].max);
+  }
+  return 0;
+}
+
 static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph, mgError *err) {
   ph->step_s = MG_DEFAULT_STEP_S;
+  ph->erp = MG_DEFAULT_ERP;
+  ph->cfm = MG_DEFAULT_CFM;
+  ph->contact_surface_layer_m = MG_DEFAULT_SURFACE_LAYER_M;
+  ph->contact_max_correcting_mps = MG_DEFAULT_MAX_CORRECTING_MPS;
   ph->solver = MG_DEFAULT_SOLVER;
   ph->iters = MG_DEFAULT_ITERS;
   ph->gravity[0] = 0, ph->gravity[1] = 0, ph->gravity[2] = -9.8;
@@ -108,6 +130,8 @@ static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph
                           MG_ITERS_MAX, v);
       ph->iters = (int)v;
     }
+    if (parseConstraints(doc, mgSdf_child(mgSdf_child(p, "ode"), "constraints"), ph, err) != 0)
+      return -1;
     /* real_time_factor and real_time_update_rate: microga runs flat out */
   }
   /* SDF 1.6 puts gravity in <world>; older files had it in <physics> */
@@ -241,6 +265,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       g.pose = mgPose_compose(&lw, &cp);
       g.line = mgSdf_line(c);
       g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
+      if (mgSdf_surfaceMu(doc, c, &g.mu, err) != 0) return -1;
       if (addStatic(L, &g, err) != 0) return -1;
     }
   }
@@ -259,6 +284,7 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
   g.normal[2] = 1.0;
   g.pose = *frame;
   g.collide_bitmask = MG_COLLIDE_BITMASK_ALL;
+  g.mu = MG_GROUND_PLANE_MU;
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
   snprintf(g.name, sizeof g.name, "collision");

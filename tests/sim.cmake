@@ -3,6 +3,7 @@
 microga_unit_test(test_clearance test_clearance.c)
 microga_unit_test(test_sim test_sim.c)
 microga_unit_test(test_sim_shapes test_sim_shapes.c)
+microga_unit_test(test_sim_physics test_sim_physics.c)
 
 # random maze2 plans: one binary, two tests (they run in parallel under ctest -j)
 add_executable(test_sim_maze test_sim_maze.c)

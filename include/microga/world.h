@@ -44,6 +44,7 @@ typedef struct mgGeom {
   double normal[3];          /* plane, unit normal in the geom frame */
   mgPose pose;               /* obstacles: world frame; robot: link frame */
   unsigned collide_bitmask;  /* surface/contact/collide_bitmask, default 0xffff */
+  double mu;                 /* surface/friction/ode/mu (Coulomb), default MG_DEFAULT_MU */
   char model[MG_NAME_MAX];   /* owning model's name */
   char name[MG_NAME_MAX];    /* collision element's name */
   int line;                  /* line of the <collision> element in its file */
@@ -106,12 +107,28 @@ typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
 #define MG_DEFAULT_STEP_S 0.002
 #define MG_DEFAULT_SOLVER MG_SOLVER_WORLD
 #define MG_DEFAULT_ITERS 50
+/* <physics><ode><constraints> defaults: microga's own (Gazebo's are cfm 0,
+ * contact_max_correcting_vel 100 m/s, contact_surface_layer 0.001 m); the
+ * shipped worlds write them out */
+#define MG_DEFAULT_ERP 0.2                  /* error reduction per step */
+#define MG_DEFAULT_CFM 1e-5                 /* constraint force mixing (ODE's default) */
+#define MG_DEFAULT_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
+#define MG_DEFAULT_MAX_CORRECTING_MPS 1.0   /* contact depenetration speed limit */
+/* SDF's <mu> when a collision has none, and that of the built-in
+ * model://ground_plane (Gazebo's ground_plane model says 100). A contact's
+ * friction is the smaller of its two surfaces', as in Gazebo's ODE */
+#define MG_DEFAULT_MU 1.0
+#define MG_GROUND_PLANE_MU 100.0
 
 typedef struct mgPhysics {
   double step_s;       /* <max_step_size> (s) */
   mgSolver solver;     /* <ode><solver><type> world|quick */
   int iters;           /* <ode><solver><iters> (QuickStep only) */
   double gravity[3];   /* m/s^2, default 0 0 -9.8 */
+  double erp;                       /* <ode><constraints><erp> */
+  double cfm;                       /* <ode><constraints><cfm> */
+  double contact_surface_layer_m;   /* <ode><constraints><contact_surface_layer> */
+  double contact_max_correcting_mps;/* <ode><constraints><contact_max_correcting_vel> */
 } mgPhysics;
 
 typedef struct mgWorld {
