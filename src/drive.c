@@ -78,7 +78,7 @@ int mgDriveDef_fromModel(const mgRobotModel *robot, mgDriveDef *def, mgError *er
     if (!(v > 0) || !isfinite(v))
       return mgError_set(err, MG_EXIT_INPUT, "%s: drive plugin: %s %s", robot->path,
                          mgDriveSpecs[i].key, isnan(v) ? "is missing" : "must be positive");
-    *(double *)((char *)def + mgDriveSpecs[i].offset) = v;
+    memcpy((char *)def + mgDriveSpecs[i].offset, &v, sizeof v); /* a double field at that offset */
   }
   if (readLayer(robot, "groundBitmask", &def->ground_layer, err) != 0 ||
       readLayer(robot, "obstacleBitmask", &def->obstacle_layer, err) != 0)

@@ -273,15 +273,6 @@ typedef struct Request {
 #define MG_REPLY_SIM 's' /* mgSim_run or the log write failed */
 #define MG_REPLY_NAN 'n' /* the simulation produced a non-finite pose */
 
-static void planText(const mgPlan *plan, char *buf, size_t size) {
-  size_t at = 0;
-  buf[0] = '\0';
-  for (int i = 0; i < plan->n && at + 64 < size; i++)
-    at += (size_t)snprintf(buf + at, size - at, "%s%s %.17g", i ? "; " : "",
-                           plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance",
-                           plan->cmd[i].value);
-}
-
 static void dieOf(int sig) {
   signal(sig, SIG_DFL); /* past any sanitizer handler: a plain signal death */
   raise(sig);
@@ -324,12 +315,7 @@ static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *l
   FILE *fp = fopen(log_path, "w");
   if (!fp) return MG_REPLY_SIM;
   static mgLogHeader h; /* large (12 kB); static is safe in a single-threaded worker */
-  memset(&h, 0, sizeof h);
-  h.version = MG_STATELOG_VERSION;
-  snprintf(h.world, sizeof h.world, "%s", pool->world->path);
-  planText(plan, h.plan, sizeof h.plan);
-  h.step_s = pool->def.sim.step_s > 0 ? pool->def.sim.step_s : pool->world->physics.step_s;
-  h.record_period = pool->def.sim.record_period;
+  mgSim_logHeader(pool->world, plan, &pool->def.sim, &h);
   mgStatelogWriter w;
   memset(&w, 0, sizeof w);
   int bad = mgStatelog_begin(&w, fp, &h, &err) != 0 || mgStatelog_end(&w, &res, &err) != 0;

@@ -28,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "microga/world.h"
 #include "sdf.h"
 
 /* SDF's default <collide_bitmask> */
@@ -96,15 +97,19 @@ static int parseInertial(const mgSdfDoc *doc, const xmlNode *link, mgLink *l, mg
   xmlNode *tensor = mgSdf_child(in, "inertia");
   for (int i = 0; tensor && i < 6; i++)
     if (mgSdf_childNumber(doc, tensor, keys[i], unit[i], &l->inertia[i], err) != 0) return -1;
-  /* ODE needs a positive definite tensor (Sylvester: leading minors > 0) */
-  const double *I = l->inertia;
-  double m1 = I[0], m2 = I[0] * I[3] - I[1] * I[1];
-  double m3 = I[0] * (I[3] * I[5] - I[4] * I[4]) - I[1] * (I[1] * I[5] - I[4] * I[2]) +
-              I[2] * (I[1] * I[4] - I[3] * I[2]);
-  if (!(m1 > 0 && m2 > 0 && m3 > 0))
+  if (!mgLink_massPhysical(l))
     return mgSdf_fail(doc, tensor ? tensor : in, err,
                       "link '%s': <inertia> is not positive definite", l->name);
   return 0;
+}
+
+int mgLink_massPhysical(const mgLink *l) {
+  /* ODE needs a positive definite tensor (Sylvester: leading minors > 0) */
+  const double *I = l->inertia; /* ixx ixy ixz iyy iyz izz */
+  double m2 = I[0] * I[3] - I[1] * I[1];
+  double m3 = I[0] * (I[3] * I[5] - I[4] * I[4]) - I[1] * (I[1] * I[5] - I[4] * I[2]) +
+              I[2] * (I[1] * I[4] - I[3] * I[2]);
+  return l->mass_kg > 0 && isfinite(l->mass_kg) && I[0] > 0 && m2 > 0 && m3 > 0 && isfinite(m3);
 }
 
 static int parseCollision(const mgSdfDoc *doc, const xmlNode *c, const char *model, mgGeom *g,

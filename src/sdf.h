@@ -12,7 +12,10 @@
 
 #include <libxml/tree.h>
 
-#include "microga/world.h"
+#include "microga/common.h"
+#include "microga/geom.h"
+
+struct mgRobotModel; /* world.h */
 
 /* world and model files larger than this are not SDF we mean to read */
 #define MG_SDF_FILE_MAX (16u << 20) /* bytes */
@@ -83,11 +86,11 @@ int mgSdf_bundledDir(char *buf, size_t size);
 /* --- robot.c --- */
 
 /* fills robot from a robot <model> element (non-static, with a drive plugin) */
-int mgRobot_parse(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *robot,
+int mgRobot_parse(const mgSdfDoc *doc, const xmlNode *model, struct mgRobotModel *robot,
                   mgError *err);
 /* does this <model> carry a differential-drive plugin? */
 int mgRobot_hasDrive(const xmlNode *model);
 /* frees the links and joints and zeroes robot */
-void mgRobot_free(mgRobotModel *robot);
+void mgRobot_free(struct mgRobotModel *robot);
 
 #endif

@@ -67,34 +67,7 @@ typedef struct mgSimData {
   int touching;        /* a robot-obstacle contact in this step's collision pass */
 } mgSimData;
 
-/* ----------------------------------------------------------- pose algebra */
-
-static void rotMul(const double a[9], const double b[9], double out[9]) {
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++)
-      out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
-}
-
-static void rotApply(const double r[9], const double v[3], double out[3]) {
-  for (int i = 0; i < 3; i++) out[i] = r[3 * i] * v[0] + r[3 * i + 1] * v[1] + r[3 * i + 2] * v[2];
-}
-
-static mgPose poseMul(const mgPose *a, const mgPose *b) {
-  mgPose p;
-  rotMul(a->rot, b->rot, p.rot);
-  rotApply(a->rot, b->pos, p.pos);
-  for (int i = 0; i < 3; i++) p.pos[i] += a->pos[i];
-  return p;
-}
-
-static mgPose poseInv(const mgPose *a) {
-  mgPose p;
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) p.rot[3 * i + j] = a->rot[3 * j + i];
-  rotApply(p.rot, a->pos, p.pos);
-  for (int i = 0; i < 3; i++) p.pos[i] = -p.pos[i];
-  return p;
-}
+/* ------------------------------------------------- ODE <-> mgPose frames */
 
 static void toOde(const double r[9], dMatrix3 R) {
   for (int i = 0; i < 3; i++) {
@@ -111,14 +84,6 @@ static mgPose bodyPose(dBodyID b) {
     for (int j = 0; j < 3; j++) p.rot[3 * i + j] = R[4 * i + j];
   }
   return p;
-}
-
-/* roll pitch yaw of R = Rz(yaw) Ry(pitch) Rx(roll), as SDF poses use */
-static void rotRpy(const double r[9], double rpy[3]) {
-  double s = -r[6];
-  rpy[0] = atan2(r[7], r[8]);
-  rpy[1] = asin(s > 1 ? 1 : s < -1 ? -1 : s);
-  rpy[2] = atan2(r[3], r[0]);
 }
 
 /* ---------------------------------------------------------------- build */
@@ -146,13 +111,13 @@ static void addStatic(mgSimData *sd, const mgGeom *g, mgPartKind kind) {
   dGeomID geom;
   if (g->type == MG_SHAPE_PLANE) {
     double n[3];
-    rotApply(g->pose.rot, g->normal, n);
+    mgPose_rotate(&g->pose, g->normal, n);
     double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (int i = 0; i < 3; i++) n[i] /= len;
     geom = dCreatePlane(sd->static_space, n[0], n[1], n[2],
                         n[0] * g->pose.pos[0] + n[1] * g->pose.pos[1] + n[2] * g->pose.pos[2]);
   } else {
-    dMatrix3 R;
+    dMatrix3 R = {0}; /* every element is set by toOde */
     geom = makeShape(sd->static_space, g);
     toOde(g->pose.rot, R);
     dGeomSetPosition(geom, g->pose.pos[0], g->pose.pos[1], g->pose.pos[2]);
@@ -173,15 +138,6 @@ static int jointIndex(const mgRobotModel *r, const char *name) {
   return -1;
 }
 
-/* a positive mass and a positive definite inertia tensor (leading minors > 0) */
-static int physicalMass(const mgLink *l) {
-  const double *I = l->inertia; /* ixx ixy ixz iyy iyz izz */
-  double m2 = I[0] * I[3] - I[1] * I[1];
-  double det = I[0] * (I[3] * I[5] - I[4] * I[4]) - I[1] * (I[1] * I[5] - I[4] * I[2]) +
-               I[2] * (I[1] * I[4] - I[3] * I[2]);
-  return l->mass_kg > 0 && isfinite(l->mass_kg) && I[0] > 0 && m2 > 0 && det > 0 && isfinite(det);
-}
-
 static int buildRobot(mgSimData *sd, mgError *err) {
   const mgRobotModel *r = &sd->model->robot;
   const mgPose *start = &sd->model->start;
@@ -197,14 +153,14 @@ static int buildRobot(mgSimData *sd, mgError *err) {
     const mgLink *l = &r->links[i];
     dMass m;
     /* checked here, because ODE complains on stderr about what it rejects */
-    if (!physicalMass(l))
+    if (!mgLink_massPhysical(l))
       return mgError_set(err, MG_EXIT_INPUT, "%s: link '%s': mass and inertia are not physical",
                          r->path, l->name);
     dMassSetParameters(&m, l->mass_kg, 0, 0, 0, l->inertia[0], l->inertia[3], l->inertia[5],
                        l->inertia[1], l->inertia[2], l->inertia[4]);
-    mgPose link_w = poseMul(start, &l->pose);
-    mgPose com_w = poseMul(&link_w, &l->inertial_pose);
-    dMatrix3 R;
+    mgPose link_w = mgPose_compose(start, &l->pose);
+    mgPose com_w = mgPose_compose(&link_w, &l->inertial_pose);
+    dMatrix3 R = {0}; /* every element is set by toOde */
     dBodyID b = dBodyCreate(sd->world);
     dBodySetMass(b, &m);
     dBodySetPosition(b, com_w.pos[0], com_w.pos[1], com_w.pos[2]);
@@ -212,18 +168,18 @@ static int buildRobot(mgSimData *sd, mgError *err) {
     dBodySetRotation(b, R);
     sd->bodies[i] = b;
     if (i == 0) {
-      mgPose com_model = poseMul(&l->pose, &l->inertial_pose);
+      mgPose com_model = mgPose_compose(&l->pose, &l->inertial_pose);
       sd->canonical = b;
-      sd->model_in_body = poseInv(&com_model);
+      sd->model_in_body = mgPose_inverse(&com_model);
     }
-    mgPose body_from_link = poseInv(&l->inertial_pose);
+    mgPose body_from_link = mgPose_inverse(&l->inertial_pose);
     for (int g = 0; g < l->ngeoms; g++) {
       const mgGeom *geom = &l->geoms[g];
       if (geom->type == MG_SHAPE_PLANE)
         return mgError_set(err, MG_EXIT_INPUT, "%s:%d: a robot link cannot have plane geometry",
                            r->path, geom->line);
       dGeomID gid = makeShape(sd->robot_space, geom);
-      mgPose off = poseMul(&body_from_link, &geom->pose);
+      mgPose off = mgPose_compose(&body_from_link, &geom->pose);
       dGeomSetBody(gid, b);
       dGeomSetOffsetPosition(gid, off.pos[0], off.pos[1], off.pos[2]);
       toOde(off.rot, R);
@@ -238,10 +194,10 @@ static int buildRobot(mgSimData *sd, mgError *err) {
     if (parent < 0 || child < 0 || parent == child)
       return mgError_set(err, MG_EXIT_INPUT, "%s: joint '%s' does not join two links of the model",
                          r->path, jt->name);
-    mgPose child_w = poseMul(start, &r->links[child].pose);
-    mgPose frame_w = poseMul(&child_w, &jt->pose);
+    mgPose child_w = mgPose_compose(start, &r->links[child].pose);
+    mgPose frame_w = mgPose_compose(&child_w, &jt->pose);
     double axis[3];
-    rotApply(frame_w.rot, jt->axis, axis);
+    mgPose_rotate(&frame_w, jt->axis, axis);
     dJointID h = dJointCreateHinge(sd->world, 0);
     dJointAttach(h, sd->bodies[child], sd->bodies[parent]);
     dJointSetHingeAnchor(h, frame_w.pos[0], frame_w.pos[1], frame_w.pos[2]);
@@ -333,7 +289,7 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
 
 static mgPose modelPose(const mgSimData *sd) {
   mgPose b = bodyPose(sd->canonical);
-  return poseMul(&b, &sd->model_in_body);
+  return mgPose_compose(&b, &sd->model_in_body);
 }
 
 static void sense(const mgSimData *sd, mgDriveSense *s) {
@@ -355,7 +311,7 @@ static void poseRecord(const mgSimData *sd, double t, int contact, mgLogRecord *
   mgPose p = modelPose(sd);
   rec->t_s = t;
   memcpy(rec->pos, p.pos, sizeof rec->pos);
-  rotRpy(p.rot, rec->rpy);
+  mgPose_rpy(&p, rec->rpy);
   rec->contact = contact;
 }
 
@@ -460,22 +416,33 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
   return 0;
 }
 
+/* the physics step of a run (s): def's, else the world's, else microga's default */
+static double stepOf(const mgWorld *world, const mgSimDef *d) {
+  return d->step_s > 0 ? d->step_s : world->physics.step_s > 0 ? world->physics.step_s
+                                                               : MG_DEFAULT_STEP_S;
+}
+
+void mgSim_logHeader(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+                     mgLogHeader *h) {
+  mgSimDef d = def ? *def : mgSim_defaultDef();
+  memset(h, 0, sizeof *h);
+  h->version = MG_STATELOG_VERSION;
+  snprintf(h->world, sizeof h->world, "%s", world->path);
+  planText(plan, h->plan, sizeof h->plan);
+  h->step_s = stepOf(world, &d);
+  h->record_period = d.record_period >= 1 ? d.record_period : 1;
+}
+
 int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
               mgStatelogWriter *log, mgSimResult *res, mgError *err) {
   mgDriveDef drive;
   mgSimDef d = def ? *def : mgSim_defaultDef();
   memset(res, 0, sizeof *res);
-  double dt = d.step_s > 0 ? d.step_s : world->physics.step_s > 0 ? world->physics.step_s
-                                                                  : MG_DEFAULT_STEP_S;
+  double dt = stepOf(world, &d);
   if (mgDriveDef_fromModel(&world->robot, &drive, err) != 0) return -1;
   if (log && !log->begun) {
     mgLogHeader h;
-    memset(&h, 0, sizeof h);
-    h.version = MG_STATELOG_VERSION;
-    snprintf(h.world, sizeof h.world, "%s", world->path);
-    planText(plan, h.plan, sizeof h.plan);
-    h.step_s = dt;
-    h.record_period = d.record_period >= 1 ? d.record_period : 1;
+    mgSim_logHeader(world, plan, &d, &h);
     if (mgStatelog_begin(log, log->fp, &h, err) != 0) return -1;
   }
 

@@ -32,6 +32,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "microga/world.h"
 #include "sdf.h"
 
 /* includes nest at most this deep (a model including itself stops here) */

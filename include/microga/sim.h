@@ -21,6 +21,11 @@ typedef struct mgSimDef {
 /* defaults: world's step, run the whole plan, record every 10th step */
 mgSimDef mgSim_defaultDef(void);
 
+/* the state log header of a run of plan in world with def (NULL: defaults):
+ * format version, world path, plan text, the step and record period used */
+void mgSim_logHeader(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,
+                     mgLogHeader *h);
+
 /* runs plan in world; writes the log to log when not NULL (the final record
  * included); fills res. Fails only for resources or an invalid model. */
 int mgSim_run(const mgWorld *world, const mgPlan *plan, const mgSimDef *def,

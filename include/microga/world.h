@@ -13,42 +13,8 @@
 #define MICROGA_WORLD_H
 
 #include "microga/common.h"
+#include "microga/geom.h"
 
-#define MG_NAME_MAX 64
-
-/* a rigid transform: p_parent = rot * p_local + pos */
-typedef struct mgPose {
-  double pos[3]; /* m */
-  double rot[9]; /* row-major rotation matrix */
-} mgPose;
-
-/* identity transform */
-mgPose mgPose_identity(void);
-/* SDF <pose>x y z roll pitch yaw</pose> (m, rad; R = Rz(yaw) Ry(pitch) Rx(roll)) */
-mgPose mgPose_fromXyzRpy(const double xyzrpy[6]);
-/* roll, pitch, yaw (rad) of a pose's rotation */
-void mgPose_rpy(const mgPose *pose, double rpy[3]);
-/* parent * child: child expressed in parent's frame -> in the grandparent frame */
-mgPose mgPose_compose(const mgPose *parent, const mgPose *child);
-/* out = pose applied to point p */
-void mgPose_apply(const mgPose *pose, const double p[3], double out[3]);
-
-typedef enum mgShapeType { MG_SHAPE_BOX, MG_SHAPE_CYLINDER, MG_SHAPE_SPHERE, MG_SHAPE_PLANE } mgShapeType;
-
-/* one collision geometry */
-typedef struct mgGeom {
-  mgShapeType type;
-  double size[3];            /* box: full extents along local x, y, z (m) */
-  double radius;             /* cylinder, sphere (m) */
-  double length;             /* cylinder, along local z (m) */
-  double normal[3];          /* plane, unit normal in the geom frame */
-  mgPose pose;               /* obstacles: world frame; robot: link frame */
-  unsigned collide_bitmask;  /* surface/contact/collide_bitmask, default 0xffff */
-  double mu;                 /* surface/friction/ode/mu (Coulomb), default MG_DEFAULT_MU */
-  char model[MG_NAME_MAX];   /* owning model's name */
-  char name[MG_NAME_MAX];    /* collision element's name */
-  int line;                  /* line of the <collision> element in its file */
-} mgGeom;
 
 typedef struct mgLink {
   char name[MG_NAME_MAX];
@@ -59,6 +25,9 @@ typedef struct mgLink {
   int ngeoms;
   mgGeom *geoms;         /* ngeoms collision geometries, poses in the link frame */
 } mgLink;
+
+/* a positive finite mass and a positive definite inertia tensor, as ODE needs */
+int mgLink_massPhysical(const mgLink *link);
 
 typedef struct mgJoint {
   char name[MG_NAME_MAX];
@@ -114,10 +83,7 @@ typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
 #define MG_DEFAULT_CFM 1e-5                 /* constraint force mixing (ODE's default) */
 #define MG_DEFAULT_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
 #define MG_DEFAULT_MAX_CORRECTING_MPS 1.0   /* contact depenetration speed limit */
-/* SDF's <mu> when a collision has none, and that of the built-in
- * model://ground_plane (Gazebo's ground_plane model says 100). A contact's
- * friction is the smaller of its two surfaces', as in Gazebo's ODE */
-#define MG_DEFAULT_MU 1.0
+/* the built-in model://ground_plane's <mu> (Gazebo's ground_plane model says 100) */
 #define MG_GROUND_PLANE_MU 100.0
 
 typedef struct mgPhysics {
