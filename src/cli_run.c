@@ -650,6 +650,11 @@ int mgCli_run(int argc, char **argv) {
     seed = opt.seed;
   } else {
     status = mgCli_loadWorld(opt.world, &world);
+    mgError cerr = {0};
+    if (status == 0 && mgWorld_check(world, &cerr) != 0) {
+      mgWorld_free(world);
+      status = mgCli_fail(&cerr);
+    }
     if (status != 0) {
       sigprocmask(SIG_SETMASK, &old, NULL);
       return status;

@@ -37,6 +37,11 @@ int mgCli_world(int argc, char **argv) {
   mgWorld *world;
   int status = mgCli_loadWorld(name, &world);
   if (status != 0) return status;
+  mgError err = {0};
+  if (mgWorld_check(world, &err) != 0) {
+    mgWorld_free(world);
+    return mgCli_fail(&err);
+  }
   mgWorld_print(world, stdout);
   mgWorld_free(world);
   if (fflush(stdout) != 0 || ferror(stdout)) {

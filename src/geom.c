@@ -70,3 +70,19 @@ mgPose mgPose_inverse(const mgPose *a) {
   for (int i = 0; i < 3; i++) p.pos[i] = -p.pos[i];
   return p;
 }
+
+int mgGeom_contains(const mgGeom *g, const double p[3]) {
+  double d[3], l[3];
+  for (int i = 0; i < 3; i++) d[i] = p[i] - g->pose.pos[i];
+  for (int i = 0; i < 3; i++) /* R^T d: the point in the geom's frame */
+    l[i] = g->pose.rot[i] * d[0] + g->pose.rot[3 + i] * d[1] + g->pose.rot[6 + i] * d[2];
+  switch (g->type) {
+    case MG_SHAPE_BOX:
+      return fabs(l[0]) <= g->size[0] / 2 && fabs(l[1]) <= g->size[1] / 2 &&
+             fabs(l[2]) <= g->size[2] / 2;
+    case MG_SHAPE_CYLINDER: return hypot(l[0], l[1]) <= g->radius && fabs(l[2]) <= g->length / 2;
+    case MG_SHAPE_SPHERE: return l[0] * l[0] + l[1] * l[1] + l[2] * l[2] <= g->radius * g->radius;
+    case MG_SHAPE_PLANE: return g->normal[0] * l[0] + g->normal[1] * l[1] + g->normal[2] * l[2] <= 0;
+  }
+  return 0;
+}

@@ -39,6 +39,8 @@
 #define MG_INCLUDE_DEPTH_MAX 8
 /* physics steps beyond this are not a simulation of a 200 g robot */
 #define MG_STEP_MAX_S 0.1
+/* finer steps make a 12 s plan take minutes: every evaluation would time out */
+#define MG_STEP_MIN_S 1e-4
 #define MG_ITERS_MAX 100000
 
 typedef struct Loader {
@@ -110,6 +112,10 @@ static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph
       return mgSdf_fail(doc, mgSdf_child(p, "max_step_size"), err,
                         "<max_step_size> %g s is too coarse (limit %g s)", ph->step_s,
                         MG_STEP_MAX_S);
+    if (ph->step_s < MG_STEP_MIN_S)
+      return mgSdf_fail(doc, mgSdf_child(p, "max_step_size"), err,
+                        "<max_step_size> %g s is too fine: every evaluation would time out "
+                        "(limit %g s)", ph->step_s, MG_STEP_MIN_S);
     xmlNode *solver = mgSdf_child(mgSdf_child(p, "ode"), "solver");
     xmlNode *t = mgSdf_child(solver, "type");
     if (t) {
@@ -139,6 +145,10 @@ static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph
   xmlNode *g = mgSdf_child(world, "gravity");
   if (!g) g = mgSdf_child(p, "gravity");
   if (g && mgSdf_numbers(doc, g, 3, ph->gravity, err) != 0) return -1;
+  /* the wheels drive only while gravity presses them on the ground */
+  if (g && !(ph->gravity[2] < 0))
+    return mgSdf_fail(doc, g, err, "<gravity> must point down (-z), not %g %g %g", ph->gravity[0],
+                      ph->gravity[1], ph->gravity[2]);
   return 0;
 }
 
@@ -224,6 +234,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
     if (L->has_goal)
       return mgSdf_fail(at_doc, at, err, "a second goal model (the first is at %s)", L->goal_at);
     where(at_doc, at, L->goal_at, sizeof L->goal_at);
+    snprintf(L->w->goal_at, sizeof L->w->goal_at, "%s", L->goal_at);
     return loadGoal(L, doc, model, &frame, err);
   }
   if (!is_static) {
@@ -242,6 +253,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       for (int k = 0; k < r->links[i].ngeoms; k++)
         snprintf(r->links[i].geoms[k].model, MG_NAME_MAX, "%s", name);
     where(at_doc, at, L->robot_at, sizeof L->robot_at);
+    snprintf(L->w->robot_at, sizeof L->w->robot_at, "%s", L->robot_at);
     L->w->start = frame;
     if (isIdentity(parent)) {
       memcpy(L->w->start_xyzrpy, xyzrpy, sizeof xyzrpy);
@@ -367,6 +379,36 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
   if (!L->has_goal)
     return mgSdf_fail(doc, world, err,
                       "no goal: add a static model named 'goal' with a visual cylinder");
+  return 0;
+}
+
+/* the obstacle containing p, or NULL */
+static const mgGeom *obstacleAt(const mgWorld *w, const double p[3]) {
+  for (int i = 0; i < w->nobstacles; i++)
+    if (mgGeom_contains(&w->obstacles[i], p)) return &w->obstacles[i];
+  return NULL;
+}
+
+/* points are taken at the height of the robot's first link (its chassis) at the start */
+int mgWorld_check(const mgWorld *w, mgError *err) {
+  double chassis[3];
+  mgPose_apply(&w->start, w->robot.links[0].pose.pos, chassis);
+  const mgGeom *o = obstacleAt(w, chassis);
+  if (o)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the robot starts inside obstacle '%s/%s': every plan collides",
+                       w->robot_at, o->model, o->name);
+  double dx = w->start.pos[0] - w->goal[0], dy = w->start.pos[1] - w->goal[1];
+  if (hypot(dx, dy) <= w->goal_tolerance_m)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the start lies within the goal tolerance (%g m): every plan reaches "
+                       "the goal", w->goal_at, w->goal_tolerance_m);
+  double goal[3] = {w->goal[0], w->goal[1], chassis[2]};
+  o = obstacleAt(w, goal);
+  if (o)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the goal lies inside obstacle '%s/%s': no plan can reach it",
+                       w->goal_at, o->model, o->name);
   return 0;
 }
 

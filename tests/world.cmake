@@ -5,3 +5,4 @@ target_compile_definitions(test_world PRIVATE MICROGA_TEST_DATA="${CMAKE_SOURCE_
 microga_unit_test(test_world_errors test_world_errors.c)
 target_compile_definitions(test_world_errors PRIVATE MICROGA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data/world")
 microga_script_test(world_cli world_cli.sh)
+microga_script_test(world_check world_check.sh)

@@ -43,6 +43,10 @@ typedef struct mgGeom {
   int line;                  /* line of the <collision> element in its file */
 } mgGeom;
 
+/* whether point p (in the frame g->pose is given in) lies inside g's solid
+ * (a plane: on or below it) */
+int mgGeom_contains(const mgGeom *g, const double p[3]);
+
 /* SDF's <mu> when a collision has none. A contact's friction is the
  * smaller of its two surfaces', as in Gazebo's ODE */
 #define MG_DEFAULT_MU 1.0

@@ -110,6 +110,8 @@ typedef struct mgWorld {
   double start_xyzrpy[6]; /* the include's pose as written (m, rad) */
   double goal[2];         /* goal centre in the ground plane (m) */
   double goal_tolerance_m;/* goal visual cylinder radius (m) */
+  char robot_at[4200];    /* "file:line" of the robot's model or include */
+  char goal_at[4200];     /* "file:line" of the goal model */
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to
@@ -127,6 +129,12 @@ int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err
 
 /* the bundled worlds/ directory (for models and shipped worlds), or NULL */
 const char *mgWorld_bundledDir(void);
+
+/* refuses (-1, MG_EXIT_INPUT, "file:line: ...") a world in which no plan
+ * can be good: the robot starts inside an obstacle or within the goal
+ * tolerance, or the goal centre lies inside an obstacle. The loader itself
+ * refuses a physics step below 1e-4 s and gravity that does not point down */
+int mgWorld_check(const mgWorld *world, mgError *err);
 
 /* human-readable dump used by `microga world` */
 void mgWorld_print(const mgWorld *world, FILE *fp);
