@@ -4,7 +4,9 @@
  *     <world name="maze2">
  *       <physics type="ode">                 optional; defaults in world.h
  *         <max_step_size>0.003</max_step_size>
- *         <ode><solver><type>world</type><iters>50</iters></solver></ode>
+ *         <ode><solver><type>world</type><iters>50</iters></solver>
+ *           <constraints><erp/><cfm/><contact_surface_layer/>
+ *             <contact_max_correcting_vel/></constraints></ode>
  *       </physics>
  *       <gravity>0 0 -9.8</gravity>          optional
  *       <include><uri>model://ground_plane</uri></include>   built in: z = 0
@@ -30,12 +32,15 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "microga/world.h"
 #include "sdf.h"
 
 /* includes nest at most this deep (a model including itself stops here) */
 #define MG_INCLUDE_DEPTH_MAX 8
 /* physics steps beyond this are not a simulation of a 200 g robot */
 #define MG_STEP_MAX_S 0.1
+/* finer steps make a 12 s plan take minutes: every evaluation would time out */
+#define MG_STEP_MIN_S 1e-4
 #define MG_ITERS_MAX 100000
 
 typedef struct Loader {
@@ -70,8 +75,28 @@ static int addStatic(Loader *L, const mgGeom *g, mgError *err) {
   return addObstacle(L, g, err);
 }
 
+/* <ode><constraints>: ERP in [0, 1], the others >= 0 (c may be NULL) */
+static int parseConstraints(const mgSdfDoc *doc, const xmlNode *c, mgPhysics *ph, mgError *err) {
+  const struct { const char *name; double *out; double max; } keys[] = {
+      {"erp", &ph->erp, 1.0},
+      {"cfm", &ph->cfm, INFINITY},
+      {"contact_surface_layer", &ph->contact_surface_layer_m, INFINITY},
+      {"contact_max_correcting_vel", &ph->contact_max_correcting_mps, INFINITY}};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (mgSdf_childNumber(doc, c, keys[i].name, *keys[i].out, keys[i].out, err) != 0) return -1;
+    if (!(*keys[i].out >= 0 && *keys[i].out <= keys[i].max))
+      return mgSdf_fail(doc, mgSdf_child(c, keys[i].name), err, "<%s> %g is out of range (0 to %g)",
+                        keys[i].name, *keys[i].out, keys[i].max);
+  }
+  return 0;
+}
+
 static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph, mgError *err) {
   ph->step_s = MG_DEFAULT_STEP_S;
+  ph->erp = MG_DEFAULT_ERP;
+  ph->cfm = MG_DEFAULT_CFM;
+  ph->contact_surface_layer_m = MG_DEFAULT_SURFACE_LAYER_M;
+  ph->contact_max_correcting_mps = MG_DEFAULT_MAX_CORRECTING_MPS;
   ph->solver = MG_DEFAULT_SOLVER;
   ph->iters = MG_DEFAULT_ITERS;
   ph->gravity[0] = 0, ph->gravity[1] = 0, ph->gravity[2] = -9.8;
@@ -87,6 +112,10 @@ static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph
       return mgSdf_fail(doc, mgSdf_child(p, "max_step_size"), err,
                         "<max_step_size> %g s is too coarse (limit %g s)", ph->step_s,
                         MG_STEP_MAX_S);
+    if (ph->step_s < MG_STEP_MIN_S)
+      return mgSdf_fail(doc, mgSdf_child(p, "max_step_size"), err,
+                        "<max_step_size> %g s is too fine: every evaluation would time out "
+                        "(limit %g s)", ph->step_s, MG_STEP_MIN_S);
     xmlNode *solver = mgSdf_child(mgSdf_child(p, "ode"), "solver");
     xmlNode *t = mgSdf_child(solver, "type");
     if (t) {
@@ -108,12 +137,18 @@ static int parsePhysics(const mgSdfDoc *doc, const xmlNode *world, mgPhysics *ph
                           MG_ITERS_MAX, v);
       ph->iters = (int)v;
     }
+    if (parseConstraints(doc, mgSdf_child(mgSdf_child(p, "ode"), "constraints"), ph, err) != 0)
+      return -1;
     /* real_time_factor and real_time_update_rate: microga runs flat out */
   }
   /* SDF 1.6 puts gravity in <world>; older files had it in <physics> */
   xmlNode *g = mgSdf_child(world, "gravity");
   if (!g) g = mgSdf_child(p, "gravity");
   if (g && mgSdf_numbers(doc, g, 3, ph->gravity, err) != 0) return -1;
+  /* the wheels drive only while gravity presses them on the ground */
+  if (g && !(ph->gravity[2] < 0))
+    return mgSdf_fail(doc, g, err, "<gravity> must point down (-z), not %g %g %g", ph->gravity[0],
+                      ph->gravity[1], ph->gravity[2]);
   return 0;
 }
 
@@ -199,6 +234,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
     if (L->has_goal)
       return mgSdf_fail(at_doc, at, err, "a second goal model (the first is at %s)", L->goal_at);
     where(at_doc, at, L->goal_at, sizeof L->goal_at);
+    snprintf(L->w->goal_at, sizeof L->w->goal_at, "%s", L->goal_at);
     return loadGoal(L, doc, model, &frame, err);
   }
   if (!is_static) {
@@ -217,6 +253,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       for (int k = 0; k < r->links[i].ngeoms; k++)
         snprintf(r->links[i].geoms[k].model, MG_NAME_MAX, "%s", name);
     where(at_doc, at, L->robot_at, sizeof L->robot_at);
+    snprintf(L->w->robot_at, sizeof L->w->robot_at, "%s", L->robot_at);
     L->w->start = frame;
     if (isIdentity(parent)) {
       memcpy(L->w->start_xyzrpy, xyzrpy, sizeof xyzrpy);
@@ -241,6 +278,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       g.pose = mgPose_compose(&lw, &cp);
       g.line = mgSdf_line(c);
       g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
+      if (mgSdf_surfaceMu(doc, c, &g.mu, err) != 0) return -1;
       if (addStatic(L, &g, err) != 0) return -1;
     }
   }
@@ -259,6 +297,7 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
   g.normal[2] = 1.0;
   g.pose = *frame;
   g.collide_bitmask = MG_COLLIDE_BITMASK_ALL;
+  g.mu = MG_GROUND_PLANE_MU;
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
   snprintf(g.name, sizeof g.name, "collision");
@@ -340,6 +379,36 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
   if (!L->has_goal)
     return mgSdf_fail(doc, world, err,
                       "no goal: add a static model named 'goal' with a visual cylinder");
+  return 0;
+}
+
+/* the obstacle containing p, or NULL */
+static const mgGeom *obstacleAt(const mgWorld *w, const double p[3]) {
+  for (int i = 0; i < w->nobstacles; i++)
+    if (mgGeom_contains(&w->obstacles[i], p)) return &w->obstacles[i];
+  return NULL;
+}
+
+/* points are taken at the height of the robot's first link (its chassis) at the start */
+int mgWorld_check(const mgWorld *w, mgError *err) {
+  double chassis[3];
+  mgPose_apply(&w->start, w->robot.links[0].pose.pos, chassis);
+  const mgGeom *o = obstacleAt(w, chassis);
+  if (o)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the robot starts inside obstacle '%s/%s': every plan collides",
+                       w->robot_at, o->model, o->name);
+  double dx = w->start.pos[0] - w->goal[0], dy = w->start.pos[1] - w->goal[1];
+  if (hypot(dx, dy) <= w->goal_tolerance_m)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the start lies within the goal tolerance (%g m): every plan reaches "
+                       "the goal", w->goal_at, w->goal_tolerance_m);
+  double goal[3] = {w->goal[0], w->goal[1], chassis[2]};
+  o = obstacleAt(w, goal);
+  if (o)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the goal lies inside obstacle '%s/%s': no plan can reach it",
+                       w->goal_at, o->model, o->name);
   return 0;
 }
 

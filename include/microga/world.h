@@ -13,41 +13,8 @@
 #define MICROGA_WORLD_H
 
 #include "microga/common.h"
+#include "microga/geom.h"
 
-#define MG_NAME_MAX 64
-
-/* a rigid transform: p_parent = rot * p_local + pos */
-typedef struct mgPose {
-  double pos[3]; /* m */
-  double rot[9]; /* row-major rotation matrix */
-} mgPose;
-
-/* identity transform */
-mgPose mgPose_identity(void);
-/* SDF <pose>x y z roll pitch yaw</pose> (m, rad; R = Rz(yaw) Ry(pitch) Rx(roll)) */
-mgPose mgPose_fromXyzRpy(const double xyzrpy[6]);
-/* roll, pitch, yaw (rad) of a pose's rotation */
-void mgPose_rpy(const mgPose *pose, double rpy[3]);
-/* parent * child: child expressed in parent's frame -> in the grandparent frame */
-mgPose mgPose_compose(const mgPose *parent, const mgPose *child);
-/* out = pose applied to point p */
-void mgPose_apply(const mgPose *pose, const double p[3], double out[3]);
-
-typedef enum mgShapeType { MG_SHAPE_BOX, MG_SHAPE_CYLINDER, MG_SHAPE_SPHERE, MG_SHAPE_PLANE } mgShapeType;
-
-/* one collision geometry */
-typedef struct mgGeom {
-  mgShapeType type;
-  double size[3];            /* box: full extents along local x, y, z (m) */
-  double radius;             /* cylinder, sphere (m) */
-  double length;             /* cylinder, along local z (m) */
-  double normal[3];          /* plane, unit normal in the geom frame */
-  mgPose pose;               /* obstacles: world frame; robot: link frame */
-  unsigned collide_bitmask;  /* surface/contact/collide_bitmask, default 0xffff */
-  char model[MG_NAME_MAX];   /* owning model's name */
-  char name[MG_NAME_MAX];    /* collision element's name */
-  int line;                  /* line of the <collision> element in its file */
-} mgGeom;
 
 typedef struct mgLink {
   char name[MG_NAME_MAX];
@@ -58,6 +25,9 @@ typedef struct mgLink {
   int ngeoms;
   mgGeom *geoms;         /* ngeoms collision geometries, poses in the link frame */
 } mgLink;
+
+/* a positive finite mass and a positive definite inertia tensor, as ODE needs */
+int mgLink_massPhysical(const mgLink *link);
 
 typedef struct mgJoint {
   char name[MG_NAME_MAX];
@@ -106,12 +76,25 @@ typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
 #define MG_DEFAULT_STEP_S 0.002
 #define MG_DEFAULT_SOLVER MG_SOLVER_WORLD
 #define MG_DEFAULT_ITERS 50
+/* <physics><ode><constraints> defaults: microga's own (Gazebo's are cfm 0,
+ * contact_max_correcting_vel 100 m/s, contact_surface_layer 0.001 m); the
+ * shipped worlds write them out */
+#define MG_DEFAULT_ERP 0.2                  /* error reduction per step */
+#define MG_DEFAULT_CFM 1e-5                 /* constraint force mixing (ODE's default) */
+#define MG_DEFAULT_SURFACE_LAYER_M 0.0002   /* allowed resting penetration */
+#define MG_DEFAULT_MAX_CORRECTING_MPS 1.0   /* contact depenetration speed limit */
+/* the built-in model://ground_plane's <mu> (Gazebo's ground_plane model says 100) */
+#define MG_GROUND_PLANE_MU 100.0
 
 typedef struct mgPhysics {
   double step_s;       /* <max_step_size> (s) */
   mgSolver solver;     /* <ode><solver><type> world|quick */
   int iters;           /* <ode><solver><iters> (QuickStep only) */
   double gravity[3];   /* m/s^2, default 0 0 -9.8 */
+  double erp;                       /* <ode><constraints><erp> */
+  double cfm;                       /* <ode><constraints><cfm> */
+  double contact_surface_layer_m;   /* <ode><constraints><contact_surface_layer> */
+  double contact_max_correcting_mps;/* <ode><constraints><contact_max_correcting_vel> */
 } mgPhysics;
 
 typedef struct mgWorld {
@@ -127,6 +110,8 @@ typedef struct mgWorld {
   double start_xyzrpy[6]; /* the include's pose as written (m, rad) */
   double goal[2];         /* goal centre in the ground plane (m) */
   double goal_tolerance_m;/* goal visual cylinder radius (m) */
+  char robot_at[4200];    /* "file:line" of the robot's model or include */
+  char goal_at[4200];     /* "file:line" of the goal model */
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to
@@ -144,6 +129,12 @@ int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err
 
 /* the bundled worlds/ directory (for models and shipped worlds), or NULL */
 const char *mgWorld_bundledDir(void);
+
+/* refuses (-1, MG_EXIT_INPUT, "file:line: ...") a world in which no plan
+ * can be good: the robot starts inside an obstacle or within the goal
+ * tolerance, or the goal centre lies inside an obstacle. The loader itself
+ * refuses a physics step below 1e-4 s and gravity that does not point down */
+int mgWorld_check(const mgWorld *world, mgError *err);
 
 /* human-readable dump used by `microga world` */
 void mgWorld_print(const mgWorld *world, FILE *fp);
