@@ -24,10 +24,23 @@ int mgAtomicFile_open(mgAtomicFile *af, const char *path, mgError *err) {
   if (strlen(path) >= sizeof af->path)
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: path too long", path);
   snprintf(af->path, sizeof af->path, "%s", path);
-  snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
-  af->fp = fopen(af->tmp, "w");
+  /* a name nobody can predict, created with O_EXCL: a symlink planted
+   * under any name in the directory is never followed. mkstemp makes the
+   * file 0600; the output gets the mode fopen would have given it */
+  snprintf(af->tmp, sizeof af->tmp, "%s.tmp.XXXXXX", path);
+  int fd = mkstemp(af->tmp);
+  if (fd < 0) {
+    int e = errno;
+    af->tmp[0] = '\0';
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot write: %s", path, strerror(e));
+  }
+  mode_t mask = umask(0);
+  umask(mask);
+  af->fp = fchmod(fd, 0666 & ~mask) == 0 ? fdopen(fd, "w") : NULL;
   if (!af->fp) {
     int e = errno;
+    close(fd);
+    unlink(af->tmp);
     af->tmp[0] = '\0';
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot write: %s", path, strerror(e));
   }

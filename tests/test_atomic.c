@@ -2,19 +2,61 @@
  * fails inside fprintf (sticky ferror), data that only fails when fflush
  * writes it, fwrite in mgFile_writeAtomic; each time the old file stays
  * byte-identical and no temporary file is left. Writes are made to fail
- * with RLIMIT_FSIZE and SIGXFSZ ignored (EFBIG), which works as root. */
+ * with RLIMIT_FSIZE and SIGXFSZ ignored (EFBIG), which works as root.
+ * Planted symlinks (at the temporary name an older build predicted,
+ * "<name>.tmp.<pid>", and at the target itself) are never followed: the
+ * file they point to stays as it was and the target becomes a regular
+ * file with the mode fopen would give it. */
 #include <dirent.h>
 #include <errno.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ensure.h"
 #include "microga/common.h"
 
 static char g_dir[4096], g_file[4200];
+
+/* the whole contents of path are text */
+static int holds(const char *path, const char *text) {
+  char *got;
+  size_t len;
+  mgError err;
+  if (mgFile_read(path, 1000, &got, &len, &err) != 0) return 0;
+  int same = len == strlen(text) && memcmp(got, text, len) == 0;
+  free(got);
+  return same;
+}
+
+/* symlinks at the predicted temporary name and at the target, both to a
+ * file outside the directory: neither is written through */
+static void plantedSymlinks(const char *victim) {
+  char predicted[4300];
+  mgError err = {0};
+  ENSURE(mgFile_writeAtomic(victim, "victim\n", 7, &err) == 0);
+  snprintf(predicted, sizeof predicted, "%s.tmp.%ld", g_file, (long)getpid());
+  ENSURE(symlink(victim, predicted) == 0);
+  ENSURE(mgFile_writeAtomic(g_file, "through\n", 8, &err) == 0);
+  ENSURE(holds(victim, "victim\n") && holds(g_file, "through\n"));
+  struct stat st;
+  ENSURE(lstat(g_file, &st) == 0 && S_ISREG(st.st_mode));
+  mode_t mask = umask(0);
+  umask(mask);
+  ENSURE((st.st_mode & 0777) == (0666 & ~mask));
+  ENSURE(lstat(predicted, &st) == 0 && S_ISLNK(st.st_mode)); /* left alone */
+  ENSURE(unlink(predicted) == 0);
+
+  /* the target itself a symlink: replaced by a regular file */
+  ENSURE(unlink(g_file) == 0 && symlink(victim, g_file) == 0);
+  ENSURE(mgFile_writeAtomic(g_file, "old\n", 4, &err) == 0);
+  ENSURE(holds(victim, "victim\n") && holds(g_file, "old\n"));
+  ENSURE(lstat(g_file, &st) == 0 && S_ISREG(st.st_mode));
+  ENSURE(unlink(victim) == 0);
+}
 
 static void limitBytes(rlim_t bytes) {
   struct rlimit rl;
@@ -50,7 +92,10 @@ int main(void) {
   ENSURE(mkdtemp(g_dir) != NULL);
   snprintf(g_file, sizeof g_file, "%s/out.txt", g_dir);
   mgError err = {0};
-  ENSURE(mgFile_writeAtomic(g_file, "old\n", 4, &err) == 0);
+  char victim[4300];
+  snprintf(victim, sizeof victim, "%s.victim", g_dir);
+  plantedSymlinks(victim);
+  intact();
   signal(SIGXFSZ, SIG_IGN);
   struct rlimit saved;
   ENSURE(getrlimit(RLIMIT_FSIZE, &saved) == 0);

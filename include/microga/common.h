@@ -34,8 +34,10 @@ typedef struct mgError {
 int mgError_set(mgError *err, int status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* atomic output: write to "<path>.tmp.<pid>", then fsync and rename over path,
- * so readers see the old file or the whole new one, never half of it */
+/* atomic output: write to a new "<path>.tmp.XXXXXX" (mkstemp: an unpredictable
+ * name, created exclusively, so no planted symlink is followed), then fsync
+ * and rename over path, so readers see the old file or the whole new one,
+ * never half of it. A symlink at path itself is replaced, not followed. */
 typedef struct mgAtomicFile {
   FILE *fp;         /* write here between open and commit */
   char path[4096];  /* final name */

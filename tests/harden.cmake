@@ -1,0 +1,4 @@
+# Hostile and careless use of the command line: planted symlinks at the
+# atomic writers' names, FIFOs and devices as input files, signals while
+# eval waits, two runs into one directory, invalid UTF-8 into eval's JSON.
+microga_script_test(atomic_cli atomic_cli.sh)
