@@ -44,6 +44,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define MG_CK_MAGIC "microga-checkpoint"
 #define MG_CK_TOKEN_MAX (MG_CHROM_MAX + 64) /* the longest value: a chromosome */
@@ -515,13 +516,12 @@ int mgCheckpoint_read(const char *path, mgCheckpoint **out, mgError *err) {
   if (!ck) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
   snprintf(ck->path, sizeof ck->path, "%s", path);
   ck->doc.path = ck->path;
-  FILE *probe = fopen(path, "rb");
-  if (!probe) {
+  /* access, not fopen: opening a FIFO would block (mgFile_read refuses it) */
+  if (access(path, R_OK) != 0) {
     int e = errno;
     free(ck);
     return mgError_set(err, MG_EXIT_INPUT, "%s: no checkpoint: %s", path, strerror(e));
   }
-  fclose(probe);
   if (mgFile_read(path, (size_t)MG_CHECKPOINT_MAX_BYTES, &ck->doc.text, NULL, err) != 0 ||
       parseDoc(&ck->doc, err) != 0 || parseDef(&ck->doc, &ck->def, err) != 0) {
     mgCheckpoint_free(ck);

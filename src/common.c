@@ -2,6 +2,7 @@
 #include "microga/common.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,13 @@ int mgAtomicFile_open(mgAtomicFile *af, const char *path, mgError *err) {
   if (strlen(path) >= sizeof af->path)
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: path too long", path);
   snprintf(af->path, sizeof af->path, "%s", path);
+  /* renaming over a device, FIFO or socket would replace the node (as root,
+   * -o /dev/null would delete /dev/null): only regular files are written.
+   * A symlink to a regular file is replaced by the new file, not followed */
+  struct stat st;
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot write: %s", path,
+                       S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
   /* a name nobody can predict, created with O_EXCL: a symlink planted
    * under any name in the directory is never followed. mkstemp makes the
    * file 0600; the output gets the mode fopen would have given it */
@@ -88,22 +96,50 @@ int mgFile_writeAtomic(const char *path, const void *data, size_t len, mgError *
   return mgAtomicFile_commit(&af, err);
 }
 
+/* opens path for reading only when it is a regular file: a FIFO would
+ * block until someone writes to it and a device may never end (/dev/zero),
+ * so both are refused before they are read. The file is stat'ed before it
+ * is opened (no device is ever opened) and again after, without blocking,
+ * in case the name was swapped for a FIFO in between. */
+static int refuseIrregular(const char *path, const struct stat *st, mgError *err) {
+  if (S_ISDIR(st->st_mode)) return mgError_set(err, MG_EXIT_INPUT, "%s: is a directory", path);
+  if (!S_ISREG(st->st_mode))
+    return mgError_set(err, MG_EXIT_INPUT, "%s: not a regular file (a FIFO, device or socket)",
+                       path);
+  return 0;
+}
+
+static FILE *openRegular(const char *path, struct stat *st, mgError *err) {
+  if (stat(path, st) != 0) {
+    mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+    return NULL;
+  }
+  if (refuseIrregular(path, st, err) != 0) return NULL;
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) {
+    mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+    return NULL;
+  }
+  FILE *fp = NULL;
+  if (fstat(fd, st) != 0)
+    mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+  else if (refuseIrregular(path, st, err) == 0 && !(fp = fdopen(fd, "rb")))
+    mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot open: %s", path, strerror(errno));
+  if (!fp) close(fd);
+  return fp;
+}
+
 int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgError *err) {
   *out = NULL;
   if (len) *len = 0;
   struct stat st;
-  if (stat(path, &st) != 0)
-    return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
-  if (S_ISDIR(st.st_mode)) return mgError_set(err, MG_EXIT_INPUT, "%s: is a directory", path);
-  /* a device never ends (/dev/zero) or blocks: inputs are files or pipes
-   * (a shell's <(...) is a pipe) */
-  if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
-    return mgError_set(err, MG_EXIT_INPUT, "%s: not a regular file or a pipe", path);
-  if ((unsigned long long)st.st_size > max_bytes)
+  FILE *fp = openRegular(path, &st, err);
+  if (!fp) return -1;
+  if ((unsigned long long)st.st_size > max_bytes) {
+    fclose(fp);
     return mgError_set(err, MG_EXIT_INPUT, "%s: file too large (%lld bytes, limit %zu)", path,
                        (long long)st.st_size, max_bytes);
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return mgError_set(err, MG_EXIT_INPUT, "%s: cannot open: %s", path, strerror(errno));
+  }
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap + 1);
   if (!buf) {

@@ -2,3 +2,4 @@
 # atomic writers' names, FIFOs and devices as input files, signals while
 # eval waits, two runs into one directory, invalid UTF-8 into eval's JSON.
 microga_script_test(atomic_cli atomic_cli.sh)
+microga_script_test(input_types input_types.sh)

@@ -57,7 +57,8 @@ assert 6 < o["sim_seconds"] < 20, o
 EOF
 
 # into inner wall 1 (x = 0.5) at y = -0.2: collided, stopped on the near side
-"$bin" replay --world maze2.world --plan <(printf 'turn -30; advance 40; turn 30\nadvance 50\nadvance 50\n') --json >wall.json
+printf 'turn -30; advance 40; turn 30\nadvance 50\nadvance 50\n' >wall.plan
+"$bin" replay --world maze2.world --plan wall.plan --json >wall.json
 python3 -c '
 import json, sys
 o = json.load(open(sys.argv[1]))

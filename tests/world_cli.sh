@@ -72,7 +72,7 @@ bad() {
 bad missing.world "missing\.world: world file not found \(looked in "
 mkdir dir.world
 bad dir.world "dir\.world: is a directory"
-bad /dev/zero "/dev/zero: not a regular file or a pipe"
+bad /dev/zero "/dev/zero: not a regular file"
 : >empty.world
 bad empty.world "empty\.world:1: file is empty"
 echo "this is not XML" >notxml.world
