@@ -15,12 +15,27 @@
  * Lines are read as they arrive and evaluated in batches of what is
  * already available (at most 64), and stdout is flushed after each batch,
  * so a process that writes one line and waits for its answer works.
- * Exit status 0 at end of input. */
+ * Every output line is valid UTF-8 JSON: bytes of an echoed input that are
+ * not UTF-8 become U+FFFD, a line holding a NUL byte is an error.
+ * Exit status 0 at end of input.
+ *
+ * Signals: SIGINT, SIGTERM, SIGHUP and SIGPIPE stay blocked from the
+ * pool's creation to its end and are read from a signalfd, polled beside
+ * stdin while eval waits for input and beside stdout while it writes
+ * (output is written only when stdout takes it, so a full pipe cannot hold
+ * a signal off); the pool notices them during a batch. Any of them ends
+ * eval through the normal clean-up, which removes the pool's scratch
+ * directory, with exit status 128 + signal and no message; a reader that
+ * went away (EPIPE, as with `| head -1`) counts as SIGPIPE. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/signalfd.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -44,14 +59,55 @@ typedef struct EvalLine {
   char error[1100];  /* when !ok */
 } EvalLine;
 
-/* reads more input into the buffer (blocking); 0, or -1 on a read error */
-static int fill(LineReader *r) {
+/* the signals that end eval (see the top of this file) */
+static void stopSignals(sigset_t *set) {
+  sigemptyset(set);
+  sigaddset(set, SIGINT);
+  sigaddset(set, SIGTERM);
+  sigaddset(set, SIGHUP);
+  sigaddset(set, SIGPIPE);
+}
+
+/* the stop signal waiting on sigfd (consumed), or 0 */
+static int takeSignal(int sigfd) {
+  struct signalfd_siginfo si;
+  ssize_t got;
+  do got = read(sigfd, &si, sizeof si);
+  while (got < 0 && errno == EINTR);
+  return got == (ssize_t)sizeof si ? (int)si.ssi_signo : 0;
+}
+
+/* waits until fd is ready for events or a stop signal arrives: 0 when fd
+ * is ready, the signal when one came, -1 when poll fails */
+static int waitFor(int fd, short events, int sigfd) {
+  for (;;) {
+    struct pollfd fds[2] = {{.fd = fd, .events = events}, {.fd = sigfd, .events = POLLIN}};
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      return -1;
+    }
+    if (fds[1].revents & POLLIN) {
+      int sig = takeSignal(sigfd);
+      if (sig) return sig;
+    }
+    if (fds[0].revents) return 0;
+  }
+}
+
+/* reads more input into the buffer, waiting for it or for a stop signal:
+ * 0, the stop signal that came (*stopped), or -1 on a read error */
+static int fill(LineReader *r, int sigfd, int *stopped) {
   if (r->cap - r->len < 65536) {
     size_t cap = r->cap ? r->cap * 2 : 131072;
     char *nb = realloc(r->buf, cap);
     if (!nb) return -1;
     r->buf = nb;
     r->cap = cap;
+  }
+  int ready = waitFor(STDIN_FILENO, POLLIN, sigfd);
+  if (ready != 0) {
+    *stopped = ready > 0 ? ready : 0;
+    return -1;
   }
   ssize_t got;
   do got = read(STDIN_FILENO, r->buf + r->len, r->cap - r->len - 1);
@@ -62,9 +118,38 @@ static int fill(LineReader *r) {
   return 0;
 }
 
+/* writes buf[0..n) to stdout as it takes it: 0, the stop signal that came
+ * (*stopped; SIGPIPE for a reader that went away), or -1 on an error.
+ * Pieces of at most PIPE_BUF bytes after POLLOUT never block on a pipe */
+static int writeOut(const char *buf, size_t n, int sigfd, int *stopped) {
+  while (n > 0) {
+    int ready = waitFor(STDOUT_FILENO, POLLOUT, sigfd);
+    if (ready != 0) {
+      *stopped = ready > 0 ? ready : 0;
+      return -1;
+    }
+    ssize_t put = write(STDOUT_FILENO, buf, n < PIPE_BUF ? n : PIPE_BUF);
+    if (put < 0 && errno == EINTR) continue;
+    if (put < 0 && errno == EPIPE) *stopped = SIGPIPE;
+    if (put <= 0) return -1;
+    buf += put;
+    n -= (size_t)put;
+  }
+  return 0;
+}
+
+/* a JSON number; null for a value JSON cannot hold */
+static void printNumber(FILE *out, const char *key, double v) {
+  if (isfinite(v))
+    fprintf(out, "\"%s\":%.17g", key, v);
+  else
+    fprintf(out, "\"%s\":null", key);
+}
+
 /* the next complete line already buffered (NUL-terminated, newline and a
- * CR before it removed), or NULL; *too_long is set for a dropped line */
-static char *takeLine(LineReader *r, size_t *consumed, int *too_long) {
+ * CR before it removed), or NULL; *too_long is set for a dropped line and
+ * *has_nul for a line holding a NUL byte (it would end the text early) */
+static char *takeLine(LineReader *r, size_t *consumed, int *too_long, int *has_nul) {
   *too_long = 0;
   char *nl = r->len ? memchr(r->buf, '\n', r->len) : NULL;
   if (!nl && r->eof && r->len > 0) {
@@ -72,6 +157,7 @@ static char *takeLine(LineReader *r, size_t *consumed, int *too_long) {
     r->buf[r->len] = '\0';
   }
   if (!nl) return NULL;
+  *has_nul = memchr(r->buf, '\0', (size_t)(nl - r->buf)) != NULL;
   *nl = '\0';
   *consumed = (size_t)(nl - r->buf) + (nl < r->buf + r->len ? 1 : 0);
   if (nl > r->buf && nl[-1] == '\r') nl[-1] = '\0';
@@ -87,20 +173,28 @@ static void drop(LineReader *r, size_t n) {
   r->len -= n;
 }
 
-static void printResult(const mgEvaluation *ev) {
-  printf("{\"fitness\":%.17g,\"distance_m\":%.17g,\"collided\":%s,\"final_x\":%.17g,"
-         "\"final_y\":%.17g,\"final_yaw_deg\":%.17g,\"sim_seconds\":%.17g,\"reached\":%s",
-         ev->fitness, ev->distance_m, ev->collided ? "true" : "false", ev->sim.final_pos[0],
-         ev->sim.final_pos[1], ev->sim.final_rpy[2] * MG_DEG_PER_RAD, ev->sim.sim_seconds,
-         ev->reached ? "true" : "false");
-  if (ev->failure != MG_EVAL_OK) printf(",\"failure\":\"%s\"", mgEvalFailure_name(ev->failure));
-  fputs("}\n", stdout);
+static void printResult(FILE *out, const mgEvaluation *ev) {
+  fputc('{', out);
+  printNumber(out, "fitness", ev->fitness);
+  fputc(',', out);
+  printNumber(out, "distance_m", ev->distance_m);
+  fprintf(out, ",\"collided\":%s,", ev->collided ? "true" : "false");
+  printNumber(out, "final_x", ev->sim.final_pos[0]);
+  fputc(',', out);
+  printNumber(out, "final_y", ev->sim.final_pos[1]);
+  fputc(',', out);
+  printNumber(out, "final_yaw_deg", ev->sim.final_rpy[2] * MG_DEG_PER_RAD);
+  fputc(',', out);
+  printNumber(out, "sim_seconds", ev->sim.sim_seconds);
+  fprintf(out, ",\"reached\":%s", ev->reached ? "true" : "false");
+  if (ev->failure != MG_EVAL_OK) fprintf(out, ",\"failure\":\"%s\"", mgEvalFailure_name(ev->failure));
+  fputs("}\n", out);
 }
 
-static void printError(const char *msg) {
-  fputs("{\"error\":", stdout);
-  mgJson_string(stdout, msg);
-  fputs("}\n", stdout);
+static void printError(FILE *out, const char *msg) {
+  fputs("{\"error\":", out);
+  mgJson_string(out, msg);
+  fputs("}\n", out);
 }
 
 static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *plan_format) {
@@ -170,6 +264,24 @@ static void parseLine(const char *text, const mgCodec *codec, int plan_format, E
   snprintf(line->error, sizeof line->error, "stdin:%ld: %s", line->number, msg);
 }
 
+/* the outputs of one batch (lines[0..n), evs in order of the parsed ones)
+ * written to stdout: 0, or what writeOut says */
+static int writeBatch(const EvalLine *lines, int n, const mgEvaluation *evs, int sigfd,
+                      int *stopped) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *out = open_memstream(&buf, &len);
+  if (!out) return -1;
+  for (int i = 0, k = 0; i < n; i++)
+    if (lines[i].ok)
+      printResult(out, &evs[k++]);
+    else
+      printError(out, lines[i].error);
+  int rc = fclose(out) == 0 ? writeOut(buf, len, sigfd, stopped) : -1;
+  free(buf);
+  return rc;
+}
+
 int mgCli_eval(int argc, char **argv) {
   const char *world_name;
   int jobs, plan_format;
@@ -191,8 +303,19 @@ int mgCli_eval(int argc, char **argv) {
   EvalLine *lines = malloc(sizeof *lines * MG_EVAL_BATCH);
   LineReader reader = {0};
   long number = 0;
+  int stopped = 0;
+  /* from here on a stop signal must not end the process before the pool's
+   * scratch directory is removed: blocked, and read from sigfd */
+  sigset_t stop, old;
+  stopSignals(&stop);
+  sigprocmask(SIG_BLOCK, &stop, &old);
+  int sigfd = signalfd(-1, &stop, SFD_NONBLOCK | SFD_CLOEXEC);
   if (!plans || !evs || !lines) {
     status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "out of memory"});
+    goto done;
+  }
+  if (sigfd < 0) {
+    status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "signalfd failed"});
     goto done;
   }
   if (mgPool_create(world, &fit, &pdef, &pool, &err) != 0) {
@@ -204,16 +327,16 @@ int mgCli_eval(int argc, char **argv) {
     int n = 0, nplans = 0;
     while (n < MG_EVAL_BATCH) {
       size_t used;
-      int too_long;
-      char *text = takeLine(&reader, &used, &too_long);
+      int too_long, has_nul;
+      char *text = takeLine(&reader, &used, &too_long, &has_nul);
       if (!text) {
         if (n > 0 || reader.eof) break;
         if (reader.len + 1 >= MG_EVAL_LINE_MAX) {
           reader.len = 0; /* drop the over-long line's start, remember to skip its rest */
           reader.skipping = 1;
         }
-        if (fill(&reader) != 0) {
-          status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "stdin: read error"});
+        if (fill(&reader, sigfd, &stopped) != 0) {
+          if (!stopped) status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "stdin: read error"});
           goto done;
         }
         continue;
@@ -224,6 +347,9 @@ int mgCli_eval(int argc, char **argv) {
         line->ok = 0;
         snprintf(line->error, sizeof line->error, "stdin:%ld: line longer than %d bytes",
                  line->number, MG_EVAL_LINE_MAX);
+      } else if (has_nul) {
+        line->ok = 0;
+        snprintf(line->error, sizeof line->error, "stdin:%ld: a NUL byte in the line", line->number);
       } else {
         parseLine(text, &codec, plan_format, line, &plans[nplans]);
         if (line->ok) nplans++;
@@ -232,16 +358,11 @@ int mgCli_eval(int argc, char **argv) {
     }
     if (n == 0) break; /* end of input */
     if (nplans && mgPool_evaluate(pool, plans, nplans, evs, &err) != 0) {
-      status = mgCli_fail(&err);
+      if (!(stopped = mgPool_stopSignal(pool))) status = mgCli_fail(&err);
       goto done;
     }
-    for (int i = 0, k = 0; i < n; i++)
-      if (lines[i].ok)
-        printResult(&evs[k++]);
-      else
-        printError(lines[i].error);
-    if (fflush(stdout) != 0) {
-      status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "stdout: write failed"});
+    if (writeBatch(lines, n, evs, sigfd, &stopped) != 0) {
+      if (!stopped) status = mgCli_fail(&(mgError){MG_EXIT_RUNTIME, "stdout: write failed"});
       goto done;
     }
   }
@@ -252,5 +373,13 @@ done:
   free(evs);
   free(lines);
   free(reader.buf);
-  return status;
+  /* what is still pending is consumed, so restoring the mask cannot end
+   * the process by a signal after the status is decided */
+  if (sigfd >= 0) {
+    while (takeSignal(sigfd) != 0) {
+    }
+    close(sigfd);
+  }
+  sigprocmask(SIG_SETMASK, &old, NULL);
+  return stopped ? 128 + stopped : status;
 }

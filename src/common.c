@@ -1,4 +1,5 @@
-/* Error reporting and atomic file output (see include/microga/common.h). */
+/* Error reporting, atomic file output, whole-file input and JSON strings
+ * (see include/microga/common.h). */
 #include "microga/common.h"
 
 #include <errno.h>
@@ -179,4 +180,43 @@ int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgE
   *out = buf;
   if (len) *len = n;
   return 0;
+}
+
+/* length of the valid UTF-8 sequence at s, or 0 when it is not one */
+static int utf8Length(const unsigned char *s) {
+  int len = s[0] < 0x80 ? 1 : (s[0] & 0xe0) == 0xc0 ? 2 : (s[0] & 0xf0) == 0xe0 ? 3
+                          : (s[0] & 0xf8) == 0xf0 ? 4 : 0;
+  if (len == 0 || (len == 2 && s[0] < 0xc2) || (len == 4 && s[0] > 0xf4)) return 0;
+  for (int i = 1; i < len; i++)
+    if ((s[i] & 0xc0) != 0x80) return 0;
+  /* overlong 3- and 4-byte forms and UTF-16 surrogates are not UTF-8 */
+  if (len == 3 && ((s[0] == 0xe0 && s[1] < 0xa0) || (s[0] == 0xed && s[1] >= 0xa0))) return 0;
+  if (len == 4 && ((s[0] == 0xf0 && s[1] < 0x90) || (s[0] == 0xf4 && s[1] >= 0x90))) return 0;
+  return len;
+}
+
+void mgJson_string(FILE *fp, const char *s) {
+  if (!s) {
+    fputs("null", fp);
+    return;
+  }
+  fputc('"', fp);
+  const unsigned char *p = (const unsigned char *)s;
+  while (*p) {
+    if (*p == '"' || *p == '\\') {
+      fprintf(fp, "\\%c", *p++);
+    } else if (*p < 0x20) {
+      fprintf(fp, "\\u%04x", *p++);
+    } else {
+      int len = utf8Length(p);
+      if (len == 0) {
+        fputs("\\ufffd", fp);
+        p++;
+      } else {
+        fwrite(p, 1, (size_t)len, fp);
+        p += len;
+      }
+    }
+  }
+  fputc('"', fp);
 }

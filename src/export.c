@@ -85,46 +85,6 @@ static void commentSafe(const char *s, char *out, size_t size) {
   out[n] = '\0';
 }
 
-/* length of the valid UTF-8 sequence at s, or 0 when it is not one */
-static int utf8Length(const unsigned char *s) {
-  int len = s[0] < 0x80 ? 1 : (s[0] & 0xe0) == 0xc0 ? 2 : (s[0] & 0xf0) == 0xe0 ? 3
-                          : (s[0] & 0xf8) == 0xf0 ? 4 : 0;
-  if (len == 0 || (len == 2 && s[0] < 0xc2) || (len == 4 && s[0] > 0xf4)) return 0;
-  for (int i = 1; i < len; i++)
-    if ((s[i] & 0xc0) != 0x80) return 0;
-  /* overlong 3- and 4-byte forms and UTF-16 surrogates are not UTF-8 */
-  if (len == 3 && ((s[0] == 0xe0 && s[1] < 0xa0) || (s[0] == 0xed && s[1] >= 0xa0))) return 0;
-  if (len == 4 && ((s[0] == 0xf0 && s[1] < 0x90) || (s[0] == 0xf4 && s[1] >= 0x90))) return 0;
-  return len;
-}
-
-/* a JSON string literal, or null for NULL */
-static void jsonString(FILE *fp, const char *s) {
-  if (!s) {
-    fputs("null", fp);
-    return;
-  }
-  fputc('"', fp);
-  const unsigned char *p = (const unsigned char *)s;
-  while (*p) {
-    if (*p == '"' || *p == '\\') {
-      fprintf(fp, "\\%c", *p++);
-    } else if (*p < 0x20) {
-      fprintf(fp, "\\u%04x", *p++);
-    } else {
-      int len = utf8Length(p);
-      if (len == 0) {
-        fputs("\\ufffd", fp);
-        p++;
-      } else {
-        fwrite(p, 1, (size_t)len, fp);
-        p += len;
-      }
-    }
-  }
-  fputc('"', fp);
-}
-
 /* the shortest %g form of v that reads back to the same double (at most
  * 17 digits), so 0.45 prints as 0.45 and not 0.45000000000000001 */
 static const char *shortest(double v, char buf[32]) {
@@ -250,7 +210,7 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
   fputs(",\n  \"script_duration_s\": ", fp);
   jsonNumber(fp, scriptSeconds(cal, plan));
   fputs(",\n  \"calibration\": {\"source\": ", fp);
-  jsonString(fp, cal->source);
+  mgJson_string(fp, cal->source);
   fprintf(fp, ", \"advance_percent\": %d, \"advance_speed_cm_s\": ", cal->advance_percent);
   jsonNumber(fp, cm_s);
   fprintf(fp, ", \"turn_percent\": %d, \"turn_rate_deg_s\": ", cal->turn_percent);
@@ -258,14 +218,14 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
   fputs(", \"settle_s\": ", fp);
   jsonNumber(fp, cal->settle_s);
   fputs("},\n  \"provenance\": {\"world\": ", fp);
-  jsonString(fp, info->world);
+  mgJson_string(fp, info->world);
   fputs(", \"seed\": ", fp);
   if (info->has_seed)
     fprintf(fp, "%llu", (unsigned long long)info->seed);
   else
     fputs("null", fp);
   fputs(", \"chromosome\": ", fp);
-  jsonString(fp, info->chromosome);
+  mgJson_string(fp, info->chromosome);
   if (info->has_prediction) {
     fputs(", \"predicted_final_pose\": {\"x_m\": ", fp);
     jsonNumber(fp, info->final_x_m);
@@ -282,7 +242,7 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
           fp);
   }
   fputs(", \"microga_version\": ", fp);
-  jsonString(fp, info->version ? info->version : MICROGA_VERSION);
+  mgJson_string(fp, info->version ? info->version : MICROGA_VERSION);
   fputs("}\n}\n", fp);
 }
 

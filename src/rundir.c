@@ -72,24 +72,6 @@ int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgE
   return 0;
 }
 
-void mgJson_string(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (; *s; s++) {
-    unsigned char ch = (unsigned char)*s;
-    if (ch == '"' || ch == '\\')
-      fprintf(fp, "\\%c", ch);
-    else if (ch == '\n')
-      fputs("\\n", fp);
-    else if (ch == '\t')
-      fputs("\\t", fp);
-    else if (ch < 0x20)
-      fprintf(fp, "\\u%04x", ch);
-    else
-      fputc(ch, fp);
-  }
-  fputc('"', fp);
-}
-
 static const char *jsonBool(int v) { return v ? "true" : "false"; }
 
 int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) {

@@ -3,3 +3,4 @@
 # eval waits, two runs into one directory, invalid UTF-8 into eval's JSON.
 microga_script_test(atomic_cli atomic_cli.sh)
 microga_script_test(input_types input_types.sh)
+microga_script_test(eval_signals eval_signals.sh)

@@ -80,7 +80,4 @@ int mgRundir_writeBest(const char *dir, const mgRunSummary *s, mgError *err);
 int mgRundir_writeBestLog(const char *dir, const mgWorld *world, const mgPlan *plan,
                           const mgSimDef *def, mgSimResult *res, mgError *err);
 
-/* writes s as a JSON string literal (quotes, backslash, control characters escaped) */
-void mgJson_string(FILE *fp, const char *s);
-
 #endif
