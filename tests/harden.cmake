@@ -4,3 +4,4 @@
 microga_script_test(atomic_cli atomic_cli.sh)
 microga_script_test(input_types input_types.sh)
 microga_script_test(eval_signals eval_signals.sh)
+microga_script_test(eval_json_fuzz eval_json_fuzz.sh)
