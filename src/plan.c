@@ -3,7 +3,6 @@
 #include "microga/plan.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +12,12 @@
 /* sanity bounds on one command, far beyond anything a robot does */
 #define MG_TURN_LIMIT_DEG 36000.0
 #define MG_ADVANCE_LIMIT_CM 100000.0
+/* bounds on a whole plan, so that its simulation ends in seconds: the pool's
+ * time limit grows with the plan, so without them 200 commands of 1 km ran
+ * for hours. The largest chromosome a codec makes (85 moves of at most 50 cm
+ * and 360 degrees: 4,250 cm, 30,600 degrees) stays within them */
+#define MG_PLAN_ADVANCE_TOTAL_CM 10000.0 /* 100 m of advances */
+#define MG_PLAN_TURN_TOTAL_DEG 36000.0   /* 100 full turns */
 
 mgCodec mgCodec_default(void) {
   mgCodec c = {.moves = 6,
@@ -143,9 +148,10 @@ static int parseCommand(const char *s, const char *e, const char *src, int line,
   memcpy(num, s, nl);
   num[nl] = '\0';
   char *end;
-  errno = 0;
   double v = strtod(num, &end);
-  if (*end != '\0' || errno == ERANGE || !isfinite(v))
+  /* an underflow (ERANGE with a subnormal or zero result) is a value;
+   * only an overflow to infinity is not */
+  if (*end != '\0' || !isfinite(v))
     return mgError_set(err, MG_EXIT_INPUT, "%s:%d: '%s' is not a finite number", src, line,
                        num);
   if (cmd->type == MG_CMD_TURN && fabs(v) > MG_TURN_LIMIT_DEG)
@@ -162,6 +168,7 @@ static int parseCommand(const char *s, const char *e, const char *src, int line,
 
 int mgPlan_parse(const char *text, const char *src, mgPlan *plan, mgError *err) {
   int line = 1;
+  double advance_cm = 0, turn_deg = 0; /* totals so far */
   plan->n = 0;
   const char *p = text;
   while (*p) {
@@ -174,7 +181,17 @@ int mgPlan_parse(const char *text, const char *src, mgPlan *plan, mgError *err) 
       if (plan->n >= MG_PLAN_MAX)
         return mgError_set(err, MG_EXIT_INPUT, "%s:%d: more than %d commands", src, line,
                            MG_PLAN_MAX);
+      const mgCommand *cmd = &plan->cmd[plan->n];
       if (parseCommand(s, e, src, line, &plan->cmd[plan->n], err) != 0) return -1;
+      if (cmd->type == MG_CMD_ADVANCE && (advance_cm += cmd->value) > MG_PLAN_ADVANCE_TOTAL_CM)
+        return mgError_set(err, MG_EXIT_INPUT,
+                           "%s:%d: the plan advances %.6g cm in all, more than the limit of %g cm",
+                           src, line, advance_cm, MG_PLAN_ADVANCE_TOTAL_CM);
+      if (cmd->type == MG_CMD_TURN && (turn_deg += fabs(cmd->value)) > MG_PLAN_TURN_TOTAL_DEG)
+        return mgError_set(err, MG_EXIT_INPUT,
+                           "%s:%d: the plan turns %.6g degrees in all, more than the limit of %g "
+                           "degrees",
+                           src, line, turn_deg, MG_PLAN_TURN_TOTAL_DEG);
       plan->n++;
     }
     if (*p == '#')

@@ -12,7 +12,11 @@
  * Chromosome file: the bits as '0'/'1' characters; commas and white space
  * are ignored, so the paper's "0, 1, 1, ..." form reads too.
  * Plan file: one command a line, "turn <degrees>" or "advance <centimetres>";
- * '#' starts a comment; blank lines are ignored. Positive turn = +yaw (CCW). */
+ * '#' starts a comment; blank lines are ignored. Positive turn = +yaw (CCW).
+ * Limits the reader enforces, each refused at the line that breaks it:
+ * MG_PLAN_MAX commands, |turn| <= 36,000 degrees and 0 <= advance <=
+ * 100,000 cm a command, and in all at most 10,000 cm of advances and
+ * 36,000 degrees of turning (so any plan simulates in seconds). */
 #ifndef MICROGA_PLAN_H
 #define MICROGA_PLAN_H
 
