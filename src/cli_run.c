@@ -668,7 +668,7 @@ int mgCli_run(int argc, char **argv) {
     snprintf(dir, sizeof dir, "runs/%.*s-%llu", (int)len, base, (unsigned long long)seed);
   }
   int stopped = 0;
-  if (mgRundir_create(dir, &err) != 0 ||
+  if (mgRundir_create(dir, &err) != 0 || mgRundir_lock(dir, &err) != 0 ||
       (!ck.resume && (checkpointDef(&opt, world, seed, &ck.def, &err) != 0 ||
                       mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, &err) != 0)) ||
       runOptimiser(&opt, world, dir, seed, start_s, &ck, &stopped, &err) != 0)

@@ -22,9 +22,11 @@
 #include "microga/rundir.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 int mgConvergence_add(mgConvergence *conv, const mgConvergenceRow *row, mgError *err) {
   if (conv->n == conv->cap) {
@@ -64,6 +66,27 @@ int mgRundir_create(const char *dir, mgError *err) {
   if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: not a directory", dir);
   return 0;
+}
+
+int mgRundir_lock(const char *dir, mgError *err) {
+  char path[4200];
+  if (mgRundir_path(dir, MG_RUNDIR_LOCK_NAME, path, sizeof path, err) != 0) return -1;
+  int fd = open(path, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0)
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(errno));
+  /* a POSIX record lock, not flock: forked workers do not inherit it, so
+   * it ends exactly with this process, and F_GETLK names the holder */
+  struct flock lk = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
+  if (fcntl(fd, F_SETLK, &lk) == 0) return 0; /* held until the process exits */
+  int e = errno;
+  struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
+  int known = (e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK;
+  close(fd);
+  if (known)
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by process %ld", dir, (long)who.l_pid);
+  if (e == EACCES || e == EAGAIN)
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by another process", dir);
+  return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(e));
 }
 
 int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err) {

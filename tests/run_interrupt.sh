@@ -114,7 +114,10 @@ import csv, json, os, re, sys
 d = sys.argv[1]
 for f in os.listdir(d):
     p = os.path.join(d, f)
-    if re.fullmatch(r".+\.tmp\.\d+", f):
+    if re.fullmatch(r".+\.tmp\.[A-Za-z0-9]{6}", f):
+        continue
+    if f == ".lock":
+        assert os.path.getsize(p) == 0
         continue
     if f == "summary.json":
         assert json.load(open(p))["interrupted"] is True

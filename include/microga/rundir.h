@@ -6,6 +6,7 @@
  *   <dir>/best.plan         the best plan (plan file form, '#' header: world, seed, distance)
  *   <dir>/best.log          the best plan re-simulated in optimiser mode with every step recorded
  *   <dir>/checkpoint        the run's state for --resume (checkpoint.h); removed when the run finishes
+ *   <dir>/.lock             empty; locked by the run writing the directory (mgRundir_lock)
  *
  * Every file is written atomically (mgAtomicFile). Doubles are printed with
  * %.17g so they read back exactly. best_distance_m is the best fitness: the
@@ -67,6 +68,14 @@ typedef struct mgRunSummary {
 
 /* creates dir and its parents (like mkdir -p); an existing directory is fine */
 int mgRundir_create(const char *dir, mgError *err);
+#define MG_RUNDIR_LOCK_NAME ".lock"
+
+/* locks dir for the rest of this process's life (a lock on <dir>/.lock;
+ * its descriptor stays open until exit), so two runs cannot write one
+ * directory: the second gets "DIR is in use by process N" (MG_EXIT_RUNTIME).
+ * The kernel drops the lock with its process, so a run that was killed
+ * (even with SIGKILL) leaves nothing that blocks the next one */
+int mgRundir_lock(const char *dir, mgError *err);
 /* <dir>/<name> into buf; -1 when it does not fit */
 int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err);
 
