@@ -4,7 +4,7 @@
 # plain main() (tests/fuzz/fuzz_replay.c) that feeds it every seed corpus
 # input and every kept crash input, so found bugs stay fixed in the normal
 # gcc build without clang. The fuzzing itself is scripts/fuzz.
-foreach(target world chromosome plan calibration statelog)
+foreach(target world chromosome plan calibration statelog eval checkpoint)
   microga_unit_test(fuzz_replay_${target} fuzz/fuzz_${target}.c fuzz/fuzz_replay.c)
   target_include_directories(fuzz_replay_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
   target_compile_definitions(fuzz_replay_${target} PRIVATE

@@ -20,7 +20,7 @@ target_compile_options(microga_fuzzcore PRIVATE -fsanitize=fuzzer-no-link ${MICR
 target_link_libraries(microga_fuzzcore PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::OSMESA
                                               PkgConfig::XML2 PkgConfig::PNG m)
 
-foreach(target world chromosome plan calibration statelog)
+foreach(target world chromosome plan calibration statelog eval checkpoint)
   add_executable(fuzz_${target} fuzz_${target}.c)
   target_include_directories(fuzz_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${MICROGA_FUZZ_SANITIZERS})
