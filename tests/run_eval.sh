@@ -44,9 +44,10 @@ assert p[3]["error"].startswith("stdin:4: unknown command")
 PY
 # streaming: the answer to the first line arrives before input ends
 coproc EVAL { "$bin" eval --world maze2.world; }
+eval_pid=$EVAL_PID # bash unsets EVAL_PID once the coprocess has ended
 echo "$zero" >&"${EVAL[1]}"
 read -r -t 60 line <&"${EVAL[0]}"
 echo "$line" | python3 -c "import json,sys; assert 'fitness' in json.load(sys.stdin)"
 exec {EVAL[1]}>&-
-wait "$EVAL_PID"
+wait "$eval_pid"
 echo "eval: ok"
