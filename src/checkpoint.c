@@ -48,6 +48,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define MG_CK_MAGIC "microga-checkpoint"
 #define MG_CK_WHAT "checkpoint"
@@ -238,13 +239,12 @@ int mgCheckpoint_read(const char *path, mgCheckpoint **out, mgError *err) {
   mgCheckpoint *ck = calloc(1, sizeof *ck);
   if (!ck) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
   snprintf(ck->path, sizeof ck->path, "%s", path);
-  FILE *probe = fopen(path, "rb");
-  if (!probe) {
+  /* access, not fopen: opening a FIFO would block (mgFile_read refuses it) */
+  if (access(path, R_OK) != 0) {
     int e = errno;
     free(ck);
     return mgError_set(err, MG_EXIT_INPUT, "%s: no checkpoint: %s", path, strerror(e));
   }
-  fclose(probe);
   char *text;
   size_t len;
   if (mgFile_read(path, (size_t)MG_CHECKPOINT_MAX_BYTES, &text, &len, err) != 0) {

@@ -35,8 +35,10 @@ typedef struct mgError {
 int mgError_set(mgError *err, int status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* atomic output: write to "<path>.tmp.<pid>", then fsync and rename over path,
- * so readers see the old file or the whole new one, never half of it */
+/* atomic output: write to a new "<path>.tmp.XXXXXX" (mkstemp: an unpredictable
+ * name, created exclusively, so no planted symlink is followed), then fsync
+ * and rename over path, so readers see the old file or the whole new one,
+ * never half of it. A symlink at path itself is replaced, not followed. */
 typedef struct mgAtomicFile {
   FILE *fp;         /* write here between open and commit */
   char path[4096];  /* final name */
@@ -54,5 +56,11 @@ int mgFile_writeAtomic(const char *path, const void *data, size_t len, mgError *
 /* reads a whole file into a NUL-terminated malloc'd buffer of at most
  * max_bytes; errors (missing, directory, too large) use MG_EXIT_INPUT */
 int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgError *err);
+
+/* writes s as a JSON string literal, or null for NULL: quotes, backslash
+ * and control characters escaped, and every byte that is not part of a
+ * valid UTF-8 sequence written as U+FFFD, so the output is always valid
+ * UTF-8 JSON whatever s holds (a file name, an echoed input line) */
+void mgJson_string(FILE *fp, const char *s);
 
 #endif
