@@ -520,3 +520,34 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
   return mgSdf_fail(doc, node, err, "cannot find %s (looked in %s)", uri,
                     looked[0] ? looked : "no model directory");
 }
+
+/* ---- lights and actors ---- */
+
+int mgSdf_addLight(const mgSdfDoc *doc, const xmlNode *light, const char *rename, mgWorld *w,
+                   mgError *err) {
+  char name[MG_NAME_MAX];
+  if (mgSdf_attr(doc, light, "name", name, sizeof name, err) != 0) return -1;
+  if (rename && rename[0]) snprintf(name, sizeof name, "%s", rename);
+  if (!name[0]) return mgSdf_fail(doc, light, err, "<light> needs a name");
+  char(*grown)[MG_NAME_MAX] = realloc(w->lights, (size_t)(w->nlights + 1) * sizeof *grown);
+  if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  w->lights = grown;
+  snprintf(w->lights[w->nlights++], MG_NAME_MAX, "%s", name);
+  return 0;
+}
+
+int mgSdf_isLightOnly(const xmlNode *root) {
+  return strcmp((const char *)root->name, "sdf") == 0 && mgSdf_child(root, "light") &&
+         !mgSdf_child(root, "model");
+}
+
+int mgSdf_refuseActor(const mgSdfDoc *doc, const xmlNode *actor, mgError *err) {
+  char name[MG_NAME_MAX];
+  if (mgSdf_attr(doc, actor, "name", name, sizeof name, err) != 0) return -1;
+  /* Gazebo plays an actor's script without physics: its walls stop nothing
+   * and its robot never touches them, so no reading of it would be right */
+  return mgSdf_fail(doc, actor, err,
+                    "<actor name='%s'> is animated scenery without physics, which microga "
+                    "cannot simulate; convert the world with scripts/import-gazebo (walls become "
+                    "static models, the robot actor's waypoints a plan)", name);
+}

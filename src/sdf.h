@@ -78,6 +78,15 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
  * -1 when none exists */
 int mgSdf_bundledDir(char *buf, size_t size);
 
+/* records a <light> (name, or rename when not empty) in w: lights have no
+ * geometry, so a light is kept for the record and never simulated */
+int mgSdf_addLight(const mgSdfDoc *doc, const xmlNode *light, const char *rename, mgWorld *w,
+                   mgError *err);
+/* does this <sdf> root hold lights and no model (model://sun)? */
+int mgSdf_isLightOnly(const xmlNode *root);
+/* refuses an <actor> with file:line and the converter to use; always -1 */
+int mgSdf_refuseActor(const mgSdfDoc *doc, const xmlNode *actor, mgError *err);
+
 /* --- robot.c --- */
 
 /* fills robot from a robot <model> element (non-static, with a drive plugin) */

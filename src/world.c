@@ -295,7 +295,11 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
                    : strcmp((const char *)root->name, "model") == 0 ? root
                                                                      : NULL;
   int rc;
-  if (!model)
+  if (!model && mgSdf_isLightOnly(root)) {
+    rc = 0;
+    for (xmlNode *l = mgSdf_child(root, "light"); l && rc == 0; l = mgSdf_next(l, "light"))
+      rc = mgSdf_addLight(&sub, l, rename, L->w, err);
+  } else if (!model)
     rc = mgSdf_fail(&sub, root, err, "no <model> in this file (included from %s:%d)", doc->path,
                     mgSdf_line(inc));
   else {
@@ -332,6 +336,10 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
       rc = loadModel(L, doc, e, &origin, 0, NULL, 0, err);
     else if (strcmp((const char *)e->name, "include") == 0)
       rc = loadInclude(L, doc, e, &origin, 0, 0, err);
+    else if (strcmp((const char *)e->name, "light") == 0)
+      rc = mgSdf_addLight(doc, e, NULL, w, err);
+    else if (strcmp((const char *)e->name, "actor") == 0)
+      rc = mgSdf_refuseActor(doc, e, err);
     if (rc != 0) return -1;
   }
   if (!L->has_robot)
@@ -379,6 +387,7 @@ int mgWorld_loadString(const char *xml, size_t len, const char *name, mgWorld **
 void mgWorld_free(mgWorld *world) {
   if (!world) return;
   free(world->obstacles);
+  free(world->lights);
   mgRobot_free(&world->robot);
   free(world);
 }
@@ -499,6 +508,7 @@ void mgWorld_print(const mgWorld *w, FILE *fp) {
   const double *s = w->start_xyzrpy;
   fprintf(fp, "start %g %g %g rpy %g %g %g\n", clean(s[0]), clean(s[1]), clean(s[2]), clean(s[3]),
           clean(s[4]), clean(s[5]));
+  for (int i = 0; i < w->nlights; i++) fprintf(fp, "light %s\n", w->lights[i]);
   fprintf(fp, "goal %g %g tolerance %g m\n", clean(w->goal[0]), clean(w->goal[1]),
           clean(w->goal_tolerance_m));
   const mgRobotModel *r = &w->robot;

@@ -127,6 +127,8 @@ typedef struct mgWorld {
   double start_xyzrpy[6]; /* the include's pose as written (m, rad) */
   double goal[2];         /* goal centre in the ground plane (m) */
   double goal_tolerance_m;/* goal visual cylinder radius (m) */
+  int nlights;            /* <light>s of the world and of light-only models (model://sun) */
+  char (*lights)[MG_NAME_MAX]; /* their names: recorded, never simulated (no geometry) */
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to
