@@ -6,23 +6,114 @@
 #include <string.h>
 
 #include "cli.h"
+#include "microga/rundir.h"
 
 static void usage(FILE *fp) {
-  fputs("usage: microga world --world FILE\n"
+  fputs("usage: microga world --world FILE [--json]\n"
         "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
-        "and prints its obstacles, start, goal, physics and robot.\n"
+        "and prints its obstacles, start, goal, physics and robot; --json prints one\n"
+        "JSON object: models, their links and collision shapes, lights, start, goal.\n"
         "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
         fp);
 }
 
+/* ---- --json: models -> links -> collisions, as SDF nests them ---- */
+
+static void jsonShape(const mgGeom *g, FILE *fp) {
+  fputs("{\"name\":", fp);
+  mgJson_string(fp, g->name);
+  switch (g->type) {
+  case MG_SHAPE_BOX:
+    fprintf(fp, ",\"shape\":\"box\",\"size\":[%.17g,%.17g,%.17g]}", g->size[0], g->size[1],
+            g->size[2]);
+    break;
+  case MG_SHAPE_CYLINDER:
+    fprintf(fp, ",\"shape\":\"cylinder\",\"radius\":%.17g,\"length\":%.17g}", g->radius,
+            g->length);
+    break;
+  case MG_SHAPE_SPHERE:
+    fprintf(fp, ",\"shape\":\"sphere\",\"radius\":%.17g}", g->radius);
+    break;
+  case MG_SHAPE_PLANE:
+    fprintf(fp, ",\"shape\":\"plane\",\"normal\":[%.17g,%.17g,%.17g]}", g->normal[0],
+            g->normal[1], g->normal[2]);
+    break;
+  }
+}
+
+/* static geometry (n geoms, world frame) regrouped into models and links:
+ * the loader adds a model's collisions one after another */
+static void jsonStatic(const mgGeom *g, int n, const char *kind, int *first, FILE *fp) {
+  for (int i = 0; i < n; i++) {
+    int new_model = i == 0 || strcmp(g[i].model, g[i - 1].model) != 0;
+    int new_link = new_model || strcmp(g[i].link, g[i - 1].link) != 0;
+    if (new_model) {
+      fputs(*first ? "" : "]}]},", fp);
+      *first = 0;
+      fputs("{\"name\":", fp);
+      mgJson_string(fp, g[i].model);
+      fprintf(fp, ",\"kind\":\"%s\",\"links\":[", kind);
+    } else if (new_link) {
+      fputs("]},", fp);
+    } else {
+      fputc(',', fp);
+    }
+    if (new_link) {
+      fputs("{\"name\":", fp);
+      mgJson_string(fp, g[i].link);
+      fputs(",\"collisions\":[", fp);
+    }
+    jsonShape(&g[i], fp);
+  }
+}
+
+static void printJson(const mgWorld *w, FILE *fp) {
+  fputs("{\"world\":", fp);
+  mgJson_string(fp, w->name);
+  fputs(",\"models\":[", fp);
+  int first = 1;
+  /* the ground is kept apart from the obstacles, so it is a model of its own */
+  if (w->has_ground) jsonStatic(&w->ground, 1, "ground", &first, fp);
+  jsonStatic(w->obstacles, w->nobstacles, "static", &first, fp);
+  if (!first) fputs("]}]},", fp);
+  const mgRobotModel *r = &w->robot;
+  fputs("{\"name\":", fp);
+  mgJson_string(fp, r->name);
+  fputs(",\"kind\":\"robot\",\"links\":[", fp);
+  for (int i = 0; i < r->nlinks; i++) {
+    fputs(i ? ",{\"name\":" : "{\"name\":", fp);
+    mgJson_string(fp, r->links[i].name);
+    fputs(",\"collisions\":[", fp);
+    for (int k = 0; k < r->links[i].ngeoms; k++) {
+      if (k) fputc(',', fp);
+      jsonShape(&r->links[i].geoms[k], fp);
+    }
+    fputs("]}", fp);
+  }
+  /* the goal's link holds only a visual: microga keeps its centre and radius */
+  fputs("]},{\"name\":\"goal\",\"kind\":\"goal\",\"links\":[]}],\"lights\":[", fp);
+  for (int i = 0; i < w->nlights; i++) {
+    if (i) fputc(',', fp);
+    mgJson_string(fp, w->lights[i]);
+  }
+  const double *s = w->start_xyzrpy;
+  fprintf(fp, "],\"start\":[%.17g,%.17g,%.17g,%.17g,%.17g,%.17g]", s[0], s[1], s[2], s[3], s[4],
+          s[5]);
+  fprintf(fp, ",\"goal\":[%.17g,%.17g],\"goal_tolerance_m\":%.17g}\n", w->goal[0], w->goal[1],
+          w->goal_tolerance_m);
+}
+
 int mgCli_world(int argc, char **argv) {
   const char *name = NULL;
+  int json = 0;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
       usage(stdout);
       return MG_EXIT_OK;
     } else if (strcmp(argv[i], "--world") == 0) {
       if (mgCli_value(argc, argv, &i, &name) != 0) return MG_EXIT_USAGE;
+    } else if (strcmp(argv[i], "--json") == 0) {
+      json = 1;
     } else {
       fprintf(stderr, "microga: world: unknown argument '%s'\n", argv[i]);
       usage(stderr);
@@ -37,7 +128,10 @@ int mgCli_world(int argc, char **argv) {
   mgWorld *world;
   int status = mgCli_loadWorld(name, &world);
   if (status != 0) return status;
-  mgWorld_print(world, stdout);
+  if (json)
+    printJson(world, stdout);
+  else
+    mgWorld_print(world, stdout);
   mgWorld_free(world);
   if (fflush(stdout) != 0 || ferror(stdout)) {
     fprintf(stderr, "microga: world: cannot write the output\n");

@@ -234,7 +234,8 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
     for (xmlNode *c = mgSdf_child(l, "collision"); c; c = mgSdf_next(c, "collision")) {
       mgGeom g = {0};
       mgPose cp;
-      if (mgSdf_attr(doc, c, "name", g.name, sizeof g.name, err) != 0 ||
+      if (mgSdf_attr(doc, l, "name", g.link, sizeof g.link, err) != 0 ||
+          mgSdf_attr(doc, c, "name", g.name, sizeof g.name, err) != 0 ||
           mgSdf_pose(doc, c, &cp, NULL, NULL, err) != 0 || mgSdf_geometry(doc, c, &g, err) != 0)
         return -1;
       snprintf(g.model, sizeof g.model, "%s", name);
@@ -261,6 +262,7 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
   g.collide_bitmask = MG_COLLIDE_BITMASK_ALL;
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
+  snprintf(g.link, sizeof g.link, "link");
   snprintf(g.name, sizeof g.name, "collision");
   return addStatic(L, &g, err);
 }

@@ -3,3 +3,19 @@
 # official SDFormat parser agreeing with microga on every shipped world.
 microga_script_test(paper_gazebo paper_gazebo.sh)
 microga_script_test(paper_solution paper_solution.sh)
+
+# the SDFormat check: C++ and libsdformat only here, so microga itself
+# never needs either
+find_package(sdformat12 QUIET)
+if(sdformat12_FOUND)
+  enable_language(CXX)
+  add_executable(check_sdf sdformat/check_sdf.cc)
+  set_target_properties(check_sdf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_link_libraries(check_sdf PRIVATE sdformat12::sdformat12)
+  add_test(NAME sdformat
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdformat/sdformat.sh $<TARGET_FILE:microga>
+                   ${CMAKE_SOURCE_DIR} $<TARGET_FILE:check_sdf>)
+  set_tests_properties(sdformat PROPERTIES ENVIRONMENT "${MICROGA_TEST_ENV}" TIMEOUT 300)
+else()
+  message(STATUS "sdformat12 not found: the SDFormat test is not built")
+endif()

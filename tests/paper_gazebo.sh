@@ -56,6 +56,21 @@ ok sun.world
 [ "$(grep -c '^light ' out.txt)" -eq 1 ] || fail "sun.world: wanted one light line"
 grep -qxF "light sun" out.txt || fail "sun.world: the sun is not recorded"
 
+# --json: the same world as one JSON object (models -> links -> collisions)
+"$bin" world --world sun.world --json >out.json 2>err.txt || fail "--json: $(cat err.txt)"
+python3 - out.json <<'EOF' || fail "--json: $(cat out.json)"
+import json, sys
+d = json.load(open(sys.argv[1]))
+m = {x["name"]: x for x in d["models"]}
+assert d["lights"] == ["sun"], d["lights"]
+assert sorted(m) == ["goal", "ground_plane", "tuktuk", "wall"], sorted(m)
+c = m["wall"]["links"][0]["collisions"][0]
+assert m["wall"]["links"][0]["name"] == "link" and c["name"] == "collision", c
+assert c["shape"] == "box" and c["size"] == [0.01, 0.5, 0.2], c
+assert [l["name"] for l in m["tuktuk"]["links"]] == ["chassis", "left_wheel", "right_wheel"]
+assert d["goal"] == [2, 0] and d["goal_tolerance_m"] == 0.2
+EOF
+
 # an include's <name> renames the light, as it renames a model
 world "<include><uri>model://sun</uri><name>daylight</name></include>" >renamed.world
 ok renamed.world

@@ -45,6 +45,7 @@ typedef struct mgGeom {
   mgPose pose;               /* obstacles: world frame; robot: link frame */
   unsigned collide_bitmask;  /* surface/contact/collide_bitmask, default 0xffff */
   char model[MG_NAME_MAX];   /* owning model's name */
+  char link[MG_NAME_MAX];    /* obstacles: owning link's name */
   char name[MG_NAME_MAX];    /* collision element's name */
   int line;                  /* line of the <collision> element in its file */
 } mgGeom;
