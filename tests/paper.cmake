@@ -3,6 +3,8 @@
 # official SDFormat parser agreeing with microga on every shipped world.
 microga_script_test(paper_gazebo paper_gazebo.sh)
 microga_script_test(paper_solution paper_solution.sh)
+microga_script_test(import_gazebo import_gazebo.sh)
+set_tests_properties(import_gazebo PROPERTIES SKIP_RETURN_CODE 77)
 
 # the SDFormat check: C++ and libsdformat only here, so microga itself
 # never needs either
