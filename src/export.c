@@ -498,7 +498,7 @@ static void writeNodeSumo(const mgPlan *plan, const mgExportInfo *info, const mg
   programHeader(fp, "// ", "program for node-sumo", plan, info, cal);
   fputs("//\n"
         "// Run with the computer on the robot's Wi-Fi:\n"
-        "//   npm install node-sumo && node plan.js\n"
+        "//   npm install git+https://github.com/forgeByAcision/node-sumo && node plan.js\n"
         "// node-sumo has no turn-by-angle, so turns are timed spins: a positive\n"
         "// (counter-clockwise) turn is left(), a negative one right().\n"
         "'use strict';\n"
