@@ -14,10 +14,14 @@ if(sdformat12_FOUND)
   add_executable(check_sdf sdformat/check_sdf.cc)
   set_target_properties(check_sdf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
   target_link_libraries(check_sdf PRIVATE sdformat12::sdformat12)
+  # it checks the world files and microga's JSON, not its own memory: under
+  # the sanitizers libsdformat's parsing alone took a minute a file
+  target_compile_options(check_sdf PRIVATE -fno-sanitize=all)
+  target_link_options(check_sdf PRIVATE -fno-sanitize=all)
   add_test(NAME sdformat
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdformat/sdformat.sh $<TARGET_FILE:microga>
                    ${CMAKE_SOURCE_DIR} $<TARGET_FILE:check_sdf>)
-  set_tests_properties(sdformat PROPERTIES ENVIRONMENT "${MICROGA_TEST_ENV}" TIMEOUT 300)
+  set_tests_properties(sdformat PROPERTIES ENVIRONMENT "${MICROGA_TEST_ENV}" TIMEOUT 600)
 else()
   message(STATUS "sdformat12 not found: the SDFormat test is not built")
 endif()
