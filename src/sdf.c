@@ -486,3 +486,21 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
   return mgSdf_fail(doc, node, err, "cannot find %s (looked in %s)", uri,
                     looked[0] ? looked : "no model directory");
 }
+
+/* ---- lights and actors ---- */
+
+int mgSdf_isLightOnly(const xmlNode *root) {
+  return strcmp((const char *)root->name, "sdf") == 0 && mgSdf_child(root, "light") &&
+         !mgSdf_child(root, "model");
+}
+
+int mgSdf_refuseActor(const mgSdfDoc *doc, const xmlNode *actor, mgError *err) {
+  char name[MG_NAME_MAX];
+  if (mgSdf_attr(doc, actor, "name", name, sizeof name, err) != 0) return -1;
+  /* Gazebo plays an actor's script without physics: its walls stop nothing
+   * and its robot never touches them, so no reading of it would be right */
+  return mgSdf_fail(doc, actor, err,
+                    "<actor name='%s'> is animated scenery without physics, which microga "
+                    "cannot simulate; convert the world with scripts/import-gazebo (walls become "
+                    "static models, the robot actor's waypoints a plan)", name);
+}

@@ -83,6 +83,11 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
  * -1 when none exists */
 int mgSdf_bundledDir(char *buf, size_t size);
 
+/* does this <sdf> root hold lights and no model (model://sun)? */
+int mgSdf_isLightOnly(const xmlNode *root);
+/* refuses an <actor> with file:line and the converter to use; always -1 */
+int mgSdf_refuseActor(const mgSdfDoc *doc, const xmlNode *actor, mgError *err);
+
 /* --- robot.c --- */
 
 /* fills robot from a robot <model> element (non-static, with a drive plugin) */

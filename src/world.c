@@ -271,7 +271,8 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
     for (xmlNode *c = mgSdf_child(l, "collision"); c; c = mgSdf_next(c, "collision")) {
       mgGeom g = {0};
       mgPose cp;
-      if (mgSdf_attr(doc, c, "name", g.name, sizeof g.name, err) != 0 ||
+      if (mgSdf_attr(doc, l, "name", g.link, sizeof g.link, err) != 0 ||
+          mgSdf_attr(doc, c, "name", g.name, sizeof g.name, err) != 0 ||
           mgSdf_pose(doc, c, &cp, NULL, NULL, err) != 0 || mgSdf_geometry(doc, c, &g, err) != 0)
         return -1;
       snprintf(g.model, sizeof g.model, "%s", name);
@@ -290,6 +291,21 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
 }
 
 /* model://ground_plane needs no files: a plane z = 0 with normal +z */
+/* records a <light> (name, or rename when not empty) in w: lights have no
+ * geometry, so a light is kept for the record and never simulated */
+static int addLight(const mgSdfDoc *doc, const xmlNode *light, const char *rename, mgWorld *w,
+                    mgError *err) {
+  char name[MG_NAME_MAX];
+  if (mgSdf_attr(doc, light, "name", name, sizeof name, err) != 0) return -1;
+  if (rename && rename[0]) snprintf(name, sizeof name, "%s", rename);
+  if (!name[0]) return mgSdf_fail(doc, light, err, "<light> needs a name");
+  char(*grown)[MG_NAME_MAX] = realloc(w->lights, (size_t)(w->nlights + 1) * sizeof *grown);
+  if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  w->lights = grown;
+  snprintf(w->lights[w->nlights++], MG_NAME_MAX, "%s", name);
+  return 0;
+}
+
 static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, const char *rename,
                          mgError *err) {
   mgGeom g = {0};
@@ -300,6 +316,7 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
   g.mu = MG_GROUND_PLANE_MU;
   g.line = mgSdf_line(inc);
   snprintf(g.model, sizeof g.model, "%s", rename[0] ? rename : "ground_plane");
+  snprintf(g.link, sizeof g.link, "link");
   snprintf(g.name, sizeof g.name, "collision");
   return addStatic(L, &g, err);
 }
@@ -334,7 +351,11 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
                    : strcmp((const char *)root->name, "model") == 0 ? root
                                                                      : NULL;
   int rc;
-  if (!model)
+  if (!model && mgSdf_isLightOnly(root)) {
+    rc = 0;
+    for (xmlNode *l = mgSdf_child(root, "light"); l && rc == 0; l = mgSdf_next(l, "light"))
+      rc = addLight(&sub, l, rename, L->w, err);
+  } else if (!model)
     rc = mgSdf_fail(&sub, root, err, "no <model> in this file (included from %s:%d)", doc->path,
                     mgSdf_line(inc));
   else {
@@ -371,6 +392,10 @@ static int loadWorld(Loader *L, const mgSdfDoc *doc, mgError *err) {
       rc = loadModel(L, doc, e, &origin, 0, NULL, 0, err);
     else if (strcmp((const char *)e->name, "include") == 0)
       rc = loadInclude(L, doc, e, &origin, 0, 0, err);
+    else if (strcmp((const char *)e->name, "light") == 0)
+      rc = addLight(doc, e, NULL, w, err);
+    else if (strcmp((const char *)e->name, "actor") == 0)
+      rc = mgSdf_refuseActor(doc, e, err);
     if (rc != 0) return -1;
   }
   if (!L->has_robot)
@@ -448,6 +473,7 @@ int mgWorld_loadString(const char *xml, size_t len, const char *name, mgWorld **
 void mgWorld_free(mgWorld *world) {
   if (!world) return;
   free(world->obstacles);
+  free(world->lights);
   mgRobot_free(&world->robot);
   free(world);
 }
@@ -568,6 +594,7 @@ void mgWorld_print(const mgWorld *w, FILE *fp) {
   const double *s = w->start_xyzrpy;
   fprintf(fp, "start %g %g %g rpy %g %g %g\n", clean(s[0]), clean(s[1]), clean(s[2]), clean(s[3]),
           clean(s[4]), clean(s[5]));
+  for (int i = 0; i < w->nlights; i++) fprintf(fp, "light %s\n", w->lights[i]);
   fprintf(fp, "goal %g %g tolerance %g m\n", clean(w->goal[0]), clean(w->goal[1]),
           clean(w->goal_tolerance_m));
   const mgRobotModel *r = &w->robot;

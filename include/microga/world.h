@@ -112,6 +112,8 @@ typedef struct mgWorld {
   double goal_tolerance_m;/* goal visual cylinder radius (m) */
   char robot_at[4200];    /* "file:line" of the robot's model or include */
   char goal_at[4200];     /* "file:line" of the goal model */
+  int nlights;            /* <light>s of the world and of light-only models (model://sun) */
+  char (*lights)[MG_NAME_MAX]; /* their names: recorded, never simulated (no geometry) */
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to
