@@ -1,0 +1,1 @@
+microga_unit_test(test_spread test_spread.c)
