@@ -1,6 +1,9 @@
 /* Success rate of a plan under the robot's spread (see include/microga/robust.h). */
 #include "microga/robust.h"
 
+#include "microga/distfield.h"
+
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -59,5 +62,75 @@ int mgRobust_run(mgPool *pool, const mgSpread *spread, const mgPlan *plan, uint6
   free(plans);
   free(ev);
   free(dist);
+  return rc;
+}
+
+static double guide(const mgRobustDef *def, const mgEvaluation *ev) {
+  return def->field ? mgDistfield_fitness(def->field, ev, def->penalty_m) : ev->fitness;
+}
+
+static double sampleCost(const mgRobustDef *def, const mgEvaluation *ev) {
+  if (ev->reached) return fmax(0.0, ev->distance_m - 0.5 * def->tolerance_m);
+  return fmax(guide(def, ev), def->tolerance_m);
+}
+
+double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
+                        const mgRobustScore *score) {
+  if (!nominal->reached || score->samples == 0) return fmax(guide(def, nominal), def->tolerance_m);
+  double c = score->cost_m;
+  return def->tolerance_m * c / (c + MG_ROBUST_SCALE_M);
+}
+
+/* simulates samples [k0, k1) of every candidate in want[] and adds them to score[] */
+static int addSamples(mgPool *pool, const mgRobustDef *def, const mgPlan *plans, const int *want,
+                      int nwant, int k0, int k1, mgRobustScore *score, mgError *err) {
+  int per = k1 - k0, total = nwant * per;
+  if (total == 0) return 0;
+  mgPlan *batch = calloc((size_t)total, sizeof *batch);
+  mgEvaluation *ev = malloc(sizeof *ev * (size_t)total);
+  if (!batch || !ev) {
+    free(batch);
+    free(ev);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d spread samples", total);
+  }
+  for (int w = 0; w < nwant; w++)
+    for (int k = k0; k < k1; k++)
+      mgSpread_perturb(&def->spread, &plans[want[w]], def->stream, k, &batch[w * per + k - k0]);
+  int rc = mgPool_evaluate(pool, batch, total, ev, err);
+  for (int w = 0; rc == 0 && w < nwant; w++) {
+    mgRobustScore *s = &score[want[w]];
+    double sum = s->cost_m * s->samples;
+    for (int k = 0; k < per; k++) {
+      const mgEvaluation *e = &ev[w * per + k];
+      s->successes += e->reached;
+      sum += sampleCost(def, e);
+    }
+    s->samples += per;
+    s->cost_m = sum / s->samples;
+  }
+  free(batch);
+  free(ev);
+  return rc;
+}
+
+int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
+                   const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
+                   mgError *err) {
+  int *want = calloc((size_t)(n > 0 ? n : 1), sizeof *want);
+  if (!want) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  int nwant = 0, rc;
+  for (int i = 0; i < n; i++) {
+    memset(&score[i], 0, sizeof score[i]);
+    if (nominal[i].reached) want[nwant++] = i;
+  }
+  rc = addSamples(pool, def, plans, want, nwant, 0, def->race, score, err);
+  if (rc == 0) {
+    int keep = 0;
+    for (int w = 0; w < nwant; w++)
+      if (score[want[w]].samples - score[want[w]].successes <= def->race_fail) want[keep++] = want[w];
+    rc = addSamples(pool, def, plans, want, keep, def->race, def->samples, score, err);
+  }
+  for (int i = 0; rc == 0 && i < n; i++) fitness[i] = mgRobust_fitness(def, &nominal[i], &score[i]);
+  free(want);
   return rc;
 }

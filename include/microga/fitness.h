@@ -47,6 +47,9 @@ typedef struct mgEvaluation {
   double distance_m;     /* final position to the goal (m); MG_FITNESS_FAILED when failed */
   int collided;          /* robot touched an obstacle */
   int reached;           /* !collided && distance_m <= tolerance */
+  int robust_samples;    /* --robust: perturbed executions scored (0: none) */
+  int robust_successes;  /* of those, reached the goal */
+  double robust_fitness; /* --robust: the optimiser's fitness (robust.h) */
 } mgEvaluation;
 
 /* scores a simulation result; a non-finite pose counts as MG_EVAL_NAN */

@@ -47,6 +47,7 @@ typedef struct mgCodec {
   int advance_bits;     /* bits of an advance gene */
   double turn_min_deg, turn_max_deg;
   double advance_min_cm, advance_max_cm;
+  int short_turns;      /* 1: a turn decodes to the same heading change within -180..180 deg */
 } mgCodec;
 
 /* the paper's codec: 6 moves, 14 + 10 bits, -360..360 deg, 0..50 cm */

@@ -28,3 +28,47 @@ int mgRobust_run(mgPool *pool, const mgSpread *spread, const mgPlan *plan, uint6
                  long n, mgRobustStats *st, mgEvaluation *each, mgError *err);
 
 #endif
+
+/* ROBUST OPTIMISATION (--robust K). A candidate whose nominal execution
+ * does not reach the goal keeps its nominal guide fitness (always above the
+ * tolerance). One that does is scored on perturbed executions of the
+ * optimise stream: first `race` samples, and all `samples` only when at most
+ * `race_fail` of those failed, so a fragile plan costs few simulations.
+ * Each sample costs
+ *   reached:        max(0, distance - tolerance / 2)   (drift toward the centre)
+ *   missed/contact: its guide fitness                  (>= tolerance)
+ * and the candidate's fitness is tolerance x c / (c + MG_ROBUST_SCALE_M) for
+ * the mean cost c: below the tolerance, so every plan that reaches the goal
+ * ranks above every plan that does not, and 0 only when every sample ends
+ * within half the tolerance. All of it is a pure function of the plan. */
+#define MG_ROBUST_SCALE_M 0.05
+
+typedef struct mgDistfield mgDistfield;
+
+typedef struct mgRobustDef {
+  mgSpread spread;
+  int samples;      /* K, 1..MG_ROBUST_K_MAX */
+  int race;         /* first samples, 1..samples */
+  int race_fail;    /* failures among them that end the race */
+  uint64_t stream;  /* mgSpread_stream(seed, MG_SPREAD_STREAM_OPTIMISE) */
+  double tolerance_m;
+  const mgDistfield *field; /* guide fitness by geodesic distance, or NULL (plain) */
+  double penalty_m;
+} mgRobustDef;
+
+#define MG_ROBUST_K_MAX 256
+
+typedef struct mgRobustScore {
+  int samples;   /* perturbed executions simulated (0: nominal missed) */
+  int successes;
+  double cost_m; /* mean sample cost (m) */
+} mgRobustScore;
+
+/* scores n candidates whose nominal plans[] were evaluated into nominal[];
+ * writes score[] and the GA's fitness[]; -1 only when the pool fails */
+int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
+                   const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
+                   mgError *err);
+/* the GA fitness of a nominal evaluation and its score (see above) */
+double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
+                        const mgRobustScore *score);
