@@ -19,6 +19,7 @@
  *   goal -                                "-" (the world's) or X Y (m)
  *   tolerance -                           "-" (the world's) or R (m)
  *   stop_at_goal 0
+ *   robust 0                              --robust K
  *   ga.rng 9e37... x 4                    the optimiser's state (its class's save):
  *   ga.pop 0110...  x 5                   ga.* lines, plus imp.* lines for
  *   ga.fit 0.51 ... x 5                   --algorithm microga; one line per
@@ -31,7 +32,8 @@
  *   cache_entries 512                     then exactly that many entries:
  *   cache <bits> failure fitness distance_m collided reached
  *         final_x y z roll pitch yaw sim_collided contact_t_s contact_x y z
- *         sim_seconds stopped_at_contact tipped          (one line)
+ *         sim_seconds stopped_at_contact tipped
+ *         robust_samples robust_successes robust_fitness (one line)
  *   checksum 5f0e...                      FNV-1a 64 of every byte above, 16 hex digits
  *   end                                   last line: a file without it is truncated
  *
@@ -42,6 +44,7 @@
 
 #include "microga/algorithms.h"
 #include "microga/hash.h"
+#include "microga/robust.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -94,6 +97,9 @@ static const mgStateField kEval[] = {
     {"sim_seconds", MG_STATE_DOUBLE_ANY, EV(sim.sim_seconds), 1, 0, 0},
     {"stopped_at_contact", MG_STATE_INT, EV(sim.stopped_at_contact), 1, 0, 1},
     {"tipped", MG_STATE_INT, EV(sim.tipped), 1, 0, 1},
+    {"robust_samples", MG_STATE_INT, EV(robust_samples), 1, 0, MG_ROBUST_K_MAX},
+    {"robust_successes", MG_STATE_INT, EV(robust_successes), 1, 0, MG_ROBUST_K_MAX},
+    {"robust_fitness", MG_STATE_DOUBLE_ANY, EV(robust_fitness), 1, 0, 0},
 };
 #undef EV
 /* a cache entry's key: the chromosome itself */
@@ -135,7 +141,8 @@ static void writeBody(FILE *fp, const mgCheckpointDef *def, const mgOptimiser *o
   else fputs("goal -\n", fp);
   if (def->has_tolerance) fprintf(fp, "tolerance %.17g\n", def->tolerance_m);
   else fputs("tolerance -\n", fp);
-  fprintf(fp, "stop_at_goal %d\n# optimiser state\n", def->stop_at_goal ? 1 : 0);
+  fprintf(fp, "stop_at_goal %d\nrobust %ld\n# optimiser state\n", def->stop_at_goal ? 1 : 0,
+          def->robust);
   mgOptimiser_save(opt, fp);
   fputs("# pool counters\n", fp);
   mgState_write(fp, "pool.", kStats, COUNT(kStats), stats);
@@ -229,6 +236,8 @@ static int parseDef(mgStateDoc *doc, mgCheckpointDef *d, mgError *err) {
   ENTRY("stop_at_goal");
   if (mgState_parseLong(p, 0, 1, &v) != 0) BAD("stop_at_goal");
   d->stop_at_goal = (int)v;
+  ENTRY("robust");
+  if (mgState_parseLong(p, 0, MG_ROBUST_K_MAX, &d->robust) != 0) BAD("robust");
 #undef ENTRY
 #undef BAD
   return 0;

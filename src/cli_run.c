@@ -40,6 +40,7 @@
 #include "microga/optimiser.h"
 #include "microga/pool.h"
 #include "microga/render.h"
+#include "microga/robust.h"
 #include "microga/rundir.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
@@ -47,6 +48,11 @@
 #define MG_RUN_TOLERANCE_MAX_M 1000.0
 #define MG_RUN_BATCH_MAX 16 /* the GA asks for at most 15 at once */
 #define MG_RUN_CHECKPOINT_EVERY 10 /* generations between checkpoints at most */
+#define MG_RUN_SPREAD_SAMPLES 200  /* validation of a robust run's best plan */
+/* --robust K: the first samples of the race, and the failures among them
+ * that end it (measured on maze2 tuning seeds: docs/optimiser.md) */
+#define MG_RUN_ROBUST_RACE 4
+#define MG_RUN_ROBUST_RACE_FAIL 1
 
 typedef struct RunOptions {
   const char *world;
@@ -69,6 +75,8 @@ typedef struct RunOptions {
   int quiet;
   const char *resume;     /* --resume RUN_DIR, or NULL */
   int defining;           /* an option that --resume takes from the checkpoint was given */
+  long robust;            /* --robust K: perturbed executions per candidate; 0 = nominal */
+  long spread_samples;    /* --spread-samples N: validation of the best; -1 = the default */
 } RunOptions;
 
 typedef struct RunEval {
@@ -80,6 +88,7 @@ typedef struct RunEval {
   int *slot;              /* per request: index into plans/evs of its miss, or -1 (cache hit) */
   mgDistfield *field;     /* --algorithm microga: selection by geodesic distance; else NULL */
   double penalty_m;       /* collision penalty for the geodesic fitness (m) */
+  mgRobustDef robust;     /* robust.samples 0: the nominal search */
 } RunEval;
 
 typedef struct RunProgress {
@@ -123,7 +132,8 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 /* the run's flags; the values double as getopt_long's return values */
 typedef enum RunFlag {
   F_WORLD = 1, F_SEED, F_JOBS, F_OUT, F_GENERATIONS, F_CYCLE, F_MOVES, F_GOAL, F_TOLERANCE,
-  F_STOP_AT_GOAL, F_ALGORITHM, F_RESTART, F_EXPORT, F_PNG, F_QUIET, F_RESUME, F_COUNT
+  F_STOP_AT_GOAL, F_ALGORITHM, F_RESTART, F_EXPORT, F_PNG, F_QUIET, F_RESUME,
+  F_ROBUST, F_SPREAD_SAMPLES, F_COUNT
 } RunFlag;
 
 static const struct option kRunFlags[] = {
@@ -143,6 +153,8 @@ static const struct option kRunFlags[] = {
     {"png", no_argument, NULL, F_PNG},
     {"quiet", no_argument, NULL, F_QUIET},
     {"resume", required_argument, NULL, F_RESUME},
+    {"robust", required_argument, NULL, F_ROBUST},
+    {"spread-samples", required_argument, NULL, F_SPREAD_SAMPLES},
     {NULL, 0, NULL, 0},
 };
 
@@ -158,7 +170,7 @@ static long maxMoves(void) {
  * from the checkpoint */
 static int resumable(int flag) {
   return flag == F_JOBS || flag == F_EXPORT || flag == F_PNG || flag == F_QUIET ||
-         flag == F_RESUME;
+         flag == F_RESUME || flag == F_SPREAD_SAMPLES;
 }
 
 static int parseChoice(const char *flag, const char *v, RunOptions *o) {
@@ -199,6 +211,9 @@ static int applyFlag(int flag, const char *v, RunOptions *o) {
     case F_WORLD: return parseName(name, v, "world file", &o->world);
     case F_OUT: return parseName(name, v, "directory name", &o->out);
     case F_RESUME: return parseName(name, v, "run directory", &o->resume);
+    case F_ROBUST: return mgCli_parseLong(name, v, 0, MG_ROBUST_K_MAX, &o->robust);
+    case F_SPREAD_SAMPLES:
+      return mgCli_parseLong(name, v, 0, MG_ROBUST_SAMPLES_MAX, &o->spread_samples);
     case F_SEED: o->has_seed = 1; return parseSeed(v, &o->seed);
     case F_JOBS:
       if (mgCli_parseLong(name, v, 1, MG_POOL_JOBS_MAX, &n) != 0) return -1;
@@ -272,6 +287,11 @@ static int checkOptions(RunOptions *o, int defining) {
     fprintf(stderr, "microga: --world FILE is required (try --help)\n");
     return -1;
   }
+  if (o->robust > 0 && !o->algorithm->geodesic) {
+    fprintf(stderr, "microga: --robust needs --algorithm microga; --algorithm %s stays the "
+                    "paper's nominal search\n", o->algorithm->name);
+    return -1;
+  }
   return 0;
 }
 
@@ -282,6 +302,7 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
   o->algorithm = mgAlgorithms_find(MG_ALGORITHM_DEFAULT);
   o->cycle = 10;
   o->moves = mgCodec_default().moves;
+  o->spread_samples = -1;
   int seen[F_COUNT] = {0}, defining = 0, rc;
   optind = 1;
   opterr = 0; /* one message of ours instead of getopt's */
@@ -305,6 +326,20 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
   return checkOptions(o, defining);
 }
 
+/* --robust: the misses' perturbed executions, into their evaluations */
+static int robustScores(RunEval *re, int misses, mgError *err) {
+  mgRobustScore sc[MG_RUN_BATCH_MAX];
+  double f[MG_RUN_BATCH_MAX];
+  if (mgRobust_score(re->pool, &re->robust, re->plans, re->evs, misses, sc, f, err) != 0)
+    return -1;
+  for (int m = 0; m < misses; m++) {
+    re->evs[m].robust_samples = sc[m].samples;
+    re->evs[m].robust_successes = sc[m].successes;
+    re->evs[m].robust_fitness = f[m];
+  }
+  return 0;
+}
+
 /* the GA's evaluator: cache first, then the pool for the misses */
 static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitness, mgError *err) {
   RunEval *re = user;
@@ -323,6 +358,7 @@ static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitne
     re->slot[i] = misses++;
   }
   if (misses && mgPool_evaluate(re->pool, re->plans, misses, re->evs, err) != 0) return -1;
+  if (misses && re->robust.samples > 0 && robustScores(re, misses, err) != 0) return -1;
   for (int m = 0; m < misses; m++)
     if (mgCache_insert(re->cache, miss_chrom[m], &re->evs[m], err) != 0) return -1;
   for (int i = 0; i < n; i++) {
@@ -330,7 +366,9 @@ static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitne
     if (!ev) return mgError_set(err, MG_EXIT_RUNTIME, "fitness cache lost an entry");
     /* the improved algorithm selects by the way round the walls; what the
      summary reports stays the plain fitness of the cached evaluation */
-    fitness[i] = re->field ? mgDistfield_fitness(re->field, ev, re->penalty_m) : ev->fitness;
+    fitness[i] = re->robust.samples > 0 ? ev->robust_fitness
+                 : re->field               ? mgDistfield_fitness(re->field, ev, re->penalty_m)
+                                           : ev->fitness;
   }
   return 0;
 }
@@ -475,6 +513,7 @@ typedef struct Run {
   mgPoolStats pstats;     /* the pool's counters once it is gone */
   int jobs;
   int stopped;            /* the stop signal that interrupted the run, else 0 */
+  mgRobustStats spread;   /* the best plan under the robot's spread (spread.n 0: not run) */
 } Run;
 
 /* the GA definition, evaluator, cache, pool and optimiser of a run; for
@@ -511,6 +550,18 @@ static int runSetup(Run *run, mgError *err) {
     re->penalty_m = run->fit.penalty_m;
     if (mgDistfield_build(world, run->goal, &fdef, &re->field, err) != 0) return -1;
   }
+  if (opt->robust > 0) {
+    re->robust.spread = mgSpread_default();
+    re->robust.samples = (int)opt->robust;
+    re->robust.race = opt->robust < MG_RUN_ROBUST_RACE ? (int)opt->robust : MG_RUN_ROBUST_RACE;
+    re->robust.race_fail = MG_RUN_ROBUST_RACE_FAIL;
+    re->robust.stream = mgSpread_stream(run->seed, MG_SPREAD_STREAM_OPTIMISE);
+    re->robust.tolerance_m = def->goal_tolerance_m;
+    re->robust.field = re->field;
+    re->robust.penalty_m = run->fit.penalty_m;
+    /* each turn's spread grows with its size: 275 deg is -85 deg the long way */
+    def->codec.short_turns = 1;
+  }
   if (mgGa_validate(def, err) != 0 || mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
       mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
       mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)
@@ -535,6 +586,25 @@ static int runSetup(Run *run, mgError *err) {
   mgPool_restoreStats(re->pool, &stats);
   if (conv->n > 0) run->prog.start_s = monotonicSeconds() - conv->rows[conv->n - 1].elapsed_s;
   return mgRundir_writeConvergence(run->dir, conv, err);
+}
+
+/* the best plan's success rate under the robot's spread, on the validate
+ * stream (never the samples it was optimised on): --spread-samples N,
+ * by default MG_RUN_SPREAD_SAMPLES for a robust run and none otherwise */
+static int validateBest(Run *run, mgError *err) {
+  long n = run->opt->spread_samples >= 0 ? run->opt->spread_samples
+           : run->opt->robust > 0        ? MG_RUN_SPREAD_SAMPLES
+                                         : 0;
+  if (n == 0) return 0;
+  mgChromosome best;
+  mgOptimiser_best(run->ga, &best, NULL);
+  mgPlan *plan = &run->re.plans[0];
+  mgCodec_decode(&run->def.codec, &best, plan);
+  mgSpread spread = mgSpread_default();
+  uint64_t stream = mgSpread_stream(run->seed, MG_SPREAD_STREAM_VALIDATE);
+  if (mgRobust_run(run->re.pool, &spread, plan, stream, n, &run->spread, NULL, err) == 0) return 0;
+  run->stopped = mgPool_stopSignal(run->re.pool);
+  return run->stopped ? 0 : -1;
 }
 
 /* generations until done or a stop signal, with checkpoints after every
@@ -563,6 +633,7 @@ static int runLoop(Run *run, mgError *err) {
     if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
   }
   if (run->prog.tty && !run->prog.quiet) fputc('\n', stderr);
+  if (!run->stopped && validateBest(run, err) != 0) return -1;
   /* no more simulations in workers: the scratch directory goes now, so a
    * second signal while the outputs are written leaves nothing in TMPDIR */
   run->pstats = *mgPool_stats(run->re.pool);
@@ -599,6 +670,9 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.failed_by_kind = run->pstats.failed;
   s.version = MICROGA_VERSION;
   s.interrupted = run->stopped != 0;
+  s.retried = run->pstats.retried;
+  s.robust = run->opt->robust;
+  s.spread = run->spread.n > 0 ? &run->spread : NULL;
   return s;
 }
 
@@ -695,6 +769,7 @@ static int checkpointDef(const RunOptions *o, const mgWorld *world, uint64_t see
   d->has_tolerance = o->has_tolerance;
   d->tolerance_m = o->tolerance_m;
   d->stop_at_goal = o->stop_at_goal;
+  d->robust = o->robust;
   return 0;
 }
 
@@ -731,6 +806,7 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
   o->has_tolerance = d->has_tolerance;
   o->tolerance_m = d->tolerance_m;
   o->stop_at_goal = d->stop_at_goal;
+  o->robust = d->robust;
   o->algorithm = d->algorithm;
   o->restart = d->restart;
   /* the world as the run opened it: from the same directory the same

@@ -9,7 +9,10 @@
  *    "best_plan": [{"turn_deg": -12.5, "advance_cm": 40.2}, ...],
  *    "plan_duration_s": 9.87, "wall_seconds": 61.2,
  *    "failed_evaluations": 0,
- *    "failed_by_kind": {"crash": 0, "exit": 0, "timeout": 0, "log": 0, "nan": 0},
+ *    "failed_by_kind": {"crash": 0, "exit": 0, "timeout": 0, "log": 0, "nan": 0,
+ *                       "retried": 0},
+ *    "robust": 0, "spread_samples": 200, "spread_success_rate": 0.97,
+ *    "spread_wilson": [0.936, 0.986], "spread_collisions": 2,
  *    "version": "0.1.0"}
  * The seed is a JSON integer up to 2^64 - 1 (exact in Python; JavaScript
  * readers need a big-integer parse). evaluations counts fitness requests
@@ -18,7 +21,11 @@
  * once). interrupted is true when a stop signal (SIGINT, SIGTERM, SIGHUP)
  * ended the run: generations then counts the generations completed and the
  * best is the best found so far. plan_duration_s is the simulated time of the best plan in
- * optimiser mode: up to its first contact when it collided. */
+ * optimiser mode: up to its first contact when it collided. failed_by_kind
+ * counts the failures that repeated on their one retry, and "retried" the
+ * failed simulations that were run again. robust is --robust K; the spread_
+ * keys validate the best plan under the robot's spread (include/microga/
+ * spread.h) and are null when no validation ran. */
 #include "microga/rundir.h"
 
 #include <errno.h>
@@ -135,7 +142,17 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
   for (int k = 1; k < MG_EVAL_FAILURE_KINDS; k++)
     fprintf(fp, "%s\"%s\": %ld", k > 1 ? ", " : "", mgEvalFailure_name((mgEvalFailure)k),
             s->failed_by_kind[k]);
-  fputs("},\n  \"version\": ", fp);
+  fprintf(fp, ", \"retried\": %ld},\n  \"robust\": %ld,\n", s->retried, s->robust);
+  if (s->spread)
+    fprintf(fp,
+            "  \"spread_samples\": %ld,\n  \"spread_success_rate\": %.17g,\n"
+            "  \"spread_wilson\": [%.17g, %.17g],\n  \"spread_collisions\": %ld,\n",
+            s->spread->n, s->spread->rate, s->spread->wilson_lo, s->spread->wilson_hi,
+            s->spread->collisions);
+  else
+    fputs("  \"spread_samples\": 0,\n  \"spread_success_rate\": null,\n"
+          "  \"spread_wilson\": null,\n  \"spread_collisions\": null,\n", fp);
+  fputs("  \"version\": ", fp);
   mgJson_string(fp, s->version);
   fputs("\n}\n", fp);
   return mgAtomicFile_commit(&af, err);

@@ -72,6 +72,7 @@ void mgSpread_wilson(long successes, long n, double *lo, double *hi) {
   double den = 1 + z2 / (double)n;
   double centre = (p + z2 / (2.0 * (double)n)) / den;
   double half = MG_WILSON_Z * sqrt(p * (1 - p) / (double)n + z2 / (4.0 * (double)n * (double)n)) / den;
-  *lo = fmax(0.0, centre - half);
-  *hi = fmin(1.0, centre + half);
+  /* at 0 and n successes the bound is exactly 0 or 1, not a rounding residue */
+  *lo = successes == 0 ? 0.0 : fmax(0.0, centre - half);
+  *hi = successes == n ? 1.0 : fmin(1.0, centre + half);
 }

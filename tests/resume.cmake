@@ -1,7 +1,7 @@
 # checkpoints and --resume: the module's unit test, and each algorithm
 # interrupted and resumed end to end (run_resume.sh ALGORITHM)
 microga_unit_test(test_checkpoint test_checkpoint.c)
-foreach(alg paper microga)
+foreach(alg paper microga robust)
   add_test(NAME run_resume_${alg}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:microga>
                    ${CMAKE_SOURCE_DIR} ${alg})

@@ -26,7 +26,8 @@ tmp = sys.argv[1]
 want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
         "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
-        "wall_seconds", "failed_evaluations", "failed_by_kind", "version"]
+        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "spread_samples",
+        "spread_success_rate", "spread_wilson", "spread_collisions", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())
 # which prefixes are cached when a plan is dispatched depends on the order
@@ -42,7 +43,7 @@ assert a["seed"] == 4242 and a["generations"] == 4 and a["world"] == "maze2.worl
 # 5 initial + 10 per generation + 3 noise after the first cycle end
 assert a["evaluations"] == 5 + 40 + 3, a["evaluations"]
 assert 0 < a["simulations"] <= a["evaluations"]
-assert a["failed_evaluations"] == 0 and set(a["failed_by_kind"]) == {"crash", "exit", "timeout", "log", "nan"}
+assert a["failed_evaluations"] == 0 and set(a["failed_by_kind"]) == {"crash", "exit", "timeout", "log", "nan", "retried"}
 assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"] is False
 assert a["interrupted"] is False
 assert len(a["best_chromosome"]) == 144 and set(a["best_chromosome"]) <= {"0", "1"}

@@ -38,6 +38,7 @@ assert clean["failed_evaluations"] == 0 and clean["simulations"] == 25, clean
 assert transient["failed_evaluations"] == 0, transient
 assert {k: transient["failed_by_kind"][k] for k in zero} == zero, transient
 assert transient["simulations"] == clean["simulations"] + 3, transient
+assert clean["failed_by_kind"]["retried"] == 0 and transient["failed_by_kind"]["retried"] == 3, transient
 for k in ("best_distance_m", "best_chromosome", "evaluations", "generations"):
     assert transient[k] == clean[k], (k, transient[k], clean[k])
 # repeated: sim 3's plan crashed again as sim 6 and is the failed one

@@ -10,6 +10,10 @@
 set -euo pipefail
 bin=$1
 alg=${3:-paper}
+extra=()
+# robust: the improved micro-GA with --robust 4 (its cached sample scores
+# and the validation of the best must come out the same after a resume)
+[ "$alg" = robust ] && alg=microga && extra=(--robust 4)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
@@ -20,7 +24,7 @@ cd "$tmp"
 # 3 moves make short simulations
 gens=12
 [ "$alg" = paper ] || gens=16
-args=(--world w.world --algorithm "$alg" --seed 31 --generations $gens --cycle 4 --moves 3)
+args=(--world w.world --algorithm "$alg" --seed 31 --generations $gens --cycle 4 --moves 3 "${extra[@]}")
 
 "$bin" "${args[@]}" --jobs 2 --quiet --out full
 [ ! -e full/checkpoint ] || fail "a finished run kept its checkpoint"
@@ -37,7 +41,7 @@ wait $pid || rc=$?
 [ $rc -eq 143 ] || fail "interrupted run: status $rc, want 143: $(cat part.err)"
 python3 -c "import json; s = json.load(open('part/summary.json')); assert s['interrupted'] and s['generations'] < $gens, s"
 gen=$(sed -n 's/^\(ga\|imp\)\.generation //p' part/checkpoint)
-echo "$alg: interrupted after generation $(python3 -c "import json; print(json.load(open('part/summary.json'))['generations'])"), checkpoint at $gen, $(wc -c < part/checkpoint) bytes"
+echo "$alg ${extra[*]}: interrupted after generation $(python3 -c "import json; print(json.load(open('part/summary.json'))['generations'])"), checkpoint at $gen, $(wc -c < part/checkpoint) bytes"
 
 "$bin" --resume part --jobs 1 --quiet
 [ ! -e part/checkpoint ] || fail "the resumed run kept its checkpoint"

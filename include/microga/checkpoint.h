@@ -54,6 +54,7 @@ typedef struct mgCheckpointDef {
   int has_tolerance;     /* --tolerance given */
   double tolerance_m;
   int stop_at_goal;
+  long robust;           /* --robust K */
 } mgCheckpointDef;
 
 /* FNV-1a 64 of a file's bytes (at most MG_CHECKPOINT_MAX_BYTES) */

@@ -27,7 +27,6 @@ typedef struct mgRobustStats {
 int mgRobust_run(mgPool *pool, const mgSpread *spread, const mgPlan *plan, uint64_t stream,
                  long n, mgRobustStats *st, mgEvaluation *each, mgError *err);
 
-#endif
 
 /* ROBUST OPTIMISATION (--robust K). A candidate whose nominal execution
  * does not reach the goal keeps its nominal guide fitness (always above the
@@ -72,3 +71,5 @@ int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
 /* the GA fitness of a nominal evaluation and its score (see above) */
 double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
                         const mgRobustScore *score);
+
+#endif

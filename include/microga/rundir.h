@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "microga/common.h"
+#include "microga/robust.h"
 #include "microga/fitness.h"
 #include "microga/plan.h"
 #include "microga/sim.h"
@@ -66,6 +67,9 @@ typedef struct mgRunSummary {
   const long *failed_by_kind; /* MG_EVAL_FAILURE_KINDS counts, index = mgEvalFailure */
   const char *version;
   int interrupted;            /* a stop signal ended the run early: the best so far */
+  long retried;               /* failed simulations run once more (a repeat is the result) */
+  long robust;                /* --robust K (0: the nominal search) */
+  const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
 } mgRunSummary;
 
 /* creates dir and its parents (like mkdir -p); an existing directory is fine */

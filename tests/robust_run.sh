@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# --robust K: a robust run is a pure function of (seed, world, options):
+# the same best chromosome, plan, convergence and summary for --jobs 1 and
+# --jobs 2 (timing and the step split aside); its summary reports the robust
+# K and a validation of the best plan on 200 samples of the validate stream
+# (a rate with its Wilson interval); --robust needs --algorithm microga.
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export TMPDIR=$tmp
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$tmp"
+cp "$2/worlds/obstacle1.world" w.world
+args=(--world w.world --seed 3 --robust 6 --generations 20 --moves 3 --quiet)
+"$bin" "${args[@]}" --jobs 1 --out a > /dev/null
+"$bin" "${args[@]}" --jobs 2 --out b > /dev/null
+for f in best.chromosome best.plan best.log; do cmp "a/$f" "b/$f"; done
+cmp <(cut -d, -f1-5 a/convergence.csv) <(cut -d, -f1-5 b/convergence.csv)
+python3 - a/summary.json b/summary.json <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for k in ("wall_seconds", "jobs", "simulated_steps", "reused_steps"):
+    a.pop(k), b.pop(k)
+assert a == b, (a, b)
+assert a["robust"] == 6 and a["spread_samples"] == 200, a
+lo, hi = a["spread_wilson"]
+assert 0 <= lo <= a["spread_success_rate"] <= hi <= 1, a
+# every robust candidate costs more than its nominal simulation
+assert a["simulations"] > a["evaluations"], a
+PY
+# a nominal run validates nothing unless asked, and then on the same stream
+"$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out n > /dev/null
+python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None, s"
+"$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out v --spread-samples 20 > /dev/null
+python3 -c "import json; s = json.load(open('v/summary.json')); assert s['spread_samples'] == 20 and 0 <= s['spread_success_rate'] <= 1, s"
+rc=0
+"$bin" --world w.world --algorithm paper --robust 4 --out p 2> err || rc=$?
+[ $rc -eq 2 ] && grep -q "needs --algorithm microga" err || fail "--robust with paper: status $rc"
+rc=0
+"$bin" --world w.world --robust 999 --out p 2> err || rc=$?
+[ $rc -eq 2 ] || fail "--robust 999: status $rc"
+echo "robust run: ok"
