@@ -11,6 +11,8 @@
  *   advance_percent 50    speed percent the scripts drive at (whole, 1..100)
  *   turn_percent    50    speed percent the scripts turn at (whole, 1..100)
  *   settle_s        0.5   wait after each command (s, 0..60)
+ *   spread turn     2 0.012   a turn strays +-(2 deg + 1.2 % of |turn|)
+ *   spread advance  2 0.05    an advance strays +-(2 cm + 5 % of the advance)
  *
  * Each table needs at least one row, rows in strictly increasing percent
  * (0..100) and a rate that never decreases (>= 0): a monotone table, so
@@ -18,7 +20,9 @@
  * rate is interpolated linearly; outside the first and last row it is
  * undefined, so a table from 20 to 80 % cannot drive at 100 %. The three
  * settings must each appear exactly once, and each chosen percent must
- * lie in its table at a rate above zero. */
+ * lie in its table at a rate above zero. The spread lines are optional
+ * (each at most once; mgSpread_default() for a missing one): an absolute
+ * term >= 0 and a relative one in [0, 1), see include/microga/spread.h. */
 #include "microga/calibration.h"
 
 #include <errno.h>
@@ -155,6 +159,7 @@ void mgCalibration_builtin(mgCalibration *cal) {
   cal->advance_percent = MG_CAL_DEFAULT_PERCENT;
   cal->turn_percent = MG_CAL_DEFAULT_PERCENT;
   cal->settle_s = MG_CAL_DEFAULT_SETTLE_S;
+  cal->spread = mgSpread_default();
 }
 
 /* strtod of a whole token, finite */
@@ -219,10 +224,46 @@ static int setSetting(mgCalibration *cal, const char *key, double v, const char 
   return 0;
 }
 
+/* "spread turn|advance <abs> <rel>": one term pair of the spread model;
+ * line_of[0] / [1] mark turn / advance seen */
+static int setSpread(mgCalibration *cal, char **tok, int ntok, const char *src, int line,
+                     int line_of[2], mgError *err) {
+  int turn = ntok >= 2 && strcmp(tok[1], "turn") == 0;
+  if (ntok != 4 || (!turn && strcmp(tok[1], "advance") != 0))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: spread takes 'turn <abs_deg> <rel>' or 'advance <abs_cm> <rel>'",
+                       src, line);
+  int *seen = &line_of[turn ? 0 : 1];
+  if (*seen)
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: spread %s is set twice (first on line %d)",
+                       src, line, tok[1], *seen);
+  *seen = line;
+  double a, b;
+  if (parseNumber(tok[2], src, line, "spread", &a, err) != 0 ||
+      parseNumber(tok[3], src, line, "spread", &b, err) != 0)
+    return -1;
+  mgSpread s = cal->spread;
+  if (turn) {
+    s.turn_abs_deg = a;
+    s.turn_rel = b;
+  } else {
+    s.advance_abs_cm = a;
+    s.advance_rel = b;
+  }
+  if (!mgSpread_valid(&s))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: spread %s %g %g: the absolute term must be >= 0 and the "
+                       "relative one in 0..1 (a fraction, not a percent)",
+                       src, line, tok[1], a, b);
+  cal->spread = s;
+  return 0;
+}
+
 int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, mgError *err) {
   memset(cal, 0, sizeof *cal);
   snprintf(cal->source, sizeof cal->source, "%s", src);
-  int line = 0, advance_line = 0, turn_line = 0, settle_line = 0;
+  cal->spread = mgSpread_default();
+  int line = 0, advance_line = 0, turn_line = 0, settle_line = 0, spread_line[2] = {0, 0};
   const char *p = text;
   while (*p) {
     line++;
@@ -238,21 +279,25 @@ int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, m
     char *hash = strchr(buf, '#');
     if (hash) *hash = '\0';
 
-    char *tok[4];
+    char *tok[5];
     int ntok = 0;
     for (char *s = strtok(buf, " \t\r"); s; s = strtok(NULL, " \t\r")) {
-      if (ntok == 4) break;
+      if (ntok == 5) break;
       tok[ntok++] = s;
     }
     if (ntok == 0) continue;
     const char *key = tok[0];
+    if (strcmp(key, "spread") == 0) {
+      if (setSpread(cal, tok, ntok, src, line, spread_line, err) != 0) return -1;
+      continue;
+    }
     int is_row = strcmp(key, "speed") == 0 || strcmp(key, "turn") == 0;
     int is_setting = strcmp(key, "advance_percent") == 0 || strcmp(key, "turn_percent") == 0 ||
                      strcmp(key, "settle_s") == 0;
     if (!is_row && !is_setting)
       return mgError_set(err, MG_EXIT_INPUT,
                          "%s:%d: unknown entry '%.40s' (expected speed, turn, advance_percent, "
-                         "turn_percent or settle_s)",
+                         "turn_percent, settle_s or spread)",
                          src, line, key);
     int want = is_row ? 3 : 2;
     if (ntok != want)

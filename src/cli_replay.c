@@ -4,6 +4,7 @@
  *
  *   microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)
  *                  [--log FILE] [--png FILE] [--json]
+ *                  [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]
  *
  * stdout: a human summary, or with --json exactly one JSON object
  *   {"final_x":..,"final_y":..,"final_yaw_deg":..,"distance_m":..,
@@ -12,12 +13,24 @@
  * position to the goal centre -- in replay mode, not the optimiser's
  * collision-rule fitness, which the human summary also shows).
  * --log FILE writes the state log with a record every step, atomically.
+ *
+ * --spread N also executes the plan N times under the robot's spread (the
+ * calibration's `spread` lines, include/microga/spread.h): samples 0..N-1
+ * of the validate stream of --spread-seed (default 0), each simulated in
+ * full by the evaluation pool in optimiser mode, as the optimiser validates
+ * its best plan, so the figures match. It prints the success rate with its
+ * 95 % Wilson interval, the collisions and the distance quantiles; --json
+ * adds the spread_* keys to the object. With --png the picture shows every
+ * sample's trajectory (replayed in process, on past any contact, like the
+ * nominal one) faint under the nominal path, with each sample's first
+ * contact and its end point (green: reached, black: missed).
  * A --log or --png naming one of the inputs (the same file, also through a
  * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
  * anything else is a file to read (a readable file always is).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
  * chromosome (with file:line). */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,9 +39,11 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "microga/render.h"
+#include "microga/calibration.h"
 #include "microga/clearance.h"
 #include "microga/plan.h"
+#include "microga/render.h"
+#include "microga/robust.h"
 #include "microga/sim.h"
 
 /* replay logs every step: a trajectory to look at, not a fitness */
@@ -37,18 +52,32 @@
 #define MG_COLLISION_PENALTY_RADII 3.0
 /* report clearance at the final pose up to this far (m) */
 #define MG_REPLAY_CLEARANCE_MAX_M 1.0
+/* the spread picture's samples: a record every this many steps is a smooth
+ * line at a tenth of the cost of memory */
+#define MG_REPLAY_SAMPLE_RECORD_PERIOD 10
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
+  const char *spread_text, *seed_text, *calibration, *jobs_text;
   int json;
+  long spread;   /* --spread N, 0 = none */
+  long seed;     /* --spread-seed */
+  int jobs;      /* 0 = online CPUs */
 } mgReplayArgs;
 
 static void usage(FILE *fp) {
   fputs("usage: microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)\n"
         "                      [--log FILE] [--png FILE] [--json]\n"
+        "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
         "Simulates the whole plan (on past any contact) and prints the final pose,\n"
         "the distance to the goal and the first contact; --json prints one JSON object.\n"
         "--log FILE writes the state log (a record every step).\n"
+        "--spread N executes the plan N times under the robot's spread (the\n"
+        "calibration's spread lines; --calibration FILE, default the shipped one)\n"
+        "and prints the success rate with its 95% interval, collisions and\n"
+        "distance quantiles; --spread-seed S (default 0) picks the samples,\n"
+        "--jobs N the workers (default online CPUs). With --png the picture shows\n"
+        "every sample's trajectory.\n"
         "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file.\n",
         fp);
 }
@@ -60,9 +89,28 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
       {"world", 0, &a->world, NULL}, {"chromosome", 0, &a->chromosome, NULL},
       {"plan", 0, &a->plan, NULL},   {"log", 0, &a->log, NULL},
       {"png", 0, &a->png, NULL},     {"json", 0, NULL, &a->json},
+      {"spread", 0, &a->spread_text, NULL}, {"spread-seed", 0, &a->seed_text, NULL},
+      {"calibration", 0, &a->calibration, NULL}, {"jobs", 0, &a->jobs_text, NULL},
   };
   int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
+  if (!a->spread_text && (a->seed_text || a->calibration || a->jobs_text)) {
+    fprintf(stderr, "microga: replay: --%s needs --spread N\n",
+            a->seed_text ? "spread-seed" : a->calibration ? "calibration" : "jobs");
+    return MG_EXIT_USAGE;
+  }
+  long v;
+  if (a->spread_text) {
+    if (mgCli_parseLong("--spread", a->spread_text, 1, MG_ROBUST_SAMPLES_MAX, &a->spread) != 0)
+      return MG_EXIT_USAGE;
+  }
+  if (a->seed_text && mgCli_parseLong("--spread-seed", a->seed_text, 0, LONG_MAX, &a->seed) != 0)
+    return MG_EXIT_USAGE;
+  if (a->jobs_text) {
+    if (mgCli_parseLong("--jobs", a->jobs_text, 1, MG_POOL_JOBS_MAX, &v) != 0)
+      return MG_EXIT_USAGE;
+    a->jobs = (int)v;
+  }
   if (!a->world) {
     fprintf(stderr, "microga: replay: --world FILE is required\n");
     usage(stderr);
@@ -84,6 +132,7 @@ static int checkNotInput(const char *flag, const char *out, const mgReplayArgs *
   const char *inputs[][2] = {{"--world", world->path},
                              {"--chromosome", a->chromosome},
                              {"--plan", a->plan},
+                             {"--calibration", a->calibration},
                              {"--log", a->log}};
   for (size_t i = 0; i < sizeof inputs / sizeof inputs[0]; i++)
     if (inputs[i][1] && inputs[i][1] != out && mgCli_sameFile(out, inputs[i][1])) {
@@ -131,11 +180,109 @@ static int writePng(const mgWorld *world, const char *log_path, const char *png_
   return MG_EXIT_OK;
 }
 
-static void printJson(const mgSimResult *r, double distance_m) {
+/* the spread's executions: stats from the pool, each sample's evaluation */
+typedef struct mgReplaySpread {
+  mgCalibration cal;
+  uint64_t stream;
+  mgRobustStats st;
+  mgEvaluation *each; /* st.n entries, malloc'd */
+} mgReplaySpread;
+
+/* N perturbed executions through the evaluation pool (optimiser mode, as
+ * the optimiser validates its best plan) */
+static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *plan,
+                     mgReplaySpread *sp, mgError *err) {
+  mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m,
+                                   MG_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
+  mgPoolDef pdef = mgPool_defaultDef();
+  pdef.jobs = a->jobs;
+  sp->stream = mgSpread_stream((uint64_t)a->seed, MG_SPREAD_STREAM_VALIDATE);
+  sp->each = malloc(sizeof *sp->each * (size_t)a->spread);
+  if (!sp->each) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %ld samples", a->spread);
+  mgPool *pool;
+  if (mgPool_create(world, &fit, &pdef, &pool, err) != 0) return -1;
+  int rc = mgRobust_run(pool, &sp->cal.spread, plan, sp->stream, a->spread, &sp->st, sp->each, err);
+  mgPool_free(pool);
+  return rc;
+}
+
+/* --spread with --png: replays every sample in process (on past any contact,
+ * a record every MG_REPLAY_SAMPLE_RECORD_PERIOD steps) through the scratch
+ * log at tmp_path, and renders them under the nominal log at log_path */
+static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgReplaySpread *sp,
+                          const char *log_path, const char *tmp_path, const char *png_path) {
+  mgError err = {0};
+  long n = sp->st.n;
+  mgLog nominal;
+  memset(&nominal, 0, sizeof nominal);
+  mgLog *logs = calloc((size_t)n, sizeof *logs);
+  int *reached = calloc((size_t)n, sizeof *reached);
+  int rc = -1;
+  long done = 0;
+  if (!logs || !reached) {
+    mgError_set(&err, MG_EXIT_RUNTIME, "out of memory for %ld trajectories", n);
+    goto out;
+  }
+  if (mgStatelog_read(log_path, &nominal, &err) != 0) goto out;
+  mgSimDef def = mgSim_defaultDef();
+  def.stop_at_contact = 0;
+  def.record_period = MG_REPLAY_SAMPLE_RECORD_PERIOD;
+  for (; done < n; done++) {
+    mgPlan p;
+    mgSimResult res;
+    mgSpread_perturb(&sp->cal.spread, plan, sp->stream, done, &p);
+    FILE *fp = fopen(tmp_path, "w");
+    if (!fp) {
+      mgError_set(&err, MG_EXIT_RUNTIME, "cannot write the temporary log %s", tmp_path);
+      goto out;
+    }
+    mgStatelogWriter w = {0};
+    w.fp = fp;
+    int sim_rc = mgSim_run(world, &p, &def, &w, &res, &err);
+    if (fclose(fp) != 0 && sim_rc == 0)
+      sim_rc = mgError_set(&err, MG_EXIT_RUNTIME, "cannot write the temporary log %s", tmp_path);
+    if (sim_rc != 0 || mgStatelog_read(tmp_path, &logs[done], &err) != 0) goto out;
+    reached[done] = sp->each[done].reached;
+  }
+  rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, NULL, png_path, &err);
+out:
+  for (long k = 0; k < done; k++) mgLog_free(&logs[k]);
+  free(logs);
+  free(reached);
+  mgLog_free(&nominal);
+  return rc == 0 ? MG_EXIT_OK : mgCli_fail(&err);
+}
+
+static void printJson(const mgSimResult *r, double distance_m, const mgReplaySpread *sp) {
   printf("{\"final_x\":%.17g,\"final_y\":%.17g,\"final_yaw_deg\":%.17g,\"distance_m\":%.17g,"
-         "\"collided\":%s,\"sim_seconds\":%.17g}\n",
+         "\"collided\":%s,\"sim_seconds\":%.17g",
          r->final_pos[0], r->final_pos[1], r->final_rpy[2] * MG_DEG_PER_RAD, distance_m,
          r->collided ? "true" : "false", r->sim_seconds);
+  if (sp) {
+    const mgRobustStats *st = &sp->st;
+    printf(",\"spread_samples\":%ld,\"spread_successes\":%ld,\"spread_success_rate\":%.17g,"
+           "\"spread_wilson_lo\":%.17g,\"spread_wilson_hi\":%.17g,\"spread_collisions\":%ld,"
+           "\"spread_failed\":%ld,\"spread_distance_q50_m\":%.17g,"
+           "\"spread_distance_q90_m\":%.17g,\"spread_distance_max_m\":%.17g",
+           st->n, st->successes, st->rate, st->wilson_lo, st->wilson_hi, st->collisions,
+           st->failed, st->distance_q50_m, st->distance_q90_m, st->distance_max_m);
+  }
+  printf("}\n");
+}
+
+static void printSpread(const mgReplayArgs *a, const mgReplaySpread *sp) {
+  const mgRobustStats *st = &sp->st;
+  const mgSpread *s = &sp->cal.spread;
+  printf("spread %s: turn +-(%g deg + %g %%), advance +-(%g cm + %g %%)\n", sp->cal.source,
+         s->turn_abs_deg, s->turn_rel * 100, s->advance_abs_cm, s->advance_rel * 100);
+  printf("spread %ld executions (seed %ld): success %.1f %% (%ld of %ld), 95 %% interval "
+         "%.1f-%.1f %%\n",
+         st->n, a->seed, st->rate * 100, st->successes, st->n, st->wilson_lo * 100,
+         st->wilson_hi * 100);
+  printf("spread collisions %ld", st->collisions);
+  if (st->failed) printf(", failed simulations %ld", st->failed);
+  printf("; distance to goal median %.4f m, 90 %% %.4f m, max %.4f m\n", st->distance_q50_m,
+         st->distance_q90_m, st->distance_max_m);
 }
 
 static void printSummary(const mgWorld *w, const mgPlan *plan, const mgSimResult *r,
@@ -181,6 +328,13 @@ int mgCli_replay(int argc, char **argv) {
   mgError err = {0};
   mgPlan plan;
   if (loadPlan(&a, &plan, &err) != 0) return mgCli_fail(&err);
+  mgReplaySpread sp;
+  memset(&sp, 0, sizeof sp);
+  if (a.spread) {
+    int crc = a.calibration ? mgCalibration_load(a.calibration, &sp.cal, &err)
+                            : mgCalibration_default(&sp.cal, &err);
+    if (crc != 0) return mgCli_fail(&err);
+  }
   mgWorld *world;
   status = mgCli_loadWorld(a.world, &world);
   if (status != 0) return status;
@@ -190,9 +344,10 @@ int mgCli_replay(int argc, char **argv) {
     return MG_EXIT_USAGE;
   }
 
-  /* --png without --log still needs the trajectory: a temporary log */
+  /* --png without --log still needs the trajectory: a temporary log (also
+   * the scratch file of the spread picture's samples) */
   char tmp_log[4096] = "";
-  if (a.png && !a.log) {
+  if (a.png && (!a.log || a.spread)) {
     const char *dir = getenv("TMPDIR");
     snprintf(tmp_log, sizeof tmp_log, "%s/microga-replay-XXXXXX", dir && *dir ? dir : "/tmp");
     int fd = mkstemp(tmp_log);
@@ -202,7 +357,7 @@ int mgCli_replay(int argc, char **argv) {
       return MG_EXIT_RUNTIME;
     }
     close(fd);
-    a.log = tmp_log;
+    if (!a.log) a.log = tmp_log;
   }
 
   mgSimDef def = mgSim_defaultDef();
@@ -226,26 +381,33 @@ int mgCli_replay(int argc, char **argv) {
   } else {
     rc = mgSim_run(world, &plan, &def, NULL, &res, &err);
   }
+  if (rc == 0 && a.spread) rc = runSpread(&a, world, &plan, &sp, &err);
   if (rc != 0) {
     if (tmp_log[0]) unlink(tmp_log);
+    free(sp.each);
     mgWorld_free(world);
     return mgCli_fail(&err);
   }
 
   /* the picture first, so a failed --png leaves stdout empty like every failure */
-  status = a.png ? writePng(world, a.log, a.png) : MG_EXIT_OK;
+  status = !a.png     ? MG_EXIT_OK
+           : a.spread ? writeSpreadPng(world, &plan, &sp, a.log, tmp_log, a.png)
+                      : writePng(world, a.log, a.png);
   if (tmp_log[0]) unlink(tmp_log);
   double distance_m = hypot(res.final_pos[0] - world->goal[0], res.final_pos[1] - world->goal[1]);
   if (status == MG_EXIT_OK) {
-    if (a.json)
-      printJson(&res, distance_m);
-    else
-      printSummary(world, &plan, &res, distance_m, tmp_log[0] ? NULL : a.log);
+    if (a.json) {
+      printJson(&res, distance_m, a.spread ? &sp : NULL);
+    } else {
+      printSummary(world, &plan, &res, distance_m, a.log == tmp_log ? NULL : a.log);
+      if (a.spread) printSpread(&a, &sp);
+    }
     if (fflush(stdout) != 0 || ferror(stdout)) {
       fprintf(stderr, "microga: replay: cannot write the output\n");
       status = MG_EXIT_RUNTIME;
     }
   }
+  free(sp.each);
   mgWorld_free(world);
   return status;
 }

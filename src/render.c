@@ -47,10 +47,12 @@
  * its gl prefix, parameters); OSMesa's keep their whole name */
 #define MG_GL_FUNCTIONS(X)                                                   \
   X(void, Begin, (GLenum))                                                   \
+  X(void, BlendFunc, (GLenum, GLenum))                                       \
   X(void, Clear, (GLbitfield))                                               \
   X(void, ClearColor, (GLclampf, GLclampf, GLclampf, GLclampf))              \
   X(void, ClearDepth, (GLclampd))                                            \
   X(void, Color3ub, (GLubyte, GLubyte, GLubyte))                             \
+  X(void, Color4ub, (GLubyte, GLubyte, GLubyte, GLubyte))                    \
   X(void, ColorMaterial, (GLenum, GLenum))                                   \
   X(void, DepthFunc, (GLenum))                                               \
   X(void, Disable, (GLenum))                                                 \
@@ -137,9 +139,17 @@ static void unloadGl(mgGl *gl) {
 #define Z_GOAL_M 0.002
 #define Z_GOAL_EDGE_M 0.003
 #define Z_START_M 0.004
+#define Z_SPREAD_M 0.007 /* sample trajectories, under the nominal path */
 #define Z_PATH_M 0.010
 #define Z_CONTACT_M 0.012 /* drawn over everything but the heading arrow */
 #define CONTACT_DOT_PX 7.0
+#define SPREAD_DOT_PX 5.0      /* a sample's contact and end point */
+#define SPREAD_LINE_PX 2.0
+/* a sample line's opacity: SPREAD_ALPHA_SUM / n, so n lines on one pixel
+ * add up to about the same darkness for any n, within these bounds */
+#define SPREAD_ALPHA_SUM 16.0
+#define SPREAD_ALPHA_MIN 0.08
+#define SPREAD_ALPHA_MAX 0.6
 #define START_MARKER_LENGTH_M 0.12
 #define START_MARKER_WIDTH_M 0.08
 #define MARKER_MIN_PX 16.0 /* top view: start and heading arrows never shorter */
@@ -364,7 +374,52 @@ static void drawRobot(const mgGl *gl, const mgWorld *world, const mgLog *log, in
   gl->PopMatrix();
 }
 
-static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, const mgCamera *cam) {
+/* the spread picture's samples; n = 0 for every other picture */
+typedef struct mgSpreadSamples {
+  const mgLog *logs;
+  const int *reached;
+  int n;
+} mgSpreadSamples;
+
+static void drawSpreadPaths(const mgGl *gl, const mgSpreadSamples *sp, double scale_px) {
+  double alpha = SPREAD_ALPHA_SUM / sp->n;
+  if (alpha < SPREAD_ALPHA_MIN) alpha = SPREAD_ALPHA_MIN;
+  if (alpha > SPREAD_ALPHA_MAX) alpha = SPREAD_ALPHA_MAX;
+  gl->Enable(GL_BLEND);
+  gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl->Color4ub(MG_COLOR_SPREAD >> 16, MG_COLOR_SPREAD >> 8 & 0xff, MG_COLOR_SPREAD & 0xff,
+               (GLubyte)lround(alpha * 255));
+  gl->LineWidth((GLfloat)(SPREAD_LINE_PX * scale_px));
+  for (int k = 0; k < sp->n; k++) {
+    const mgLog *l = &sp->logs[k];
+    gl->Begin(GL_LINE_STRIP);
+    for (int i = 0; i < l->nrecords; i++)
+      gl->Vertex3d(l->records[i].pos[0], l->records[i].pos[1], Z_SPREAD_M);
+    gl->Vertex3d(l->result.final_pos[0], l->result.final_pos[1], Z_SPREAD_M);
+    gl->End();
+  }
+  gl->Disable(GL_BLEND);
+}
+
+/* each sample's first contact and end point, over everything (depth test off) */
+static void drawSpreadDots(const mgGl *gl, const mgSpreadSamples *sp, double scale_px) {
+  gl->PointSize((GLfloat)(SPREAD_DOT_PX * scale_px));
+  gl->Begin(GL_POINTS);
+  for (int k = 0; k < sp->n; k++) {
+    const mgSimResult *r = &sp->logs[k].result;
+    color(gl, sp->reached[k] ? MG_COLOR_SPREAD_HIT : MG_COLOR_SPREAD_MISS);
+    gl->Vertex3d(r->final_pos[0], r->final_pos[1], Z_CONTACT_M);
+  }
+  color(gl, MG_COLOR_CONTACT);
+  for (int k = 0; k < sp->n; k++) {
+    const mgSimResult *r = &sp->logs[k].result;
+    if (r->collided) gl->Vertex3d(r->contact_pos[0], r->contact_pos[1], Z_CONTACT_M);
+  }
+  gl->End();
+}
+
+static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, const mgCamera *cam,
+                      const mgSpreadSamples *sp) {
   int top = cam->view == MG_VIEW_TOP;
   /* pixels per metre at the ground (top view), to size lines and markers */
   double px_per_m = top ? cam->proj[0] * cam->width_px / 2 : 0;
@@ -405,6 +460,7 @@ static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, co
   drawArrow(gl, world->start.pos[0], world->start.pos[1], Z_START_M, start_yaw, start_len,
             start_len * START_MARKER_WIDTH_M / START_MARKER_LENGTH_M);
 
+  if (sp->n > 0) drawSpreadPaths(gl, sp, scale_px);
   if (log) {
     color(gl, MG_COLOR_PATH);
     gl->LineWidth((GLfloat)(3 * scale_px));
@@ -432,6 +488,7 @@ static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, co
   /* contacts are robot positions, so the robot would hide them: on top */
   if (log) {
     gl->Disable(GL_DEPTH_TEST);
+    if (sp->n > 0) drawSpreadDots(gl, sp, scale_px);
     color(gl, MG_COLOR_CONTACT);
     gl->PointSize((GLfloat)(CONTACT_DOT_PX * scale_px));
     gl->Begin(GL_POINTS);
@@ -496,9 +553,11 @@ static void setUpGl(const mgGl *gl, const mgCamera *cam) {
 
 /* mgRender_image's drawing, with OSMesa loaded */
 static int renderWith(const mgGl *gl, const mgWorld *world, const mgLog *log,
-                      const mgRenderDef *def, mgImage *img, mgError *err) {
+                      const mgSpreadSamples *sp, const mgRenderDef *def, mgImage *img,
+                      mgError *err) {
   mgCamera cam;
   mgRender_camera(world, log, def, &cam);
+  if (sp->n > 0) mgRender_cameraSpread(world, log, sp->logs, sp->n, def, &cam);
 
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
                          OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
@@ -521,7 +580,7 @@ static int renderWith(const mgGl *gl, const mgWorld *world, const mgLog *log,
     return mgError_set(err, MG_EXIT_RUNTIME, "cannot bind a %zux%zu OSMesa buffer", w, h);
   }
   setUpGl(gl, &cam);
-  drawScene(gl, world, log, &cam);
+  drawScene(gl, world, log, &cam, sp);
   gl->Finish();
   GLenum gl_err = gl->GetError();
   gl->OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
@@ -544,8 +603,8 @@ static int renderWith(const mgGl *gl, const mgWorld *world, const mgLog *log,
   return 0;
 }
 
-int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
-                   mgError *err) {
+static int renderImage(const mgWorld *world, const mgLog *log, const mgSpreadSamples *sp,
+                       const mgRenderDef *def, mgImage *img, mgError *err) {
   memset(img, 0, sizeof *img);
   if (def->width_px < MG_RENDER_SIZE_MIN || def->width_px > MG_RENDER_SIZE_MAX ||
       def->height_px < MG_RENDER_SIZE_MIN || def->height_px > MG_RENDER_SIZE_MAX)
@@ -553,8 +612,34 @@ int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *de
                        def->height_px, MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX);
   mgGl gl;
   if (loadGl(&gl, err) != 0) return -1;
-  int rc = renderWith(&gl, world, log, def, img, err);
+  int rc = renderWith(&gl, world, log, sp, def, img, err);
   unloadGl(&gl);
+  return rc;
+}
+
+int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgImage *img,
+                   mgError *err) {
+  mgSpreadSamples none = {NULL, NULL, 0};
+  return renderImage(world, log, &none, def, img, err);
+}
+
+int mgRender_spreadImage(const mgWorld *world, const mgLog *nominal, const mgLog *samples,
+                         const int *reached, int n, const mgRenderDef *def, mgImage *img,
+                         mgError *err) {
+  mgSpreadSamples sp = {samples, reached, n > 0 ? n : 0};
+  return renderImage(world, nominal, &sp, def, img, err);
+}
+
+int mgRender_spreadPng(const mgWorld *world, const mgLog *nominal, const mgLog *samples,
+                       const int *reached, int n, const mgRenderDef *def, const char *path,
+                       mgError *err) {
+  mgRenderDef fallback = mgRender_defaultDef();
+  mgImage img;
+  if (mgRender_spreadImage(world, nominal, samples, reached, n, def ? def : &fallback, &img,
+                           err) != 0)
+    return -1;
+  int rc = mgPng_write(path, &img, err);
+  mgImage_free(&img);
   return rc;
 }
 

@@ -226,14 +226,15 @@ static void perspectiveAt(mgCamera *cam, const mgWorld *world, double cx, double
   matPerspective(cam->proj, PERSPECTIVE_FOV_DEG * MG_PI / 180, aspect, near_m, far_m);
 }
 
-void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgCamera *cam) {
+/* the camera for def fitting box (xmin ymin xmax ymax, m) and zmax (m) */
+static void cameraForBox(const mgWorld *world, const double box[4], double zmax,
+                         const mgRenderDef *def, mgCamera *cam) {
   memset(cam, 0, sizeof *cam);
   cam->view = def->view;
   cam->width_px = def->width_px;
   cam->height_px = def->height_px;
-  double box[4];
-  sceneExtent(world, log, box, &cam->zmax_m);
-  memcpy(cam->extent, box, sizeof box);
+  cam->zmax_m = zmax;
+  memcpy(cam->extent, box, sizeof cam->extent);
   double aspect = (double)def->width_px / def->height_px;
   double cx = 0.5 * (box[0] + box[2]), cy = 0.5 * (box[1] + box[3]);
   double half_w = 0.5 * (box[2] - box[0]) + def->margin_m;
@@ -283,6 +284,24 @@ void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *
       near_dist = mid;
   }
   perspectiveAt(cam, world, cx, cy, radius, far_dist);
+}
+
+void mgRender_camera(const mgWorld *world, const mgLog *log, const mgRenderDef *def, mgCamera *cam) {
+  double box[4], zmax;
+  sceneExtent(world, log, box, &zmax);
+  cameraForBox(world, box, zmax, def, cam);
+}
+
+void mgRender_cameraSpread(const mgWorld *world, const mgLog *log, const mgLog *samples, int n,
+                           const mgRenderDef *def, mgCamera *cam) {
+  double box[4], zmax;
+  sceneExtent(world, log, box, &zmax);
+  for (int k = 0; k < n; k++) {
+    const mgLog *l = &samples[k];
+    for (int i = 0; i < l->nrecords; i++) boxAdd(box, l->records[i].pos[0], l->records[i].pos[1], 0);
+    boxAdd(box, l->result.final_pos[0], l->result.final_pos[1], world->robot.bounding_radius_m);
+  }
+  cameraForBox(world, box, zmax, def, cam);
 }
 
 int mgCamera_project(const mgCamera *cam, const double p[3], double px[2]) {

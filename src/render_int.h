@@ -9,4 +9,8 @@ void mgRender_robotPose(const mgWorld *world, const mgLog *log, double pos[3], d
 /* world-frame axis-aligned bounds (m) of a box, cylinder or sphere */
 void mgRender_geomBounds(const mgGeom *g, double lo[3], double hi[3]);
 
+/* mgRender_camera fitted to the samples' trajectories and end points too */
+void mgRender_cameraSpread(const mgWorld *world, const mgLog *log, const mgLog *samples, int n,
+                           const mgRenderDef *def, mgCamera *cam);
+
 #endif

@@ -8,14 +8,16 @@
  *   speed    0 cm/s ... 180.5 ... 361 cm/s     (forward speed)
  *   turn     0 deg/s .. 200 ..... 400 deg/s    (spin in place)
  *
- * plus the percentages the scripts drive and turn at and a settle margin
- * waited after every command. The file format is drawn at the top of
+ * plus the percentages the scripts drive and turn at, a settle margin
+ * waited after every command, and the robot's spread (spread.h): optional
+ * `spread turn` / `spread advance` lines, mgSpread_default() without them. The file format is drawn at the top of
  * src/calibration.c; worlds/calibration/tuktuk-default.cal is the shipped
  * default (a datasheet estimate that must be measured on the real robot). */
 #ifndef MICROGA_CALIBRATION_H
 #define MICROGA_CALIBRATION_H
 
 #include "microga/common.h"
+#include "microga/spread.h"
 
 #define MG_CAL_ROWS_MAX 32 /* rows in one table */
 
@@ -34,6 +36,8 @@ typedef struct mgCalibration {
   int advance_percent;                /* speed percent the scripts drive at, 1..100 */
   int turn_percent;                   /* speed percent the scripts turn at, 1..100 */
   double settle_s;                    /* wait after each command (s) */
+  mgSpread spread;                    /* how far the robot strays from a command;
+                                         mgSpread_default() unless the file sets it */
 } mgCalibration;
 
 /* the shipped default's file name inside the bundled worlds/ directory */
@@ -41,7 +45,7 @@ typedef struct mgCalibration {
 
 /* parses calibration text; src names it in messages. Errors ("src:line:
  * message", MG_EXIT_INPUT): unknown keys, bad numbers, rows out of order
- * or not monotone, missing keys, and chosen percentages the tables cannot
+ * or not monotone, missing keys, a spread term given twice or invalid, and chosen percentages the tables cannot
  * drive at (outside a table, or a rate of zero there). */
 int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, mgError *err);
 /* reads and parses a calibration file (MG_EXIT_INPUT when unreadable) */

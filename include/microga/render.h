@@ -48,6 +48,10 @@
 #define MG_COLOR_WALL 0x8c3a28u       /* obstacles */
 #define MG_COLOR_ROBOT 0x383838u      /* robot geometry */
 #define MG_COLOR_HEADING 0xffd700u    /* robot heading arrow */
+/* the spread picture (mgRender_spreadImage) */
+#define MG_COLOR_SPREAD 0x2850b4u      /* sample trajectories, blended faint over the ground */
+#define MG_COLOR_SPREAD_HIT 0xffffffu  /* end point of a sample that reached the goal (inside the green disc) */
+#define MG_COLOR_SPREAD_MISS 0x101010u /* end point of one that did not */
 
 /* image size bounds for each dimension (px) */
 #define MG_RENDER_SIZE_MIN 16
@@ -122,6 +126,22 @@ int mgRender_image(const mgWorld *world, const mgLog *log, const mgRenderDef *de
 /* mgRender_image, then mgPng_write: path is the whole PNG or untouched */
 int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def, const char *path,
                  mgError *err);
+
+/* the spread picture: the same scene for the nominal log, with under its
+ * path every sample's trajectory drawn in MG_COLOR_SPREAD blended at an
+ * opacity that falls with n (so where many overlap is darker: the picture
+ * shows where the plan fans out), and over everything but the heading
+ * arrow each sample's first contact as a small MG_COLOR_CONTACT dot and its
+ * end point as a small dot, MG_COLOR_SPREAD_HIT when reached[k] is set and
+ * MG_COLOR_SPREAD_MISS otherwise. The view fits the samples too. With
+ * n = 0 it draws exactly what mgRender_image draws for nominal. */
+int mgRender_spreadImage(const mgWorld *world, const mgLog *nominal, const mgLog *samples,
+                         const int *reached, int n, const mgRenderDef *def, mgImage *img,
+                         mgError *err);
+/* mgRender_spreadImage, then mgPng_write; def NULL = mgRender_defaultDef() */
+int mgRender_spreadPng(const mgWorld *world, const mgLog *nominal, const mgLog *samples,
+                       const int *reached, int n, const mgRenderDef *def, const char *path,
+                       mgError *err);
 
 /* what `microga render` does, for replay --png and the run's best.png:
  * reads the state log at log_path (NULL: world only; MG_EXIT_INPUT when it
