@@ -14,7 +14,12 @@
  *                    "turn_percent", "turn_rate_deg_s", "settle_s"},
  *    "provenance": {"world", "seed", "chromosome", "predicted_final_pose":
  *                   {"x_m", "y_m", "yaw_deg"}, "predicted_distance_m",
- *                   "predicted_collision", "microga_version"}}
+ *                   "predicted_collision", ["spread_success_rate", "spread_samples",]
+ *                   "microga_version"}}
+ *
+ * The spread keys appear only when the info has them (the optimiser's
+ * validation of its best plan under the robot's spread), so an export
+ * without them is what it always was.
  *
  * duration_s is the motion time alone, from the calibration; the robot
  * programs skip zero commands and wait settle_s more after every other one
@@ -207,6 +212,11 @@ static void provenance(FILE *fp, const char *prefix, const mgExportInfo *info) {
             "distance to goal %.4f m%s\n",
             prefix, info->final_x_m, info->final_y_m, info->final_yaw_deg, info->distance_m,
             info->collided ? " (touched an obstacle)" : "");
+  if (info->has_spread)
+    fprintf(fp,
+            "%sunder the robot's spread (simulation): reached the goal untouched in %.1f %% of "
+            "%ld executions\n",
+            prefix, 100 * info->spread_success_rate, info->spread_samples);
 }
 
 /* --- text --------------------------------------------------------------- */
@@ -280,6 +290,11 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
     fputs(", \"predicted_final_pose\": null, \"predicted_distance_m\": null, "
           "\"predicted_collision\": null",
           fp);
+  }
+  if (info->has_spread) {
+    fputs(", \"spread_success_rate\": ", fp);
+    jsonNumber(fp, info->spread_success_rate);
+    fprintf(fp, ", \"spread_samples\": %ld", info->spread_samples);
   }
   fputs(", \"microga_version\": ", fp);
   jsonString(fp, info->version ? info->version : MICROGA_VERSION);

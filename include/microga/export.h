@@ -40,6 +40,9 @@ typedef struct mgExportInfo {
   double final_yaw_deg;   /* predicted final heading (deg, + = CCW) */
   double distance_m;      /* predicted distance to the goal centre (m) */
   int collided;           /* the simulated robot touched an obstacle */
+  int has_spread;         /* the fields below come from executions under the spread */
+  long spread_samples;    /* perturbed executions (N), when has_spread */
+  double spread_success_rate; /* of those, the fraction that reached the goal untouched */
   const char *version;    /* microga version; NULL = this build's */
 } mgExportInfo;
 
