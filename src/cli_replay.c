@@ -23,7 +23,7 @@
  * adds the spread_* keys to the object. With --png the picture shows every
  * sample's trajectory (replayed in process, on past any contact, like the
  * nominal one) faint under the nominal path, with each sample's first
- * contact and its end point (green: reached, black: missed).
+ * contact and its end point (white: reached untouched, black: not).
  * A --log or --png naming one of the inputs (the same file, also through a
  * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
