@@ -29,7 +29,8 @@
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
  * anything else is a file to read (a readable file always is).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
- * chromosome (with file:line). */
+ * chromosome / calibration (with file:line), 128 + N when signal N
+ * interrupted the spread's executions (their scratch files removed). */
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -186,6 +187,7 @@ typedef struct mgReplaySpread {
   uint64_t stream;
   mgRobustStats st;
   mgEvaluation *each; /* st.n entries, malloc'd */
+  int stop_signal;    /* the signal that interrupted the executions, or 0 */
 } mgReplaySpread;
 
 /* N perturbed executions through the evaluation pool (optimiser mode, as
@@ -202,6 +204,7 @@ static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *
   mgPool *pool;
   if (mgPool_create(world, &fit, &pdef, &pool, err) != 0) return -1;
   int rc = mgRobust_run(pool, &sp->cal.spread, plan, sp->stream, a->spread, &sp->st, sp->each, err);
+  sp->stop_signal = mgPool_stopSignal(pool);
   mgPool_free(pool);
   return rc;
 }
@@ -386,7 +389,9 @@ int mgCli_replay(int argc, char **argv) {
     if (tmp_log[0]) unlink(tmp_log);
     free(sp.each);
     mgWorld_free(world);
-    return mgCli_fail(&err);
+    status = mgCli_fail(&err);
+    /* as a shell reports a death by that signal */
+    return sp.stop_signal ? 128 + sp.stop_signal : status;
   }
 
   /* the picture first, so a failed --png leaves stdout empty like every failure */

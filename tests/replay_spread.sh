@@ -124,6 +124,19 @@ expect 2 "given twice" -- "$bin" replay "${w[@]}" --plan clear.plan --spread 3 -
 expect 2 "" -- "$bin" replay "${w[@]}" --plan clear.plan --spread 3 --spread-seed -1
 expect 2 "" -- "$bin" replay "${w[@]}" --plan clear.plan --spread 3 --jobs 0
 
+# an interrupt ends the executions with 128 + signal, nothing on stdout and
+# no scratch file left
+mkdir intr
+rc=0
+TMPDIR=$tmp/intr "$bin" replay "${w[@]}" --plan clear.plan --spread 100000 --jobs 2 --png i.png \
+  >intr.out 2>intr.err &
+pid=$!
+sleep 2
+kill -INT "$pid"
+wait "$pid" || rc=$?
+[[ $rc == 130 ]] || fail "interrupted replay --spread exited $rc: $(cat intr.err)"
+[[ ! -s intr.out && ! -e i.png && -z $(ls intr) ]] || fail "an interrupt left output: $(ls intr)"
+
 # --png: every sample is drawn (the picture differs from the nominal one),
 # the temporary logs are gone, and the same seed draws the same picture
 if "$bin" replay "${w[@]}" --plan graze.plan --png nominal.png >/dev/null 2>png_err.txt; then
