@@ -401,6 +401,7 @@ typedef struct RunOutputs {
   const mgEvaluation *best;
   const char *bits;
   uint64_t seed;
+  const mgRobustStats *spread; /* the best plan's validation, or NULL */
 } RunOutputs;
 
 /* EXTRA OUTPUTS, after the run directory's own files: --export FORMAT writes
@@ -421,6 +422,11 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
     info.final_yaw_deg = o->best->sim.final_rpy[2] * 180.0 / MG_PI;
     info.distance_m = o->best->distance_m;
     info.collided = o->best->collided;
+    if (o->spread) {
+      info.has_spread = 1;
+      info.spread_samples = o->spread->n;
+      info.spread_success_rate = o->spread->rate;
+    }
     char name[64], path[4200];
     snprintf(name, sizeof name, "best.%s", mgExport_extension(fmt));
     if (mgRundir_path(o->dir, name, path, sizeof path, err) != 0 ||
@@ -447,7 +453,8 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
 /* the summary on stdout; an error when stdout cannot take it (a full
  * disk, /dev/full), as for every other output */
 static int printSummary(const char *dir, const mgEvaluation *best, const mgPlan *plan,
-                        long evaluations, const mgPoolStats *ps, double wall_s, mgError *err) {
+                        long evaluations, const mgPoolStats *ps, const mgRobustStats *spread,
+                        double wall_s, mgError *err) {
   printf("best distance: %.6f m (%s%s)\n", best->fitness,
          best->reached ? "goal reached" : "goal not reached",
          best->collided ? ", collided: contact distance + penalty" : "");
@@ -460,6 +467,11 @@ static int printSummary(const char *dir, const mgEvaluation *best, const mgPlan 
   long steps = ps->simulated_steps + ps->reused_steps;
   printf("physics steps: %ld simulated, %ld reused from the prefix cache (%.1f%%)\n",
          ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
+  if (spread)
+    printf("under the robot's spread: %ld of %ld executions reach the goal untouched, %.1f%% "
+           "(95%% interval %.1f-%.1f%%), %ld collide\n",
+           spread->successes, spread->n, 100 * spread->rate, 100 * spread->wilson_lo,
+           100 * spread->wilson_hi, spread->collisions);
   printf("wall time: %.2f s\nrun directory: %s\n", wall_s, dir);
   if (fflush(stdout) != 0 || ferror(stdout))
     return mgError_set(err, MG_EXIT_RUNTIME, "cannot write the summary to standard output: %s",
@@ -711,12 +723,14 @@ static int runFinish(Run *run, mgError *err) {
     return -1;
   char bits[MG_CHROM_MAX + 1];
   mgChromosome_format(&best, bits);
-  RunOutputs outs = {run->opt, run->dir, run->world, plan, &ev, bits, run->seed};
+  RunOutputs outs = {run->opt, run->dir,  run->world, plan,
+                     &ev,      bits,      run->seed,  run->spread.n > 0 ? &run->spread : NULL};
   if (writeExtraOutputs(&outs, err) != 0) return -1;
   /* a finished run needs no checkpoint; an interrupted one resumes from it */
   if (!run->stopped) unlink(run->ck->path);
   if (!run->opt->quiet)
-    return printSummary(run->dir, &ev, plan, s.evaluations, &run->pstats, s.wall_seconds, err);
+    return printSummary(run->dir, &ev, plan, s.evaluations, &run->pstats, s.spread,
+                        s.wall_seconds, err);
   return 0;
 }
 
