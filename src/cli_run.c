@@ -53,6 +53,11 @@
  * that end it (measured on maze2 tuning seeds: docs/optimiser.md) */
 #define MG_RUN_ROBUST_RACE 4
 #define MG_RUN_ROBUST_RACE_FAIL 1
+/* a robust run's budget: twice the nominal generations, so that a seed that
+ * reaches the goal late still has a robust phase, and a simulation budget
+ * (retries aside) that bounds its time whichever comes first */
+#define MG_RUN_ROBUST_GENERATIONS 900
+#define MG_RUN_ROBUST_SIMULATIONS 12000L
 
 typedef struct RunOptions {
   const char *world;
@@ -503,6 +508,7 @@ static void allowSecondSignal(void) {
 static long runGenerations(const RunOptions *o) {
   mgGaDef def = mgGa_defaultDef();
   def.generations = (int)o->generations;
+  if (o->robust > 0 && o->generations == 0) def.generations = MG_RUN_ROBUST_GENERATIONS;
   def.generations_per_cycle = (int)o->cycle;
   return mgOptimiser_budget(o->algorithm, &def);
 }
@@ -622,10 +628,18 @@ static int validateBest(Run *run, mgError *err) {
 /* generations until done or a stop signal, with checkpoints after every
  * cycle end and at least every MG_RUN_CHECKPOINT_EVERY generations; the
  * pool is freed at the end (its counters kept) */
+/* the optimiser's budget, or a robust run's simulations (counted without
+ * retries, which depend on the machine's load) */
+static int runDone(const Run *run) {
+  const mgPoolStats *ps = mgPool_stats(run->re.pool);
+  return mgOptimiser_done(run->ga) ||
+         (run->opt->robust > 0 && ps->simulations - ps->retried >= MG_RUN_ROBUST_SIMULATIONS);
+}
+
 static int runLoop(Run *run, mgError *err) {
   int since_checkpoint = 0;
   run->stopped = 0;
-  while (!mgOptimiser_done(run->ga)) {
+  while (!runDone(run)) {
     mgGaReport r;
     if (mgOptimiser_step(run->ga, &r, err) != 0) {
       if ((run->stopped = mgPool_stopSignal(run->re.pool)) == 0) return -1;
@@ -637,8 +651,7 @@ static int runLoop(Run *run, mgError *err) {
       *err = run->prog.err;
       return -1;
     }
-    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY ||
-         mgOptimiser_done(run->ga)) &&
+    if ((r.cycle_ended || ++since_checkpoint >= MG_RUN_CHECKPOINT_EVERY || runDone(run)) &&
         mgCheckpoint_write(run->ck->path, &run->ck->def, run->ga, run->re.cache,
                            mgPool_stats(run->re.pool), &run->prog.conv, err) != 0)
       return -1;

@@ -349,32 +349,6 @@ static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *l
   return MG_REPLY_OK;
 }
 
-/* reads exactly size bytes; 0, or -1 at end of input or on an error */
-static int readFull(int fd, void *buf, size_t size) {
-  char *p = buf;
-  while (size > 0) {
-    ssize_t got = read(fd, p, size);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return -1;
-    p += got;
-    size -= (size_t)got;
-  }
-  return 0;
-}
-
-/* writes all of buf without SIGPIPE (a dead peer is an error, not a signal) */
-static int sendFull(int fd, const void *buf, size_t size) {
-  const char *p = buf;
-  while (size > 0) {
-    ssize_t put = send(fd, p, size, MSG_NOSIGNAL);
-    if (put < 0 && errno == EINTR) continue;
-    if (put <= 0) return -1;
-    p += put;
-    size -= (size_t)put;
-  }
-  return 0;
-}
-
 /* runs in the forked worker: simulates requests until the parent closes
  * the socket; never returns */
 static void workerMain(const mgPool *pool, int fd) {
@@ -384,10 +358,10 @@ static void workerMain(const mgPool *pool, int fd) {
   memset(&rec, 0, sizeof rec);
   for (;;) {
     Request rq;
-    if (readFull(fd, &rq, sizeof rq) != 0) _exit(0); /* the batch is over */
+    if (mgWire_readAll(fd, &rq, sizeof rq) != 0) _exit(0); /* the batch is over */
     if (rq.n < 0 || rq.n > MG_PLAN_MAX ||
-        readFull(fd, plan.cmd, sizeof plan.cmd[0] * (size_t)rq.n) != 0 || rq.resume_size < 0 ||
-        rq.resume_size > (int)sizeof resume || readFull(fd, resume, (size_t)rq.resume_size) != 0)
+        mgWire_readAll(fd, plan.cmd, sizeof plan.cmd[0] * (size_t)rq.n) != 0 || rq.resume_size < 0 ||
+        rq.resume_size > (int)sizeof resume || mgWire_readAll(fd, resume, (size_t)rq.resume_size) != 0)
       _exit(MG_CHILD_EXIT_SIM);
     plan.n = rq.n;
     char log_path[4200];
@@ -490,9 +464,9 @@ static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
     cmd[i].type = plan->cmd[i].type;
     cmd[i].value = plan->cmd[i].value;
   }
-  if (sendFull(w->fd, &rq, sizeof rq) != 0 ||
-      sendFull(w->fd, cmd, sizeof cmd[0] * (size_t)plan->n) != 0 ||
-      (resume_size && sendFull(w->fd, resume, resume_size) != 0))
+  if (mgWire_sendAll(w->fd, &rq, sizeof rq) != 0 ||
+      mgWire_sendAll(w->fd, cmd, sizeof cmd[0] * (size_t)plan->n) != 0 ||
+      (resume_size && mgWire_sendAll(w->fd, resume, resume_size) != 0))
     return -1;
   pool->stats.simulations = sim;
   /* a fault's own limit applies to faulted simulations only, so a slow

@@ -48,7 +48,7 @@ void mgPrefixRecorder_free(mgPrefixRecorder *r) {
   memset(r, 0, sizeof *r);
 }
 
-static int sendAll(int fd, const void *buf, size_t size) {
+int mgWire_sendAll(int fd, const void *buf, size_t size) {
   const char *p = buf;
   while (size > 0) {
     ssize_t put = send(fd, p, size, MSG_NOSIGNAL);
@@ -60,7 +60,7 @@ static int sendAll(int fd, const void *buf, size_t size) {
   return 0;
 }
 
-static int readAll(int fd, void *buf, size_t size) {
+int mgWire_readAll(int fd, void *buf, size_t size) {
   char *p = buf;
   while (size > 0) {
     ssize_t got = read(fd, p, size);
@@ -86,21 +86,21 @@ int mgPrefixWire_sendReply(int fd, char reply, const mgSimPrefix *px, const mgPr
   }
   head[0] = (unsigned char)reply;
   memcpy(head + 1, &t, sizeof t);
-  if (sendAll(fd, head, sizeof head) != 0) return -1;
-  return t.bytes ? sendAll(fd, r->buf, r->len) : 0;
+  if (mgWire_sendAll(fd, head, sizeof head) != 0) return -1;
+  return t.bytes ? mgWire_sendAll(fd, r->buf, r->len) : 0;
 }
 
 int mgPrefixWire_receive(int fd, mgPrefixCache *cache, const mgPlan *plan, int keep,
                          long *simulated_steps, long *reused_steps) {
   Trailer t;
-  if (readAll(fd, &t, sizeof t) != 0 || t.nsnaps < 0 || t.bytes > MG_PREFIX_WIRE_MAX_BYTES)
+  if (mgWire_readAll(fd, &t, sizeof t) != 0 || t.nsnaps < 0 || t.bytes > MG_PREFIX_WIRE_MAX_BYTES)
     return -1;
   *simulated_steps += (long)t.simulated_steps;
   *reused_steps += (long)t.reused_steps;
   if (t.bytes == 0) return 0;
   unsigned char *buf = malloc(t.bytes);
   if (!buf) return -1;
-  int rc = readAll(fd, buf, t.bytes);
+  int rc = mgWire_readAll(fd, buf, t.bytes);
   size_t at = 0;
   for (int i = 0; rc == 0 && i < t.nsnaps; i++) {
     SnapHead h;

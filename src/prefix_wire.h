@@ -18,6 +18,11 @@
 #include "microga/sim.h"
 #include "snapshot.h"
 
+/* the whole of buf over a socket, without SIGPIPE (a dead peer is an
+ * error, not a signal), and exactly size bytes back; 0 or -1, EINTR retried */
+int mgWire_sendAll(int fd, const void *buf, size_t size);
+int mgWire_readAll(int fd, void *buf, size_t size);
+
 /* the largest snapshot a request carries */
 #define MG_SNAPSHOT_WIRE_MAX MG_SNAPSHOT_MAX_BYTES
 
