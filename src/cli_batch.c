@@ -165,14 +165,124 @@ static int addPass(mgBatchOptions *o, const char *word) {
 enum {
   OPT_WORLDS = 256, OPT_SEEDS, OPT_ALGORITHMS, OPT_OUT, OPT_JOBS, OPT_EXPECT, OPT_EXPECT_REACH,
   OPT_QUIET, OPT_GENERATIONS, OPT_CYCLE, OPT_MOVES, OPT_GOAL, OPT_TOLERANCE, OPT_STOP_AT_GOAL,
-  OPT_RESTART, OPT_END
+  OPT_RESTART, OPT_ROBUST, OPT_END
 };
+
+/* the run options a batch passes on to every run */
+typedef struct RunPass {
+  long moves, robust;
+  double goal[2], tolerance;
+  int has_goal, has_tolerance, stop_at_goal;
+  const char *restart;
+} RunPass;
 
 static void batchUsage(FILE *fp) {
   fputs("usage: microga batch --worlds W1,W2,... --seeds A-B[,C...] [--algorithms microga,paper]\n"
         "         [--generations N] [--cycle N] [--moves N] [--goal X,Y] [--tolerance R]\n"
-        "         [--stop-at-goal] [--restart diversity|none] --out DIR [--jobs N] [--quiet]\n"
+        "         [--stop-at-goal] [--restart diversity|none] [--robust K] --out DIR [--jobs N]\n"
+        "         [--quiet]\n"
         "         [--expect EXPECTED.csv] [--expect-reach N/M]\n", fp);
+}
+
+/* the run options into o's pass-through words, canonical, so "--moves=03"
+ * and "--moves 3" define the same run */
+static int passRunOptions(mgBatchOptions *o, const RunPass *rp) {
+  char word[64];
+  int rc = 0;
+  if (o->generations) {
+    snprintf(word, sizeof word, "%ld", o->generations);
+    rc |= addPass(o, "--generations") | addPass(o, word);
+  }
+  if (o->cycle) {
+    snprintf(word, sizeof word, "%ld", o->cycle);
+    rc |= addPass(o, "--cycle") | addPass(o, word);
+  }
+  if (rp->moves) {
+    snprintf(word, sizeof word, "%ld", rp->moves);
+    rc |= addPass(o, "--moves") | addPass(o, word);
+  }
+  if (rp->has_goal) {
+    snprintf(word, sizeof word, "%.17g,%.17g", rp->goal[0], rp->goal[1]);
+    rc |= addPass(o, "--goal") | addPass(o, word);
+  }
+  if (rp->has_tolerance) {
+    snprintf(word, sizeof word, "%.17g", rp->tolerance);
+    rc |= addPass(o, "--tolerance") | addPass(o, word);
+  }
+  if (rp->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
+  if (rp->restart) rc |= addPass(o, "--restart") | addPass(o, rp->restart);
+  if (rp->robust) {
+    snprintf(word, sizeof word, "%ld", rp->robust);
+    rc |= addPass(o, "--robust") | addPass(o, word);
+  }
+  if (rc) {
+    fprintf(stderr, "microga: batch: run options too long\n");
+    return -1;
+  }
+  return 0;
+}
+
+/* one batch flag's value; -1 after printing why it is bad */
+static int applyFlag(int c, const char *flag, char *v, mgBatchOptions *o, RunPass *rp,
+                     char **algorithms) {
+  long n;
+  switch (c) {
+  case OPT_WORLDS:
+    if (parseWorlds(v, o) != 0) return -1;
+    return 0;
+  case OPT_SEEDS:
+    if (parseSeeds(v, o) != 0) return -1;
+    return 0;
+  case OPT_ALGORITHMS: *algorithms = v; return 0;
+  case OPT_OUT: o->out = v; return 0;
+  case OPT_JOBS:
+    if (mgCli_parseLong(flag, v, 1, 4096, &n) != 0) return -1;
+    o->jobs = (int)n;
+    return 0;
+  case OPT_EXPECT: o->expect = v; return 0;
+  case OPT_EXPECT_REACH: {
+    char *end;
+    o->reach_n = strtol(v, &end, 10);
+    if (end == v || *end != '/' || (o->reach_m = strtol(end + 1, &end, 10)) < 1 || *end ||
+        o->reach_n < 0 || o->reach_n > o->reach_m) {
+      fprintf(stderr, "microga: batch: --expect-reach expects N/M with 0 <= N <= M, M >= 1, not '%s'\n",
+              v);
+      return -1;
+    }
+    o->has_reach = 1;
+    return 0;
+  }
+  case OPT_QUIET: o->quiet = 1; return 0;
+  case OPT_GENERATIONS:
+    if (mgCli_parseLong(flag, v, 1, 10000000L, &o->generations) != 0) return -1;
+    return 0;
+  case OPT_CYCLE:
+    if (mgCli_parseLong(flag, v, 1, 10000000L, &o->cycle) != 0) return -1;
+    return 0;
+  case OPT_MOVES:
+    if (mgCli_parseLong(flag, v, 1, 10000, &rp->moves) != 0) return -1;
+    return 0;
+  case OPT_GOAL:
+    if (mgCli_parseXY(flag, v, rp->goal) != 0) return -1;
+    rp->has_goal = 1;
+    return 0;
+  case OPT_TOLERANCE:
+    if (mgCli_parseDouble(flag, v, 0.0, 1000.0, &rp->tolerance) != 0) return -1;
+    rp->has_tolerance = 1;
+    return 0;
+  case OPT_ROBUST:
+    if (mgCli_parseLong(flag, v, 0, 256, &rp->robust) != 0) return -1;
+    return 0;
+  case OPT_STOP_AT_GOAL: rp->stop_at_goal = 1; return 0;
+  case OPT_RESTART:
+    if (strcmp(v, "diversity") != 0 && strcmp(v, "none") != 0) {
+      fprintf(stderr, "microga: batch: --restart expects diversity or none, not '%s'\n", v);
+      return -1;
+    }
+    rp->restart = v;
+    return 0;
+  }
+  return 0;
 }
 
 /* argv[0] is "batch"; words point into argv (parseWorlds keeps pointers) */
@@ -193,14 +303,12 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
       {"tolerance", required_argument, NULL, OPT_TOLERANCE},
       {"stop-at-goal", no_argument, NULL, OPT_STOP_AT_GOAL},
       {"restart", required_argument, NULL, OPT_RESTART},
+      {"robust", required_argument, NULL, OPT_ROBUST},
       {"help", no_argument, NULL, 'h'},
       {NULL, 0, NULL, 0}};
   int seen[OPT_END] = {0};
   char *algorithms = NULL;
-  long moves = 0;
-  double goal[2] = {0, 0}, tolerance = 0;
-  const char *restart = NULL;
-  int stop_at_goal = 0;
+  RunPass rp = {0};
   memset(o, 0, sizeof *o);
   o->jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
   if (o->jobs < 1) o->jobs = 1;
@@ -231,58 +339,7 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
     }
     char flag[64];
     snprintf(flag, sizeof flag, "--%s", name);
-    long n;
-    switch (c) {
-    case OPT_WORLDS:
-      if (parseWorlds(optarg, o) != 0) return -1;
-      break;
-    case OPT_SEEDS:
-      if (parseSeeds(optarg, o) != 0) return -1;
-      break;
-    case OPT_ALGORITHMS: algorithms = optarg; break;
-    case OPT_OUT: o->out = optarg; break;
-    case OPT_JOBS:
-      if (mgCli_parseLong(flag, optarg, 1, 4096, &n) != 0) return -1;
-      o->jobs = (int)n;
-      break;
-    case OPT_EXPECT: o->expect = optarg; break;
-    case OPT_EXPECT_REACH: {
-      char *end;
-      o->reach_n = strtol(optarg, &end, 10);
-      if (end == optarg || *end != '/' || (o->reach_m = strtol(end + 1, &end, 10)) < 1 || *end ||
-          o->reach_n < 0 || o->reach_n > o->reach_m) {
-        fprintf(stderr, "microga: batch: --expect-reach expects N/M with 0 <= N <= M, M >= 1, not '%s'\n",
-                optarg);
-        return -1;
-      }
-      o->has_reach = 1;
-      break;
-    }
-    case OPT_QUIET: o->quiet = 1; break;
-    case OPT_GENERATIONS:
-      if (mgCli_parseLong(flag, optarg, 1, 10000000L, &o->generations) != 0) return -1;
-      break;
-    case OPT_CYCLE:
-      if (mgCli_parseLong(flag, optarg, 1, 10000000L, &o->cycle) != 0) return -1;
-      break;
-    case OPT_MOVES:
-      if (mgCli_parseLong(flag, optarg, 1, 10000, &moves) != 0) return -1;
-      break;
-    case OPT_GOAL:
-      if (mgCli_parseXY(flag, optarg, goal) != 0) return -1;
-      break;
-    case OPT_TOLERANCE:
-      if (mgCli_parseDouble(flag, optarg, 0.0, 1000.0, &tolerance) != 0) return -1;
-      break;
-    case OPT_STOP_AT_GOAL: stop_at_goal = 1; break;
-    case OPT_RESTART:
-      if (strcmp(optarg, "diversity") != 0 && strcmp(optarg, "none") != 0) {
-        fprintf(stderr, "microga: batch: --restart expects diversity or none, not '%s'\n", optarg);
-        return -1;
-      }
-      restart = optarg;
-      break;
-    }
+    if (applyFlag(c, flag, optarg, o, &rp, &algorithms) != 0) return -1;
   }
   if (optind < argc) {
     fprintf(stderr, "microga: batch: unexpected argument '%s' (try --help)\n", argv[optind]);
@@ -301,36 +358,7 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
     fprintf(stderr, "microga: batch: more than %d runs\n", MG_BATCH_RUNS_MAX);
     return -1;
   }
-  /* canonical words, so "--moves=03" and "--moves 3" define the same run */
-  char word[64];
-  int rc = 0;
-  if (o->generations) {
-    snprintf(word, sizeof word, "%ld", o->generations);
-    rc |= addPass(o, "--generations") | addPass(o, word);
-  }
-  if (o->cycle) {
-    snprintf(word, sizeof word, "%ld", o->cycle);
-    rc |= addPass(o, "--cycle") | addPass(o, word);
-  }
-  if (moves) {
-    snprintf(word, sizeof word, "%ld", moves);
-    rc |= addPass(o, "--moves") | addPass(o, word);
-  }
-  if (seen[OPT_GOAL]) {
-    snprintf(word, sizeof word, "%.17g,%.17g", goal[0], goal[1]);
-    rc |= addPass(o, "--goal") | addPass(o, word);
-  }
-  if (seen[OPT_TOLERANCE]) {
-    snprintf(word, sizeof word, "%.17g", tolerance);
-    rc |= addPass(o, "--tolerance") | addPass(o, word);
-  }
-  if (stop_at_goal) rc |= addPass(o, "--stop-at-goal");
-  if (restart) rc |= addPass(o, "--restart") | addPass(o, restart);
-  if (rc) {
-    fprintf(stderr, "microga: batch: run options too long\n");
-    return -1;
-  }
-  return 0;
+  return passRunOptions(o, &rp);
 }
 
 /* ------------------------------------------------------------ run list */

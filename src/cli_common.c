@@ -214,7 +214,7 @@ void mgCli_usage(FILE *fp) {
       "  microga --world FILE [--seed N] [--jobs N] [--out DIR] [--generations N]\n"
       "          [--cycle N] [--moves N] [--goal X,Y] [--tolerance R] [--stop-at-goal]\n"
       "          [--algorithm microga|paper] [--restart diversity] [--export FORMAT]\n"
-      "          [--png] [--quiet]\n"
+      "          [--robust K] [--spread-samples N] [--png] [--quiet]\n"
       "          (default: microga, the improved micro-GA, 450 generations = at most\n"
       "          4,500 evaluations; paper: the paper's, 30 cycles x 10 generations)\n"
       "  microga --resume RUN_DIR [--jobs N] [--quiet] [--png] [--export FORMAT]\n"

@@ -281,6 +281,24 @@ static int writeBatch(const EvalLine *lines, int n, const mgEvaluation *evs, int
   return rc;
 }
 
+/* one input line into line (and plan when it parses); 1 when it is a plan to simulate */
+static int takeInput(const char *text, int too_long, int has_nul, const mgCodec *codec,
+                     int plan_format, EvalLine *line, mgPlan *plan) {
+  if (too_long) {
+    line->ok = 0;
+    snprintf(line->error, sizeof line->error, "stdin:%ld: line longer than %d bytes",
+             line->number, MG_EVAL_LINE_MAX);
+    return 0;
+  }
+  if (has_nul) {
+    line->ok = 0;
+    snprintf(line->error, sizeof line->error, "stdin:%ld: a NUL byte in the line", line->number);
+    return 0;
+  }
+  parseLine(text, codec, plan_format, line, plan);
+  return line->ok != 0;
+}
+
 int mgCli_eval(int argc, char **argv) {
   const char *world_name;
   int jobs, plan_format;
@@ -343,17 +361,7 @@ int mgCli_eval(int argc, char **argv) {
       }
       EvalLine *line = &lines[n++];
       line->number = ++number;
-      if (too_long) {
-        line->ok = 0;
-        snprintf(line->error, sizeof line->error, "stdin:%ld: line longer than %d bytes",
-                 line->number, MG_EVAL_LINE_MAX);
-      } else if (has_nul) {
-        line->ok = 0;
-        snprintf(line->error, sizeof line->error, "stdin:%ld: a NUL byte in the line", line->number);
-      } else {
-        parseLine(text, &codec, plan_format, line, &plans[nplans]);
-        if (line->ok) nplans++;
-      }
+      nplans += takeInput(text, too_long, has_nul, &codec, plan_format, line, &plans[nplans]);
       drop(&reader, used);
     }
     if (n == 0) break; /* end of input */

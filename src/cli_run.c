@@ -284,8 +284,8 @@ static int checkOptions(RunOptions *o, int defining) {
   if (o->resume) {
     /* the run's definition comes from its checkpoint */
     if (!defining) return 0;
-    fprintf(stderr, "microga: --resume takes only --jobs, --quiet, --png and --export; the "
-                    "other options come from the checkpoint\n");
+    fprintf(stderr, "microga: --resume takes only --jobs, --quiet, --png, --export and "
+                    "--spread-samples; the other options come from the checkpoint\n");
     return -1;
   }
   if (!o->world) {
