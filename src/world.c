@@ -42,6 +42,9 @@
 /* finer steps make a 12 s plan take minutes: every evaluation would time out */
 #define MG_STEP_MIN_S 1e-4
 #define MG_ITERS_MAX 100000
+/* obstacles in one world: a maze has tens; includes can fan out to millions,
+ * which would take minutes and gigabytes before the first simulation */
+#define MG_WORLD_OBSTACLES_MAX 100000
 
 typedef struct Loader {
   mgWorld *w;
@@ -280,6 +283,9 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       g.line = mgSdf_line(c);
       g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
       if (mgSdf_surfaceMu(doc, c, &g.mu, err) != 0) return -1;
+      if (L->w->nobstacles >= MG_WORLD_OBSTACLES_MAX)
+        return mgSdf_fail(doc, c, err, "more than %d obstacles in the world (includes included)",
+                          MG_WORLD_OBSTACLES_MAX);
       if (addStatic(L, &g, err) != 0) return -1;
     }
   }
@@ -290,7 +296,6 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
   return 0;
 }
 
-/* model://ground_plane needs no files: a plane z = 0 with normal +z */
 /* records a <light> (name, or rename when not empty) in w: lights have no
  * geometry, so a light is kept for the record and never simulated */
 static int addLight(const mgSdfDoc *doc, const xmlNode *light, const char *rename, mgWorld *w,
@@ -306,6 +311,7 @@ static int addLight(const mgSdfDoc *doc, const xmlNode *light, const char *renam
   return 0;
 }
 
+/* model://ground_plane needs no files: a plane z = 0 with normal +z */
 static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, const char *rename,
                          mgError *err) {
   mgGeom g = {0};
