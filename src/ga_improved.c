@@ -455,15 +455,8 @@ static void impSave(const void *state, FILE *fp) {
 
 static int impLoad(void *state, mgStateDoc *doc, mgError *err) {
   mgGaImp *ga = state;
-  mgGaImp *tmp = malloc(sizeof *tmp); /* ga stays as it was when a value is bad */
-  if (!tmp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
-  *tmp = *ga;
-  int rc = mgState_read(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, tmp, err);
-  if (rc == 0 && tmp->generation > tmp->total)
-    rc = mgState_fail(doc, "imp.generation", "beyond the run's generation budget", err);
-  if (rc == 0) *ga = *tmp;
-  free(tmp);
-  return rc;
+  return mgState_readState(doc, "imp.", kImpState, IMP_NSTATE, ga->nbits, ga, sizeof *ga,
+                           offsetof(mgGaImp, generation), offsetof(mgGaImp, total), err);
 }
 
 const mgOptimiserClass mgGaImproved_class = {

@@ -233,15 +233,8 @@ static void paperSave(const void *state, FILE *fp) {
 
 static int paperLoad(void *state, mgStateDoc *doc, mgError *err) {
   Paper *ga = state;
-  Paper *tmp = malloc(sizeof *tmp); /* ga stays as it was when a value is bad */
-  if (!tmp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
-  *tmp = *ga;
-  int rc = mgState_read(doc, "ga.", kPaperState, PAPER_NSTATE, ga->nbits, tmp, err);
-  if (rc == 0 && tmp->generation > tmp->total)
-    rc = mgState_fail(doc, "ga.generation", "beyond the run's generation budget", err);
-  if (rc == 0) *ga = *tmp;
-  free(tmp);
-  return rc;
+  return mgState_readState(doc, "ga.", kPaperState, PAPER_NSTATE, ga->nbits, ga, sizeof *ga,
+                           offsetof(Paper, generation), offsetof(Paper, total), err);
 }
 
 const mgOptimiserClass mgGaPaper_class = {

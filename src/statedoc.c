@@ -240,6 +240,26 @@ int mgStateDoc_lineOf(const mgStateDoc *doc, const char *key) {
   return line;
 }
 
+int mgState_readState(mgStateDoc *doc, const char *prefix, const mgStateField *fields, int n,
+                      int nbits, void *obj, size_t size, size_t generation_off, size_t total_off,
+                      mgError *err) {
+  unsigned char *tmp = malloc(size);
+  if (!tmp) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  memcpy(tmp, obj, size);
+  int rc = mgState_read(doc, prefix, fields, n, nbits, tmp, err);
+  int generation, total;
+  memcpy(&generation, tmp + generation_off, sizeof generation);
+  memcpy(&total, tmp + total_off, sizeof total);
+  if (rc == 0 && generation > total) {
+    char key[MG_STATE_TOKEN_MAX];
+    snprintf(key, sizeof key, "%sgeneration", prefix);
+    rc = mgState_fail(doc, key, "beyond the run's generation budget", err);
+  }
+  if (rc == 0) memcpy(obj, tmp, size);
+  free(tmp);
+  return rc;
+}
+
 int mgState_fail(const mgStateDoc *doc, const char *key, const char *msg, mgError *err) {
   return mgStateDoc_error(doc, mgStateDoc_lineOf(doc, key), err, "%s: %s", key, msg);
 }

@@ -102,6 +102,13 @@ int mgState_read(mgStateDoc *doc, const char *prefix, const mgStateField *fields
  * exactly those values; -1 with *bad = the field that failed */
 int mgState_readValues(const char *vals, const mgStateField *fields, int n, int nbits, void *obj,
                        const char **bad);
+/* an optimiser state's load: mgState_read into a copy of the size-byte obj,
+ * which takes the values only when every one parsed and the int at
+ * generation_off (generations done) is within the int at total_off (the
+ * budget); obj is unchanged on error */
+int mgState_readState(mgStateDoc *doc, const char *prefix, const mgStateField *fields, int n,
+                      int nbits, void *obj, size_t size, size_t generation_off, size_t total_off,
+                      mgError *err);
 /* a value that parsed but does not fit the run: "path:line: <key>: msg"
  * (MG_EXIT_INPUT) at the line of key; returns -1 */
 int mgState_fail(const mgStateDoc *doc, const char *key, const char *msg, mgError *err);
