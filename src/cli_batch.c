@@ -354,6 +354,13 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
   } else {
     o->algorithms[o->nalgorithms++] = "microga";
   }
+  /* refused here, before any run, rather than by the first paper run */
+  for (int k = 0; rp.robust && k < o->nalgorithms; k++)
+    if (strcmp(o->algorithms[k], "paper") == 0) {
+      fprintf(stderr, "microga: batch: --robust needs --algorithms microga (a paper run is the "
+                      "paper's nominal search)\n");
+      return -1;
+    }
   if ((long)o->nworlds * o->nseeds * o->nalgorithms > MG_BATCH_RUNS_MAX) {
     fprintf(stderr, "microga: batch: more than %d runs\n", MG_BATCH_RUNS_MAX);
     return -1;

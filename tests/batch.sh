@@ -31,6 +31,7 @@ usage "seed 2 given twice" --worlds o1.world --seeds 1-3,2 --out x
 usage "expects microga and/or paper" --worlds o1.world --seeds 1 --algorithms cmaes --out x
 usage "are required" --worlds o1.world --seeds 1
 usage "--expect-reach expects" --worlds o1.world --seeds 1 --out x --expect-reach 3/2
+usage "--robust needs --algorithms microga" --worlds o1.world --seeds 1 --algorithms microga,paper --robust 4 --out x
 [ ! -e x ] || fail "a usage error created the output directory"
 
 # --opt=value and --opt value both work
