@@ -6,7 +6,9 @@
  * summary.json spells them (%.17g), so a distance reads back exactly;
  * evaluations_to_goal and time_to_goal_s come from the first
  * convergence.csv row whose best distance is within the tolerance (empty
- * when none is); host is the machine that ran the run (batch.host).
+ * when none is); host is the machine that ran the run (batch.host);
+ * spread_success_rate is empty for a run that was not validated under the
+ * spread (summary null).
  * wall_seconds, time_to_goal_s and host are the only columns that change
  * between two batches of the same arguments. */
 #include <errno.h>
@@ -32,12 +34,12 @@ static const char *const kColumns[] = {
     "algorithm", "world", "seed", "restart", "stop_at_goal", "jobs", "generations", "evaluations",
     "simulations", "best_distance_m", "goal_x", "goal_y", "goal_tolerance_m", "reached_goal",
     "collided", "best_chromosome", "plan_duration_s", "failed_evaluations", "evaluations_to_goal",
-    "time_to_goal_s", "wall_seconds", "host", "version"};
+    "time_to_goal_s", "wall_seconds", "host", "version", "robust", "spread_success_rate"};
 enum {
   C_ALGORITHM, C_WORLD, C_SEED, C_RESTART, C_STOP_AT_GOAL, C_JOBS, C_GENERATIONS, C_EVALUATIONS,
   C_SIMULATIONS, C_BEST_DISTANCE, C_GOAL_X, C_GOAL_Y, C_TOLERANCE, C_REACHED, C_COLLIDED,
   C_CHROMOSOME, C_PLAN_DURATION, C_FAILED, C_EVALS_TO_GOAL, C_TIME_TO_GOAL, C_WALL, C_HOST,
-  C_VERSION, C_COUNT
+  C_VERSION, C_ROBUST, C_SPREAD, C_COUNT
 };
 #define MG_BATCH_VALUE_MAX 4200
 
@@ -91,13 +93,15 @@ static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], m
       {C_BEST_DISTANCE, "best_distance_m"}, {C_TOLERANCE, "goal_tolerance_m"},
       {C_REACHED, "reached_goal"}, {C_COLLIDED, "collided"}, {C_CHROMOSOME, "best_chromosome"},
       {C_PLAN_DURATION, "plan_duration_s"}, {C_FAILED, "failed_evaluations"},
-      {C_WALL, "wall_seconds"}, {C_VERSION, "version"}};
+      {C_WALL, "wall_seconds"}, {C_VERSION, "version"}, {C_ROBUST, "robust"},
+      {C_SPREAD, "spread_success_rate"}};
   char goal[256];
   int bad = 0;
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
     bad |= jsonValue(doc, keys[k].key, v[keys[k].col], MG_BATCH_VALUE_MAX);
   bad |= jsonValue(doc, "goal", goal, sizeof goal);
   free(doc);
+  if (strcmp(v[C_SPREAD], "null") == 0) v[C_SPREAD][0] = '\0'; /* not validated */
   double gx, gy;
   if (bad || sscanf(goal, "[%lf, %lf]", &gx, &gy) != 2)
     return mgError_set(err, MG_EXIT_INPUT, "%s: not a finished run's summary", path);
@@ -272,20 +276,21 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
   mgAtomicFile af;
   if (mgAtomicFile_open(&af, path, err) != 0) return -1;
   FILE *fp = af.fp;
-  double *dist = malloc(sizeof *dist * (size_t)o->nseeds * 4);
+  double *dist = malloc(sizeof *dist * (size_t)o->nseeds * 5);
   if (!dist) {
     mgAtomicFile_abort(&af);
     return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   }
   double *wall = dist + o->nseeds, *evals = wall + o->nseeds, *err_mm = evals + o->nseeds;
+  double *spread = err_mm + o->nseeds;
   fprintf(fp, "# microga batch\n\n%d runs: %d world(s) x %d seed(s) x %d algorithm(s). "
               "Reached: best distance within the goal tolerance; the interval is the 95%% "
               "Wilson score interval. Distances in metres; evaluations to the goal from the "
               "first convergence row within the tolerance, median over the runs that reached it.\n\n",
           b->nruns, o->nworlds, o->nseeds, o->nalgorithms);
   fputs("| world | algorithm | runs | reached | 95% interval | distance median | min | max | SD "
-        "| median evaluations to goal | wall s median | wall s total |\n"
-        "|---|---|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|\n", fp);
+        "| median evaluations to goal | wall s median | wall s total | spread success median |\n"
+        "|---|---|--:|--:|---|--:|--:|--:|--:|--:|--:|--:|--:|\n", fp);
   FILE *t5 = tmpfile();
   if (!t5) {
     free(dist);
@@ -294,7 +299,7 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
   }
   for (int w = 0; w < o->nworlds; w++)
     for (int a = 0; a < o->nalgorithms; a++) {
-      int n = 0, reached = 0, ne = 0;
+      int n = 0, reached = 0, ne = 0, ns = 0;
       for (int i = 0; i < b->nruns; i++) {
         if (b->runs[i].world != w || b->runs[i].algorithm != a) continue;
         dist[n] = strtod(rows[i].v[C_BEST_DISTANCE], NULL);
@@ -302,6 +307,7 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
         wall[n] = strtod(rows[i].v[C_WALL], NULL);
         if (strcmp(rows[i].v[C_REACHED], "true") == 0) reached++;
         if (rows[i].v[C_EVALS_TO_GOAL][0]) evals[ne++] = strtod(rows[i].v[C_EVALS_TO_GOAL], NULL);
+        if (rows[i].v[C_SPREAD][0]) spread[ns++] = strtod(rows[i].v[C_SPREAD], NULL);
         n++;
       }
       double lo, hi;
@@ -312,9 +318,12 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
       Stats sv = stats(evals, ne, 1.0);
       char med_evals[32] = "-";
       if (ne) snprintf(med_evals, sizeof med_evals, "%.0f", sv.median);
-      fprintf(fp, "| %s | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f |\n",
+      char med_spread[32] = "-";
+      if (ns) snprintf(med_spread, sizeof med_spread, "%.3f", stats(spread, ns, 0.001).median);
+      fprintf(fp,
+              "| %s | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f | %s |\n",
               o->worlds[w].name, o->algorithms[a], n, reached, n, lo, hi, sd.median, sd.min, sd.max,
-              sd.sd, med_evals, sw.median, sw.sum);
+              sd.sd, med_evals, sw.median, sw.sum, med_spread);
       fprintf(t5, "| %s | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.1f |\n",
               o->worlds[w].name, o->algorithms[a], sw.max, sw.min, sw.mode, sw.median, sw.sd, se.max,
               se.min, se.mode, se.median, se.sd);

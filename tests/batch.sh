@@ -54,6 +54,7 @@ for r in rows:
     assert float(r['best_distance_m']) == s['best_distance_m'], d
     assert int(r['evaluations']) == s['evaluations'] and s['jobs'] == 1, d
     assert r['reached_goal'] == ('true' if s['reached_goal'] else 'false'), d
+    assert int(r['robust']) == s['robust'] == 0 and r['spread_success_rate'] == '', d
     assert r['host'] and open(d + '/batch.host').read().strip() == r['host'], d
     assert 'options --generations 1 --moves 3\n' in open(d + '/batch.run').read(), d
 EOF
@@ -107,13 +108,18 @@ rc=0
 "$bin" batch "${args[@]}" --expect-reach 1/4 > /dev/null 2> reach.err || rc=$?
 [ $rc -eq 4 ] || fail "--expect-reach 1/4 with 0 reached: status $rc, want 4"
 "$bin" batch "${args[@]}" --expect-reach 0/4 > /dev/null 2>&1 || fail "--expect-reach 0/4 failed"
-# a 2.5 m tolerance is reached at once
-"$bin" batch --worlds o1.world --seeds 5 --generations 1 --moves 3 --tolerance 2.5 --out wide \
-  --expect-reach 1/1 --quiet > /dev/null || fail "--expect-reach 1/1 with a reached run failed"
+# a 2.5 m tolerance is reached at once; a robust run's validated success
+# rate goes into batch.csv and batch.md
+"$bin" batch --worlds o1.world --seeds 5 --generations 1 --moves 3 --tolerance 2.5 --robust 2 \
+  --out wide --expect-reach 1/1 --quiet > /dev/null || fail "--expect-reach 1/1 with a reached run failed"
 python3 -c "
-import csv; r = list(csv.DictReader(open('wide/batch.csv')))[0]
-assert r['reached_goal'] == 'true' and int(r['evaluations_to_goal']) > 0 and r['time_to_goal_s'], r" ||
-  fail "a reached run has no evaluations_to_goal"
+import csv, json; r = list(csv.DictReader(open('wide/batch.csv')))[0]
+assert r['reached_goal'] == 'true' and int(r['evaluations_to_goal']) > 0 and r['time_to_goal_s'], r
+s = json.load(open('wide/microga/o1-5/summary.json'))
+assert s['spread_samples'] == 200 and float(r['spread_success_rate']) == s['spread_success_rate'], r
+assert r['robust'] == '2', r" || fail "a reached robust run has no evaluations_to_goal or spread rate"
+grep -q "^| o1 | microga | 1 | 1/1 | .* | [01]\.[0-9]\{3\} |$" wide/batch.md ||
+  fail "batch.md has no spread success median: $(cat wide/batch.md)"
 
 # a changed world file redoes that world's runs only
 echo "<!-- edited -->" >> o1.world

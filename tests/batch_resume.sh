@@ -36,6 +36,6 @@ cmp before.csv <(head -3 part/paper/o1-7/convergence.csv) || fail "the run was r
 cmp full/paper/o1-7/best.chromosome part/paper/o1-7/best.chromosome || fail "resumed run differs"
 cmp <(cut -d, -f1-5 full/paper/o1-7/convergence.csv) <(cut -d, -f1-5 part/paper/o1-7/convergence.csv) ||
   fail "resumed convergence differs"
-cmp <(cut -d, -f1-19,23 full/batch.csv) <(cut -d, -f1-19,23 part/batch.csv) ||
+cmp <(cut -d, -f1-19,23- full/batch.csv) <(cut -d, -f1-19,23- part/batch.csv) ||
   fail "resumed batch.csv differs"
 echo "ok"
