@@ -11,7 +11,8 @@
  *                                      two have velocity motors
  *
  *   per step: sense (axle midpoint, heading) -> drive primitive -> hinge
- *   speeds -> robot-vs-static collision (dSpaceCollide2) -> dWorldStep
+ *   speeds -> robot-vs-static collision (dSpaceCollide2, or the static
+ *   index below when the static side is the larger) -> dWorldStep
  *
  * Contacts: a robot geom touches a static geom when their collide_bitmasks
  * share a bit of that static geom's layer (the drive plugin's groundBitmask
@@ -50,6 +51,27 @@ typedef struct mgGeomTag {
   double mu;     /* the surface's Coulomb friction */
 } mgGeomTag;
 
+/* The static geoms in the order dSpaceCollide2 visits them, and a uniform
+ * XY grid of their AABBs; see collideStatic. */
+typedef struct mgStaticIndex {
+  int n;               /* static geoms; 0: no index, dSpaceCollide2 is used */
+  dGeomID *geom;       /* in static_space's iteration order */
+  dReal (*aabb)[6];    /* ODE's AABB of each (they never move) */
+  double x0, y0;       /* grid origin (m) */
+  double inv_cell;     /* 1 / cell side (1/m) */
+  int nx, ny;          /* cells along x and y */
+  int *cell_start;     /* nx * ny + 1 offsets into cell_item */
+  int *cell_item;      /* geom indices of each cell, ascending */
+  int nalways;
+  int *always;         /* ascending indices of geoms in no cell (planes, huge boxes) */
+  unsigned *seen;      /* per geom: the query stamp that last took it */
+  unsigned stamp;
+  int *cand;           /* one query's candidates, n capacity */
+  int nrobot;          /* robot geoms, and per step their IDs and AABBs */
+  dGeomID *rgeom;
+  dReal (*raabb)[6];
+} mgStaticIndex;
+
 /* the mutable side of one run (the world model stays const) */
 typedef struct mgSimData {
   const mgWorld *model;
@@ -66,6 +88,7 @@ typedef struct mgSimData {
   dBodyID canonical;   /* the first link's body: it carries the model frame */
   mgPose model_in_body;/* model frame in the canonical body's frame */
   int touching;        /* a robot-obstacle contact in this step's collision pass */
+  mgStaticIndex index;
 } mgSimData;
 
 /* ------------------------------------------------- ODE <-> mgPose frames */
@@ -216,6 +239,136 @@ static int buildRobot(mgSimData *sd, mgError *err) {
   return 0;
 }
 
+/* ------------------------------------------------------- static index
+ *
+ * ODE's dSpaceCollide2 on two simple spaces loops over the one with fewer
+ * geoms outside (collision_space.cpp). With fewer robot geoms than static
+ * ones, for each robot geom in the robot space's order it passes each
+ * static geom in the static space's order to collideAABBs, which calls the
+ * near callback when their AABBs overlap (the same-body, category/collide
+ * bits and AABBTest checks always pass here: static geoms have no body, no
+ * bits are set, and only user geoms override AABBTest). That is a test of
+ * every static geom every step. The index yields a superset of the static
+ * geoms whose AABB overlaps the robot's from a grid, and collideStatic runs
+ * the same loops over it in the same order, so the same pairs reach the
+ * callback in the same order and the contacts (the solver's rows) are
+ * unchanged. The other case (static side not larger, as in obstacle1) is
+ * left to dSpaceCollide2. */
+
+#define MG_INDEX_SPAN_MAX 64 /* cells a geom may cover before it is tested every step */
+
+static int finiteXY(const dReal b[6]) {
+  return isfinite(b[0]) && isfinite(b[1]) && isfinite(b[2]) && isfinite(b[3]);
+}
+
+/* the grid cell of coordinate v along an axis of n cells from origin o;
+ * monotone in v, so overlapping intervals map to overlapping cell ranges */
+static int cellOf(double v, double o, double inv_cell, int n) {
+  double f = floor((v - o) * inv_cell);
+  if (!(f >= 0)) return 0;
+  if (f >= n - 1) return n - 1;
+  return (int)f;
+}
+
+/* the cell rectangle of b: 0, or -1 when it covers more than MG_INDEX_SPAN_MAX cells */
+static int cellRange(const mgStaticIndex *ix, const dReal b[6], int r[4]) {
+  r[0] = cellOf(b[0], ix->x0, ix->inv_cell, ix->nx);
+  r[1] = cellOf(b[1], ix->x0, ix->inv_cell, ix->nx);
+  r[2] = cellOf(b[2], ix->y0, ix->inv_cell, ix->ny);
+  r[3] = cellOf(b[3], ix->y0, ix->inv_cell, ix->ny);
+  return (double)(r[1] - r[0] + 1) * (r[3] - r[2] + 1) > MG_INDEX_SPAN_MAX ? -1 : 0;
+}
+
+static void freeIndex(mgStaticIndex *ix) {
+  free(ix->geom);
+  free(ix->aabb);
+  free(ix->cell_start);
+  free(ix->cell_item);
+  free(ix->always);
+  free(ix->seen);
+  free(ix->cand);
+  free(ix->rgeom);
+  free(ix->raabb);
+  memset(ix, 0, sizeof *ix);
+}
+
+/* builds sd->index over the static space when it holds more geoms than the
+ * robot space; -1 when out of memory */
+static int buildIndex(mgSimData *sd) {
+  mgStaticIndex *ix = &sd->index;
+  int n = dSpaceGetNumGeoms(sd->static_space);
+  int nr = dSpaceGetNumGeoms(sd->robot_space);
+  memset(ix, 0, sizeof *ix);
+  if (n <= nr) return 0;
+  ix->nrobot = nr;
+  ix->rgeom = malloc(sizeof *ix->rgeom * (size_t)(nr > 0 ? nr : 1));
+  ix->raabb = malloc(sizeof *ix->raabb * (size_t)(nr > 0 ? nr : 1));
+  if (!ix->rgeom || !ix->raabb) goto oom;
+  ix->geom = malloc(sizeof *ix->geom * (size_t)n);
+  ix->aabb = malloc(sizeof *ix->aabb * (size_t)n);
+  ix->always = malloc(sizeof *ix->always * (size_t)n);
+  ix->seen = calloc((size_t)n, sizeof *ix->seen);
+  ix->cand = malloc(sizeof *ix->cand * (size_t)n);
+  if (!ix->geom || !ix->aabb || !ix->always || !ix->seen || !ix->cand) goto oom;
+  double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
+  int nfinite = 0;
+  for (int i = 0; i < n; i++) {
+    ix->geom[i] = dSpaceGetGeom(sd->static_space, i);
+    dGeomGetAABB(ix->geom[i], ix->aabb[i]);
+    const dReal *b = ix->aabb[i];
+    if (!finiteXY(b)) continue;
+    nfinite++;
+    bx0 = fmin(bx0, b[0]), bx1 = fmax(bx1, b[1]);
+    by0 = fmin(by0, b[2]), by1 = fmax(by1, b[3]);
+  }
+  /* about one cell per geom over their bounding rectangle */
+  double w = nfinite ? bx1 - bx0 : 0, h = nfinite ? by1 - by0 : 0;
+  double cell = sqrt(w * h / (nfinite > 0 ? nfinite : 1));
+  if (!(cell > 0)) cell = fmax(fmax(w, h), 1.0);
+  double nxf = ceil(w / cell), nyf = ceil(h / cell);
+  while (nxf * nyf > 4.0 * n + 16) cell *= 2, nxf = ceil(w / cell), nyf = ceil(h / cell);
+  ix->x0 = nfinite ? bx0 : 0;
+  ix->y0 = nfinite ? by0 : 0;
+  ix->inv_cell = 1.0 / cell;
+  ix->nx = nxf >= 1 ? (int)nxf : 1;
+  ix->ny = nyf >= 1 ? (int)nyf : 1;
+  size_t ncells = (size_t)ix->nx * (size_t)ix->ny;
+  ix->cell_start = calloc(ncells + 1, sizeof *ix->cell_start);
+  if (!ix->cell_start) goto oom;
+  /* two passes: count per cell, then fill in ascending geom order */
+  size_t items = 0;
+  for (int i = 0; i < n; i++) {
+    int r[4];
+    if (!finiteXY(ix->aabb[i]) || cellRange(ix, ix->aabb[i], r) != 0) continue;
+    for (int y = r[2]; y <= r[3]; y++)
+      for (int x = r[0]; x <= r[1]; x++) ix->cell_start[(size_t)y * ix->nx + x + 1]++;
+    items += (size_t)(r[1] - r[0] + 1) * (size_t)(r[3] - r[2] + 1);
+  }
+  for (size_t c = 0; c < ncells; c++) ix->cell_start[c + 1] += ix->cell_start[c];
+  ix->cell_item = malloc(sizeof *ix->cell_item * (items > 0 ? items : 1));
+  int *fill = malloc(sizeof *fill * ncells);
+  if (!ix->cell_item || !fill) {
+    free(fill);
+    goto oom;
+  }
+  memcpy(fill, ix->cell_start, sizeof *fill * ncells);
+  for (int i = 0; i < n; i++) {
+    int r[4];
+    if (!finiteXY(ix->aabb[i]) || cellRange(ix, ix->aabb[i], r) != 0) {
+      ix->always[ix->nalways++] = i;
+      continue;
+    }
+    for (int y = r[2]; y <= r[3]; y++)
+      for (int x = r[0]; x <= r[1]; x++) ix->cell_item[fill[(size_t)y * ix->nx + x]++] = i;
+  }
+  free(fill);
+  ix->n = n;
+  return 0;
+oom:
+  freeIndex(ix);
+  return -1;
+}
+
 static void destroySim(mgSimData *sd) {
   if (sd->contact_group) dJointGroupDestroy(sd->contact_group);
   if (sd->robot_space) dSpaceDestroy(sd->robot_space);
@@ -223,6 +376,7 @@ static void destroySim(mgSimData *sd) {
   if (sd->world) dWorldDestroy(sd->world);
   free(sd->bodies);
   free(sd->tags);
+  freeIndex(&sd->index);
   memset(sd, 0, sizeof *sd);
 }
 
@@ -256,6 +410,10 @@ static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mg
     destroySim(sd);
     return -1;
   }
+  if (buildIndex(sd) != 0) {
+    destroySim(sd);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  }
   return 0;
 }
 
@@ -285,6 +443,62 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
     c.geom = cg[i];
     dJointID j = dJointCreateContact(sd->world, sd->contact_group, &c);
     dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+  }
+}
+
+static int ascending(const void *a, const void *b) {
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
+/* the robot-vs-static pass of one step: what dSpaceCollide2(robot_space,
+ * static_space) does, over the index's candidates when there is an index */
+static void collideStatic(mgSimData *sd) {
+  mgStaticIndex *ix = &sd->index;
+  if (ix->n == 0) {
+    dSpaceCollide2((dGeomID)sd->robot_space, (dGeomID)sd->static_space, sd, nearCallback);
+    return;
+  }
+  dReal u[6] = {INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (int i = 0; i < ix->nrobot; i++) {
+    ix->rgeom[i] = dSpaceGetGeom(sd->robot_space, i);
+    dGeomGetAABB(ix->rgeom[i], ix->raabb[i]);
+    for (int k = 0; k < 6; k += 2) {
+      u[k] = fmin(u[k], ix->raabb[i][k]);
+      u[k + 1] = fmax(u[k + 1], ix->raabb[i][k + 1]);
+    }
+  }
+  int nc = 0;
+  if (!finiteXY(u)) { /* cannot happen for finite shapes; every geom then */
+    for (int k = 0; k < ix->n; k++) ix->cand[nc++] = k;
+  } else {
+    if (++ix->stamp == 0) { /* wrapped: forget old stamps */
+      memset(ix->seen, 0, sizeof *ix->seen * (size_t)ix->n);
+      ix->stamp = 1;
+    }
+    int x0 = cellOf(u[0], ix->x0, ix->inv_cell, ix->nx), x1 = cellOf(u[1], ix->x0, ix->inv_cell, ix->nx);
+    int y0 = cellOf(u[2], ix->y0, ix->inv_cell, ix->ny), y1 = cellOf(u[3], ix->y0, ix->inv_cell, ix->ny);
+    for (int y = y0; y <= y1; y++)
+      for (int x = x0; x <= x1; x++) {
+        size_t c = (size_t)y * ix->nx + x;
+        for (int j = ix->cell_start[c]; j < ix->cell_start[c + 1]; j++) {
+          int k = ix->cell_item[j];
+          if (ix->seen[k] != ix->stamp) ix->seen[k] = ix->stamp, ix->cand[nc++] = k;
+        }
+      }
+    for (int j = 0; j < ix->nalways; j++) ix->cand[nc++] = ix->always[j];
+    qsort(ix->cand, (size_t)nc, sizeof *ix->cand, ascending);
+  }
+  /* dSpaceCollide2's loops and collideAABBs' overlap test, g1 static, g2 robot */
+  for (int i = 0; i < ix->nrobot; i++) {
+    const dReal *b2 = ix->raabb[i];
+    for (int j = 0; j < nc; j++) {
+      const dReal *b1 = ix->aabb[ix->cand[j]];
+      if (b1[0] > b2[1] || b1[1] < b2[0] || b1[2] > b2[3] || b1[3] < b2[2] || b1[4] > b2[5] ||
+          b1[5] < b2[4])
+        continue;
+      nearCallback(sd, ix->rgeom[i], ix->geom[ix->cand[j]]);
+    }
   }
 }
 
@@ -400,7 +614,7 @@ static int runPlan(mgSimData *sd, const mgPlan *plan, const mgSimDef *def, doubl
       dJointSetHingeParam(sd->hinge[1], dParamVel, wheel[1]);
 
       sd->touching = 0;
-      dSpaceCollide2((dGeomID)sd->robot_space, (dGeomID)sd->static_space, sd, nearCallback);
+      collideStatic(sd);
       if (sd->touching && !was_touching) {
         mgPose p = modelPose(sd);
         if (!res->collided) {
