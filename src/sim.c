@@ -446,6 +446,12 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
   }
 }
 
+/* collideAABBs' test, b1 the static geom's AABB, b2 the robot's */
+static int disjoint(const dReal b1[6], const dReal b2[6]) {
+  return b1[0] > b2[1] || b1[1] < b2[0] || b1[2] > b2[3] || b1[3] < b2[2] || b1[4] > b2[5] ||
+         b1[5] < b2[4];
+}
+
 static int ascending(const void *a, const void *b) {
   int x = *(const int *)a, y = *(const int *)b;
   return (x > y) - (x < y);
@@ -483,20 +489,21 @@ static void collideStatic(mgSimData *sd) {
         size_t c = (size_t)y * ix->nx + x;
         for (int j = ix->cell_start[c]; j < ix->cell_start[c + 1]; j++) {
           int k = ix->cell_item[j];
-          if (ix->seen[k] != ix->stamp) ix->seen[k] = ix->stamp, ix->cand[nc++] = k;
+          if (ix->seen[k] == ix->stamp) continue;
+          ix->seen[k] = ix->stamp;
+          /* apart from the robot's AABB: apart from each of its geoms' */
+          if (!disjoint(ix->aabb[k], u)) ix->cand[nc++] = k;
         }
       }
-    for (int j = 0; j < ix->nalways; j++) ix->cand[nc++] = ix->always[j];
+    for (int j = 0; j < ix->nalways; j++)
+      if (!disjoint(ix->aabb[ix->always[j]], u)) ix->cand[nc++] = ix->always[j];
     qsort(ix->cand, (size_t)nc, sizeof *ix->cand, ascending);
   }
-  /* dSpaceCollide2's loops and collideAABBs' overlap test, g1 static, g2 robot */
+  /* dSpaceCollide2's loops and collideAABBs' test, g1 static, g2 robot */
   for (int i = 0; i < ix->nrobot; i++) {
     const dReal *b2 = ix->raabb[i];
     for (int j = 0; j < nc; j++) {
-      const dReal *b1 = ix->aabb[ix->cand[j]];
-      if (b1[0] > b2[1] || b1[1] < b2[0] || b1[2] > b2[3] || b1[3] < b2[2] || b1[4] > b2[5] ||
-          b1[5] < b2[4])
-        continue;
+      if (disjoint(ix->aabb[ix->cand[j]], b2)) continue;
       nearCallback(sd, ix->rgeom[i], ix->geom[ix->cand[j]]);
     }
   }

@@ -2,12 +2,13 @@
 """Writes a world with N small static boxes (a deterministic LCG places,
 sizes and turns them), for the static-index test and bench/obstacles.sh.
 
-usage: sim_index_world.py N OUT [--into BASE] [--rect X0 Y0 X1 Y1] [--clear M] [--block]
+usage: sim_index_world.py N OUT [--into BASE] [--rect X0 Y0 X1 Y1] [--clear M] [--sink M] [--block]
   --into BASE  adds the boxes to a copy of the world file BASE (model://
                includes resolve as for BASE); default a world of its own
                with the ground, the tuktuk at (0, 0) and a goal at (2, 0)
   --rect       boxes in this rectangle (m), default -1 -1 2 1
   --clear M    no box within M (default 0.25) of the start (0, 0)
+  --sink M     every box M lower (under the ground for M > 0.04 m)
   --block      also a 0.9 m block turned 45 degrees at (-1, 0), whose
                AABB covers many grid cells"""
 import argparse
@@ -19,6 +20,7 @@ ap.add_argument("out")
 ap.add_argument("--into")
 ap.add_argument("--rect", type=float, nargs=4, default=[-1.0, -1.0, 2.0, 1.0])
 ap.add_argument("--clear", type=float, default=0.25)
+ap.add_argument("--sink", type=float, default=0.0)
 ap.add_argument("--block", action="store_true")
 a = ap.parse_args()
 x0, y0, x1, y1 = a.rect
@@ -39,7 +41,7 @@ while k < a.n:
     s, yaw, roll = 0.01 + 0.03 * rnd(), math.pi * rnd(), 0.5 * rnd()
     if math.hypot(x, y) < a.clear:
         continue
-    boxes.append(f'<collision name="c{k}"><pose>{x:.6f} {y:.6f} {s / 2:.6f} {roll:.6f} 0 {yaw:.6f}</pose>'
+    boxes.append(f'<collision name="c{k}"><pose>{x:.6f} {y:.6f} {s / 2 - a.sink:.6f} {roll:.6f} 0 {yaw:.6f}</pose>'
                  f'<geometry><box><size>{s:.6f} {s:.6f} {s:.6f}</size></box></geometry></collision>')
     k += 1
 if a.block:
