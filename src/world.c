@@ -32,6 +32,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "microga/cancel.h"
 #include "microga/world.h"
 #include "sdf.h"
 
@@ -45,6 +46,9 @@
 /* obstacles in one world: a maze has tens; includes can fan out to millions,
  * which would take minutes and gigabytes before the first simulation */
 #define MG_WORLD_OBSTACLES_MAX 100000
+/* collisions read between two polls for a stop signal (each include polls
+ * too): a few microseconds each, so a signal is seen within a millisecond */
+#define MG_WORLD_POLL_EVERY 64
 
 typedef struct Loader {
   mgWorld *w;
@@ -52,6 +56,7 @@ typedef struct Loader {
   int has_robot, has_goal;
   char robot_at[4200];  /* "file:line" of the robot, for a duplicate's message */
   char goal_at[4200];
+  unsigned collisions;  /* read so far, for MG_WORLD_POLL_EVERY */
 } Loader;
 
 static int addObstacle(Loader *L, const mgGeom *g, mgError *err) {
@@ -283,6 +288,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       g.line = mgSdf_line(c);
       g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
       if (mgSdf_surfaceMu(doc, c, &g.mu, err) != 0) return -1;
+      if (++L->collisions % MG_WORLD_POLL_EVERY == 0 && mgCancel_check(err) != 0) return -1;
       if (L->w->nobstacles >= MG_WORLD_OBSTACLES_MAX)
         return mgSdf_fail(doc, c, err, "more than %d obstacles in the world (includes included)",
                           MG_WORLD_OBSTACLES_MAX);
@@ -329,6 +335,9 @@ static int builtinGround(Loader *L, const xmlNode *inc, const mgPose *frame, con
 
 static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const mgPose *parent,
                        int parent_static, int depth, mgError *err) {
+  /* every include reads and parses a file: a world fanning out to
+   * thousands of them takes seconds, and a stop signal ends it here */
+  if (mgCancel_check(err) != 0) return -1;
   char uri[1024], rename[MG_NAME_MAX] = "";
   xmlNode *u = mgSdf_child(inc, "uri"), *n = mgSdf_child(inc, "name");
   xmlNode *s = mgSdf_child(inc, "static");

@@ -7,3 +7,4 @@ target_compile_definitions(test_world_errors PRIVATE MICROGA_TEST_DATA="${CMAKE_
 microga_script_test(world_cli world_cli.sh)
 microga_script_test(world_check world_check.sh)
 microga_script_test(world_many world_many.sh)
+microga_unit_test(test_world_cancel test_world_cancel.c)

@@ -117,7 +117,10 @@ typedef struct mgWorld {
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to
- * "file:line: message" and status MG_EXIT_INPUT. *out is NULL on error. */
+ * "file:line: message" and status MG_EXIT_INPUT. *out is NULL on error.
+ * A pending (blocked) SIGINT, SIGTERM or SIGHUP stops the load at the next
+ * include or within 64 collisions: -1 with status 128 + signal and
+ * "interrupted by SIGTERM" (cancel.h). */
 int mgWorld_load(const char *path, mgWorld **out, mgError *err);
 /* parses a world from memory; name is used in messages and to resolve
  * relative paths (pass a path in the directory the XML belongs to) */
