@@ -883,14 +883,17 @@ int mgCli_run(int argc, char **argv) {
   RunCheckpoint ck;
   memset(&ck, 0, sizeof ck);
   int status = 0;
+  /* loading polls for those signals (mgWorld_load): one that stops it ends
+   * the run here with 128 + signal and its message, before the run
+   * directory exists (a resumed run's directory is left as it was) */
   if (opt.resume) {
     if ((status = resumeRun(&opt, &ck, &world)) != 0) {
       mgCheckpoint_free(ck.resume);
       mgWorld_free(world);
-      sigprocmask(SIG_SETMASK, &old, NULL);
-      return status;
+      world = NULL;
+    } else {
+      seed = opt.seed;
     }
-    seed = opt.seed;
   } else {
     status = mgCli_loadWorld(opt.world, &world);
     mgError cerr = {0};
@@ -898,10 +901,16 @@ int mgCli_run(int argc, char **argv) {
       mgWorld_free(world);
       status = mgCli_fail(&cerr);
     }
-    if (status != 0) {
-      sigprocmask(SIG_SETMASK, &old, NULL);
-      return status;
-    }
+  }
+  if (status != 0) {
+    /* the signal that stopped the load is taken, so restoring the mask
+     * cannot kill the process after its status is decided */
+    struct timespec none = {0, 0};
+    if (status > 128)
+      while (sigtimedwait(&stop, NULL, &none) > 0) {
+      }
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    return status;
   }
 
   char dir[4096];
