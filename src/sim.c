@@ -321,10 +321,10 @@ static int buildIndex(mgSimData *sd) {
     bx0 = fmin(bx0, b[0]), bx1 = fmax(bx1, b[1]);
     by0 = fmin(by0, b[2]), by1 = fmax(by1, b[3]);
   }
-  /* about one cell per geom over their bounding rectangle */
+  /* about one cell per geom over their bounding rectangle (or line) */
   double w = nfinite ? bx1 - bx0 : 0, h = nfinite ? by1 - by0 : 0;
-  double cell = sqrt(w * h / (nfinite > 0 ? nfinite : 1));
-  if (!(cell > 0)) cell = fmax(fmax(w, h), 1.0);
+  double cell = w * h > 0 ? sqrt(w * h / nfinite) : fmax(w, h) / (nfinite > 0 ? nfinite : 1);
+  if (!(cell > 0)) cell = 1.0;
   double nxf = ceil(w / cell), nyf = ceil(h / cell);
   while (nxf * nyf > 4.0 * n + 16) cell *= 2, nxf = ceil(w / cell), nyf = ceil(h / cell);
   ix->x0 = nfinite ? bx0 : 0;
