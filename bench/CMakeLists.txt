@@ -3,3 +3,7 @@
 add_executable(mgbench mgbench.c)
 target_include_directories(mgbench PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(mgbench PRIVATE microga_core)
+
+# bench/distfield.sh: the distance field's build on one world
+add_executable(distfield_bench distfield.c)
+target_link_libraries(distfield_bench PRIVATE microga_core)

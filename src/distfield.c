@@ -2,17 +2,30 @@
  *
  *   y ^   cell (i, j) has its centre at (x0 + (i + 0.5) h, y0 + (j + 0.5) h)
  *     |   +---+---+---+        dist[j * nx + i]   metres to the goal
- *     |   |   | # |   |        blocked[j * nx + i] 1 = centre within
- *     |   +---+---+---+                            inflate_m of an obstacle
- *     +-----------------> x
+ *     |   |   | # |   |        flags[j * nx + i]  BLOCKED: centre within
+ *     |   +---+---+---+                           inflate_m of an obstacle
+ *     +-----------------> x                       REACHED: reached from the
+ *                                                 goal through free cells
+ *
+ * Rasterising tests each obstacle only against the cells of its own
+ * inflated footprint's bounding box (a wall plane: one binary search per
+ * row, its distance being monotonic along a row), so the cost is the
+ * cells covered, not cells x obstacles; the test itself is the same
+ * per-cell predicate as always, so the blocked set is exactly the one a
+ * test of every cell against every obstacle gives.
  *
  * Dijkstra runs twice over one binary heap of (distance, cell): from the
  * goal through free cells, then from every cell reached on into the rest,
  * so an unreachable or blocked cell is "as far as the nearest free cell
  * plus the way in". Moves: 8 king moves and 8 knight moves; a diagonal or
  * knight move needs the cells it sweeps to be open too, so no path cuts a
- * corner of a one-cell wall. */
+ * corner of a one-cell wall.
+ *
+ * Both phases poll for a pending stop signal (cancel.h) every
+ * MG_DF_POLL_CELLS cells of work, a few milliseconds. */
 #include "microga/distfield.h"
+
+#include "microga/cancel.h"
 
 #include <float.h>
 #include <math.h>
@@ -20,12 +33,16 @@
 #include <string.h>
 
 #define MG_DF_MOVES 16
+#define MG_DF_POLL_CELLS 65536    /* cells tested or settled between polls for a signal */
+#define MG_DF_REACH_MARGIN_M 1.0  /* walls this far past the reach still shape the way round */
+#define MG_DF_BLOCKED 1
+#define MG_DF_REACHED 2
 
 struct mgDistfield {
   int nx, ny;
   double x0, y0, h; /* grid origin and cell size (m) */
   double *dist;     /* nx * ny (m) */
-  unsigned char *blocked;
+  unsigned char *flags; /* nx * ny: MG_DF_BLOCKED | MG_DF_REACHED */
 };
 
 typedef struct HeapItem {
@@ -39,7 +56,7 @@ typedef struct Heap {
 } Heap;
 
 mgDistfieldDef mgDistfield_defaultDef(void) {
-  mgDistfieldDef d = {0.01, 0.0, 0.25, 4000000L};
+  mgDistfieldDef d = {0.01, 0.0, 0.25, 4000000L, 0.0};
   return d;
 }
 
@@ -151,7 +168,8 @@ static const int kMove[MG_DF_MOVES][2] = {{1, 0},  {-1, 0}, {0, 1},   {0, -1}, {
                                           {1, -2}, {2, -1}, {-1, -2}, {-2, -1}};
 
 static int openCell(const mgDistfield *f, int i, int j) {
-  return i >= 0 && j >= 0 && i < f->nx && j < f->ny && !f->blocked[(long)j * f->nx + i];
+  return i >= 0 && j >= 0 && i < f->nx && j < f->ny &&
+         !(f->flags[(long)j * f->nx + i] & MG_DF_BLOCKED);
 }
 
 /* a move from (i, j) by (di, dj) sweeps only free cells */
@@ -166,11 +184,14 @@ static int moveOpen(const mgDistfield *f, int i, int j, int di, int dj) {
 }
 
 /* Dijkstra from the heap's contents. free_only: relax into open cells
- * through open moves only; otherwise relax only cells not in fixed[] */
-static int propagate(mgDistfield *f, Heap *hp, int free_only, const unsigned char *fixed) {
+ * through open moves only; otherwise relax only cells not REACHED.
+ * Returns -1 with err on a stop signal or for memory */
+static int propagate(mgDistfield *f, Heap *hp, int free_only, mgError *err) {
   double len[MG_DF_MOVES];
   for (int m = 0; m < MG_DF_MOVES; m++) len[m] = f->h * hypot(kMove[m][0], kMove[m][1]);
+  long settled = 0;
   while (hp->n > 0) {
+    if (++settled % MG_DF_POLL_CELLS == 0 && mgCancel_check(err) != 0) return -1;
     HeapItem it = heapPop(hp);
     if (it.d > f->dist[it.cell]) continue; /* stale entry */
     int i = (int)(it.cell % f->nx), j = (int)(it.cell / f->nx);
@@ -178,23 +199,126 @@ static int propagate(mgDistfield *f, Heap *hp, int free_only, const unsigned cha
       int a = i + kMove[m][0], b = j + kMove[m][1];
       if (a < 0 || b < 0 || a >= f->nx || b >= f->ny) continue;
       long c = (long)b * f->nx + a;
-      if (free_only ? !moveOpen(f, i, j, kMove[m][0], kMove[m][1]) : fixed[c]) continue;
+      if (free_only ? !moveOpen(f, i, j, kMove[m][0], kMove[m][1])
+                    : (f->flags[c] & MG_DF_REACHED))
+        continue;
       double d = it.d + len[m];
       if (d < f->dist[c]) {
         f->dist[c] = d;
-        if (heapPush(hp, d, c) != 0) return -1;
+        if (heapPush(hp, d, c) != 0)
+          return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
       }
     }
   }
   return 0;
 }
 
-int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
-                      mgDistfield **out, mgError *err) {
-  *out = NULL;
-  if (!(def->cell_m > 0) || !(def->inflate_m >= 0) || !(def->margin_m >= 0) || def->max_cells < 4)
-    return mgError_set(err, MG_EXIT_USAGE, "distance field: bad cell size, inflation or margin");
-  double lo[2] = {goal[0], goal[1]}, hi[2] = {goal[0], goal[1]};
+/* the centre of cell (i, j); the one expression every test uses, so a cell
+ * is judged on the same coordinates wherever it is tested */
+static double cellX(const mgDistfield *f, long i) { return f->x0 + (i + 0.5) * f->h; }
+static double cellY(const mgDistfield *f, long j) { return f->y0 + (j + 0.5) * f->h; }
+
+static int blocks(const mgGeom *g, double inflate_m, double x, double y) {
+  return obstacleDistance(g, x, y) <= inflate_m;
+}
+
+/* the horizontal extent (m) that holds every point within inflate_m of the
+ * footprint obstacleDistance measures (the same cases); 0 for a plane,
+ * which has none */
+static int footprintExtent(const mgGeom *g, double inflate_m, double lo[2], double hi[2]) {
+  const mgPose *p = &g->pose;
+  if (g->type == MG_SHAPE_PLANE) return 0;
+  int disc = g->type == MG_SHAPE_SPHERE || (g->type == MG_SHAPE_CYLINDER && fabs(p->rot[8]) > 0.7);
+  if (disc) {
+    double r = g->radius;
+    lo[0] = p->pos[0] - r, lo[1] = p->pos[1] - r, hi[0] = p->pos[0] + r, hi[1] = p->pos[1] + r;
+  } else {
+    /* a box (or a lying cylinder, measured as one): its horizontal section
+     * lies within its corners' projection */
+    lo[0] = lo[1] = DBL_MAX, hi[0] = hi[1] = -DBL_MAX;
+    obstacleExtent(g, lo, hi);
+  }
+  lo[0] -= inflate_m, lo[1] -= inflate_m, hi[0] += inflate_m, hi[1] += inflate_m;
+  return 1;
+}
+
+/* the range of cell indices whose centres may lie in [lo, hi] along one
+ * axis (grid origin o, n cells), one spare cell each side for rounding;
+ * 0 when none does */
+static int cellRange(double o, double h, int n, double lo, double hi, int *first, int *last) {
+  double a = floor((lo - o) / h - 0.5) - 1, b = ceil((hi - o) / h - 0.5) + 1;
+  if (!(a <= n - 1 && b >= 0)) return 0;
+  *first = a < 0 ? 0 : (int)a;
+  *last = b > n - 1 ? n - 1 : (int)b;
+  return 1;
+}
+
+/* marks the cells of row j that a wall plane blocks: its distance is a
+ * monotonic function of x along the row (each floating-point step of it is
+ * monotonic), so the blocked cells are a prefix or a suffix of the row */
+static void rasterPlaneRow(mgDistfield *f, const mgGeom *g, double inflate_m, int j) {
+  double y = cellY(f, j);
+  unsigned char *row = &f->flags[(long)j * f->nx];
+  int first = blocks(g, inflate_m, cellX(f, 0), y);
+  int last = blocks(g, inflate_m, cellX(f, f->nx - 1), y);
+  if (first == last) {
+    if (first)
+      for (int i = 0; i < f->nx; i++) row[i] |= MG_DF_BLOCKED;
+    return;
+  }
+  /* lo keeps first's answer, hi last's */
+  int lo = 0, hi = f->nx - 1;
+  while (hi - lo > 1) {
+    int mid = lo + (hi - lo) / 2;
+    if (blocks(g, inflate_m, cellX(f, mid), y) == first)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  int from = first ? 0 : hi, to = first ? lo : f->nx - 1;
+  for (int i = from; i <= to; i++) row[i] |= MG_DF_BLOCKED;
+}
+
+/* flags every cell whose centre is within inflate_m of an obstacle */
+static int rasterise(mgDistfield *f, const mgWorld *world, double inflate_m, mgError *err) {
+  long work = 0;
+  for (int o = 0; o < world->nobstacles; o++) {
+    const mgGeom *g = &world->obstacles[o];
+    double lo[2], hi[2];
+    int i0, i1, j0, j1;
+    if (!footprintExtent(g, inflate_m, lo, hi)) {
+      for (int j = 0; j < f->ny; j++) {
+        if (++work % (MG_DF_POLL_CELLS / 64) == 0 && mgCancel_check(err) != 0) return -1;
+        rasterPlaneRow(f, g, inflate_m, j);
+      }
+      continue;
+    }
+    if (++work % MG_DF_POLL_CELLS == 0 && mgCancel_check(err) != 0) return -1;
+    if (!cellRange(f->x0, f->h, f->nx, lo[0], hi[0], &i0, &i1) ||
+        !cellRange(f->y0, f->h, f->ny, lo[1], hi[1], &j0, &j1))
+      continue;
+    for (int j = j0; j <= j1; j++) {
+      double y = cellY(f, j);
+      unsigned char *row = &f->flags[(long)j * f->nx];
+      for (int i = i0; i <= i1; i++)
+        if (!(row[i] & MG_DF_BLOCKED) && blocks(g, inflate_m, cellX(f, i), y))
+          row[i] |= MG_DF_BLOCKED;
+      work += i1 - i0 + 1;
+      if (work >= MG_DF_POLL_CELLS) {
+        work = 0;
+        if (mgCancel_check(err) != 0) return -1;
+      }
+    }
+  }
+  return 0;
+}
+
+/* the grid's bounds: the obstacles, the start and the goal plus pad; with
+ * a reach, no farther than the square the robot can reach around the
+ * start (and the goal) plus pad and MG_DF_REACH_MARGIN_M */
+static void gridBounds(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
+                       double lo[2], double hi[2]) {
+  lo[0] = hi[0] = goal[0], lo[1] = hi[1] = goal[1];
   for (int k = 0; k < 2; k++) {
     lo[k] = fmin(lo[k], world->start.pos[k]);
     hi[k] = fmax(hi[k], world->start.pos[k]);
@@ -202,6 +326,22 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
   for (int o = 0; o < world->nobstacles; o++) obstacleExtent(&world->obstacles[o], lo, hi);
   double pad = def->margin_m + def->inflate_m;
   lo[0] -= pad, lo[1] -= pad, hi[0] += pad, hi[1] += pad;
+  if (def->reach_m <= 0) return;
+  double m = pad + MG_DF_REACH_MARGIN_M;
+  for (int k = 0; k < 2; k++) {
+    lo[k] = fmax(lo[k], fmin(world->start.pos[k] - def->reach_m, goal[k]) - m);
+    hi[k] = fmin(hi[k], fmax(world->start.pos[k] + def->reach_m, goal[k]) + m);
+  }
+}
+
+int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
+                      mgDistfield **out, mgError *err) {
+  *out = NULL;
+  if (!(def->cell_m > 0) || !(def->inflate_m >= 0) || !(def->margin_m >= 0) ||
+      def->max_cells < 4 || !(def->reach_m >= 0) || !isfinite(def->reach_m))
+    return mgError_set(err, MG_EXIT_USAGE, "distance field: bad cell size, inflation, margin or reach");
+  double lo[2], hi[2];
+  gridBounds(world, goal, def, lo, hi);
   double h = def->cell_m;
   while (ceil((hi[0] - lo[0]) / h) * ceil((hi[1] - lo[1]) / h) > (double)def->max_cells) h *= 1.5;
 
@@ -216,17 +356,12 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
   if (f->ny < 2) f->ny = 2;
   long n = (long)f->nx * f->ny;
   f->dist = malloc(sizeof *f->dist * (size_t)n);
-  f->blocked = calloc((size_t)n, 1);
-  unsigned char *fixed = calloc((size_t)n, 1);
+  f->flags = calloc((size_t)n, 1);
   Heap hp = {0};
-  if (!f->dist || !f->blocked || !fixed) goto oom;
+  if (!f->dist || !f->flags) goto oom;
+  for (long c = 0; c < n; c++) f->dist[c] = DBL_MAX;
+  if (rasterise(f, world, def->inflate_m, err) != 0) goto fail;
 
-  for (long c = 0; c < n; c++) {
-    double x = f->x0 + (c % f->nx + 0.5) * h, y = f->y0 + (c / f->nx + 0.5) * h;
-    f->dist[c] = DBL_MAX;
-    for (int o = 0; o < world->nobstacles && !f->blocked[c]; o++)
-      if (obstacleDistance(&world->obstacles[o], x, y) <= def->inflate_m) f->blocked[c] = 1;
-  }
   /* sources: the cells around the goal, at their exact distances */
   int gi = (int)floor((goal[0] - f->x0) / h - 0.5), gj = (int)floor((goal[1] - f->y0) / h - 0.5);
   for (int j = gj - 1; j <= gj + 2; j++)
@@ -236,28 +371,28 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
       f->dist[c] = hypot(f->x0 + (i + 0.5) * h - goal[0], f->y0 + (j + 0.5) * h - goal[1]);
       if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
     }
-  if (propagate(f, &hp, 1, NULL) != 0) goto oom;
+  if (propagate(f, &hp, 1, err) != 0) goto fail;
   for (long c = 0; c < n; c++)
     if (f->dist[c] < DBL_MAX) {
-      fixed[c] = 1;
+      f->flags[c] |= MG_DF_REACHED;
       if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
     }
-  if (propagate(f, &hp, 0, fixed) != 0) goto oom;
+  if (propagate(f, &hp, 0, err) != 0) goto fail;
   free(hp.a);
-  free(fixed);
   *out = f;
   return 0;
 oom:
+  mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
+fail:
   free(hp.a);
-  free(fixed);
   mgDistfield_free(f);
-  return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
+  return -1;
 }
 
 void mgDistfield_free(mgDistfield *field) {
   if (!field) return;
   free(field->dist);
-  free(field->blocked);
+  free(field->flags);
   free(field);
 }
 
@@ -265,6 +400,27 @@ void mgDistfield_size(const mgDistfield *f, double *cell_m, int *nx, int *ny) {
   if (cell_m) *cell_m = f->h;
   if (nx) *nx = f->nx;
   if (ny) *ny = f->ny;
+}
+
+const double *mgDistfield_values(const mgDistfield *f) { return f->dist; }
+
+int mgDistfield_cellBlocked(const mgDistfield *f, int i, int j) {
+  return (f->flags[(long)j * f->nx + i] & MG_DF_BLOCKED) != 0;
+}
+
+int mgDistfield_reaches(const mgDistfield *f, double x_m, double y_m, double radius_m) {
+  int i0, i1, j0, j1;
+  if (!cellRange(f->x0, f->h, f->nx, x_m - radius_m, x_m + radius_m, &i0, &i1) ||
+      !cellRange(f->y0, f->h, f->ny, y_m - radius_m, y_m + radius_m, &j0, &j1))
+    return 0;
+  long home_i = (long)floor((x_m - f->x0) / f->h), home_j = (long)floor((y_m - f->y0) / f->h);
+  for (int j = j0; j <= j1; j++)
+    for (int i = i0; i <= i1; i++) {
+      int home = i == home_i && j == home_j;
+      if (!home && hypot(cellX(f, i) - x_m, cellY(f, j) - y_m) > radius_m) continue;
+      if (f->flags[(long)j * f->nx + i] & MG_DF_REACHED) return 1;
+    }
+  return 0;
 }
 
 double mgDistfield_distance(const mgDistfield *f, double x_m, double y_m) {
@@ -288,7 +444,7 @@ double mgDistfield_distance(const mgDistfield *f, double x_m, double y_m) {
 int mgDistfield_blocked(const mgDistfield *f, double x_m, double y_m) {
   double u = (x_m - f->x0) / f->h, v = (y_m - f->y0) / f->h;
   if (!(u >= 0 && v >= 0 && u < f->nx && v < f->ny)) return 1;
-  return f->blocked[(long)floor(v) * f->nx + (long)floor(u)];
+  return f->flags[(long)floor(v) * f->nx + (long)floor(u)] & MG_DF_BLOCKED;
 }
 
 double mgDistfield_fitness(const mgDistfield *field, const mgEvaluation *ev, double penalty_m) {

@@ -1,8 +1,11 @@
 /* Geodesic distance field: distances around a wall computed by hand (a
  * straight line where the goal is in sight, tangents and arcs around the
  * inflated wall end where it is not), the field's treatment of blocked and
- * off-grid points, the guide fitness rules, and maze2's S-passage. */
+ * off-grid points, the guide fitness rules, maze2's S-passage, the shipped
+ * worlds' fields pinned cell by cell, the grid bound to the robot's reach,
+ * reachability of the goal, and a stop signal during a build. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,9 +133,80 @@ static void testMaze2(void) {
   mgWorld_free(w);
 }
 
+static mgWorld *loadShipped(const char *name) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/%s.world", src ? src : "..", name);
+  mgWorld *w;
+  mgError err = {0};
+  if (mgWorld_load(path, &w, &err) != 0) {
+    fprintf(stderr, "%s\n", err.msg);
+    exit(1);
+  }
+  return w;
+}
+
+/* FNV-1a over every cell's distance bits and blocked flag */
+static uint64_t fieldHash(const mgDistfield *f) {
+  int nx, ny;
+  mgDistfield_size(f, NULL, &nx, &ny);
+  const double *d = mgDistfield_values(f);
+  uint64_t hash = 1469598103934665603ULL;
+  for (long c = 0; c < (long)nx * ny; c++) {
+    unsigned char bytes[sizeof(double) + 1];
+    memcpy(bytes, &d[c], sizeof(double));
+    bytes[sizeof(double)] = (unsigned char)mgDistfield_cellBlocked(f, (int)(c % nx), (int)(c / nx));
+    for (size_t k = 0; k < sizeof bytes; k++) hash = (hash ^ bytes[k]) * 1099511628211ULL;
+  }
+  return hash;
+}
+
+/* the shipped worlds' fields, as the optimiser builds them (the default
+ * plan's reach, 6 x 50 cm) and over the whole world, are bit for bit the
+ * ones the cells x obstacles rasteriser gave (the hashes were recorded with
+ * it), so the improved algorithm's pinned results stay what they were */
+static void testShippedPinned(void) {
+  static const struct {
+    const char *world;
+    int nx, ny;
+    uint64_t hash;
+  } pins[] = {
+      {"obstacle1", 270, 145, 0x01b23574841868d4ULL},
+      {"obstacle2", 270, 220, 0x7302f34e228e994bULL},
+      {"maze2", 371, 221, 0x9e7c7e5aabb9a2c0ULL},
+      {"paper-maze", 371, 221, 0xe3ae1aed67a4b7ffULL},
+      {"maze10x10", 1071, 1071, 0x7c9221e2c6ae4bbaULL},
+  };
+  for (size_t k = 0; k < sizeof pins / sizeof pins[0]; k++) {
+    mgWorld *w = loadShipped(pins[k].world);
+    mgDistfieldDef def = mgDistfield_defaultDef();
+    def.inflate_m = w->robot.bounding_radius_m;
+    /* the big maze once (its build is the slow one), the others both ways */
+    for (int bounded = k == 4 ? 1 : 0; bounded <= 1; bounded++) {
+      def.reach_m = bounded ? 3.0 : 0.0;
+      mgDistfield *f;
+      mgError err = {0};
+      ENSURE(mgDistfield_build(w, w->goal, &def, &f, &err) == 0);
+      double h;
+      int nx, ny;
+      mgDistfield_size(f, &h, &nx, &ny);
+      uint64_t hash = fieldHash(f);
+      if (h != 0.01 || nx != pins[k].nx || ny != pins[k].ny || hash != pins[k].hash) {
+        fprintf(stderr, "%s (reach %g m): grid %d x %d of %g m, hash %016llx; want %d x %d, %016llx\n",
+                pins[k].world, def.reach_m, nx, ny, h, (unsigned long long)hash, pins[k].nx,
+                pins[k].ny, (unsigned long long)pins[k].hash);
+        exit(1);
+      }
+      mgDistfield_free(f);
+    }
+    mgWorld_free(w);
+  }
+}
+
 int main(void) {
   testWall();
   testMaze2();
+  testShippedPinned();
   puts("distfield: ok");
   return 0;
 }

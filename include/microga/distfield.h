@@ -1,7 +1,9 @@
 /* Geodesic distance-to-goal field over a world's ground plane.
  *
  * A regular grid covers the obstacles' footprints, the start and the goal
- * (plus a margin). A cell is blocked when its centre is within inflate_m
+ * (plus a margin), and with a reach no more than the square the robot can
+ * reach around its start (and the goal), so a far obstacle neither
+ * widens nor coarsens it. A cell is blocked when its centre is within inflate_m
  * (the robot's bounding radius) of an obstacle's footprint, so the free
  * cells are where the robot's centre can be. Distances are found once, in
  * the parent before any fork, by Dijkstra from the goal over 16 neighbours
@@ -15,7 +17,11 @@
  *   double m = mgDistfield_distance(f, x, y);     (bilinear between centres)
  *   mgDistfield_free(f);
  *
- * The field is read-only after building, so forked children may share it. */
+ * The build costs time in proportion to the cells: each obstacle is
+ * tested only against the cells of its inflated footprint's bounding box.
+ * It polls for a pending stop signal (cancel.h) every few milliseconds.
+ * The field is read-only after building, so forked children may share it.
+ * It only guides selection: no distance the user sees comes from it. */
 #ifndef MICROGA_DISTFIELD_H
 #define MICROGA_DISTFIELD_H
 
@@ -28,18 +34,23 @@ typedef struct mgDistfieldDef {
   double inflate_m; /* 0: clearance the robot's centre keeps from obstacles (m) */
   double margin_m;  /* 0.25: extra border around everything the grid covers (m) */
   long max_cells;   /* 4,000,000: memory bound (a cell is 9 bytes) */
+  double reach_m;   /* 0: the grid covers the whole world; else how far (m) the robot's centre
+                     * can get from the start (moves x the longest advance): the grid keeps
+                     * within that square around the start, grown to hold the goal, plus
+                     * margin_m + inflate_m + 1 m */
 } mgDistfieldDef;
 
 typedef struct mgDistfield mgDistfield;
 
-/* 1 cm cells, no inflation, 25 cm margin, 4 M cells at most */
+/* 1 cm cells, no inflation, 25 cm margin, 4 M cells at most, no reach bound */
 mgDistfieldDef mgDistfield_defaultDef(void);
 /* builds the field of world with the goal at goal[0..1] (m). Obstacles
  * project onto the ground plane: boxes and spheres by their horizontal
  * section through their centre, cylinders as upright discs or (lying)
  * boxes, planes with a horizontal normal as half planes; geometry entirely
  * above the robot's reach is still an obstacle (conservative). Returns -1
- * with err (MG_EXIT_USAGE for a bad def, MG_EXIT_RUNTIME for memory). */
+ * with err (MG_EXIT_USAGE for a bad def, MG_EXIT_RUNTIME for memory,
+ * 128 + signal when a stop signal is pending: mgCancel_check). */
 int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
                       mgDistfield **out, mgError *err);
 void mgDistfield_free(mgDistfield *field);
@@ -52,6 +63,14 @@ double mgDistfield_distance(const mgDistfield *field, double x_m, double y_m);
 int mgDistfield_blocked(const mgDistfield *field, double x_m, double y_m);
 /* the grid's cell size (m) and cell counts along x and y */
 void mgDistfield_size(const mgDistfield *field, double *cell_m, int *nx, int *ny);
+/* every cell's distance (m), nx * ny row by row from the grid's lowest x and
+ * y (cell (i, j) at [j * nx + i]), and whether cell (i, j) is blocked */
+const double *mgDistfield_values(const mgDistfield *field);
+int mgDistfield_cellBlocked(const mgDistfield *field, int i, int j);
+/* 1 when the goal can be reached through free cells from a free cell whose
+ * centre is within radius_m of (x, y) (or from the cell holding it); 0 when
+ * the inflated obstacles close (x, y) off from the goal */
+int mgDistfield_reaches(const mgDistfield *field, double x_m, double y_m, double radius_m);
 
 /* the improved algorithm's guide fitness (m, minimised) of one evaluation:
  *   failed:   MG_FITNESS_FAILED
