@@ -5,6 +5,7 @@
  * worlds' fields pinned cell by cell, the grid bound to the robot's reach,
  * reachability of the goal, and a stop signal during a build. */
 #include <math.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -203,10 +204,122 @@ static void testShippedPinned(void) {
   }
 }
 
+/* a box obstacle of size sx x sy (m), 20 cm high, centred on (x, y) */
+static mgGeom boxAt(double x, double y, double sx, double sy) {
+  mgGeom g;
+  memset(&g, 0, sizeof g);
+  g.type = MG_SHAPE_BOX;
+  g.size[0] = sx, g.size[1] = sy, g.size[2] = 0.2;
+  double p[6] = {x, y, 0.1, 0, 0, 0};
+  g.pose = mgPose_fromXyzRpy(p);
+  return g;
+}
+
+/* an obstacle at (1e6, 1e6) used to stretch the grid to hundreds of
+ * metres a cell; bound to the robot's reach the grid keeps its 1 cm cells
+ * and the wall's geodesic stays the hand figure */
+static void testFarObstacle(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  g[1] = boxAt(1e6, 1e6, 0.1, 0.1);
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0};
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = 0.1;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  double h;
+  mgDistfield_size(f, &h, NULL, NULL);
+  ENSURE(h > 100); /* the whole world (reach 0): the cells grow */
+  mgDistfield_free(f);
+  def.reach_m = 3.0;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  int nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  ENSURE(h == 0.01);
+  /* x from the goal's side of the wall, -0.35, to the start + reach +
+   * 1.35 = 6.35; y from the wall's end, -1.35, to 0 + 3 + 1.35 */
+  ENSURE(nx == 670 && ny == 570);
+  double d = hypot(0.99, 1.0), t = sqrt(d * d - 0.01);
+  double want = 2 * t + 2 * 0.1 * (atan2(-1.0, -0.99) + 2 * kPi - acos(0.1 / d) - kPi / 2) + 0.02;
+  ensureGeodesic(mgDistfield_distance(f, 2.0, 0.0), want);
+  mgDistfield_free(f);
+  def.reach_m = NAN;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) != 0 && err.status == MG_EXIT_USAGE);
+}
+
+/* the goal is reached through free cells from the start, also from a
+ * start within the inflation of the wall; not from inside a closed ring */
+static void testReaches(void) {
+  mgWorld w;
+  mgGeom g[5];
+  wallWorld(&w, &g[0]);
+  const double goal[2] = {0.0, 0.0}, r = 0.1;
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = r;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  ENSURE(mgDistfield_blocked(f, 1.1, 0.0) && mgDistfield_reaches(f, 1.1, 0.0, r));
+  mgDistfield_free(f);
+  /* a ring of four walls 30 cm around (2, 0): 20 cm of free floor inside */
+  g[1] = boxAt(2.3, 0.0, 0.02, 0.62);
+  g[2] = boxAt(1.7, 0.0, 0.02, 0.62);
+  g[3] = boxAt(2.0, 0.3, 0.62, 0.02);
+  g[4] = boxAt(2.0, -0.3, 0.62, 0.02);
+  w.obstacles = g;
+  w.nobstacles = 5;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(!mgDistfield_blocked(f, 2.0, 0.0));
+  ENSURE(!mgDistfield_reaches(f, 2.0, 0.0, r));
+  ENSURE(mgDistfield_reaches(f, 0.5, 0.0, r));
+  mgDistfield_free(f);
+  /* one wall of the ring gone: out through the gap */
+  w.nobstacles = 4;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  mgDistfield_free(f);
+}
+
+/* a SIGTERM pending (blocked, as the optimiser keeps it) before the build
+ * of a field of millions of cells stops it with 128 + SIGTERM */
+static void testSignal(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  g[1] = boxAt(0.5, -0.5, 0.5, 0.5); /* a big footprint: much to rasterise */
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0};
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = 0.1;
+  def.cell_m = 0.001; /* 2.7 x 2.35 m of 1 mm cells, grown to 1.5 mm: 2.8 M cells */
+  sigset_t term, old;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  ENSURE(sigprocmask(SIG_BLOCK, &term, &old) == 0);
+  ENSURE(raise(SIGTERM) == 0);
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == -1);
+  ENSURE(err.status == 128 + SIGTERM && f == NULL);
+  ENSURE(strstr(err.msg, "interrupted by SIGTERM") != NULL);
+  int sig;
+  ENSURE(sigwait(&term, &sig) == 0 && sig == SIGTERM); /* taken: no longer pending */
+  ENSURE(sigprocmask(SIG_SETMASK, &old, NULL) == 0);
+}
+
 int main(void) {
   testWall();
   testMaze2();
   testShippedPinned();
+  testFarObstacle();
+  testReaches();
+  testSignal();
   puts("distfield: ok");
   return 0;
 }
