@@ -98,6 +98,8 @@ typedef struct RunEval {
 
 typedef struct RunProgress {
   int quiet, tty, total;
+  const mgOptimiser *ga;  /* with cache: the best's plain distance for the progress line */
+  const mgCache *cache;
   double start_s;
   mgConvergence conv;
   mgError err;
@@ -378,6 +380,17 @@ static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitne
   return 0;
 }
 
+/* the progress line's distance: the best's plain fitness (the straight
+ * line, or at first contact + the penalty), what the summary reports;
+ * never the distance field's guide or the robust fitness */
+static double plainBest(const RunProgress *p, const mgGaReport *r) {
+  if (!p->ga || !p->cache) return r->best;
+  mgChromosome best;
+  mgOptimiser_best(p->ga, &best, NULL);
+  const mgEvaluation *ev = mgCache_find(p->cache, &best);
+  return ev ? ev->fitness : r->best;
+}
+
 static void progress(void *user, const mgGaReport *r) {
   RunProgress *p = user;
   double elapsed = monotonicSeconds() - p->start_s;
@@ -387,13 +400,14 @@ static void progress(void *user, const mgGaReport *r) {
   int done = r->generation + 1;
   double rate = elapsed > 0 ? (double)r->evaluations / elapsed : 0.0;
   double eta = done > 0 ? elapsed / done * (p->total - done) : 0.0;
+  double best_m = plainBest(p, r);
   if (p->tty) {
     fprintf(stderr, "\rgeneration %d/%d  best %.4f m  %.0f eval/s  %.0f s left   ", done,
-            p->total, r->best, rate, eta);
+            p->total, best_m, rate, eta);
     fflush(stderr);
   } else if (r->cycle_ended || done == p->total) {
     fprintf(stderr, "cycle %d: generation %d/%d, best %.6f m, %ld evaluations, %.1f s\n",
-            r->cycle + 1, done, p->total, r->best, r->evaluations, elapsed);
+            r->cycle + 1, done, p->total, best_m, r->evaluations, elapsed);
   }
 }
 
@@ -534,6 +548,34 @@ typedef struct Run {
   mgRobustStats spread;   /* the best plan under the robot's spread (spread.n 0: not run) */
 } Run;
 
+/* the distance field, built once here before any evaluation forks: the
+ * improved algorithm's guide for selection (never a reported distance),
+ * and for every run the check that the start is not closed in, a warning
+ * because the inflation by the bounding radius is conservative. The grid
+ * keeps to what the plan can reach (moves x the longest advance), so a far
+ * obstacle neither widens nor coarsens it. A pending stop signal ends the
+ * build with 128 + signal. */
+static int setupField(Run *run, mgError *err) {
+  const mgWorld *world = run->world;
+  const mgCodec *codec = &run->def.codec;
+  mgDistfieldDef fdef = mgDistfield_defaultDef();
+  fdef.inflate_m = world->robot.bounding_radius_m;
+  fdef.reach_m = codec->moves * fmax(fabs(codec->advance_min_cm), fabs(codec->advance_max_cm)) /
+                 100.0; /* cm -> m */
+  mgDistfield *field;
+  if (mgDistfield_build(world, run->goal, &fdef, &field, err) != 0) return -1;
+  char msg[sizeof err->msg];
+  if (mgDistfield_checkStart(field, world, msg, sizeof msg))
+    fprintf(stderr, "microga: warning: %s\n", msg);
+  if (!run->opt->algorithm->geodesic) {
+    mgDistfield_free(field);
+    return 0;
+  }
+  run->re.field = field;
+  run->re.penalty_m = run->fit.penalty_m;
+  return 0;
+}
+
 /* the GA definition, evaluator, cache, pool and optimiser of a run; for
  * --resume with the checkpoint's state put back */
 static int runSetup(Run *run, mgError *err) {
@@ -561,13 +603,7 @@ static int runSetup(Run *run, mgError *err) {
   re->evs = malloc(sizeof *re->evs * MG_RUN_BATCH_MAX);
   re->slot = malloc(sizeof *re->slot * MG_RUN_BATCH_MAX);
   if (!re->plans || !re->evs || !re->slot) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
-  if (opt->algorithm->geodesic) {
-    /* built once here, before any evaluation forks */
-    mgDistfieldDef fdef = mgDistfield_defaultDef();
-    fdef.inflate_m = world->robot.bounding_radius_m;
-    re->penalty_m = run->fit.penalty_m;
-    if (mgDistfield_build(world, run->goal, &fdef, &re->field, err) != 0) return -1;
-  }
+  if (setupField(run, err) != 0) return -1;
   if (opt->robust > 0) {
     re->robust.spread = mgSpread_default();
     re->robust.samples = (int)opt->robust;
@@ -584,6 +620,8 @@ static int runSetup(Run *run, mgError *err) {
       mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
       mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)
     return -1;
+  run->prog.ga = run->ga;
+  run->prog.cache = re->cache;
   run->prog.quiet = opt->quiet;
   run->prog.tty = isatty(STDERR_FILENO);
   run->prog.total = mgGa_totalGenerations(def);

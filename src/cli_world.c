@@ -1,11 +1,15 @@
 /* `microga world --world FILE`: loads a world file the way every other
  * subcommand does and prints what microga understood of it (obstacles in
  * world coordinates, start, goal, physics, robot), one line per item, so a
- * world can be checked before an optimisation is spent on it. */
+ * world can be checked before an optimisation is spent on it: it refuses
+ * what mgWorld_check refuses and warns, as the optimiser does, when the
+ * distance field finds the robot closed in. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
+#include "microga/distfield.h"
 #include "microga/rundir.h"
 
 static void usage(FILE *fp) {
@@ -13,6 +17,8 @@ static void usage(FILE *fp) {
         "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
         "and prints its obstacles, start, goal, physics and robot; --json prints one\n"
         "JSON object: models, their links and collision shapes, lights, start, goal.\n"
+        "Warns on stderr when the robot looks closed in (no way to the goal keeps its\n"
+        "bounding radius clear of the obstacles).\n"
         "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
         fp);
 }
@@ -103,6 +109,23 @@ static void printJson(const mgWorld *w, FILE *fp) {
           w->goal_tolerance_m);
 }
 
+/* the optimiser's check of a closed-in robot, on the field it would build
+ * for the default plan (the paper's codec: moves x the longest advance) */
+static int warnClosedIn(const mgWorld *w, mgError *err) {
+  mgCodec codec = mgCodec_default();
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = w->robot.bounding_radius_m;
+  def.reach_m = codec.moves * fmax(fabs(codec.advance_min_cm), fabs(codec.advance_max_cm)) /
+                100.0; /* cm -> m */
+  mgDistfield *field;
+  if (mgDistfield_build(w, w->goal, &def, &field, err) != 0) return -1;
+  char msg[sizeof err->msg];
+  if (mgDistfield_checkStart(field, w, msg, sizeof msg))
+    fprintf(stderr, "microga: warning: %s\n", msg);
+  mgDistfield_free(field);
+  return 0;
+}
+
 int mgCli_world(int argc, char **argv) {
   const char *name = NULL;
   int json = 0;
@@ -118,7 +141,7 @@ int mgCli_world(int argc, char **argv) {
   int status = mgCli_loadWorld(name, &world);
   if (status != 0) return status;
   mgError err = {0};
-  if (mgWorld_check(world, &err) != 0) {
+  if (mgWorld_check(world, &err) != 0 || warnClosedIn(world, &err) != 0) {
     mgWorld_free(world);
     return mgCli_fail(&err);
   }

@@ -29,6 +29,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -340,6 +341,7 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
   if (!(def->cell_m > 0) || !(def->inflate_m >= 0) || !(def->margin_m >= 0) ||
       def->max_cells < 4 || !(def->reach_m >= 0) || !isfinite(def->reach_m))
     return mgError_set(err, MG_EXIT_USAGE, "distance field: bad cell size, inflation, margin or reach");
+  if (mgCancel_check(err) != 0) return -1; /* one that came while the world loaded */
   double lo[2], hi[2];
   gridBounds(world, goal, def, lo, hi);
   double h = def->cell_m;
@@ -421,6 +423,16 @@ int mgDistfield_reaches(const mgDistfield *f, double x_m, double y_m, double rad
       if (f->flags[(long)j * f->nx + i] & MG_DF_REACHED) return 1;
     }
   return 0;
+}
+
+int mgDistfield_checkStart(const mgDistfield *f, const mgWorld *w, char *msg, size_t n) {
+  double r = w->robot.bounding_radius_m;
+  if (mgDistfield_reaches(f, w->start.pos[0], w->start.pos[1], r)) return 0;
+  snprintf(msg, n,
+           "%s: the goal cannot be reached from the start without coming closer than the "
+           "robot's bounding radius (%.4g m) to an obstacle: the robot may be closed in",
+           w->robot_at, r);
+  return 1;
 }
 
 double mgDistfield_distance(const mgDistfield *f, double x_m, double y_m) {

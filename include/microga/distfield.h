@@ -71,6 +71,13 @@ int mgDistfield_cellBlocked(const mgDistfield *field, int i, int j);
  * centre is within radius_m of (x, y) (or from the cell holding it); 0 when
  * the inflated obstacles close (x, y) off from the goal */
 int mgDistfield_reaches(const mgDistfield *field, double x_m, double y_m, double radius_m);
+/* the check of a closed-in robot, for `microga world` and the optimiser:
+ * 1 when the goal cannot be reached from world's start (mgDistfield_reaches
+ * within the robot's bounding radius), with msg (of size n) holding
+ * "FILE:LINE: ..." at the robot's include; else 0. A warning, not an
+ * error: the inflation by the bounding radius is conservative (a gap
+ * narrower than twice the radius may still pass the robot) */
+int mgDistfield_checkStart(const mgDistfield *field, const mgWorld *world, char *msg, size_t n);
 
 /* the improved algorithm's guide fitness (m, minimised) of one evaluation:
  *   failed:   MG_FITNESS_FAILED
