@@ -46,8 +46,7 @@ world 100000 400 "$tmp/boxes100000.world"
 for w in "$here/worlds/obstacle1.world" "$here/worlds/maze2.world" "$tmp/boxes5000.world" \
          "$tmp/boxes100000.world"; do
   for reach in 3 0; do
-    printf 'reach %s m: ' "$reach"
-    "$prog" "$w" "$reach" | sed "s|$tmp/||; s|$here/||" | tee -a "$tmp/out"
+    "$prog" "$w" "$reach" | sed "s|^|reach $reach m: |; s|$tmp/||; s|$here/||" | tee -a "$tmp/out"
   done
 done
 python3 - "$tmp/out" <<'PY'

@@ -314,6 +314,17 @@ static int rasterise(mgDistfield *f, const mgWorld *world, double inflate_m, mgE
   return 0;
 }
 
+/* 1 when a move from cell c lands on a cell not REACHED */
+static int touchesUnreached(const mgDistfield *f, long c) {
+  int i = (int)(c % f->nx), j = (int)(c / f->nx);
+  for (int m = 0; m < MG_DF_MOVES; m++) {
+    int a = i + kMove[m][0], b = j + kMove[m][1];
+    if (a >= 0 && b >= 0 && a < f->nx && b < f->ny && !(f->flags[(long)b * f->nx + a] & MG_DF_REACHED))
+      return 1;
+  }
+  return 0;
+}
+
 /* the grid's bounds: the obstacles, the start and the goal plus pad; with
  * a reach, no farther than the square the robot can reach around the
  * start (and the goal) plus pad and MG_DF_REACH_MARGIN_M */
@@ -375,10 +386,14 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
     }
   if (propagate(f, &hp, 1, err) != 0) goto fail;
   for (long c = 0; c < n; c++)
-    if (f->dist[c] < DBL_MAX) {
-      f->flags[c] |= MG_DF_REACHED;
-      if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
-    }
+    if (f->dist[c] < DBL_MAX) f->flags[c] |= MG_DF_REACHED;
+  /* the second pass starts from the reached cells next to an unreached
+   * one: the others have nothing to relax (the result is the same, and
+   * an open world no longer pays a second pass over all its cells) */
+  for (long c = 0; c < n; c++)
+    if ((f->flags[c] & MG_DF_REACHED) && touchesUnreached(f, c) &&
+        heapPush(&hp, f->dist[c], c) != 0)
+      goto oom;
   if (propagate(f, &hp, 0, err) != 0) goto fail;
   free(hp.a);
   *out = f;
