@@ -280,6 +280,14 @@ static void rasterPlaneRow(mgDistfield *f, const mgGeom *g, double inflate_m, in
   for (int i = from; i <= to; i++) row[i] |= MG_DF_BLOCKED;
 }
 
+/* counts cells of work and polls for a stop signal every MG_DF_POLL_CELLS */
+static int workDone(long *work, long cells, mgError *err) {
+  *work += cells;
+  if (*work < MG_DF_POLL_CELLS) return 0;
+  *work = 0;
+  return mgCancel_check(err);
+}
+
 /* flags every cell whose centre is within inflate_m of an obstacle */
 static int rasterise(mgDistfield *f, const mgWorld *world, double inflate_m, mgError *err) {
   long work = 0;
@@ -289,12 +297,12 @@ static int rasterise(mgDistfield *f, const mgWorld *world, double inflate_m, mgE
     int i0, i1, j0, j1;
     if (!footprintExtent(g, inflate_m, lo, hi)) {
       for (int j = 0; j < f->ny; j++) {
-        if (++work % (MG_DF_POLL_CELLS / 64) == 0 && mgCancel_check(err) != 0) return -1;
         rasterPlaneRow(f, g, inflate_m, j);
+        if (workDone(&work, f->nx, err) != 0) return -1;
       }
       continue;
     }
-    if (++work % MG_DF_POLL_CELLS == 0 && mgCancel_check(err) != 0) return -1;
+    if (workDone(&work, 1, err) != 0) return -1;
     if (!cellRange(f->x0, f->h, f->nx, lo[0], hi[0], &i0, &i1) ||
         !cellRange(f->y0, f->h, f->ny, lo[1], hi[1], &j0, &j1))
       continue;
@@ -304,11 +312,7 @@ static int rasterise(mgDistfield *f, const mgWorld *world, double inflate_m, mgE
       for (int i = i0; i <= i1; i++)
         if (!(row[i] & MG_DF_BLOCKED) && blocks(g, inflate_m, cellX(f, i), y))
           row[i] |= MG_DF_BLOCKED;
-      work += i1 - i0 + 1;
-      if (work >= MG_DF_POLL_CELLS) {
-        work = 0;
-        if (mgCancel_check(err) != 0) return -1;
-      }
+      if (workDone(&work, i1 - i0 + 1, err) != 0) return -1;
     }
   }
   return 0;
@@ -417,6 +421,11 @@ void mgDistfield_size(const mgDistfield *f, double *cell_m, int *nx, int *ny) {
   if (cell_m) *cell_m = f->h;
   if (nx) *nx = f->nx;
   if (ny) *ny = f->ny;
+}
+
+void mgDistfield_origin(const mgDistfield *f, double *x0_m, double *y0_m) {
+  if (x0_m) *x0_m = f->x0;
+  if (y0_m) *y0_m = f->y0;
 }
 
 const double *mgDistfield_values(const mgDistfield *f) { return f->dist; }

@@ -285,6 +285,56 @@ static void testReaches(void) {
   mgDistfield_free(f);
 }
 
+/* a wall plane is rasterised by a binary search per row: every cell must
+ * still be blocked exactly when the plane's own distance test says so
+ * (the same arithmetic as the field's, which a half plane at an angle
+ * puts to work on every row) */
+static void testWallPlane(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  memset(&g[1], 0, sizeof g[1]);
+  g[1].type = MG_SHAPE_PLANE;
+  g[1].normal[0] = -1.0, g[1].normal[1] = 0.0, g[1].normal[2] = 0.0;
+  double p[6] = {2.25, 0.0, 0.0, 0, 0, 0.4}; /* facing the start, turned by 0.4 rad */
+  g[1].pose = mgPose_fromXyzRpy(p);
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0}, r = 0.1;
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = r;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  double h, x0, y0;
+  int nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  mgDistfield_origin(f, &x0, &y0);
+  const mgPose *ps = &g[1].pose;
+  double n[3];
+  for (int k = 0; k < 3; k++)
+    n[k] = ps->rot[k * 3 + 0] * g[1].normal[0] + ps->rot[k * 3 + 1] * g[1].normal[1] +
+           ps->rot[k * 3 + 2] * g[1].normal[2];
+  double hn = hypot(n[0], n[1]);
+  long plane_cells = 0, partial_rows = 0;
+  for (int j = 0; j < ny; j++) {
+    int in_row = 0;
+    for (int i = 0; i < nx; i++) {
+      double x = x0 + (i + 0.5) * h, y = y0 + (j + 0.5) * h;
+      double s = ((x - ps->pos[0]) * n[0] + (y - ps->pos[1]) * n[1]) / hn;
+      int plane = (s > 0 ? s : 0.0) <= r;
+      /* the box wall lies at x 0.99..1.01, y -1..1: far from the plane */
+      if (x > 1.5) ENSURE(mgDistfield_cellBlocked(f, i, j) == plane);
+      plane_cells += plane;
+      in_row += plane;
+    }
+    partial_rows += in_row > 0 && in_row < nx;
+  }
+  ENSURE(plane_cells > 1000 && partial_rows > ny / 2); /* most rows hold its boundary */
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  mgDistfield_free(f);
+}
+
 /* a SIGTERM pending (blocked, as the optimiser keeps it) before the build
  * of a field of millions of cells stops it with 128 + SIGTERM */
 static void testSignal(void) {
@@ -319,6 +369,7 @@ int main(void) {
   testShippedPinned();
   testFarObstacle();
   testReaches();
+  testWallPlane();
   testSignal();
   puts("distfield: ok");
   return 0;

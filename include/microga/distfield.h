@@ -63,6 +63,9 @@ double mgDistfield_distance(const mgDistfield *field, double x_m, double y_m);
 int mgDistfield_blocked(const mgDistfield *field, double x_m, double y_m);
 /* the grid's cell size (m) and cell counts along x and y */
 void mgDistfield_size(const mgDistfield *field, double *cell_m, int *nx, int *ny);
+/* the grid's lowest corner (m): cell (i, j) has its centre at
+ * (x0 + (i + 0.5) cell_m, y0 + (j + 0.5) cell_m) */
+void mgDistfield_origin(const mgDistfield *field, double *x0_m, double *y0_m);
 /* every cell's distance (m), nx * ny row by row from the grid's lowest x and
  * y (cell (i, j) at [j * nx + i]), and whether cell (i, j) is blocked */
 const double *mgDistfield_values(const mgDistfield *field);
