@@ -230,11 +230,13 @@ static void testFarObstacle(void) {
   def.inflate_m = 0.1;
   mgDistfield *f;
   mgError err = {0};
+  def.max_cells = 10000; /* enough to show it, quickly */
   ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
   double h;
   mgDistfield_size(f, &h, NULL, NULL);
-  ENSURE(h > 100); /* the whole world (reach 0): the cells grow */
+  ENSURE(h > 1000); /* the whole world (reach 0): the cells grow */
   mgDistfield_free(f);
+  def.max_cells = mgDistfield_defaultDef().max_cells;
   def.reach_m = 3.0;
   ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
   int nx, ny;
