@@ -34,7 +34,7 @@
 #include <string.h>
 
 #define MG_DF_MOVES 16
-#define MG_DF_POLL_CELLS 65536    /* cells tested or settled between polls for a signal */
+#define MG_DF_POLL_CELLS 16384    /* cells tested or settled between polls for a signal */
 #define MG_DF_REACH_MARGIN_M 1.0  /* walls this far past the reach still shape the way round */
 #define MG_DF_BLOCKED 1
 #define MG_DF_REACHED 2
