@@ -1,8 +1,12 @@
 /* Geodesic distance field: distances around a wall computed by hand (a
  * straight line where the goal is in sight, tangents and arcs around the
  * inflated wall end where it is not), the field's treatment of blocked and
- * off-grid points, the guide fitness rules, and maze2's S-passage. */
+ * off-grid points, the guide fitness rules, maze2's S-passage, the shipped
+ * worlds' fields pinned cell by cell, the grid bound to the robot's reach,
+ * reachability of the goal, and a stop signal during a build. */
 #include <math.h>
+#include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,9 +134,245 @@ static void testMaze2(void) {
   mgWorld_free(w);
 }
 
+static mgWorld *loadShipped(const char *name) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/%s.world", src ? src : "..", name);
+  mgWorld *w;
+  mgError err = {0};
+  if (mgWorld_load(path, &w, &err) != 0) {
+    fprintf(stderr, "%s\n", err.msg);
+    exit(1);
+  }
+  return w;
+}
+
+/* FNV-1a over every cell's distance bits and blocked flag */
+static uint64_t fieldHash(const mgDistfield *f) {
+  int nx, ny;
+  mgDistfield_size(f, NULL, &nx, &ny);
+  const double *d = mgDistfield_values(f);
+  uint64_t hash = 1469598103934665603ULL;
+  for (long c = 0; c < (long)nx * ny; c++) {
+    unsigned char bytes[sizeof(double) + 1];
+    memcpy(bytes, &d[c], sizeof(double));
+    bytes[sizeof(double)] = (unsigned char)mgDistfield_cellBlocked(f, (int)(c % nx), (int)(c / nx));
+    for (size_t k = 0; k < sizeof bytes; k++) hash = (hash ^ bytes[k]) * 1099511628211ULL;
+  }
+  return hash;
+}
+
+/* the shipped worlds' fields, as the optimiser builds them (the default
+ * plan's reach, 6 x 50 cm) and over the whole world, are bit for bit the
+ * ones the cells x obstacles rasteriser gave (the hashes were recorded with
+ * it), so the improved algorithm's pinned results stay what they were */
+static void testShippedPinned(void) {
+  static const struct {
+    const char *world;
+    int nx, ny;
+    uint64_t hash;
+  } pins[] = {
+      {"obstacle1", 270, 145, 0x01b23574841868d4ULL},
+      {"obstacle2", 270, 220, 0x7302f34e228e994bULL},
+      {"maze2", 371, 221, 0x9e7c7e5aabb9a2c0ULL},
+      {"paper-maze", 371, 221, 0xe3ae1aed67a4b7ffULL},
+      {"maze10x10", 1071, 1071, 0x7c9221e2c6ae4bbaULL},
+  };
+  for (size_t k = 0; k < sizeof pins / sizeof pins[0]; k++) {
+    mgWorld *w = loadShipped(pins[k].world);
+    mgDistfieldDef def = mgDistfield_defaultDef();
+    def.inflate_m = w->robot.bounding_radius_m;
+    /* the big maze once (its build is the slow one), the others both ways */
+    for (int bounded = k == 4 ? 1 : 0; bounded <= 1; bounded++) {
+      def.reach_m = bounded ? 3.0 : 0.0;
+      mgDistfield *f;
+      mgError err = {0};
+      ENSURE(mgDistfield_build(w, w->goal, &def, &f, &err) == 0);
+      double h;
+      int nx, ny;
+      mgDistfield_size(f, &h, &nx, &ny);
+      uint64_t hash = fieldHash(f);
+      if (h != 0.01 || nx != pins[k].nx || ny != pins[k].ny || hash != pins[k].hash) {
+        fprintf(stderr, "%s (reach %g m): grid %d x %d of %g m, hash %016llx; want %d x %d, %016llx\n",
+                pins[k].world, def.reach_m, nx, ny, h, (unsigned long long)hash, pins[k].nx,
+                pins[k].ny, (unsigned long long)pins[k].hash);
+        exit(1);
+      }
+      mgDistfield_free(f);
+    }
+    mgWorld_free(w);
+  }
+}
+
+/* a box obstacle of size sx x sy (m), 20 cm high, centred on (x, y) */
+static mgGeom boxAt(double x, double y, double sx, double sy) {
+  mgGeom g;
+  memset(&g, 0, sizeof g);
+  g.type = MG_SHAPE_BOX;
+  g.size[0] = sx, g.size[1] = sy, g.size[2] = 0.2;
+  double p[6] = {x, y, 0.1, 0, 0, 0};
+  g.pose = mgPose_fromXyzRpy(p);
+  return g;
+}
+
+/* an obstacle at (1e6, 1e6) used to stretch the grid to hundreds of
+ * metres a cell; bound to the robot's reach the grid keeps its 1 cm cells
+ * and the wall's geodesic stays the hand figure */
+static void testFarObstacle(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  g[1] = boxAt(1e6, 1e6, 0.1, 0.1);
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0};
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = 0.1;
+  mgDistfield *f;
+  mgError err = {0};
+  def.max_cells = 10000; /* enough to show it, quickly */
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  double h;
+  mgDistfield_size(f, &h, NULL, NULL);
+  ENSURE(h > 1000); /* the whole world (reach 0): the cells grow */
+  mgDistfield_free(f);
+  def.max_cells = mgDistfield_defaultDef().max_cells;
+  def.reach_m = 3.0;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  int nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  ENSURE(h == 0.01);
+  /* x from the goal's side of the wall, -0.35, to the start + reach +
+   * 1.35 = 6.35; y from the wall's end, -1.35, to 0 + 3 + 1.35 */
+  ENSURE(nx == 670 && ny == 570);
+  double d = hypot(0.99, 1.0), t = sqrt(d * d - 0.01);
+  double want = 2 * t + 2 * 0.1 * (atan2(-1.0, -0.99) + 2 * kPi - acos(0.1 / d) - kPi / 2) + 0.02;
+  ensureGeodesic(mgDistfield_distance(f, 2.0, 0.0), want);
+  mgDistfield_free(f);
+  def.reach_m = NAN;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) != 0 && err.status == MG_EXIT_USAGE);
+}
+
+/* the goal is reached through free cells from the start, also from a
+ * start within the inflation of the wall; not from inside a closed ring */
+static void testReaches(void) {
+  mgWorld w;
+  mgGeom g[5];
+  wallWorld(&w, &g[0]);
+  const double goal[2] = {0.0, 0.0}, r = 0.1;
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = r;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  ENSURE(mgDistfield_blocked(f, 1.1, 0.0) && mgDistfield_reaches(f, 1.1, 0.0, r));
+  mgDistfield_free(f);
+  /* a ring of four walls 30 cm around (2, 0): 20 cm of free floor inside */
+  g[1] = boxAt(2.3, 0.0, 0.02, 0.62);
+  g[2] = boxAt(1.7, 0.0, 0.02, 0.62);
+  g[3] = boxAt(2.0, 0.3, 0.62, 0.02);
+  g[4] = boxAt(2.0, -0.3, 0.62, 0.02);
+  w.obstacles = g;
+  w.nobstacles = 5;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(!mgDistfield_blocked(f, 2.0, 0.0));
+  ENSURE(!mgDistfield_reaches(f, 2.0, 0.0, r));
+  ENSURE(mgDistfield_reaches(f, 0.5, 0.0, r));
+  mgDistfield_free(f);
+  /* one wall of the ring gone: out through the gap */
+  w.nobstacles = 4;
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  mgDistfield_free(f);
+}
+
+/* a wall plane is rasterised by a binary search per row: every cell must
+ * still be blocked exactly when the plane's own distance test says so
+ * (the same arithmetic as the field's, which a half plane at an angle
+ * puts to work on every row) */
+static void testWallPlane(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  memset(&g[1], 0, sizeof g[1]);
+  g[1].type = MG_SHAPE_PLANE;
+  g[1].normal[0] = -1.0, g[1].normal[1] = 0.0, g[1].normal[2] = 0.0;
+  double p[6] = {2.25, 0.0, 0.0, 0, 0, 0.4}; /* facing the start, turned by 0.4 rad */
+  g[1].pose = mgPose_fromXyzRpy(p);
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0}, r = 0.1;
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = r;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == 0);
+  double h, x0, y0;
+  int nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  mgDistfield_origin(f, &x0, &y0);
+  const mgPose *ps = &g[1].pose;
+  double n[3];
+  for (int k = 0; k < 3; k++)
+    n[k] = ps->rot[k * 3 + 0] * g[1].normal[0] + ps->rot[k * 3 + 1] * g[1].normal[1] +
+           ps->rot[k * 3 + 2] * g[1].normal[2];
+  double hn = hypot(n[0], n[1]);
+  long plane_cells = 0, partial_rows = 0;
+  for (int j = 0; j < ny; j++) {
+    int in_row = 0;
+    for (int i = 0; i < nx; i++) {
+      double x = x0 + (i + 0.5) * h, y = y0 + (j + 0.5) * h;
+      double s = ((x - ps->pos[0]) * n[0] + (y - ps->pos[1]) * n[1]) / hn;
+      int plane = (s > 0 ? s : 0.0) <= r;
+      /* the box wall lies at x 0.99..1.01, y -1..1: far from the plane */
+      if (x > 1.5) ENSURE(mgDistfield_cellBlocked(f, i, j) == plane);
+      plane_cells += plane;
+      in_row += plane;
+    }
+    partial_rows += in_row > 0 && in_row < nx;
+  }
+  ENSURE(plane_cells > 1000 && partial_rows > ny / 2); /* most rows hold its boundary */
+  ENSURE(mgDistfield_reaches(f, 2.0, 0.0, r));
+  mgDistfield_free(f);
+}
+
+/* a SIGTERM pending (blocked, as the optimiser keeps it) before the build
+ * of a field of millions of cells stops it with 128 + SIGTERM */
+static void testSignal(void) {
+  mgWorld w;
+  mgGeom g[2];
+  wallWorld(&w, &g[0]);
+  g[1] = boxAt(0.5, -0.5, 0.5, 0.5); /* a big footprint: much to rasterise */
+  w.obstacles = g;
+  w.nobstacles = 2;
+  const double goal[2] = {0.0, 0.0};
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = 0.1;
+  def.cell_m = 0.001; /* 2.7 x 2.35 m of 1 mm cells, grown to 1.5 mm: 2.8 M cells */
+  sigset_t term, old;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  ENSURE(sigprocmask(SIG_BLOCK, &term, &old) == 0);
+  ENSURE(raise(SIGTERM) == 0);
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(&w, goal, &def, &f, &err) == -1);
+  ENSURE(err.status == 128 + SIGTERM && f == NULL);
+  ENSURE(strstr(err.msg, "interrupted by SIGTERM") != NULL);
+  int sig;
+  ENSURE(sigwait(&term, &sig) == 0 && sig == SIGTERM); /* taken: no longer pending */
+  ENSURE(sigprocmask(SIG_SETMASK, &old, NULL) == 0);
+}
+
 int main(void) {
   testWall();
   testMaze2();
+  testShippedPinned();
+  testFarObstacle();
+  testReaches();
+  testWallPlane();
+  testSignal();
   puts("distfield: ok");
   return 0;
 }
