@@ -899,6 +899,18 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
   return 0;
 }
 
+/* restores the caller's signal mask; after a stop by signal (status
+ * 128 + signal, from the load, the distance field or the pool) the pending
+ * stop signals are taken first, so restoring the mask cannot kill the
+ * process after its status and files are decided */
+static void restoreSignals(int status, const sigset_t *stop, const sigset_t *old) {
+  struct timespec none = {0, 0};
+  if (status > 128)
+    while (sigtimedwait(stop, NULL, &none) > 0) {
+    }
+  sigprocmask(SIG_SETMASK, old, NULL);
+}
+
 int mgCli_run(int argc, char **argv) {
   double start_s = monotonicSeconds();
   RunOptions opt;
@@ -941,13 +953,7 @@ int mgCli_run(int argc, char **argv) {
     }
   }
   if (status != 0) {
-    /* the signal that stopped the load is taken, so restoring the mask
-     * cannot kill the process after its status is decided */
-    struct timespec none = {0, 0};
-    if (status > 128)
-      while (sigtimedwait(&stop, NULL, &none) > 0) {
-      }
-    sigprocmask(SIG_SETMASK, &old, NULL);
+    restoreSignals(status, &stop, &old);
     return status;
   }
 
@@ -971,7 +977,7 @@ int mgCli_run(int argc, char **argv) {
   /* as a shell reports a death by that signal, also when nothing could be
    * written (the message above says why) */
   if (stopped) status = 128 + stopped;
-  sigprocmask(SIG_SETMASK, &old, NULL);
+  restoreSignals(status, &stop, &old);
   mgCheckpoint_free(ck.resume);
   mgWorld_free(world);
   return status;
