@@ -1,30 +1,31 @@
 /* Forked evaluation pool (see include/microga/pool.h).
  *
- * Each batch forks up to `jobs` workers, feeds them one plan at a time over
- * a socket pair and ends them when the batch is done:
+ * The pool forks up to `jobs` workers when a batch first needs them, feeds
+ * them one plan at a time over a socket pair, and keeps them, idle, for the
+ * next batch:
  *
- * Parent                                   worker (one per job, per batch)
+ * Parent                                   worker (one per job, for the run)
  *   socketpair(s); fork() ─────────────>     loop: read Request + commands
  *   send Request {sim, fault, n} + cmds        mgSim_run (no per-step records)
  *   poll(s) until a reply byte, EOF            write <scratch>/sim-<n>.log
  *     or the simulation's deadline             send 1 reply byte
  *   mgStatelog_readResult, unlink the log    EOF on s: _exit(0)
- *   next plan to the same worker, ...
- *   end of batch: close(s), waitpid          (a fault or crash: it dies)
+ *   next plan to the same worker, ... next batch to the same workers
+ *   mgPool_free: close(s), waitpid           (a fault or crash: it dies)
  *
- * A worker forked once per batch instead of a child per simulation keeps
- * its faulted-in heap and ODE's resolved symbols for the next plans of the
- * batch (fork, exit and the page faults of a fresh process cost as much as
- * 40% of a simulation on this virtual machine; see bench/). The
- * simulation itself is the same call in a fresh ODE world, so results are
+ * A worker that lives for the whole run instead of a child per simulation
+ * or per batch keeps its faulted-in heap and ODE's resolved symbols, and
+ * the parent pays no fork, exit or copy-on-write faults of its own pages
+ * (the prefix cache's above all) per batch: forked per batch, these were
+ * about 10% of a paper run's CPU time (docs/benchmarks.md). The simulation
+ * itself is the same call in a fresh ODE world, so results are
  * bit-identical either way. A worker that dies, hangs past a simulation's
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
  * that simulation only: it is reaped and a new worker takes the next plan.
- * When the batch is done, its failed plans run once more, in input order,
- * on freshly forked workers; only a failure that repeats is the result.
- * No worker outlives its batch. Simulations are numbered 1, 2, ... in
- * launch order over the pool's whole life: a batch's plans in input order,
- * then its retries in input order.
+ * When the batch is done, its failed plans run once more, in input order;
+ * only a failure that repeats is the result. Simulations are numbered 1,
+ * 2, ... in launch order over the pool's whole life: a batch's plans in
+ * input order, then its retries in input order.
  *
  * Prefix reuse (mgPoolDef.prefix_cache_bytes > 0): the parent owns the
  * prefix cache. A request carries the snapshot of the plan's longest cached
@@ -51,7 +52,8 @@
  * the loop checks for them at least every 50 ms, kills and reaps every
  * worker, removes their logs and returns "interrupted by signal N", so the
  * caller can remove the scratch directory and exit. A signal that arrives
- * between batches acts as usual (the scratch directory is then empty),
+ * between batches acts as usual (the scratch directory is then empty, and
+ * the idle workers die with the parent, below),
  * unless the caller keeps the signals blocked for its whole run, as the
  * optimiser does: then the next batch notices it (mgPool_stopSignal says
  * which). Workers are also bound to the parent's life (PR_SET_PDEATHSIG):
@@ -116,6 +118,7 @@ struct mgPool {
   double fault_limit_s; /* > 0: limit:S from the fault spec (faulted simulations only) */
   int stop_signal;      /* the stop signal a batch ended on; 0 = none */
   mgPrefixCache *prefix; /* NULL: reuse off */
+  Worker *workers;       /* def.jobs slots, kept across batches; pid 0 = none */
 };
 
 static double nowSeconds(void) {
@@ -232,6 +235,11 @@ int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef
     return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot make a scratch directory: %s", parent,
                        strerror(e));
   }
+  pool->workers = calloc((size_t)pool->def.jobs, sizeof *pool->workers);
+  if (!pool->workers) {
+    mgPool_free(pool);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (pool)");
+  }
   if (def->prefix_cache_bytes > 0 && mgPrefix_create(def->prefix_cache_bytes, &pool->prefix, err) != 0) {
     mgPool_free(pool);
     return -1;
@@ -240,8 +248,16 @@ int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef
   return 0;
 }
 
+static void reap(Worker *w, int kill_it, int *status);
+
 void mgPool_free(mgPool *pool) {
   if (!pool) return;
+  /* every worker is idle between batches: closing its socket ends it */
+  for (int i = 0; pool->workers && i < pool->def.jobs; i++) {
+    int status;
+    if (pool->workers[i].pid > 0) reap(&pool->workers[i], 0, &status);
+  }
+  free(pool->workers);
   removeScratch(pool->scratch);
   mgPrefix_free(pool->prefix);
   free(pool);
@@ -252,7 +268,11 @@ int mgPool_jobs(const mgPool *pool) { return pool->def.jobs; }
 const char *mgPool_scratchDir(const mgPool *pool) { return pool->scratch; }
 const mgPrefixCache *mgPool_prefixCache(const mgPool *pool) { return pool->prefix; }
 int mgPool_stopSignal(const mgPool *pool) { return pool->stop_signal; }
-void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) { pool->stats = *stats; }
+void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) {
+  long forked = pool->stats.workers_forked; /* this process's, not the checkpoint's */
+  pool->stats = *stats;
+  pool->stats.workers_forked = forked;
+}
 
 /* the signals that end an interactive run; held pending during a batch */
 static void stopSignals(sigset_t *set) {
@@ -404,8 +424,9 @@ static mgEvalFailure deathKind(int status) {
   return MG_EVAL_LOG; /* exited cleanly without a result */
 }
 
-/* forks the worker of slot (of nworkers, the batch's initialised slots) */
-static int spawn(mgPool *pool, Worker *workers, int nworkers, int slot, mgError *err) {
+/* forks the worker of slot */
+static int spawn(mgPool *pool, int slot, mgError *err) {
+  Worker *workers = pool->workers;
   int sv[2];
   if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
     return mgError_set(err, MG_EXIT_RUNTIME, "socketpair: %s", strerror(errno));
@@ -431,11 +452,12 @@ static int spawn(mgPool *pool, Worker *workers, int nworkers, int slot, mgError 
     close(sv[0]);
     /* the other workers' sockets: holding them would keep those workers
      * from seeing the end of their batch */
-    for (int i = 0; i < nworkers; i++)
+    for (int i = 0; i < pool->def.jobs; i++)
       if (i != slot && workers[i].pid > 0) close(workers[i].fd);
     workerMain(pool, sv[1]);
   }
   close(sv[1]);
+  pool->stats.workers_forked++;
   workers[slot].pid = pid;
   workers[slot].fd = sv[0];
   workers[slot].busy = 0;
@@ -491,7 +513,7 @@ static void reap(Worker *w, int kill_it, int *status) {
   w->busy = 0;
 }
 
-/* one pass of a batch: the workers of a pass, the plans it runs */
+/* one pass of a batch: the pool's first nworkers slots, the plans it runs */
 typedef struct Pass {
   Worker *workers;
   int nworkers;
@@ -506,12 +528,7 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err);
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err) {
   if (n <= 0) return 0;
   int *index = malloc(sizeof *index * (size_t)n);
-  Worker *workers = calloc((size_t)(pool->def.jobs < n ? pool->def.jobs : n), sizeof *workers);
-  if (!index || !workers) {
-    free(index);
-    free(workers);
-    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (pool)");
-  }
+  if (!index) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (pool)");
   for (int i = 0; i < n; i++) index[i] = i;
   /* SIGINT / SIGTERM / SIGHUP stay pending while workers run, so the
    * batch can kill and reap them and remove their logs; the signal is then
@@ -519,12 +536,13 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
   sigset_t stop, old;
   stopSignals(&stop);
   sigprocmask(SIG_BLOCK, &stop, &old);
-  Pass ps = {workers, pool->def.jobs < n ? pool->def.jobs : n, plans, index, n, out};
+  Pass ps = {pool->workers, pool->def.jobs < n ? pool->def.jobs : n, plans, index, n, out};
   int rc = runPass(pool, &ps, err);
   /* a failure may be the machine's (a timeout under load, a worker killed
    * from outside), not the plan's: each failed simulation runs once more,
-   * in a fresh worker and after the batch, so simulation numbers stay in
-   * input order; only a failure that repeats is the result */
+   * after the batch, so simulation numbers stay in input order (a worker
+   * that died of the failure is replaced); only a failure that repeats is
+   * the result */
   int nretry = 0;
   for (int i = 0; rc == 0 && i < n; i++)
     if (out[i].failure != MG_EVAL_OK) index[nretry++] = i;
@@ -532,7 +550,6 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
     pool->stats.retried += nretry;
     ps.n = nretry;
     ps.nworkers = pool->def.jobs < nretry ? pool->def.jobs : nretry;
-    memset(workers, 0, sizeof *workers * (size_t)ps.nworkers);
     rc = runPass(pool, &ps, err);
     for (int k = 0; rc == 0 && k < nretry; k++)
       if (out[index[k]].failure != MG_EVAL_OK) {
@@ -542,7 +559,6 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
   }
   sigprocmask(SIG_SETMASK, &old, NULL);
   free(index);
-  free(workers);
   return rc;
 }
 
@@ -550,12 +566,12 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
  * worker first when the slot is empty or its worker is gone */
 static int feed(mgPool *pool, const Pass *ps, int slot, int i, mgError *err) {
   Worker *w = &ps->workers[slot];
-  if (w->pid == 0 && spawn(pool, ps->workers, ps->nworkers, slot, err) != 0) return -1;
+  if (w->pid == 0 && spawn(pool, slot, err) != 0) return -1;
   if (dispatch(pool, w, &ps->plans[i], i) == 0) return 0;
   /* the idle worker is gone (killed from outside): replace it once */
   int status;
   reap(w, 1, &status);
-  if (spawn(pool, ps->workers, ps->nworkers, slot, err) != 0) return -1;
+  if (spawn(pool, slot, err) != 0) return -1;
   if (dispatch(pool, w, &ps->plans[i], i) != 0)
     return mgError_set(err, MG_EXIT_RUNTIME, "a new worker did not take its request");
   return 0;
@@ -603,8 +619,8 @@ static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const
   return done;
 }
 
-/* runs the plans of one pass on its workers (slots zeroed by the caller)
- * and ends every worker before it returns */
+/* runs the plans of one pass on the pool's workers; they stay for the next
+ * batch, unless the pass fails: then every worker is killed and reaped */
 static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
   struct pollfd fds[MG_POOL_JOBS_MAX];
   int slot_of[MG_POOL_JOBS_MAX];
@@ -644,14 +660,14 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
     }
     busy -= collect(pool, ps, fds, slot_of, nfds, ready);
   }
-  /* end of the pass (or the pool cannot go on): closing a worker's socket
-   * ends it; on an error every worker is killed and nothing is left behind */
-  for (int i = 0; i < ps->nworkers; i++) {
-    Worker *w = &ps->workers[i];
+  /* on an error (an interrupt, or the pool cannot go on) every worker is
+   * killed and nothing is left behind; a later batch forks new ones */
+  for (int i = 0; rc != 0 && i < pool->def.jobs; i++) {
+    Worker *w = &pool->workers[i];
     if (w->pid <= 0) continue;
     int status;
     int was_busy = w->busy;
-    reap(w, rc != 0, &status);
+    reap(w, 1, &status);
     if (was_busy) unlink(w->log);
   }
   return rc;

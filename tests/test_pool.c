@@ -2,8 +2,9 @@
  * and are identical with 1 and 2 jobs; injected faults (crash, hang, abort,
  * garbage and truncated logs, NaN pose, kill, non-zero exit) become failed
  * evaluations of the right kind when they repeat on the retry, and are
- * retried away when they do not, while the other candidates still score; no child is left unreaped and no
- * scratch file survives. */
+ * retried away when they do not, while the other candidates still score; the
+ * workers live from their first batch to mgPool_free, which leaves no child
+ * unreaped and no scratch file. */
 #include <dirent.h>
 #include <errno.h>
 #include <stdlib.h>
@@ -81,9 +82,18 @@ int main(void) {
   ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
   ENSURE(mgPool_jobs(pool) == 2);
   ENSURE(mgPool_evaluate(pool, plans, NPLANS, two, &err) == 0);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
+  /* the workers live for the pool's life: still running between batches,
+   * and the next batch is fed to the same two, with the same results */
+  int status;
+  ENSURE(waitpid(-1, &status, WNOHANG) == 0);
+  ENSURE(mgPool_stats(pool)->workers_forked == 2);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, two, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, 1, two, &err) == 0);
+  ENSURE(mgPool_stats(pool)->workers_forked == 2 && mgPool_stats(pool)->simulations == 2 * NPLANS + 1);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
   mgPool_free(pool);
   noChildren();
-  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
 
   /* faults: simulation N is the Nth launched, a batch's plans in input
    * order, then its retries (11..18 here) in input order; each fault repeats

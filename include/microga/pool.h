@@ -1,12 +1,14 @@
 /* Evaluation pool: runs simulations in forked workers.
  *
- * Each batch forks at most `jobs` workers and feeds them one plan at a time.
- * A worker inherits the immutable world, runs mgSim_run in optimiser mode,
- * writes the result as a state log (header + final record) into the pool's
- * private scratch directory and says so; the parent reads the final record
- * back with mgStatelog_readResult and removes the file. Workers end with
- * their batch. Results are stored by input index, so they never depend on
- * jobs or on completion order.
+ * The pool forks at most `jobs` workers, the first time a batch needs them,
+ * and feeds them one plan at a time. A worker inherits the immutable world,
+ * runs mgSim_run in optimiser mode, writes the result as a state log
+ * (header + final record) into the pool's private scratch directory and
+ * says so; the parent reads the final record back with
+ * mgStatelog_readResult and removes the file. Workers live until
+ * mgPool_free (or until a batch fails or is interrupted, which kills them).
+ * Results are stored by input index, so they never depend on jobs or on
+ * completion order.
  *
  * A worker that crashes, exits, runs past a simulation's time limit (then
  * it is killed with SIGKILL), reports a non-finite pose, or leaves a missing
@@ -14,8 +16,9 @@
  * takes the next plan. After the batch each failed plan runs once more in a
  * fresh worker (a timeout on a loaded machine is not the plan's fault); a
  * failure that repeats gives its candidate MG_FITNESS_FAILED and is counted
- * by kind. Every worker is waited for before mgPool_evaluate returns;
- * no scratch file outlives mgPool_free, on error paths too.
+ * by kind. Between batches every worker is idle; no worker and no scratch
+ * file outlives mgPool_free, and an mgPool_evaluate that fails has reaped
+ * every worker before it returns.
  *
  * A plan resumes from the longest prefix of its commands simulated before
  * (prefix reuse, include/microga/prefix.h), bit-identical to a run from
@@ -57,6 +60,7 @@ typedef struct mgPoolStats {
   long retried;                       /* failed simulations run a second time */
   long simulated_steps;               /* physics steps the workers ran */
   long reused_steps;                  /* physics steps taken from the prefix cache instead */
+  long workers_forked;                /* workers started, replacements included (not checkpointed) */
 } mgPoolStats;
 
 typedef struct mgPool mgPool;
@@ -64,7 +68,7 @@ typedef struct mgPool mgPool;
 /* makes the scratch directory; world and fit must outlive the pool */
 int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef *def,
                   mgPool **out, mgError *err);
-/* removes the scratch directory (no worker outlives a batch) */
+/* ends and reaps the workers, removes the scratch directory */
 void mgPool_free(mgPool *pool);
 /* simulates plans[0..n-1] and scores them into out[0..n-1] (input order).
  * Failed simulations are results, not errors; -1 only when the pool itself
