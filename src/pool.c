@@ -11,7 +11,7 @@
  *     or the simulation's deadline             send 1 reply byte
  *   mgStatelog_readResult, unlink the log    EOF on s: _exit(0)
  *   next plan to the same worker, ... next batch to the same workers
- *   mgPool_free: close(s), waitpid           (a fault or crash: it dies)
+ *   mgPool_free: kill, waitpid               (a fault or crash: it dies)
  *
  * A worker that lives for the whole run instead of a child per simulation
  * or per batch keeps its faulted-in heap and ODE's resolved symbols, and
@@ -252,10 +252,12 @@ static void reap(Worker *w, int kill_it, int *status);
 
 void mgPool_free(mgPool *pool) {
   if (!pool) return;
-  /* every worker is idle between batches: closing its socket ends it */
+  /* every worker is idle between batches. It is killed, not just sent
+   * EOF: a process forked since (another pool's worker) holds a copy of
+   * the parent's end of its socket, so EOF might never come */
   for (int i = 0; pool->workers && i < pool->def.jobs; i++) {
     int status;
-    if (pool->workers[i].pid > 0) reap(&pool->workers[i], 0, &status);
+    if (pool->workers[i].pid > 0) reap(&pool->workers[i], 1, &status);
   }
   free(pool->workers);
   removeScratch(pool->scratch);
@@ -428,7 +430,9 @@ static mgEvalFailure deathKind(int status) {
 static int spawn(mgPool *pool, int slot, mgError *err) {
   Worker *workers = pool->workers;
   int sv[2];
-  if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
+  /* close-on-exec: a program the caller runs (popen) must not hold a
+   * worker's socket for the pool's life */
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
     return mgError_set(err, MG_EXIT_RUNTIME, "socketpair: %s", strerror(errno));
   fflush(NULL); /* nothing buffered may be written twice */
   pid_t parent = getpid();

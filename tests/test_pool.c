@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "ensure.h"
 #include "world_fixture.h"
@@ -137,6 +138,22 @@ int main(void) {
   ENSURE(entries(mgPool_scratchDir(pool)) == 0);
   mgPool_free(pool);
   noChildren();
+
+  /* two pools alive at once: the second one's worker holds a copy of the
+   * first one's socket, yet freeing the first ends its worker at once */
+  alarm(60); /* a hang fails the test */
+  mgPool *other;
+  def.jobs = 1;
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, 1, bad, &err) == 0);
+  ENSURE(mgPool_create(world, &fit, &def, &other, &err) == 0);
+  ENSURE(mgPool_evaluate(other, plans, 1, bad, &err) == 0);
+  mgPool_free(pool);
+  ENSURE(mgPool_evaluate(other, plans, 2, bad, &err) == 0);
+  for (int i = 0; i < 2; i++) ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+  mgPool_free(other);
+  noChildren();
+  alarm(0);
 
   /* a malformed fault spec is refused */
   def.faults = "explode:1";
