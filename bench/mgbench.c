@@ -169,17 +169,28 @@ int main(int argc, char **argv) {
   if (pool_too) {
     mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m, 3.0,
                                      world->robot.bounding_radius_m);
-    mgPool *pool = NULL;
+    /* three pools with 1 job, alive for every round as in a run: rounds of
+     * ~10 plans with prefix reuse off and on, and one plan per batch. Their
+     * workers live until mgPool_free, and a child's CPU time reaches
+     * RUSAGE_CHILDREN only once it is reaped, so a pool's CPU is its
+     * workers' (read after its free, which adds one fork and exit, as a
+     * run pays) plus the parent's own time during its batches */
+    enum { P_OFF, P_ON, P_SINGLE, NPOOLS };
+    mgPool *pools[NPOOLS] = {NULL, NULL, NULL};
+    double parent_cpu[NPOOLS] = {0, 0, 0}, pool_wall[NPOOLS] = {0, 0, 0}, pool_cpu[NPOOLS];
     pdef.jobs = 1;
-    if (mgPool_create(world, &fit, &pdef, &pool, &err) != 0) {
-      fprintf(stderr, "mgbench: %s\n", err.msg);
-      return 1;
+    for (int k = 0; k < NPOOLS; k++) {
+      mgPoolDef d = pdef;
+      if (k == P_OFF) d.prefix_cache_bytes = 0;
+      if (mgPool_create(world, &fit, &d, &pools[k], &err) != 0) {
+        fprintf(stderr, "mgbench: %s\n", err.msg);
+        return 1;
+      }
     }
-    /* overhead: the set in rounds, each round measured three ways back to
-     * back (in process, the round as one pool batch with 1 job, one plan
-     * per batch), so a load change on a shared machine hits all three */
+    /* overhead: the set in rounds, each round measured four ways back to
+     * back, so a load change on a shared machine hits them all alike */
     const int rounds = count >= 20 ? count / 10 : 1; /* ~10 plans a round: a GA generation's batch */
-    double in_cpu = 0, batch_cpu = 0, single_cpu = 0, in_wall = 0, batch_wall = 0;
+    double in_cpu = 0, in_wall = 0;
     for (int r = 0; r < rounds; r++) {
       int lo = count * r / rounds, hi = count * (r + 1) / rounds;
       double c0 = clockSeconds(CLOCK_PROCESS_CPUTIME_ID), w0 = clockSeconds(CLOCK_MONOTONIC);
@@ -189,37 +200,42 @@ int main(int argc, char **argv) {
       }
       in_cpu += clockSeconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
       in_wall += clockSeconds(CLOCK_MONOTONIC) - w0;
-      c0 = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN);
-      w0 = clockSeconds(CLOCK_MONOTONIC);
-      if (mgPool_evaluate(pool, &plans[lo], hi - lo, &evs[lo], &err) != 0) {
-        fprintf(stderr, "mgbench: pool: %s\n", err.msg);
-        return 1;
-      }
-      batch_cpu += usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN) - c0;
-      batch_wall += clockSeconds(CLOCK_MONOTONIC) - w0;
-      /* one plan per batch: the latency of a single evaluation */
-      for (int i = lo; i < hi; i++) {
-        c0 = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN);
-        w0 = clockSeconds(CLOCK_MONOTONIC);
-        if (mgPool_evaluate(pool, &plans[i], 1, &evs[i], &err) != 0) {
-          fprintf(stderr, "mgbench: pool: %s\n", err.msg);
-          return 1;
+      for (int k = 0; k < NPOOLS; k++) {
+        /* one plan per batch: the latency of a single evaluation */
+        int step = k == P_SINGLE ? 1 : hi - lo;
+        for (int i = lo; i < hi; i += step) {
+          c0 = usageCpu(RUSAGE_SELF);
+          w0 = clockSeconds(CLOCK_MONOTONIC);
+          if (mgPool_evaluate(pools[k], &plans[i], step, &evs[i], &err) != 0) {
+            fprintf(stderr, "mgbench: pool: %s\n", err.msg);
+            return 1;
+          }
+          double w = clockSeconds(CLOCK_MONOTONIC) - w0;
+          parent_cpu[k] += usageCpu(RUSAGE_SELF) - c0;
+          pool_wall[k] += w;
+          if (k == P_SINGLE) wall[i] = w;
         }
-        wall[i] = clockSeconds(CLOCK_MONOTONIC) - w0;
-        cpu[i] = usageCpu(RUSAGE_SELF) + usageCpu(RUSAGE_CHILDREN) - c0;
-        single_cpu += cpu[i];
       }
     }
-    mgPool_free(pool);
+    long reused = mgPool_stats(pools[P_ON])->reused_steps;
+    for (int k = 0; k < NPOOLS; k++) {
+      double c0 = usageCpu(RUSAGE_CHILDREN);
+      mgPool_free(pools[k]);
+      pool_cpu[k] = usageCpu(RUSAGE_CHILDREN) - c0 + parent_cpu[k];
+    }
     row(&b, "pool_batch_plans", (double)count / rounds, "count");
-    row(&b, "pool_overhead_cpu_batch", batch_cpu / in_cpu, "ratio");
-    row(&b, "pool_overhead_wall_batch", batch_wall / in_wall, "ratio");
-    row(&b, "pool_overhead_cpu_single", single_cpu / in_cpu, "ratio");
-    row(&b, "pool_single_cpu_ms_mean", single_cpu / count * 1e3, "ms");
+    row(&b, "pool_overhead_cpu_batch_reuse_off", pool_cpu[P_OFF] / in_cpu, "ratio");
+    row(&b, "pool_overhead_wall_batch_reuse_off", pool_wall[P_OFF] / in_wall, "ratio");
+    row(&b, "pool_overhead_cpu_batch", pool_cpu[P_ON] / in_cpu, "ratio");
+    row(&b, "pool_overhead_wall_batch", pool_wall[P_ON] / in_wall, "ratio");
+    row(&b, "pool_batch_reused_steps", (double)reused, "count");
+    row(&b, "pool_overhead_cpu_single", pool_cpu[P_SINGLE] / in_cpu, "ratio");
+    row(&b, "pool_single_cpu_ms_mean", pool_cpu[P_SINGLE] / count * 1e3, "ms");
     double pool_wall_med = quantile(wall, count, 0.5) * 1e3;
     row(&b, "pool_wall_ms_median", pool_wall_med, "ms");
     row(&b, "pool_wall_ms_p90", quantile(wall, count, 0.9) * 1e3, "ms");
     row(&b, "pool_overhead_wall_median", pool_wall_med / inproc_wall_med, "ratio");
+    mgPool *pool = NULL;
 
     /* throughput: the whole set as one batch */
     double rate[3] = {0, 0, 0};
