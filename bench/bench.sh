@@ -15,6 +15,9 @@
 #                        runs with --quick; otherwise each algorithm runs with its own
 #                        default budget: paper 300 generations, microga 450)
 #   JOBS                 [2]   --jobs of the optimiser runs
+#   GOAL_WORLDS          [obstacle1 obstacle2 maze2] worlds of the time-to-goal runs
+#   GOAL_ALGORITHMS      [every built one] algorithms of the time-to-goal runs
+#   REUSE_SEEDS          [RUN_SEEDS] seeds of bench/reuse.sh's off / on runs
 #   RESULTS              [<repo>/bench/results] where the CSV and table go
 #
 # Sections (bench/results/bench.csv columns: section,world,moves,metric,value,unit):
@@ -32,8 +35,11 @@
 #           tolerance; unreached seeds count as never (median over all seeds),
 #           for --algorithm paper and microga (when built); the target is
 #           judged on the algorithm a run uses without --algorithm
-# The table ends with the issue's targets, each marked met or not met (the
-# two run-time targets only when GENERATIONS is 300, never with --quick).
+#   goaloff the default algorithm's maze2 time-to-goal runs again with
+#           MICROGA_PREFIX_REUSE=0, each right before its reuse-on run
+# The output ends with the speed targets, reuse off and on side by side from
+# this same run, each marked met or not met (the run-time targets not with
+# --quick), and for each target not met a line on where its time goes.
 # CPU seconds are reported beside wall seconds because the machine may be
 # shared: the load average at the start and end is recorded.
 set -euo pipefail
@@ -118,7 +124,7 @@ optimise() { # SECTION WORLD SEED [ARGS...]
   local section=$1 world=$2 seed=$3
   shift 3
   local out=$work/$section-$world-$seed
-  /usr/bin/time -f "%e %U %S %M" -o "$out.time" \
+  MICROGA_PREFIX_REUSE=${REUSE:-1} /usr/bin/time -f "%e %U %S %M" -o "$out.time" \
     "$bin" --world "$world.world" --seed "$seed" --jobs "$jobs" --quiet --out "$out" "$@" > /dev/null
   python3 - "$out/summary.json" "$out.time" "$section" "$world" "$seed" >> "$csv" <<'PY'
 import json, sys
@@ -134,6 +140,7 @@ row("simulations", s["simulations"], "count")
 row("reached", int(s["reached_goal"]), "bool")
 row("best_m", s["best_distance_m"], "m")
 row("tree_maxrss_kb", rss, "kB")
+row("simulated_steps", s.get("simulated_steps", 0), "count")
 PY
 }
 
@@ -142,8 +149,9 @@ for seed in $(seq 1 "$run_seeds"); do optimise paper maze2 "$seed" --algorithm p
 
 # which algorithm a run uses without --algorithm: the target is judged on it
 "$bin" --world maze2.world --generations 1 --quiet --out "$work/probe-default" > /dev/null
-meta default_algorithm "$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get("algorithm", "paper"))' \
-  "$work/probe-default/summary.json")" name
+default_alg=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get("algorithm", "paper"))' \
+  "$work/probe-default/summary.json")
+meta default_algorithm "$default_alg" name
 algorithms=(paper)
 if "$bin" --world maze2.world --algorithm microga --generations 1 --quiet --out "$work/probe" \
      > /dev/null 2>&1; then
@@ -152,10 +160,16 @@ if "$bin" --world maze2.world --algorithm microga --generations 1 --quiet --out 
 else
   meta algorithm_microga not_built bool
 fi
-echo "goal: --stop-at-goal on obstacle1 obstacle2 maze2, seeds 1..$goal_seeds, ${algorithms[*]}" >&2
+goal_worlds=${GOAL_WORLDS:-obstacle1 obstacle2 maze2}
+echo "goal: --stop-at-goal on $goal_worlds, seeds 1..$goal_seeds, ${algorithms[*]}" >&2
 for seed in $(seq 1 "$goal_seeds"); do
-  for w in obstacle1 obstacle2 maze2; do
+  for w in $goal_worlds; do
     for alg in "${algorithms[@]}"; do
+      [ -z "${GOAL_ALGORITHMS:-}" ] || [[ " $GOAL_ALGORITHMS " == *" $alg "* ]] || continue
+      # the default algorithm on maze2 also with prefix reuse off, right before
+      [ "$w" = maze2 ] && [ "$alg" = "$default_alg" ] &&
+        REUSE=0 optimise "goaloff_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" \
+          ${quick_goal:+--generations "$generations"}
       optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" \
         ${quick_goal:+--generations "$generations"}
     done
@@ -198,7 +212,7 @@ print(f"| one evaluation in process, wall median / p90 | {num('sim','inproc_wall
 print(f"| one evaluation through the pool, wall median / p90 | {num('sim','pool_wall_ms_median'):.1f} / "
       f"{num('sim','pool_wall_ms_p90'):.1f} ms | |")
 print(f"| pool / in process, batches of {num('sim','pool_batch_plans'):.0f} plans, 1 job: CPU / wall | "
-      f"{num('sim','pool_overhead_cpu_batch'):.2f}x / {num('sim','pool_overhead_wall_batch'):.2f}x | <= 1.10x |")
+      f"{num('sim','pool_overhead_cpu_batch'):.2f}x / {num('sim','pool_overhead_wall_batch'):.2f}x | <= 1.05x (CPU) |")
 print(f"| pool / in process, one plan per batch: CPU (mean) / wall (median) | "
       f"{num('sim','pool_overhead_cpu_single'):.2f}x / {num('sim','pool_overhead_wall_median'):.2f}x | |")
 print(f"| evaluations per wall s, jobs 1 / 2 | {num('sim','evals_per_wall_s_jobs1'):.1f} / "
@@ -212,16 +226,16 @@ sims = per_seed("paper", "maze2.world", "simulations")
 rss = per_seed("paper", "maze2.world", "tree_maxrss_kb")
 n = len(wall)
 print(f"| {gens}-generation maze2 run, --algorithm paper, jobs {jobs}: wall s, median of {n} | {med(wall):.1f} s "
-      f"({paper_wall_s / med(wall):,.0f}x the paper's {paper_wall_s:,.0f} s) | <= 15 s (>= 7,000x) at 300 |")
+      f"({paper_wall_s / med(wall):,.0f}x the paper's {paper_wall_s:,.0f} s) | <= 10 s at 300 |")
 print(f"| same run: CPU s (parent + children), median | {med(cpu):.1f} s "
       f"(CPU / {jobs} = {med(cpu) / float(jobs):.1f} s) | |")
 print(f"| same run: evaluations / simulations (cache hits apart), median | {med(ev):.0f} / "
       f"{med(sims):.0f} | |")
 mem = lambda k: num("memory", k, "empty.world") / 1024
 print(f"| peak RSS of the microga parent (anonymous + shared library files) | {mem('parent_VmHWM'):.1f} MB "
-      f"({mem('parent_RssAnon'):.1f} + {mem('parent_RssFile'):.1f}) | <= 50 MB |")
+      f"({mem('parent_RssAnon'):.1f} + {mem('parent_RssFile'):.1f}) | <= 64 MB |")
 print(f"| RSS of one pool worker (anonymous + files) / its private dirty pages | {mem('worker_VmHWM'):.1f} MB "
-      f"({mem('worker_RssAnon'):.1f} + {mem('worker_RssFile'):.1f}) / {mem('worker_Private_Dirty'):.2f} MB | <= 20 MB |")
+      f"({mem('worker_RssAnon'):.1f} + {mem('worker_RssFile'):.1f}) / {mem('worker_Private_Dirty'):.2f} MB | |")
 print(f"| peak RSS: optimiser runs (GNU time, largest) / mgbench parent / mgbench child | "
       f"{max(rss) / 1024 if rss else math.nan:.1f} / {num('sim','parent_maxrss_kb') / 1024:.1f} / "
       f"{num('sim','child_maxrss_kb') / 1024:.1f} MB | |")
@@ -247,7 +261,7 @@ for alg in ("paper", "microga"):
         wv = [x if r else inf for x, r in zip(wl, ok)]
         cv = [x if r else inf for x, r in zip(cl, ok)]
         fmt = lambda v: "never" if v == inf else f"{v:.1f}"
-        target = "<= 5 s (default algorithm)" if w == "maze2" and alg == default_alg else ""
+        target = "<= 2 s (default algorithm)" if w == "maze2" and alg == default_alg else ""
         goal_median[(alg, w)] = (med(wv), int(sum(ok)), len(wl))
         hit = ", ".join(f"{x:.1f}" for x, r in zip(wl, ok) if r) or "-"
         print(f"| {alg} | {w} | {len(wl)} | {int(sum(ok))}/{len(wl)} | {fmt(med(wv))} | {fmt(med(cv))} | {hit} | {target} |")
@@ -264,36 +278,92 @@ print(f"\nWith jobs (the {num('sim','plans'):.0f} maze2 plans as one pool batch)
       f"{num('sim','evals_per_wall_s_jobs1'):.1f}, jobs 2 {num('sim','evals_per_wall_s_jobs2'):.1f} "
       f"evaluations per wall s (speed-up {num('sim','speedup_jobs2'):.2f}x).")
 
-# the issue's targets, judged on the figures above
-print("\nTargets on this machine:\n")
-print("| target | measured | met |")
-print("|---|---|---|")
-verdict = lambda ok: "**met**" if ok else "**not met**"
-if gens == 300 and wall:
-    print(f"| 300-generation maze2 run <= 15 s wall, jobs {jobs} | {med(wall):.1f} s (median of {n}) | "
-          f"{verdict(med(wall) <= 15)} |")
-else:
-    print(f"| 300-generation maze2 run <= 15 s wall, jobs {jobs} | {med(wall):.1f} s at {gens} generations | "
-          "not judged (needs 300 generations) |")
-g = goal_median.get((default_alg, "maze2"))
-if g:
-    gm, reached, seeds = g
-    shown = "never" if gm == float("inf") else f"{gm:.1f} s"
-    print(f"| median time-to-goal on maze2, default algorithm ({default_alg}) <= 5 s | {shown} "
-          f"({reached}/{seeds} seeds reached, {goal_budget}) | "
-          f"{verdict(gm <= 5) if sys.argv[5] != '1' else 'not judged (--quick)'} |")
-oc, ow = num("sim", "pool_overhead_cpu_batch"), num("sim", "pool_overhead_wall_batch")
-print(f"| pool overhead <= 1.10x (batches of {num('sim','pool_batch_plans'):.0f}, CPU) | {oc:.2f}x CPU, "
-      f"{ow:.2f}x wall | {verdict(oc <= 1.10)} |")
-parent_mb = max(mem("parent_VmHWM"), max(rss) / 1024 if rss else 0)
-print(f"| peak RSS of the parent <= 50 MB | {parent_mb:.1f} MB (largest of microga eval's VmHWM and "
-      f"the optimiser runs) | {verdict(parent_mb <= 50)} |")
-print(f"| peak RSS per child <= 20 MB | {mem('worker_VmHWM'):.1f} MB | {verdict(mem('worker_VmHWM') <= 20)} |")
 PY
-# prefix reuse off / on back to back (its own table and targets)
+# prefix reuse off / on back to back (its table; the targets follow)
 echo "reuse: off / on back to back" >&2
+[ $quick = 1 ] && export MICROGA_GENERATIONS=$generations # a short microga run too
 { echo; REUSE_SEEDS=${REUSE_SEEDS:-$run_seeds} GENERATIONS=$generations JOBS=$jobs RESULTS=$results \
-    bash "$repo/bench/reuse.sh" "$bin"; } >> "$work/latest.md"
+    REUSE_NO_TARGETS=1 bash "$repo/bench/reuse.sh" "$bin"; } >> "$work/latest.md"
+# the speed targets, reuse off and on from this same run
+python3 - "$csv" "$results/reuse.csv" "$generations" "$quick" "$jobs" >> "$work/latest.md" <<'PY'
+import csv, math, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+reuse = list(csv.DictReader(open(sys.argv[2])))
+gens, quick, jobs = int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5]
+med = lambda v: statistics.median(v) if v else math.nan
+def get(section, metric):
+    for r in rows:
+        if r["section"] == section and r["metric"] == metric and r["world"] in ("maze2.world", ""):
+            return float(r["value"]) if section != "meta" else r["value"]
+    return math.nan
+def per_seed(section, metric):
+    return [float(r["value"]) for r in rows if r["section"] == section and
+            r["world"] == "maze2.world" and r["metric"].split("_", 1)[1:] == [metric]]
+def rcol(run, on, k):
+    return [float(r[k]) for r in reuse if r["run"] == run and r["reuse"] == ("1" if on else "0")]
+verdict = lambda ok: "**met**" if ok else "**not met**"
+us = get("sim", "us_per_step_cpu")
+print("\nSpeed targets (reuse on is what a run does; reuse off was measured right before it; "
+      "wall times on a shared machine are noisy, so CPU s and ratios are given too):\n")
+print("| target | reuse off | reuse on | on / off | met |")
+print("|---|---|---|---|---|")
+notes = []
+def physics(run):  # CPU s of ODE stepping implied by the steps simulated, at mgbench's cost per step
+    return med(rcol(run, True, "simulated_steps")) * us * 1e-6
+per = lambda on: med([s / e for s, e in zip(rcol("paper", on, "simulated_steps"), rcol("paper", on, "evaluations"))])
+cut = 1 - per(True) / per(False)
+print(f"| paper {gens}-generation maze2 run: steps simulated per evaluation, >= 40% fewer | {per(False):.0f} | "
+      f"{per(True):.0f} | {100 * cut:.1f}% fewer | {verdict(cut >= 0.40)} |")
+if cut < 0.40:
+    notes.append("steps: reuse resumes at command boundaries only; the rest of the steps follow a "
+                 "command no earlier plan had after the same prefix (nothing was evicted, and --jobs 1 "
+                 "removes only 0.3% more: docs/benchmarks.md)")
+for run, label, limit, cond in (("paper", f"paper {gens}-generation maze2 run, wall, jobs {jobs}", 10, gens == 300),
+                                ("microga", "default microga run (full budget) on maze2, wall", 12, True)):
+    off, on = med(rcol(run, False, "wall_s")), med(rcol(run, True, "wall_s"))
+    coff, con = med(rcol(run, False, "cpu_s")), med(rcol(run, True, "cpu_s"))
+    ok = verdict(on <= limit) if cond and not quick else "not judged (--quick)"
+    print(f"| {label} <= {limit} s | {off:.1f} s | {on:.1f} s | {on / off:.2f}x | {ok} |")
+    print(f"| (same run, CPU s of the process tree) | {coff:.1f} s | {con:.1f} s | {con / coff:.2f}x | |")
+    if not on <= limit:
+        ph = physics(run)
+        notes.append(f"{run} run: {con:.1f} CPU s, of which ODE stepping {ph:.1f} s ({100 * ph / con:.0f}%, "
+                     f"{med(rcol(run, True, 'simulated_steps')):,.0f} steps x {us:.2f} us); the rest is "
+                     f"building an ODE world per simulation, collision, the parent's GA, cache and log "
+                     f"parsing (profile in docs/benchmarks.md); {jobs} jobs cannot take the wall below "
+                     f"CPU / {jobs} = {con / float(jobs):.1f} s")
+default_alg = get("meta", "default_algorithm")
+def goal(section):
+    wl, ok = per_seed(section, "wall_s"), per_seed(section, "reached")
+    return med([w if r else float("inf") for w, r in zip(wl, ok)]), int(sum(ok)), len(wl), med(per_seed(section, "cpu_s"))
+fmt = lambda v: "never" if v == float("inf") else f"{v:.1f} s"
+ratio = lambda a, b: f"{a / b:.2f}x" if 0 < b < float("inf") and a < float("inf") else "-"
+goff, gon = goal(f"goaloff_{default_alg}"), goal(f"goal_{default_alg}")
+print(f"| median time to the maze2 goal, default algorithm ({default_alg}), jobs {jobs} <= 2 s | "
+      f"{fmt(goff[0])} ({goff[1]}/{goff[2]}) | {fmt(gon[0])} ({gon[1]}/{gon[2]}) | "
+      f"{ratio(gon[0], goff[0])} | "
+      f"{verdict(gon[0] <= 2) if not quick else 'not judged (--quick)'} |")
+if not gon[0] <= 2:
+    notes.append(f"time to goal: a median seed needs {gon[3]:.1f} CPU s of runs (reuse on); the split is the "
+                 f"default run's, above")
+oc_off, oc_on = get("sim", "pool_overhead_cpu_batch_reuse_off"), get("sim", "pool_overhead_cpu_batch")
+print(f"| pool / in process, batches of {get('sim', 'pool_batch_plans'):.0f}, 1 job, CPU <= 1.05x | "
+      f"{oc_off:.2f}x | {oc_on:.2f}x | | {verdict(oc_on <= 1.05)} |")
+print(f"| (same, wall) | {get('sim', 'pool_overhead_wall_batch_reuse_off'):.2f}x | "
+      f"{get('sim', 'pool_overhead_wall_batch'):.2f}x | | |")
+if not oc_on <= 1.05:
+    notes.append("pool overhead: per plan the worker writes a state log the parent parses, and the "
+                 "snapshots at each boundary go over the socket; on a loaded machine the ratio "
+                 "swings by +-0.2 between runs (docs/benchmarks.md)")
+roff, ron = max(rcol("microga", False, "parent_hwm_kb") or [math.nan]), max(rcol("microga", True, "parent_hwm_kb") or [math.nan])
+ev = max(rcol("microga", True, "evaluations") or [math.nan])
+print(f"| parent peak RSS, {ev:.0f}-evaluation microga run, <= 64 MB | {roff / 1024:.1f} MB | "
+      f"{ron / 1024:.1f} MB | | {verdict(ron / 1024 <= 64)} |")
+if notes:
+    print("\nWhere the time goes, for each target not met:\n")
+    for n in notes:
+        print(f"- {n}")
+PY
 cp "$csv" "$results/bench.csv"
 cp "$work/latest.md" "$results/latest.md"
 cat "$work/latest.md"

@@ -9,7 +9,9 @@
 #
 # usage: bench/reuse.sh [MICROGA_BINARY]
 # environment: REUSE_SEEDS [3] seeds 1..N; JOBS [2]; GENERATIONS [300] of
-#   the paper run; RESULTS [<repo>/bench/results]
+#   the paper run; MICROGA_GENERATIONS [its default budget] of the microga
+#   run (bench.sh --quick sets it); RESULTS [<repo>/bench/results];
+#   REUSE_NO_TARGETS [unset] 1: the table only (bench.sh prints the targets)
 #
 # Peak RSS of the parent is its own VmHWM, read from /proc while it runs
 # (GNU time's %M would be the largest of the parent and its workers). CPU
@@ -58,12 +60,12 @@ for seed in $(seq 1 "$seeds"); do
   run paper "$seed" 0 --algorithm paper --generations "$generations"
   run paper "$seed" 1 --algorithm paper --generations "$generations"
   echo "reuse: seed $seed: microga full budget, off / on" >&2
-  run microga "$seed" 0 --algorithm microga
-  run microga "$seed" 1 --algorithm microga
+  run microga "$seed" 0 --algorithm microga ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
+  run microga "$seed" 1 --algorithm microga ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
 done
 cp "$csv" "$results/reuse.csv"
 
-python3 - "$csv" "$jobs" "$generations" <<'PY'
+python3 - "$csv" "$jobs" "$generations" "${REUSE_NO_TARGETS:-0}" "${MICROGA_GENERATIONS:-}" <<'PY'
 import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 jobs, gens = sys.argv[2], int(sys.argv[3])
@@ -91,6 +93,9 @@ pc_off, pc_on = med(col("paper", "0", "cpu_s")), med(col("paper", "1", "cpu_s"))
 mc_off, mc_on = med(col("microga", "0", "cpu_s")), med(col("microga", "1", "cpu_s"))
 big = [(float(r["parent_hwm_kb"]) / 1024, float(r["evaluations"])) for r in rows if r["reuse"] == "1"]
 rss, rss_ev = max(big)
+if sys.argv[4] == "1":
+    sys.exit(0)
+full = sys.argv[5] == ""  # the microga run spent its default budget
 print("\nTargets (reuse on; the ratios to reuse off were measured back to back):\n")
 print("| target | measured | met |")
 print("|---|---|---|")
@@ -100,7 +105,7 @@ print(f"| same run <= 10 s wall, jobs {jobs} | {pw_on:.1f} s (off: {pw_off:.1f} 
       f"{verdict(pw_on <= 10) if gens == 300 else 'not judged (needs 300 generations)'} |")
 print(f"| (same run, CPU s of the process tree) | {pc_on:.1f} s (off: {pc_off:.1f} s, {pc_off / pc_on:.2f}x) | |")
 print(f"| default microga run, full budget, maze2 <= 12 s | {mw_on:.1f} s (off: {mw_off:.1f} s, "
-      f"{mw_off / mw_on:.2f}x) | {verdict(mw_on <= 12)} |")
+      f"{mw_off / mw_on:.2f}x) | {verdict(mw_on <= 12) if full else 'not judged (a shorter budget)'} |")
 print(f"| (same run, CPU s of the process tree) | {mc_on:.1f} s (off: {mc_off:.1f} s, {mc_off / mc_on:.2f}x) | |")
 print(f"| parent peak RSS with the cache <= 64 MB (4,500-evaluation run) | {rss:.1f} MB "
       f"(largest, a {rss_ev:.0f}-evaluation run) | {verdict(rss <= 64)} |")
