@@ -16,8 +16,9 @@
  * A worker that lives for the whole run instead of a child per simulation
  * or per batch keeps its faulted-in heap and ODE's resolved symbols, and
  * the parent pays no fork, exit or copy-on-write faults of its own pages
- * (the prefix cache's above all) per batch: forked per batch, these were
- * about 10% of a paper run's CPU time (docs/benchmarks.md). The simulation
+ * (the prefix cache's above all) per batch: forked per batch, these and a
+ * fresh heap's page faults cost 16% of a paper run's CPU time and 35% of a
+ * microga run's (docs/benchmarks.md). The simulation
  * itself is the same call in a fresh ODE world, so results are
  * bit-identical either way. A worker that dies, hangs past a simulation's
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
@@ -455,7 +456,7 @@ static int spawn(mgPool *pool, int slot, mgError *err) {
     sigprocmask(SIG_BLOCK, &stop, NULL);
     close(sv[0]);
     /* the other workers' sockets: holding them would keep those workers
-     * from seeing the end of their batch */
+     * from seeing their socket close */
     for (int i = 0; i < pool->def.jobs; i++)
       if (i != slot && workers[i].pid > 0) close(workers[i].fd);
     workerMain(pool, sv[1]);
