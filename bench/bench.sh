@@ -308,7 +308,7 @@ print("\nSpeed targets (reuse on is what a run does; reuse off was measured righ
 print("| target | reuse off | reuse on | on / off | met |")
 print("|---|---|---|---|---|")
 notes = []
-def physics(run):  # CPU s of ODE stepping implied by the steps simulated, at mgbench's cost per step
+def physics(run):  # CPU s the steps simulated cost in process (mgbench: ODE step, collision, world set-up)
     return med(rcol(run, True, "simulated_steps")) * us * 1e-6
 per = lambda on: med([s / e for s, e in zip(rcol("paper", on, "simulated_steps"), rcol("paper", on, "evaluations"))])
 cut = 1 - per(True) / per(False)
@@ -327,10 +327,11 @@ for run, label, limit, cond in (("paper", f"paper {gens}-generation maze2 run, w
     print(f"| (same run, CPU s of the process tree) | {coff:.1f} s | {con:.1f} s | {con / coff:.2f}x | |")
     if not on <= limit:
         ph = physics(run)
-        notes.append(f"{run} run: {con:.1f} CPU s, of which ODE stepping {ph:.1f} s ({100 * ph / con:.0f}%, "
-                     f"{med(rcol(run, True, 'simulated_steps')):,.0f} steps x {us:.2f} us); the rest is "
-                     f"building an ODE world per simulation, collision, the parent's GA, cache and log "
-                     f"parsing (profile in docs/benchmarks.md); {jobs} jobs cannot take the wall below "
+        notes.append(f"{run} run: {con:.1f} CPU s, of which simulating its "
+                     f"{med(rcol(run, True, 'simulated_steps')):,.0f} steps at the in-process {us:.2f} us "
+                     f"per step is {ph:.1f} s ({100 * ph / con:.0f}%; ODE's dWorldStep ~80% of the CPU "
+                     f"and collision ~8% by bench/profile.sh), the rest the pool and the parent (GA, "
+                     f"prefix cache, state logs, sockets); {jobs} jobs cannot take the wall below "
                      f"CPU / {jobs} = {con / float(jobs):.1f} s")
 default_alg = get("meta", "default_algorithm")
 def goal(section):
@@ -344,11 +345,11 @@ print(f"| median time to the maze2 goal, default algorithm ({default_alg}), jobs
       f"{ratio(gon[0], goff[0])} | "
       f"{verdict(gon[0] <= 2) if not quick else 'not judged (--quick)'} |")
 if not gon[0] <= 2:
-    notes.append(f"time to goal: a median seed needs {gon[3]:.1f} CPU s of runs (reuse on); the split is the "
-                 f"default run's, above")
+    notes.append(f"time to goal: a run to the goal takes {gon[3]:.1f} CPU s (median over the seeds, reuse on), split as "
+                 f"the default run's above, so {jobs} jobs cannot take it below {gon[3] / float(jobs):.1f} s")
 oc_off, oc_on = get("sim", "pool_overhead_cpu_batch_reuse_off"), get("sim", "pool_overhead_cpu_batch")
 print(f"| pool / in process, batches of {get('sim', 'pool_batch_plans'):.0f}, 1 job, CPU <= 1.05x | "
-      f"{oc_off:.2f}x | {oc_on:.2f}x | | {verdict(oc_on <= 1.05)} |")
+      f"{oc_off:.3f}x | {oc_on:.3f}x | | {verdict(oc_on <= 1.05)} |")
 print(f"| (same, wall) | {get('sim', 'pool_overhead_wall_batch_reuse_off'):.2f}x | "
       f"{get('sim', 'pool_overhead_wall_batch'):.2f}x | | |")
 if not oc_on <= 1.05:
