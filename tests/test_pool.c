@@ -2,14 +2,16 @@
  * and are identical with 1 and 2 jobs; injected faults (crash, hang, abort,
  * garbage and truncated logs, NaN pose, kill, non-zero exit) become failed
  * evaluations of the right kind when they repeat on the retry, and are
- * retried away when they do not, while the other candidates still score; no child is left unreaped and no
- * scratch file survives. */
+ * retried away when they do not, while the other candidates still score; the
+ * workers live from their first batch to mgPool_free, which leaves no child
+ * unreaped and no scratch file. */
 #include <dirent.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "ensure.h"
 #include "world_fixture.h"
@@ -81,9 +83,18 @@ int main(void) {
   ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
   ENSURE(mgPool_jobs(pool) == 2);
   ENSURE(mgPool_evaluate(pool, plans, NPLANS, two, &err) == 0);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
+  /* the workers live for the pool's life: still running between batches,
+   * and the next batch is fed to the same two, with the same results */
+  int status;
+  ENSURE(waitpid(-1, &status, WNOHANG) == 0);
+  ENSURE(mgPool_stats(pool)->workers_forked == 2);
+  ENSURE(mgPool_evaluate(pool, plans, NPLANS, two, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, 1, two, &err) == 0);
+  ENSURE(mgPool_stats(pool)->workers_forked == 2 && mgPool_stats(pool)->simulations == 2 * NPLANS + 1);
+  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
   mgPool_free(pool);
   noChildren();
-  for (int i = 0; i < NPLANS; i++) ENSURE(memcmp(&one[i], &two[i], sizeof one[i]) == 0);
 
   /* faults: simulation N is the Nth launched, a batch's plans in input
    * order, then its retries (11..18 here) in input order; each fault repeats
@@ -127,6 +138,22 @@ int main(void) {
   ENSURE(entries(mgPool_scratchDir(pool)) == 0);
   mgPool_free(pool);
   noChildren();
+
+  /* two pools alive at once: the second one's worker holds a copy of the
+   * first one's socket, yet freeing the first ends its worker at once */
+  alarm(60); /* a hang fails the test */
+  mgPool *other;
+  def.jobs = 1;
+  ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == 0);
+  ENSURE(mgPool_evaluate(pool, plans, 1, bad, &err) == 0);
+  ENSURE(mgPool_create(world, &fit, &def, &other, &err) == 0);
+  ENSURE(mgPool_evaluate(other, plans, 1, bad, &err) == 0);
+  mgPool_free(pool);
+  ENSURE(mgPool_evaluate(other, plans, 2, bad, &err) == 0);
+  for (int i = 0; i < 2; i++) ENSURE(memcmp(&bad[i], &one[i], sizeof bad[i]) == 0);
+  mgPool_free(other);
+  noChildren();
+  alarm(0);
 
   /* a malformed fault spec is refused */
   def.faults = "explode:1";
