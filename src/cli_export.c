@@ -31,7 +31,7 @@ static void exportUsage(FILE *fp) {
 
 typedef struct {
   const char *chromosome, *plan, *format, *calibration, *out, *world, *seed;
-  long moves;
+  long moves; /* 0: as many as the chromosome's bits hold */
   long advance_percent, turn_percent; /* 0 = the calibration's own */
   double advance_speed_cm_s;          /* 0 = not requested */
 } ExportArgs;
@@ -41,7 +41,6 @@ typedef struct {
 static int parseArgs(int argc, char **argv, ExportArgs *a) {
   const char *moves = NULL, *advance_percent = NULL, *turn_percent = NULL, *advance_speed = NULL;
   memset(a, 0, sizeof *a);
-  a->moves = mgCodec_default().moves;
   const mgCliOption opts[] = {
       {"chromosome", 0, &a->chromosome, NULL},
       {"plan", 0, &a->plan, NULL},
@@ -57,7 +56,8 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
   };
   int rc = mgCli_parseArgs("export", argc, argv, opts, MG_CLI_NOPTS(opts), exportUsage);
   if (rc >= 0) return rc;
-  if ((moves && mgCli_parseLong("--moves", moves, 1, MG_PLAN_MAX / 2, &a->moves) != 0) ||
+  mgCodec codec = mgCodec_default();
+  if ((moves && mgCli_parseLong("--moves", moves, 1, mgCodec_maxMoves(&codec), &a->moves) != 0) ||
       (advance_percent &&
        mgCli_parseLong("--advance-percent", advance_percent, 1, 100, &a->advance_percent) != 0) ||
       (turn_percent &&
@@ -84,8 +84,6 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
 static int loadPlan(const ExportArgs *a, mgPlan *plan, char *chrom_text, mgError *err) {
   if (a->plan) return mgPlan_read(a->plan, plan, err);
   mgCodec codec = mgCodec_default();
-  codec.moves = (int)a->moves;
-  if (mgCodec_validate(&codec, err) != 0) return -1;
   static const char inline_src[] = "--chromosome";
   mgChromosome c;
   int is_file = access(a->chromosome, R_OK) == 0;
@@ -95,11 +93,8 @@ static int loadPlan(const ExportArgs *a, mgPlan *plan, char *chrom_text, mgError
     return mgError_set(err, MG_EXIT_INPUT,
                        "%s:1: '%.60s' is neither a readable file nor a string of 0/1 bits",
                        inline_src, a->chromosome);
-  int want = mgCodec_bits(&codec);
-  if (c.nbits != want)
-    return mgError_set(err, MG_EXIT_INPUT,
-                       "%s:1: the chromosome has %d bits; %d moves of %d + %d bits need %d",
-                       src, c.nbits, codec.moves, codec.turn_bits, codec.advance_bits, want);
+  /* --moves N, or as many moves as the bits hold */
+  if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
   mgCodec_decode(&codec, &c, plan);
   mgChromosome_format(&c, chrom_text);
   return 0;

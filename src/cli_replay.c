@@ -2,7 +2,7 @@
  * the simulation in replay mode -- the whole plan, on past any contact, so
  * the physics shows what the robot would do -- and reports where it ends.
  *
- *   microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)
+ *   microga replay --world FILE (--chromosome FILE|BITS [--moves N] | --plan FILE)
  *                  [--log FILE] [--png FILE] [--json]
  *                  [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]
  *
@@ -27,7 +27,9 @@
  * A --log or --png naming one of the inputs (the same file, also through a
  * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
- * anything else is a file to read (a readable file always is).
+ * anything else is a file to read (a readable file always is). It decodes
+ * with the paper's gene widths into --moves N moves, by default as many as
+ * its bits hold (a `--moves 12` run's 288 bits are 12 moves).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
  * chromosome / calibration (with file:line), 128 + N when signal N
  * interrupted the spread's executions (their scratch files removed). */
@@ -59,19 +61,22 @@
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
-  const char *spread_text, *seed_text, *calibration, *jobs_text;
+  const char *spread_text, *seed_text, *calibration, *jobs_text, *moves_text;
   int json;
+  long moves;    /* --moves N, 0 = from the chromosome's length */
   long spread;   /* --spread N, 0 = none */
   long seed;     /* --spread-seed */
   int jobs;      /* 0 = online CPUs */
 } mgReplayArgs;
 
 static void usage(FILE *fp) {
-  fputs("usage: microga replay --world FILE (--chromosome FILE|BITS | --plan FILE)\n"
+  fputs("usage: microga replay --world FILE (--chromosome FILE|BITS [--moves N] | --plan FILE)\n"
         "                      [--log FILE] [--png FILE] [--json]\n"
         "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
         "Simulates the whole plan (on past any contact) and prints the final pose,\n"
         "the distance to the goal and the first contact; --json prints one JSON object.\n"
+        "--moves N decodes the chromosome into N moves (default: as many as its\n"
+        "bits hold, 24 a move).\n"
         "--log FILE writes the state log (a record every step).\n"
         "--spread N executes the plan N times under the robot's spread (the\n"
         "calibration's spread lines; --calibration FILE, default the shipped one)\n"
@@ -92,6 +97,7 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
       {"png", 0, &a->png, NULL},     {"json", 0, NULL, &a->json},
       {"spread", 0, &a->spread_text, NULL}, {"spread-seed", 0, &a->seed_text, NULL},
       {"calibration", 0, &a->calibration, NULL}, {"jobs", 0, &a->jobs_text, NULL},
+      {"moves", 0, &a->moves_text, NULL},
   };
   int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
@@ -101,6 +107,15 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
     return MG_EXIT_USAGE;
   }
   long v;
+  if (a->moves_text) {
+    if (!a->chromosome) {
+      fprintf(stderr, "microga: replay: --moves needs --chromosome\n");
+      return MG_EXIT_USAGE;
+    }
+    mgCodec codec = mgCodec_default();
+    if (mgCli_parseLong("--moves", a->moves_text, 1, mgCodec_maxMoves(&codec), &a->moves) != 0)
+      return MG_EXIT_USAGE;
+  }
   if (a->spread_text) {
     if (mgCli_parseLong("--spread", a->spread_text, 1, MG_ROBUST_SAMPLES_MAX, &a->spread) != 0)
       return MG_EXIT_USAGE;
@@ -150,7 +165,8 @@ static int isBitText(const char *s) {
   return 1;
 }
 
-/* the plan to replay, from --plan or --chromosome (decoded with the paper's codec) */
+/* the plan to replay, from --plan or --chromosome (decoded with the paper's
+ * gene widths into --moves moves, or as many as the bits hold) */
 static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
   if (a->plan) return mgPlan_read(a->plan, plan, err);
   mgChromosome c;
@@ -165,9 +181,7 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
     if (mgChromosome_parse(a->chromosome, src, &c, err) != 0) return -1;
   }
   mgCodec codec = mgCodec_default();
-  if (c.nbits != mgCodec_bits(&codec))
-    return mgError_set(err, MG_EXIT_INPUT, "%s:1: the chromosome has %d bits, expected %d", src,
-                       c.nbits, mgCodec_bits(&codec));
+  if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
   mgCodec_decode(&codec, &c, plan);
   return 0;
 }

@@ -34,6 +34,35 @@ int mgCodec_bits(const mgCodec *codec) {
   return codec->moves * (codec->turn_bits + codec->advance_bits);
 }
 
+int mgCodec_maxMoves(const mgCodec *codec) {
+  int per = codec->turn_bits + codec->advance_bits;
+  int by_bits = per > 0 ? MG_CHROM_MAX / per : 0;
+  return by_bits < MG_PLAN_MAX / 2 ? by_bits : MG_PLAN_MAX / 2;
+}
+
+int mgCodec_movesForBits(const mgCodec *codec, int nbits) {
+  int per = codec->turn_bits + codec->advance_bits;
+  if (per <= 0 || nbits <= 0 || nbits % per != 0) return 0;
+  return nbits / per <= mgCodec_maxMoves(codec) ? nbits / per : 0;
+}
+
+int mgCodec_fitChromosome(mgCodec *codec, int moves, const mgChromosome *c, const char *src,
+                          mgError *err) {
+  codec->moves = moves > 0 ? moves : mgCodec_movesForBits(codec, c->nbits);
+  if (codec->moves == 0)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:1: the chromosome has %d bits, not a whole number of %d-bit moves "
+                       "(at most %d)",
+                       src, c->nbits, codec->turn_bits + codec->advance_bits,
+                       mgCodec_maxMoves(codec));
+  if (c->nbits != mgCodec_bits(codec))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:1: the chromosome has %d bits; %d moves of %d + %d bits need %d", src,
+                       c->nbits, codec->moves, codec->turn_bits, codec->advance_bits,
+                       mgCodec_bits(codec));
+  return 0;
+}
+
 int mgCodec_validate(const mgCodec *codec, mgError *err) {
   if (codec->moves < 1 || 2 * codec->moves > MG_PLAN_MAX)
     return mgError_set(err, MG_EXIT_USAGE, "moves must be between 1 and %d", MG_PLAN_MAX / 2);

@@ -153,8 +153,11 @@ printf 'turn 10\nadvance -5\n' >neg.plan
 expect_error 3 "neg.plan:2: advance of -5 cm is out of range" --plan neg.plan --format json
 printf 'turn 10\nforward 5\n' >bad.plan
 expect_error 3 "bad.plan:2: unknown command 'forward 5'" --plan bad.plan --format text
-expect_error 3 "chromosome:1: the chromosome has 4 bits; 6 moves of 14 \+ 10 bits need 144" \
+expect_error 3 "chromosome:1: the chromosome has 4 bits, not a whole number of 24-bit moves \(at most 85\)" \
   --chromosome 0101 --format text
+expect_error 3 "chromosome:1: the chromosome has 4 bits; 6 moves of 14 \+ 10 bits need 144" \
+  --chromosome 0101 --format text --moves 6
+expect_error 2 "--moves must be between 1 and 85" --chromosome 0101 --format text --moves 86
 expect_error 3 "'best.chromsome' is neither a readable file nor a string of 0/1 bits" \
   --chromosome best.chromsome --format text
 printf '%s\n' "${bits:0:100}" >short.chromosome

@@ -84,8 +84,13 @@ done
 printf 'turn 10\nadvance ten\n' >bad.plan
 expect 3 'bad.plan:2:' -- "$bin" replay --world maze2.world --plan bad.plan
 expect 3 'missing.plan' -- "$bin" replay --world maze2.world --plan missing.plan
-expect 3 '--chromosome:1: the chromosome has 4 bits, expected 144' -- \
+expect 3 '--chromosome:1: the chromosome has 4 bits, not a whole number of 24-bit moves (at most 85)' -- \
   "$bin" replay --world maze2.world --chromosome 0101
+expect 3 '--chromosome:1: the chromosome has 144 bits; 12 moves of 14 + 10 bits need 288' -- \
+  "$bin" replay --world maze2.world --chromosome "$bits" --moves 12
+expect 2 '--moves must be between 1 and 85' -- \
+  "$bin" replay --world maze2.world --chromosome "$bits" --moves 86
+expect 2 '--moves needs --chromosome' -- "$bin" replay --world maze2.world --plan c.plan --moves 6
 echo "0101x" >bad.chromosome
 expect 3 'bad.chromosome:1:' -- "$bin" replay --world maze2.world --chromosome bad.chromosome
 expect 3 'missing.chromosome' -- "$bin" replay --world maze2.world --chromosome missing.chromosome

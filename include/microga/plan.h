@@ -58,6 +58,17 @@ typedef struct mgCodec {
 mgCodec mgCodec_default(void);
 /* bits per chromosome (moves * (turn_bits + advance_bits)) */
 int mgCodec_bits(const mgCodec *codec);
+/* the most moves a chromosome of codec's gene widths holds: within
+ * MG_CHROM_MAX bits and MG_PLAN_MAX commands (85 for the default widths) */
+int mgCodec_maxMoves(const mgCodec *codec);
+/* the moves of a chromosome of nbits bits in codec's gene widths, or 0 when
+ * nbits is not a whole number of moves within mgCodec_maxMoves */
+int mgCodec_movesForBits(const mgCodec *codec, int nbits);
+/* sets codec->moves for the chromosome c read from src: moves when > 0,
+ * else as many as its bits hold; MG_EXIT_INPUT ("src:1: ...") when its
+ * length does not fit */
+int mgCodec_fitChromosome(mgCodec *codec, int moves, const mgChromosome *c, const char *src,
+                          mgError *err);
 /* checks bit widths (1..30), ranges and total size; MG_EXIT_USAGE on error */
 int mgCodec_validate(const mgCodec *codec, mgError *err);
 /* decodes into alternating turn / advance commands; chromosome must have
