@@ -3,7 +3,10 @@
 # hand-counted cases (a 50 cm move, turning free, the robot inflated by
 # 0.106 m, the goal reached within 0.2 m); the same seed writes the same
 # bytes; every stage says how many moves it needs, no more than asked, and
-# loads in microga with its 4 outer and 2-3 inner walls; bad options exit 2.
+# loads in microga with its 4 outer and 2-3 inner walls; grid mazes with
+# --moves N need exactly N moves (hand-counted corridors, and the written
+# maze recounted), load with every wall, and are the same bytes for a seed;
+# bad options exit 2.
 set -euo pipefail
 bin=$1
 src=$2
@@ -51,6 +54,28 @@ for what, walls, goal, most, want in cases:
     if got != want:
         print(f"  FAIL: want {want}")
         bad += 1
+# grid corridors of 1 m cells, from (0.5, 0.5): a 3 x 1 m corridor to a goal
+# at (2.5, 0.5) is 2 m, 1.8 m to drive: 4 moves; round the end of a wall
+# from (1, 0) to (1, 1) to (1.5, 0.5) the way passes x = 1 above y = 1.106,
+# 0.79 m from the start and 0.59 m from the goal's edge: 2 moves each side,
+# 4 (3 would cut the corner); a 2 x 2 m box with nothing inside reaches
+# (1.5, 1.5) in 3 (1.21 m of diagonal to drive)
+def grid(size, inner, goal, most=20):
+    walls = gm.outer_walls(size) + [("w",) + w for w in inner]
+    return gm.moves_needed(walls, (0.5, 0.5), goal, 0.0, size, 0.0, size, most)
+grid_cases = [
+    ("3 m corridor", lambda: gm.moves_needed(
+        [("n", 1.5, 1.0, 3.01, 0.01), ("s", 1.5, 0.0, 3.01, 0.01), ("w", 0.0, 0.5, 0.01, 1.0),
+         ("e", 3.0, 0.5, 0.01, 1.0)], (0.5, 0.5), (2.5, 0.5), 0.0, 3.0, 0.0, 1.0, 20), 4),
+    ("round a 1 m wall", lambda: grid(2.0, [(1.0, 0.5, 0.01, 1.0)], (1.5, 0.5)), 4),
+    ("open 2 m box", lambda: grid(2.0, [], (1.5, 1.5)), 3),
+]
+for what, count, want in grid_cases:
+    got = count()
+    print(f"{what}: {got} moves")
+    if got != want:
+        print(f"  FAIL: want {want}")
+        bad += 1
 sys.exit(1 if bad else 0)
 PY
 
@@ -77,7 +102,40 @@ check_set "$tmp/set" 4
 python3 "$gen" --set "$tmp/set5" --count 2 --first-seed 1000 --max-moves 5 > /dev/null
 check_set "$tmp/set5" 5
 
-for bad in "--max-moves 0" "--max-moves 7" "--kind tree"; do
+# grid mazes that need N moves: the comment says N, a recount of the walls
+# as written says N (and N - 1 moves do not reach), the world loads with
+# every wall, and a seed writes the same bytes
+grid_check() {  # SIZE MOVES SEED
+  local w="$tmp/grid-$1-$2-$3.world"
+  python3 "$gen" --kind grid --size "$1" --moves "$2" --seed "$3" -o "$w"
+  grep -q "reached in $2 moves of at most 0.5 m" "$w" || { echo "FAIL: $w: $(sed -n 3p "$w")"; exit 1; }
+  python3 - "$gen" "$w" "$1" "$2" <<'PY'
+import importlib.machinery, importlib.util, re, sys
+loader = importlib.machinery.SourceFileLoader("gen_maze", sys.argv[1])
+gm = importlib.util.module_from_spec(importlib.util.spec_from_loader("gen_maze", loader))
+loader.exec_module(gm)
+text = open(sys.argv[2]).read()
+size, want = float(sys.argv[3]), int(sys.argv[4])
+walls = []
+for m in re.finditer(r'<model name="(\w+)">.*?<pose>(\S+) (\S+) .*?<size>(\S+) (\S+) ', text, re.S):
+    walls.append((m[1], float(m[2]), float(m[3]), float(m[4]), float(m[5])))
+assert len(walls) == 4 + 2 * int(size) * (int(size) - 1) - (int(size) ** 2 - 1), len(walls)
+start, goal = (0.5, 0.5), (size - 0.5, size - 0.5)
+got = gm.moves_needed(walls, start, goal, 0.0, size, 0.0, size, want)
+assert got == want, (got, want)
+assert gm.moves_needed(walls, start, goal, 0.0, size, 0.0, size, want - 1) is None
+print(f"{sys.argv[2]}: {len(walls)} walls, {got} moves, not {want - 1}")
+PY
+  walls=$("$bin" world --world "$w" | grep -c '^obstacle .*wall')
+  local want=$(( 4 + 2 * $1 * ($1 - 1) - ($1 * $1 - 1) ))
+  [ "$walls" -eq "$want" ] || { echo "FAIL: $w loads $walls walls, want $want"; exit 1; }
+}
+grid_check 3 6 1
+grid_check 4 12 1
+python3 "$gen" --kind grid --size 4 --moves 12 --seed 1 | cmp - "$tmp/grid-4-12-1.world"
+
+for bad in "--max-moves 0" "--max-moves 7" "--kind tree" "--moves 12" "--kind grid --moves 0" \
+  "--kind grid --size 3 --cell 2 --moves 6"; do
   set +e
   python3 "$gen" $bad -o "$tmp/bad.world" 2> "$tmp/err"
   rc=$?
