@@ -10,7 +10,8 @@ Algorithms
   deap-cmaes  deap_cmaes.py  (CMA-ES, mirrored bounds, IPOP restarts)
 Worlds: names microga resolves (obstacle1, obstacle2, maze2) and `generated`,
 the --generated-count stage worlds scripts/gen-maze writes from
---generated-first-seed on (held out: nothing is tuned on them).
+--generated-first-seed on, each needing at most --generated-max-moves moves
+(default 4; 5 and 6 are the hard stages; held out: nothing is tuned on them).
 
 Every run is stopped at the goal by default (micro-GA --stop-at-goal, the
 baselines' --stop-at-goal); --full-budget spends the whole budget instead.
@@ -33,6 +34,7 @@ Columns, over the seeds of one (algorithm, world):
   best m         median and minimum of the runs' best fitness (m)
 
 usage: compare.py [--worlds obstacle1,obstacle2,maze2,generated] [--seeds 0-9]
+                  [--generated-count 10] [--generated-first-seed 1000] [--generated-max-moves 4]
                   [--algorithms paper,microga,deap-ga,deap-cmaes] [--budget 4500]
                   [--paper-generations 300] [--microga-generations 450] [--jobs 2] [--full-budget]
                   [--runs bench/runs] [--csv bench/results/compare-all.csv]
@@ -88,7 +90,8 @@ def resolve_worlds(names, args):
             os.makedirs(wdir, exist_ok=True)
             paths = subprocess.run(
                 [sys.executable, os.path.join(REPO, "scripts", "gen-maze"), "--set", wdir,
-                 "--count", str(args.generated_count), "--first-seed", str(args.generated_first_seed)],
+                 "--count", str(args.generated_count), "--first-seed", str(args.generated_first_seed),
+                 "--max-moves", str(args.generated_max_moves)],
                 check=True, capture_output=True, text=True).stdout.split()
             out += [(os.path.splitext(os.path.basename(p))[0], os.path.abspath(p)) for p in paths]
         else:
@@ -240,6 +243,8 @@ def main():
     ap.add_argument("--worlds", default="obstacle1,obstacle2,maze2,generated")
     ap.add_argument("--generated-count", type=int, default=10)
     ap.add_argument("--generated-first-seed", type=int, default=1000)
+    ap.add_argument("--generated-max-moves", type=int, default=4,
+                    help="most moves a generated stage may need (gen-maze --max-moves)")
     ap.add_argument("--seeds", default="0-9", help="e.g. 0-9 or 0,3,5-7")
     ap.add_argument("--budget", type=int, default=4500, help="baselines' evaluations")
     ap.add_argument("--paper-generations", type=int, default=300)
