@@ -41,6 +41,7 @@
 #include "microga/pool.h"
 #include "microga/render.h"
 #include "microga/robust.h"
+#include "microga/route.h"
 #include "microga/rundir.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
@@ -532,7 +533,26 @@ typedef struct Run {
   int jobs;
   int stopped;            /* the stop signal that interrupted the run, else 0 */
   mgRobustStats spread;   /* the best plan under the robot's spread (spread.n 0: not run) */
+  mgChromosome route;     /* the distance field's shortest way (def.route), nominal search only */
 } Run;
+
+/* the nominal improved search starts from the shortest way round the walls
+ * (route.h; --robust keeps its own start); the trace keeps out of a field
+ * inflated MG_ROUTE_MARGIN_M more than the fitness's where it can */
+static int routeSetup(Run *run, mgError *err) {
+  const mgWorld *world = run->world;
+  mgDistfieldDef fdef = mgDistfield_defaultDef();
+  fdef.inflate_m = world->robot.bounding_radius_m + MG_ROUTE_MARGIN_M;
+  mgDistfield *field;
+  if (mgDistfield_build(world, run->goal, &fdef, &field, err) != 0) return -1;
+  /* the trace ends halfway into the goal's tolerance */
+  int moves = mgRoute_chromosome(field, run->re.field, world->start_xyzrpy[0],
+                                 world->start_xyzrpy[1], world->start_xyzrpy[5],
+                                 0.5 * run->def.goal_tolerance_m, &run->def.codec, &run->route);
+  mgDistfield_free(field);
+  if (moves > 0) run->def.route = &run->route;
+  return 0;
+}
 
 /* the GA definition, evaluator, cache, pool and optimiser of a run; for
  * --resume with the checkpoint's state put back */
@@ -580,6 +600,7 @@ static int runSetup(Run *run, mgError *err) {
     /* each turn's spread grows with its size: 275 deg is -85 deg the long way */
     def->codec.short_turns = 1;
   }
+  if (re->field && opt->robust == 0 && routeSetup(run, err) != 0) return -1;
   if (mgGa_validate(def, err) != 0 || mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
       mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
       mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)
@@ -929,3 +950,4 @@ int mgCli_run(int argc, char **argv) {
   mgWorld_free(world);
   return status;
 }
+

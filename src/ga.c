@@ -24,6 +24,7 @@ mgGaDef mgGa_defaultDef(void) {
   d.stop_at_goal = 0;
   d.goal_tolerance_m = 0.2;
   d.seed = 0;
+  d.route = NULL;
   return d;
 }
 
@@ -47,6 +48,9 @@ int mgGa_validate(const mgGaDef *def, mgError *err) {
     return mgError_set(err, MG_EXIT_USAGE, "diversity threshold must be in [0, 1]");
   if (def->stop_at_goal && !(def->goal_tolerance_m > 0.0))
     return mgError_set(err, MG_EXIT_USAGE, "goal tolerance must be positive");
+  if (def->route && def->route->nbits != mgCodec_bits(&def->codec))
+    return mgError_set(err, MG_EXIT_USAGE, "the route has %d bits, the codec %d",
+                       def->route->nbits, mgCodec_bits(&def->codec));
   return 0;
 }
 

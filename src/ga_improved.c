@@ -256,6 +256,8 @@ static int impCreate(const mgGaDef *def, mgGaEvaluateFn evaluate, void *user, vo
   mgRng_seed(&ga->rng, def->seed);
   for (int i = 0; i < MG_GA_POPULATION; i++)
     mgGa_randomChromosome(&ga->rng, ga->nbits, &ga->pop[i]);
+  /* drawn all the same, so the random stream is the same with or without */
+  if (def->route && def->route->nbits == ga->nbits) ga->pop[MG_GA_POPULATION - 1] = *def->route;
   *state = ga;
   return 0;
 }

@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
 # Golden pin of the default algorithm (the improved micro-GA) on maze2. It
-# pins the evaluation count (345) at which seed 11, with the default budget
-# and --stop-at-goal, reaches the goal through the S-passage, and checks that
+# pins the evaluation counts at which seed 11, with the default budget and
+# --stop-at-goal, reaches the goal through the S-passage: 15 (the first
+# generation: its first population holds the distance field's route) and,
+# with --tolerance 0.004, 105 (the operators refine the route for nine more
+# generations); and checks that
 # the summary reports the plain straight-line distance (which a replay of the
 # best chromosome confirms) and names the algorithm that ran. Why: the
 # default's results must stay bit-identical unless the algorithm changes on
 # purpose, and the count moves with any change to its operators, its RNG
 # draws, the fitness or the simulation. To re-record, run
 #   microga --world maze2.world --seed 11 --stop-at-goal --out DIR
-# and copy `evaluations` from DIR/summary.json into want_evaluations below,
-# saying why in the commit.
+# (and again with --tolerance 0.004) and copy `evaluations` from
+# DIR/summary.json into want_evaluations / want_fine below, saying why in
+# the commit.
 set -euo pipefail
 bin=$1
 seed=11
-want_evaluations=345
+want_evaluations=15
+want_fine=105
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
@@ -31,5 +36,12 @@ assert abs(r["distance_m"] - s["best_distance_m"]) <= 1e-9, (r["distance_m"], s[
 assert abs(math.hypot(r["final_x"] - 2.0, r["final_y"]) - s["best_distance_m"]) <= 1e-6
 assert r["final_x"] > 1.0, r  # through both inner walls' ends
 assert s["evaluations"] == int(sys.argv[3]), s["evaluations"]
+PY
+"$bin" --world maze2.world --seed "$seed" --stop-at-goal --tolerance 0.004 --quiet --out "$tmp/fine"
+python3 - "$tmp/fine/summary.json" "$want_fine" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["reached_goal"] is True and s["best_distance_m"] <= 0.004, s
+assert s["evaluations"] == int(sys.argv[2]), s["evaluations"]
 PY
 echo "alg maze2: ok"

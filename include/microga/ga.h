@@ -37,6 +37,9 @@ typedef struct mgGaDef {
   int stop_at_goal;           /* stop once the best fitness <= goal_tolerance_m */
   double goal_tolerance_m;    /* m */
   uint64_t seed;              /* the only source of randomness */
+  const mgChromosome *route;  /* NULL, or a plan (codec bits) the improved micro-GA's first
+                                 population holds in place of its last random member
+                                 (route.h); not owned, outlives the run */
 } mgGaDef;
 
 /* the paper's parameters, seed 0, restart off, stop-at-goal off */

@@ -1,0 +1,38 @@
+/* A plan along the distance field's shortest way to the goal, as a
+ * chromosome: the improved micro-GA's first population holds it
+ * (mgGaDef.route), so its search starts on the way round the walls.
+ *
+ *   trace:   from the start, 2 cm steps down the fitness field's geodesic
+ *            distance (the nearest of 64 directions), keeping out of a
+ *            second field inflated MG_ROUTE_MARGIN_M more wherever a step
+ *            outside it still gets nearer, until stop_m from the goal
+ *   moves:   greedy chords along the trace, each as long as the codec's
+ *            longest advance allows and clear of the fitness field's
+ *            blocked cells
+ *   encode:  each chord's heading change from the last (the start's yaw
+ *            first), wrapped to +-180 deg, and its length; moves the way
+ *            does not need turn 0 and advance 0; a way that needs more
+ *            moves than the codec has keeps its first ones
+ *
+ * The moves are not the fewest a maze needs (a chord's ends lie on the
+ * trace): a stage that needs 6 may take 7. */
+#ifndef MICROGA_ROUTE_H
+#define MICROGA_ROUTE_H
+
+#include "microga/common.h"
+#include "microga/distfield.h"
+#include "microga/plan.h"
+
+#define MG_ROUTE_MARGIN_M 0.05 /* clearance beyond the robot's radius the trace keeps (m) */
+
+/* the route from (start_x, start_y) facing start_yaw_rad: traced down
+ * field's distance, out of margin's blocked cells where it can (margin: the
+ * same world and goal, inflated MG_ROUTE_MARGIN_M more), until stop_m from
+ * the goal, into out (mgCodec_bits(codec) bits). Returns the moves the way
+ * needs (which may pass codec->moves: out then holds its first
+ * codec->moves), or 0 when the trace gets no nearer (out untouched) */
+int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *field, double start_x,
+                       double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
+                       mgChromosome *out);
+
+#endif

@@ -1,0 +1,128 @@
+/* The distance field's shortest way as a chromosome (include/microga/route.h). */
+#include "microga/route.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#define ROUTE_STEP_M 0.02       /* trace step */
+#define ROUTE_DIRECTIONS 64     /* directions a trace step tries */
+#define ROUTE_MAX_POINTS 20000  /* 400 m of trace */
+#define ROUTE_CHECK_M 0.01      /* a chord is checked for blocked cells every cm */
+#define ROUTE_START_FREE_M 0.06 /* a chord from a start inside the inflation may leave it */
+
+/* 1 when the chord a -> b crosses no blocked cell (the part within
+ * ROUTE_START_FREE_M of a is skipped when a itself is blocked) */
+static int chordClear(const mgDistfield *f, const double *a, const double *b) {
+  double dx = b[0] - a[0], dy = b[1] - a[1], len = hypot(dx, dy);
+  int n = (int)ceil(len / ROUTE_CHECK_M), skip = mgDistfield_blocked(f, a[0], a[1]);
+  for (int k = 1; k <= n; k++) {
+    double t = (double)k / n;
+    if (skip && t * len < ROUTE_START_FREE_M) continue;
+    if (mgDistfield_blocked(f, a[0] + t * dx, a[1] + t * dy)) return 0;
+  }
+  return 1;
+}
+
+/* 1 when f's value at (x, y) blends only free cells: a blocked cell holds
+ * the distance of the nearest free cell plus the way in, which may be the
+ * free cell across a thin wall, so values next to a wall may leak */
+static int clearOfWalls(const mgDistfield *f, double x, double y) {
+  double h;
+  int nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  return !mgDistfield_blocked(f, x, y) && !mgDistfield_blocked(f, x - h, y - h) &&
+         !mgDistfield_blocked(f, x + h, y - h) && !mgDistfield_blocked(f, x - h, y + h) &&
+         !mgDistfield_blocked(f, x + h, y + h);
+}
+
+/* the trace from (x, y) down check's distance into pts (2 doubles a
+ * point); returns its points, or 0 when it ends no nearer than a step. A
+ * step goes to the nearest of the directions clear of margin's walls, else
+ * (round a wall's end) of check's, else (only out of a start inside check's
+ * walls) of any. Values are read only where they blend free cells of check
+ * (clearOfWalls): a blocked cell holds the distance of the nearest free cell
+ * plus the way in, which may be across a thin wall, so it may leak. */
+static int trace(const mgDistfield *margin, const mgDistfield *check, double x, double y,
+                 double stop_m, double *pts) {
+  int n = 0;
+  double d = mgDistfield_distance(check, x, y), d0 = d;
+  pts[2 * n] = x, pts[2 * n + 1] = y, n++;
+  while (d > stop_m && n < ROUTE_MAX_POINTS) {
+    double best[3] = {d, d, d}, bx[3] = {x, x, x}, by[3] = {y, y, y};
+    for (int k = 0; k < ROUTE_DIRECTIONS; k++) {
+      double a = 2.0 * MG_PI * k / ROUTE_DIRECTIONS;
+      double px = x + ROUTE_STEP_M * cos(a), py = y + ROUTE_STEP_M * sin(a);
+      double pd = mgDistfield_distance(check, px, py);
+      /* 0: clear of margin's walls, 1: of check's, 2: any */
+      int tier = !clearOfWalls(check, px, py) ? 2 : clearOfWalls(margin, px, py) ? 0 : 1;
+      for (int t = tier; t < 3; t++)
+        if (pd < best[t]) best[t] = pd, bx[t] = px, by[t] = py;
+    }
+    int t = best[0] < d ? 0 : best[1] < d ? 1 : !clearOfWalls(check, x, y) ? 2 : -1;
+    if (t < 0) break; /* as near as it gets */
+    x = bx[t], y = by[t], d = best[t];
+    pts[2 * n] = x, pts[2 * n + 1] = y, n++;
+  }
+  return d < d0 - ROUTE_STEP_M ? n : 0;
+}
+
+static uint32_t code(double v, double lo, double hi, int nbits) {
+  double levels = (double)((1UL << nbits) - 1), c = (v - lo) / (hi - lo) * levels;
+  if (c < 0) c = 0;
+  if (c > levels) c = levels;
+  return (uint32_t)lround(c);
+}
+
+static void setBits(mgChromosome *c, int first, int nbits, uint32_t v) {
+  for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
+}
+
+int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, double start_x,
+                       double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
+                       mgChromosome *out) {
+  double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
+  if (!pts) return 0;
+  int n = trace(margin, check, start_x, start_y, stop_m, pts);
+  if (n < 2) {
+    free(pts);
+    return 0;
+  }
+  const double reach_m = codec->advance_max_cm / 100.0;
+  mgChromosome c = {.nbits = mgCodec_bits(codec)};
+  int block = codec->turn_bits + codec->advance_bits, moves = 0;
+  double heading = start_yaw_rad;
+  for (int i = 0; i < n - 1;) {
+    /* the farthest trace point a clear chord within reach gets to (at
+     * least the next one: the trace's own steps are clear or it is stuck
+     * in the margin anyway) */
+    int j = i + 1;
+    for (int k = i + 2; k < n; k++) {
+      const double *a = &pts[2 * i], *b = &pts[2 * k];
+      if (hypot(b[0] - a[0], b[1] - a[1]) > reach_m) break;
+      if (chordClear(check, a, b)) j = k;
+    }
+    double dx = pts[2 * j] - pts[2 * i], dy = pts[2 * j + 1] - pts[2 * i + 1];
+    double want = atan2(dy, dx);
+    double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+    if (moves < codec->moves) {
+      setBits(&c, moves * block, codec->turn_bits,
+              code(turn_deg, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
+      setBits(&c, moves * block + codec->turn_bits, codec->advance_bits,
+              code(hypot(dx, dy) * 100.0, codec->advance_min_cm, codec->advance_max_cm,
+                   codec->advance_bits));
+    }
+    heading = want;
+    moves++;
+    i = j;
+  }
+  /* the moves the way does not need: turn 0, advance 0 */
+  for (int m = moves; m < codec->moves; m++) {
+    setBits(&c, m * block, codec->turn_bits,
+            code(0.0, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
+    setBits(&c, m * block + codec->turn_bits, codec->advance_bits,
+            code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
+  }
+  free(pts);
+  *out = c;
+  return moves;
+}

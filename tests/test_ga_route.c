@@ -1,0 +1,150 @@
+/* The distance field's shortest way as a plan (src/route.c) and the
+ * improved micro-GA that starts from it: on maze2 the route's moves,
+ * driven as commanded (turns in place, straight advances) from the start,
+ * end within the goal's tolerance without crossing an inflated wall; with
+ * fewer moves than the way needs the chromosome holds its first moves and
+ * gets nearer by about their length; and the GA's first population holds
+ * the route as its last member, the other four the same random plans as
+ * without it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ensure.h"
+#include "ga_improved.h"
+#include "microga/optimiser.h"
+#include "microga/route.h"
+
+typedef struct Maze {
+  mgWorld *world;
+  mgDistfield *field, *margin;
+} Maze;
+
+static void loadMaze2(Maze *m) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/maze2.world", src ? src : "..");
+  mgError err = {0};
+  ENSURE(mgWorld_load(path, &m->world, &err) == 0);
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = m->world->robot.bounding_radius_m;
+  ENSURE(mgDistfield_build(m->world, m->world->goal, &def, &m->field, &err) == 0);
+  def.inflate_m += MG_ROUTE_MARGIN_M;
+  ENSURE(mgDistfield_build(m->world, m->world->goal, &def, &m->margin, &err) == 0);
+}
+
+static void freeMaze(Maze *m) {
+  mgDistfield_free(m->field);
+  mgDistfield_free(m->margin);
+  mgWorld_free(m->world);
+}
+
+static int route(const Maze *m, const mgCodec *codec, mgChromosome *c) {
+  const double *s = m->world->start_xyzrpy;
+  return mgRoute_chromosome(m->margin, m->field, s[0], s[1], s[5],
+                            0.5 * m->world->goal_tolerance_m, codec, c);
+}
+
+/* drives the plan as commanded from the start; returns the number of
+ * centimetre samples inside the fitness field's inflated walls and puts
+ * the end point in end[] */
+static int drive(const Maze *m, const mgCodec *codec, const mgChromosome *c, double end[2]) {
+  mgPlan plan;
+  mgCodec_decode(codec, c, &plan);
+  double x = m->world->start_xyzrpy[0], y = m->world->start_xyzrpy[1];
+  double heading = m->world->start_xyzrpy[5];
+  int blocked = 0;
+  for (int i = 0; i < plan.n; i++) {
+    if (plan.cmd[i].type == MG_CMD_TURN) {
+      heading += plan.cmd[i].value * MG_RAD_PER_DEG;
+      continue;
+    }
+    for (double cm = 1.0; cm <= plan.cmd[i].value; cm += 1.0)
+      blocked += mgDistfield_blocked(m->field, x + cm / 100.0 * cos(heading),
+                                     y + cm / 100.0 * sin(heading));
+    x += plan.cmd[i].value / 100.0 * cos(heading);
+    y += plan.cmd[i].value / 100.0 * sin(heading);
+  }
+  end[0] = x, end[1] = y;
+  return blocked;
+}
+
+static void testMaze2(void) {
+  Maze m;
+  loadMaze2(&m);
+  mgCodec codec = mgCodec_default();
+  mgChromosome c;
+  int moves = route(&m, &codec, &c);
+  /* maze2 needs 4 moves of 50 cm; the chords' ends lie on the trace */
+  printf("maze2 route: %d moves\n", moves);
+  ENSURE(moves >= 4 && moves <= 6);
+  ENSURE(c.nbits == mgCodec_bits(&codec));
+  double end[2];
+  ENSURE(drive(&m, &codec, &c, end) == 0);
+  double miss = hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]);
+  printf("maze2 route ends %.3f m from the goal\n", miss);
+  ENSURE(miss <= 0.5 * m.world->goal_tolerance_m + 0.02);
+  /* the unused moves stand still */
+  mgPlan plan;
+  mgCodec_decode(&codec, &c, &plan);
+  for (int i = 2 * moves; i < plan.n; i++) ENSURE(fabs(plan.cmd[i].value) < 0.05);
+
+  /* 3 moves: the first three of the way, up to 1.5 m nearer */
+  mgCodec three = codec;
+  three.moves = 3;
+  mgChromosome t;
+  ENSURE(route(&m, &three, &t) == moves);
+  ENSURE(t.nbits == mgCodec_bits(&three));
+  ENSURE(memcmp(t.bit, c.bit, (size_t)t.nbits) == 0);
+  ENSURE(drive(&m, &three, &t, end) == 0);
+  const double *s = m.world->start_xyzrpy;
+  double gain = mgDistfield_distance(m.field, s[0], s[1]) -
+                mgDistfield_distance(m.field, end[0], end[1]);
+  printf("3 moves of the route: %.3f m nearer\n", gain);
+  ENSURE(gain > 1.0 && gain <= 1.5 + 0.02);
+  freeMaze(&m);
+}
+
+static int countEval(void *user, const mgChromosome *chroms, int n, double *fitness,
+                     mgError *err) {
+  (void)chroms, (void)err;
+  for (int i = 0; i < n; i++) fitness[i] = 1.0;
+  *(long *)user += n;
+  return 0;
+}
+
+/* the first population: the route in place of the last random member,
+ * the others unchanged (the random member is drawn all the same) */
+static void testFirstPopulation(void) {
+  mgGaDef def = mgGa_defaultDef();
+  def.generations = 10;
+  def.seed = 5;
+  mgChromosome r = {.nbits = mgCodec_bits(&def.codec)};
+  for (int i = 0; i < r.nbits; i++) r.bit[i] = (uint8_t)(i % 3 == 0);
+  mgChromosome plain[MG_GA_POPULATION], routed[MG_GA_POPULATION];
+  long calls = 0;
+  mgError err = {0};
+  mgOptimiser *ga;
+  ENSURE(mgOptimiser_create(&mgGaImproved_class, &def, countEval, &calls, &ga, &err) == 0);
+  mgOptimiser_population(ga, plain, NULL, NULL);
+  mgOptimiser_free(ga);
+  def.route = &r;
+  ENSURE(mgOptimiser_create(&mgGaImproved_class, &def, countEval, &calls, &ga, &err) == 0);
+  mgOptimiser_population(ga, routed, NULL, NULL);
+  mgOptimiser_free(ga);
+  for (int i = 0; i < MG_GA_POPULATION - 1; i++)
+    ENSURE(memcmp(plain[i].bit, routed[i].bit, (size_t)r.nbits) == 0);
+  ENSURE(memcmp(routed[MG_GA_POPULATION - 1].bit, r.bit, (size_t)r.nbits) == 0);
+  ENSURE(memcmp(plain[MG_GA_POPULATION - 1].bit, r.bit, (size_t)r.nbits) != 0);
+  /* a route of another length is refused */
+  r.nbits = 48;
+  ENSURE(mgGa_validate(&def, &err) != 0 && err.status == MG_EXIT_USAGE);
+}
+
+int main(void) {
+  testMaze2();
+  testFirstPopulation();
+  puts("route: ok");
+  return 0;
+}
