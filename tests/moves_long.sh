@@ -31,7 +31,7 @@ read -r want_x want_y < <(awk '$1 == "final" {print $3, $4}' full/best.log)
 [ -n "$want_x" ] || fail "best.log has no final record"
 pose() { # replay args... -> "x y"
   "$bin" replay --world w.world "$@" --json |
-    python3 -c 'import json, sys; r = json.load(sys.stdin); print(repr(r["final_x"]), repr(r["final_y"]))'
+    python3 -c 'import json, sys; r = json.load(sys.stdin); print("%.17g %.17g" % (r["final_x"], r["final_y"]))'
 }
 grep -q '"collided": false' full/summary.json || fail "the best plan collided: pick another seed"
 got=$(pose --chromosome full/best.chromosome)
