@@ -1,13 +1,18 @@
 /* The distance field's shortest way as a chromosome (include/microga/route.h). */
 #include "microga/route.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #define ROUTE_STEP_M 0.02       /* trace step */
 #define ROUTE_DIRECTIONS 64     /* directions a trace step tries */
 #define ROUTE_MAX_POINTS 20000  /* 400 m of trace */
 #define ROUTE_CHECK_M 0.01      /* a chord is checked for blocked cells every cm */
+#define ROUTE_BFS_CELL_M 0.04   /* the fewest-moves search's cells */
+#define ROUTE_BFS_RAYS 96       /* directions a move is tried in */
+#define ROUTE_BFS_GOAL 1.5      /* it ends within this many stop_m of the goal */
 #define ROUTE_START_FREE_M 0.06 /* a chord from a start inside the inflation may leave it */
 
 /* 1 when the chord a -> b crosses no blocked cell (the part within
@@ -77,31 +82,128 @@ static void setBits(mgChromosome *c, int first, int nbits, uint32_t v) {
   for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
 }
 
-int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, double start_x,
-                       double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
-                       mgChromosome *out) {
-  double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
-  if (!pts) return 0;
-  int n = trace(margin, check, start_x, start_y, stop_m, pts);
-  if (n < 2) {
-    free(pts);
-    return 0;
-  }
-  const double reach_m = codec->advance_max_cm / 100.0;
-  mgChromosome c = {.nbits = mgCodec_bits(codec)};
-  int block = codec->turn_bits + codec->advance_bits, moves = 0;
-  double heading = start_yaw_rad;
+/* greedy chords along the trace into v (2 doubles a vertex, the start
+ * first); returns the vertices */
+static int traceChords(const mgDistfield *check, const double *pts, int n, double reach_m,
+                       double *v) {
+  int nv = 0;
+  v[2 * nv] = pts[0], v[2 * nv + 1] = pts[1], nv++;
   for (int i = 0; i < n - 1;) {
     /* the farthest trace point a clear chord within reach gets to (at
      * least the next one: the trace's own steps are clear or it is stuck
-     * in the margin anyway) */
+     * in the inflation anyway) */
     int j = i + 1;
     for (int k = i + 2; k < n; k++) {
       const double *a = &pts[2 * i], *b = &pts[2 * k];
       if (hypot(b[0] - a[0], b[1] - a[1]) > reach_m) break;
       if (chordClear(check, a, b)) j = k;
     }
-    double dx = pts[2 * j] - pts[2 * i], dy = pts[2 * j + 1] - pts[2 * i + 1];
+    v[2 * nv] = pts[2 * j], v[2 * nv + 1] = pts[2 * j + 1], nv++;
+    i = j;
+  }
+  return nv;
+}
+
+/* the fewest moves of at most reach_m clear of f's blocked cells from
+ * (x, y) to within stop_m of the goal (by check's distance), breadth first
+ * over ROUTE_BFS_CELL_M cells of the box [x0, x1] x [y0, y1] (the start is a
+ * cell centre), a move walking one of ROUTE_BFS_RAYS rays in half-cell
+ * steps to its first blocked one: the vertices into v (cell centres after
+ * the start), at most max_moves + 1 of them; 0 when none is within
+ * max_moves (or out of memory) */
+static int fewestMoves(const mgDistfield *f, const mgDistfield *check, double x, double y,
+                       double stop_m, double reach_m, const double box[4], int max_moves,
+                       double *v) {
+  const double g = ROUTE_BFS_CELL_M;
+  int i0 = (int)floor((box[0] - x) / g), j0 = (int)floor((box[2] - y) / g);
+  int nx = (int)ceil((box[1] - x) / g) - i0 + 1, ny = (int)ceil((box[3] - y) / g) - j0 + 1;
+  long cells = (long)nx * ny;
+  int *pred = malloc(sizeof *pred * (size_t)cells), *layer = malloc(sizeof *layer * (size_t)cells);
+  if (!pred || !layer) {
+    free(pred), free(layer);
+    return 0;
+  }
+  for (long k = 0; k < cells; k++) pred[k] = -2; /* unvisited */
+  int start = (0 - i0) * ny + (0 - j0), nl = 0, found = -1;
+  pred[start] = -1;
+  layer[nl++] = start;
+  int steps = (int)(reach_m / g * 2.0);
+  for (int moves = 1; moves <= max_moves && found < 0 && nl > 0; moves++) {
+    int head = 0, tail = nl; /* this layer is layer[head..tail); the next is appended */
+    double best = DBL_MAX;
+    for (int q = head; q < tail; q++) {
+      int c = layer[q];
+      double cx = x + (c / ny + i0) * g, cy = y + (c % ny + j0) * g;
+      for (int r = 0; r < ROUTE_BFS_RAYS; r++) {
+        double a = 2.0 * MG_PI * r / ROUTE_BFS_RAYS, ca = cos(a), sa = sin(a);
+        for (int s = 1; s <= steps; s++) {
+          double px = cx + ca * s * g / 2, py = cy + sa * s * g / 2;
+          if (mgDistfield_blocked(f, px, py)) break;
+          int ci = (int)lround((px - x) / g) - i0, cj = (int)lround((py - y) / g) - j0;
+          if (ci < 0 || ci >= nx || cj < 0 || cj >= ny) break;
+          int k = ci * ny + cj;
+          if (pred[k] != -2) continue;
+          pred[k] = c;
+          layer[nl++] = k;
+          double d = mgDistfield_distance(check, x + (ci + i0) * g, y + (cj + j0) * g);
+          if (d <= ROUTE_BFS_GOAL * stop_m && d < best) best = d, found = k;
+        }
+      }
+    }
+    memmove(layer, layer + tail, sizeof *layer * (size_t)(nl - tail));
+    nl -= tail;
+  }
+  int nv = 0;
+  if (found >= 0) {
+    for (int k = found; k >= 0; k = pred[k]) nv++;
+    int at = nv;
+    for (int k = found; k >= 0; k = pred[k]) {
+      at--;
+      v[2 * at] = k == start ? x : x + (k / ny + i0) * g;
+      v[2 * at + 1] = k == start ? y : y + (k % ny + j0) * g;
+    }
+  }
+  free(pred), free(layer);
+  return nv;
+}
+
+int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, double start_x,
+                       double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
+                       mgChromosome *out) {
+  double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
+  double *v = malloc(sizeof *v * 2 * (ROUTE_MAX_POINTS + 1));
+  int n = pts && v ? trace(margin, check, start_x, start_y, stop_m, pts) : 0;
+  if (n < 2) {
+    free(pts), free(v);
+    return 0;
+  }
+  const double reach_m = codec->advance_max_cm / 100.0;
+  int nv = traceChords(check, pts, n, reach_m, v);
+  if (nv - 1 > codec->moves) {
+    /* more moves than the plan has: the fewest, within a metre of the
+     * trace's box, kept out of the wider inflation, else of the fitness's */
+    double box[4] = {start_x, start_x, start_y, start_y};
+    for (int i = 0; i < n; i++) {
+      box[0] = fmin(box[0], pts[2 * i] - 1.0), box[1] = fmax(box[1], pts[2 * i] + 1.0);
+      box[2] = fmin(box[2], pts[2 * i + 1] - 1.0), box[3] = fmax(box[3], pts[2 * i + 1] + 1.0);
+    }
+    double *w = malloc(sizeof *w * 2 * (size_t)nv);
+    for (int k = 0; w && k < 2; k++) {
+      int nw = fewestMoves(k ? check : margin, check, start_x, start_y, stop_m, reach_m, box,
+                           nv - 2, w);
+      if (nw >= 2 && nw < nv) {
+        memcpy(v, w, sizeof *w * 2 * (size_t)nw);
+        nv = nw;
+      }
+      if (nv - 1 <= codec->moves) break;
+    }
+    free(w);
+  }
+  mgChromosome c = {.nbits = mgCodec_bits(codec)};
+  int block = codec->turn_bits + codec->advance_bits, moves = 0;
+  double heading = start_yaw_rad;
+  for (int i = 0; i + 1 < nv; i++) {
+    double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
     double want = atan2(dy, dx);
     double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
     if (moves < codec->moves) {
@@ -113,7 +215,6 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
     }
     heading = want;
     moves++;
-    i = j;
   }
   /* the moves the way does not need: turn 0, advance 0 */
   for (int m = moves; m < codec->moves; m++) {
@@ -122,7 +223,7 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
     setBits(&c, m * block + codec->turn_bits, codec->advance_bits,
             code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
   }
-  free(pts);
+  free(pts), free(v);
   *out = c;
   return moves;
 }

@@ -2,8 +2,9 @@
  * improved micro-GA that starts from it: on maze2 the route's moves,
  * driven as commanded (turns in place, straight advances) from the start,
  * end within the goal's tolerance without crossing an inflated wall; with
- * fewer moves than the way needs the chromosome holds its first moves and
- * gets nearer by about their length; and the GA's first population holds
+ * fewer moves than the trace's chords the route takes the fewest moves
+ * maze2 needs (4), the chromosome holds its first three and they get
+ * nearer by about their length; and the GA's first population holds
  * the route as its last member, the other four the same random plans as
  * without it. */
 #include <math.h>
@@ -90,13 +91,16 @@ static void testMaze2(void) {
   mgCodec_decode(&codec, &c, &plan);
   for (int i = 2 * moves; i < plan.n; i++) ENSURE(fabs(plan.cmd[i].value) < 0.05);
 
-  /* 3 moves: the first three of the way, up to 1.5 m nearer */
+  /* 3 moves, fewer than the trace's chords: the fewest moves instead
+   * (maze2 needs 4, as gen-maze counts them), of which the chromosome
+   * holds the first three, up to 1.5 m nearer */
   mgCodec three = codec;
   three.moves = 3;
   mgChromosome t;
-  ENSURE(route(&m, &three, &t) == moves);
+  int fewest = route(&m, &three, &t);
+  printf("maze2 with 3 moves: the way takes %d\n", fewest);
+  ENSURE(fewest == 4);
   ENSURE(t.nbits == mgCodec_bits(&three));
-  ENSURE(memcmp(t.bit, c.bit, (size_t)t.nbits) == 0);
   ENSURE(drive(&m, &three, &t, end) == 0);
   const double *s = m.world->start_xyzrpy;
   double gain = mgDistfield_distance(m.field, s[0], s[1]) -
