@@ -11,8 +11,9 @@
 #       `microga --moves N --stop-at-goal` within BUDGET evaluations
 #
 # env: OUT (kept runs; a finished run is not repeated), SEEDS (table: 0-9;
-# curve: "0 1 2"), ALGORITHMS (table), MOVES ("6 12 24"), BUDGET (20000),
-# MAZE_SEED (1), JOBS (2: simulations in parallel per run). The DEAP
+# curve: "0 1"), ALGORITHMS (table), MOVES ("6 12 24"), BUDGET (20000),
+# MAZE_SEEDS (the curve's mazes, gen-maze --seed: "1 2 3 4 5"), JOBS (2:
+# simulations in parallel per run). The DEAP
 # baselines need Debian's /usr/bin/python3 (python3-deap), PY overrides.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -37,37 +38,39 @@ table)
   done
   ;;
 curve)
-  seeds=${SEEDS:-"0 1 2"}
+  seeds=${SEEDS:-"0 1"}
   budget=${BUDGET:-20000}
-  maze_seed=${MAZE_SEED:-1}
+  mazes=${MAZE_SEEDS:-"1 2 3 4 5"}
   mkdir -p "$out/curve"
   for n in ${MOVES:-6 12 24}; do
     case $n in 6) size=3 ;; 12) size=4 ;; 24) size=5 ;; *) size=$((n / 5 + 1)) ;; esac
-    w=$out/curve/grid-$size-$n-$maze_seed.world
-    [ -e "$w" ] || python3 "$here/scripts/gen-maze" --kind grid --size "$size" --moves "$n" \
-      --seed "$maze_seed" -o "$w"
-    for s in $seeds; do
-      d=$out/curve/moves$n-seed$s
-      [ -e "$d/summary.json" ] ||
-        "$bin" --world "$w" --moves "$n" --seed "$s" --generations $((budget / 10)) \
-          --stop-at-goal --jobs "$jobs" --quiet --out "$d" >/dev/null
+    for m in $mazes; do
+      w=$out/curve/grid-$size-$n-$m.world
+      [ -e "$w" ] || python3 "$here/scripts/gen-maze" --kind grid --size "$size" --moves "$n" \
+        --seed "$m" -o "$w"
+      for s in $seeds; do
+        d=$out/curve/moves$n-maze$m-seed$s
+        [ -e "$d/summary.json" ] ||
+          "$bin" --world "$w" --moves "$n" --seed "$s" --generations $((budget / 10)) \
+            --stop-at-goal --jobs "$jobs" --quiet --out "$d" >/dev/null
+      done
     done
   done
-  python3 - "$out/curve" "${MOVES:-6 12 24}" "$seeds" "$budget" <<'PY'
+  python3 - "$out/curve" "${MOVES:-6 12 24}" "$mazes" "$seeds" "$budget" <<'PY'
 import csv, json, os, statistics as st, sys
-root, moves, seeds, budget = sys.argv[1], sys.argv[2].split(), sys.argv[3].split(), sys.argv[4]
+root, moves, mazes, seeds, budget = sys.argv[1], sys.argv[2].split(), sys.argv[3].split(), sys.argv[4].split(), sys.argv[5]
 def to_goal(d, tol):
     for row in csv.DictReader(open(os.path.join(d, "convergence.csv"))):
         if float(row["best_distance_m"]) <= tol:
             return int(row["evaluations"])
-print(f"| moves | maze | reached (budget {budget}) | evaluations to goal | median | best m of the misses |")
+print(f"| moves | mazes (gen-maze --seed) | reached (budget {budget}) | evaluations to goal | median | best m of the misses |")
 print("|---|---|---|---|---|---|")
 for n in moves:
-    runs = [(s, os.path.join(root, f"moves{n}-seed{s}")) for s in seeds]
+    runs = [(s, os.path.join(root, f"moves{n}-maze{m}-seed{s}")) for m in mazes for s in seeds]
     sums = [(s, d, json.load(open(os.path.join(d, "summary.json")))) for s, d in runs]
     hit = [to_goal(d, j["goal_tolerance_m"]) for s, d, j in sums if j["reached_goal"]]
     miss = [f"{j['best_distance_m']:.2f}" for s, d, j in sums if not j["reached_goal"]]
-    print(f"| {n} | {sums[0][2]['world']} | {len(hit)}/{len(sums)} | "
+    print(f"| {n} | {' '.join(mazes)} | {len(hit)}/{len(sums)} | "
           f"{', '.join(map(str, sorted(hit))) or '-'} | {st.median(hit) if hit else '-'} | "
           f"{', '.join(miss) or '-'} |")
 PY
