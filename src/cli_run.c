@@ -58,6 +58,10 @@
  * (retries aside) that bounds its time whichever comes first */
 #define MG_RUN_ROBUST_GENERATIONS 900
 #define MG_RUN_ROBUST_SIMULATIONS 12000L
+/* the stop rule: a best plan that passed all K scored samples is tried on
+ * this many fresh ones, and the run stops when at most _FAIL of them fail */
+#define MG_RUN_ROBUST_CONFIRM 48
+#define MG_RUN_ROBUST_CONFIRM_FAIL 0
 
 typedef struct RunOptions {
   const char *world;
@@ -459,7 +463,7 @@ static int writeExtraOutputs(const RunOutputs *o, mgError *err) {
  * disk, /dev/full), as for every other output */
 static int printSummary(const char *dir, const mgEvaluation *best, const mgPlan *plan,
                         long evaluations, const mgPoolStats *ps, const mgRobustStats *spread,
-                        double wall_s, mgError *err) {
+                        int confirmed, double wall_s, mgError *err) {
   printf("best distance: %.6f m (%s%s)\n", best->fitness,
          best->reached ? "goal reached" : "goal not reached",
          best->collided ? ", collided: contact distance + penalty" : "");
@@ -472,6 +476,10 @@ static int printSummary(const char *dir, const mgEvaluation *best, const mgPlan 
   long steps = ps->simulated_steps + ps->reused_steps;
   printf("physics steps: %ld simulated, %ld reused from the prefix cache (%.1f%%)\n",
          ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
+  if (best->robust_samples > 0)
+    printf("optimised under the spread: %d of %d perturbed executions reach the goal%s\n",
+           best->robust_successes, best->robust_samples,
+           confirmed ? " (the fresh ones confirmed it: the run stopped there)" : "");
   if (spread)
     printf("under the robot's spread: %ld of %ld executions reach the goal untouched, %.1f%% "
            "(95%% interval %.1f-%.1f%%), %ld collide\n",
@@ -532,6 +540,8 @@ typedef struct Run {
   int jobs;
   int stopped;            /* the stop signal that interrupted the run, else 0 */
   mgRobustStats spread;   /* the best plan under the robot's spread (spread.n 0: not run) */
+  int confirm;            /* --robust: fresh samples that confirm a best plan (0: no stop rule) */
+  int confirmed;          /* the run stopped on a confirmed best plan */
 } Run;
 
 /* the GA definition, evaluator, cache, pool and optimiser of a run; for
@@ -579,6 +589,9 @@ static int runSetup(Run *run, mgError *err) {
     re->robust.penalty_m = run->fit.penalty_m;
     /* each turn's spread grows with its size: 275 deg is -85 deg the long way */
     def->codec.short_turns = 1;
+    /* checkpointed sample counts stay within MG_ROBUST_K_MAX */
+    run->confirm = MG_ROBUST_K_MAX - re->robust.samples;
+    if (run->confirm > MG_RUN_ROBUST_CONFIRM) run->confirm = MG_RUN_ROBUST_CONFIRM;
   }
   if (mgGa_validate(def, err) != 0 || mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
       mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
@@ -628,12 +641,53 @@ static int validateBest(Run *run, mgError *err) {
 /* generations until done or a stop signal, with checkpoints after every
  * cycle end and at least every MG_RUN_CHECKPOINT_EVERY generations; the
  * pool is freed at the end (its counters kept) */
-/* the optimiser's budget, or a robust run's simulations (counted without
- * retries, which depend on the machine's load) */
+/* --robust: the best plan's cache entry when it passed all K scored samples
+ * (and so is or was up for confirmation), else NULL */
+static const mgEvaluation *perfectBest(const Run *run, mgChromosome *best) {
+  const RunEval *re = &run->re;
+  if (re->robust.samples == 0 || run->confirm == 0) return NULL;
+  mgOptimiser_best(run->ga, best, NULL);
+  const mgEvaluation *ev = mgCache_find(re->cache, best);
+  if (!ev || !ev->reached || ev->robust_samples < re->robust.samples ||
+      ev->robust_successes < re->robust.samples)
+    return NULL;
+  return ev;
+}
+
+/* --robust: a best plan that passed all K scored samples is tried on
+ * run->confirm fresh ones of the true spread. The count goes into its cache
+ * entry (samples and successes; the fitness stays the K samples' one), so
+ * the checkpoint keeps it and a resumed run neither repeats nor loses it */
+static int confirmBest(Run *run, mgError *err) {
+  mgChromosome best;
+  const mgEvaluation *found = perfectBest(run, &best);
+  if (!found || found->robust_samples > run->re.robust.samples) return 0;
+  mgEvaluation ev = *found;
+  mgRobustScore sc = {ev.robust_samples, ev.robust_successes, 0.0};
+  mgSpread spread = mgSpread_default();
+  mgCodec_decode(run->re.codec, &best, &run->re.plans[0]);
+  if (mgRobust_confirm(run->re.pool, &run->re.robust, &spread, &run->re.plans[0], run->confirm,
+                       &sc, err) != 0)
+    return -1;
+  ev.robust_samples = sc.samples;
+  ev.robust_successes = sc.successes;
+  return mgCache_insert(run->re.cache, &best, &ev, err);
+}
+
+/* the optimiser's budget, a robust run's simulations (counted without
+ * retries, which depend on the machine's load), or a confirmed best plan */
+static int bestConfirmed(const Run *run) {
+  mgChromosome best;
+  const mgEvaluation *ev = perfectBest(run, &best);
+  return ev && ev->robust_samples > run->re.robust.samples &&
+         ev->robust_samples - ev->robust_successes <= MG_RUN_ROBUST_CONFIRM_FAIL;
+}
+
 static int runDone(const Run *run) {
   const mgPoolStats *ps = mgPool_stats(run->re.pool);
-  return mgOptimiser_done(run->ga) ||
-         (run->opt->robust > 0 && ps->simulations - ps->retried >= MG_RUN_ROBUST_SIMULATIONS);
+  if (mgOptimiser_done(run->ga)) return 1;
+  if (run->opt->robust == 0) return 0;
+  return bestConfirmed(run) || ps->simulations - ps->retried >= MG_RUN_ROBUST_SIMULATIONS;
 }
 
 static int runLoop(Run *run, mgError *err) {
@@ -647,6 +701,11 @@ static int runLoop(Run *run, mgError *err) {
       break;
     }
     progress(&run->prog, &r);
+    if (confirmBest(run, err) != 0) {
+      if ((run->stopped = mgPool_stopSignal(run->re.pool)) == 0) return -1;
+      allowSecondSignal();
+      break;
+    }
     if (run->prog.failed) {
       *err = run->prog.err;
       return -1;
@@ -658,6 +717,7 @@ static int runLoop(Run *run, mgError *err) {
     if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
   }
   if (run->prog.tty && !run->prog.quiet) fputc('\n', stderr);
+  run->confirmed = !run->stopped && bestConfirmed(run);
   if (!run->stopped && validateBest(run, err) != 0) return -1;
   /* no more simulations in workers: the scratch directory goes now, so a
    * second signal while the outputs are written leaves nothing in TMPDIR */
@@ -743,6 +803,7 @@ static int runFinish(Run *run, mgError *err) {
   if (!run->stopped) unlink(run->ck->path);
   if (!run->opt->quiet)
     return printSummary(run->dir, &ev, plan, s.evaluations, &run->pstats, s.spread,
+                        run->confirmed,
                         s.wall_seconds, err);
   return 0;
 }

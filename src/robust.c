@@ -113,6 +113,28 @@ static int addSamples(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
   return rc;
 }
 
+int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *spread,
+                     const mgPlan *plan, int n, mgRobustScore *score, mgError *err) {
+  if (n < 1 || n > MG_ROBUST_K_MAX)
+    return mgError_set(err, MG_EXIT_USAGE, "confirmation samples must be 1..%d", MG_ROBUST_K_MAX);
+  mgPlan *batch = malloc(sizeof *batch * (size_t)n);
+  mgEvaluation *ev = malloc(sizeof *ev * (size_t)n);
+  if (!batch || !ev) {
+    free(batch);
+    free(ev);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d confirmation samples", n);
+  }
+  /* numbered after the scored ones: samples K.. of the optimise stream */
+  for (int k = 0; k < n; k++)
+    mgSpread_perturb(spread, plan, def->stream, def->samples + k, &batch[k]);
+  int rc = mgPool_evaluate(pool, batch, n, ev, err);
+  for (int k = 0; rc == 0 && k < n; k++) score->successes += ev[k].reached;
+  if (rc == 0) score->samples += n;
+  free(batch);
+  free(ev);
+  return rc;
+}
+
 int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
                    const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
                    mgError *err) {

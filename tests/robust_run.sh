@@ -29,6 +29,24 @@ assert 0 <= lo <= a["spread_success_rate"] <= hi <= 1, a
 # every robust candidate costs more than its nominal simulation
 assert a["simulations"] > a["evaluations"], a
 PY
+# the stop rule: on an empty floor with the goal 40 cm ahead the first
+# generation's best passes all 8 scored samples and 48 fresh ones, so the run
+# stops there (without the rule it would run its 100 generations), the same
+# for --jobs 1 and 2
+cp "$2/worlds/empty.world" e.world
+stop=(--world e.world --goal 0.4,0 --seed 3 --robust 8 --moves 1 --generations 100 --spread-samples 20)
+"$bin" "${stop[@]}" --jobs 1 --out s1 > s1.out
+"$bin" "${stop[@]}" --jobs 2 --out s2 --quiet > /dev/null
+grep -q "optimised under the spread: 56 of 56 perturbed executions reach the goal (the fresh ones confirmed it" s1.out ||
+  fail "no confirmed stop: $(cat s1.out)"
+cmp s1/best.plan s2/best.plan
+python3 - s1/summary.json s2/summary.json <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["generations"] == 1 and a["evaluations"] == 15, a
+assert a["simulations"] == b["simulations"], (a, b)
+assert a["reached_goal"] and a["spread_success_rate"] >= 0.95, a
+PY
 # a nominal run validates nothing unless asked, and then on the same stream
 "$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out n > /dev/null
 python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None, s"
