@@ -1,55 +1,131 @@
 #!/usr/bin/env bash
-# Robust plans (--robust K) against nominal ones, per world: each seed's
-# best plan validated on N = 200 perturbed executions of the validate
-# stream in the full simulation (the run's own spread_success_rate).
-#   bash bench/robust.sh [BINARY]     env: WORLDS, SEEDS, K, JOBS, OUT
-# Prints one line per run and a table per world and mode: success rate
-# (median, min), nominal distance, evaluations, simulations, wall s; then
-# the targets (>= 95 % on every seed and a median >= 98 %; maze2 wall <= 60 s).
+# Robust plans (--robust K) against nominal ones and the paper's algorithm,
+# per world: each run's best plan validated on N = 200 perturbed executions
+# of the validate stream in the full simulation (the run's own
+# spread_success_rate; the nominal and paper runs ask for it with
+# --spread-samples 200).
+#   bash bench/robust.sh [BINARY]
+# env:
+#   WORLDS       obstacle1 obstacle2 maze2 stages (stages: the ten worlds of
+#                gen-maze --set DIR --count 10 --first-seed 1000)
+#   MODES        robust nominal paper
+#   SEEDS        seeds of obstacle1, obstacle2 and maze2 (0..9); SEEDS_<world>
+#                overrides one world's (SEEDS_maze2="0 1 2")
+#   STAGE_SEEDS  seeds of each generated stage (0)
+#   K JOBS OUT   --robust K (16), --jobs (2), the run directories (a new
+#                temporary one); runs already in OUT are not run again
+#   RUN=0        only print the table of the runs in OUT
+# Prints one line per run, then the table (success rate median and min,
+# nominal reach, median nominal distance, evaluations, simulations, reused
+# steps, wall s and CPU s) and every target as met or not met.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-$here/build/microga}
-worlds=${WORLDS:-"obstacle1 obstacle2 maze2"}
+worlds=${WORLDS:-"obstacle1 obstacle2 maze2 stages"}
+modes=${MODES:-"robust nominal paper"}
 seeds=${SEEDS:-"0 1 2 3 4 5 6 7 8 9"}
+stage_seeds=${STAGE_SEEDS:-0}
 k=${K:-16}
 jobs=${JOBS:-2}
 out=${OUT:-$(mktemp -d)}
-modes=${MODES:-"robust nominal"}
-for w in $worlds; do
-  for mode in $modes; do
-    for s in $seeds; do
-      d=$out/$mode/$w-$s
-      [ -e "$d/summary.json" ] && continue
-      extra=(--robust "$k")
-      [ "$mode" = nominal ] && extra=(--spread-samples 200)
-      "$bin" --world "$here/worlds/$w.world" --seed "$s" --jobs "$jobs" --out "$d" --quiet \
-        "${extra[@]}" > /dev/null
-      python3 -c "import json,sys; s=json.load(open('$d/summary.json')); print('$mode $w seed $s: success %.3f, distance %.4f m, %d evaluations, %d simulations, %.1f s' % (s['spread_success_rate'], s['best_distance_m'], s['evaluations'], s['simulations'], s['wall_seconds']))"
+mkdir -p "$out"
+python=/usr/bin/python3
+[ -x $python ] || python=python3
+
+# "world-file name" pairs of one bench world
+worldFiles() {
+  if [ "$1" = stages ]; then
+    [ -e "$out/stages/stage-1009.world" ] ||
+      $python "$here/scripts/gen-maze" --set "$out/stages" --count 10 --first-seed 1000 > /dev/null
+    for f in "$out"/stages/stage-10??.world; do echo "$f $(basename "$f" .world)"; done
+  else
+    echo "$here/worlds/$1.world $1"
+  fi
+}
+
+worldSeeds() {
+  local var="SEEDS_$1"
+  if [ "$1" = stages ]; then echo "$stage_seeds"; else echo "${!var:-$seeds}"; fi
+}
+
+if [ "${RUN:-1}" != 0 ]; then
+  for w in $worlds; do
+    for mode in $modes; do
+      worldFiles "$w" | while read -r file name; do
+        for s in $(worldSeeds "$w"); do
+          d=$out/$mode/$w/$name-$s
+          [ -e "$d/summary.json" ] && continue
+          case $mode in
+            robust) extra=(--robust "$k") ;;
+            nominal) extra=(--spread-samples 200) ;;
+            paper) extra=(--algorithm paper --spread-samples 200) ;;
+          esac
+          mkdir -p "$(dirname "$d")"
+          /usr/bin/time -f "%U %S" -o "$d.cpu" "$bin" --world "$file" --seed "$s" --jobs "$jobs" \
+            --out "$d" --quiet "${extra[@]}" < /dev/null > /dev/null
+          $python - "$d" "$mode $name seed $s" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+cpu = sum(float(x) for x in open(sys.argv[1] + ".cpu").read().split()[-2:])
+print(f"{sys.argv[2]}: success {s['spread_success_rate']:.3f}, reached {s['reached_goal']}, "
+      f"distance {s['best_distance_m']:.4f} m, {s['evaluations']} evaluations, "
+      f"{s['simulations']} simulations, {s['reused_steps']} reused steps, "
+      f"{s['wall_seconds']:.1f} s wall, {cpu:.1f} s CPU")
+PY
+        done
+      done
     done
   done
-done
-python3 - "$out" "$worlds" "$modes" <<'PY'
+fi
+
+$python - "$out" "$worlds" "$modes" <<'PY'
 import json, os, statistics as st, sys
 out, worlds, modes = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
-print("\n| world | mode | success median | success min | nominal distance median (m) | evaluations | simulations | wall s median |")
-print("|---|---|---|---|---|---|---|---|")
+
+def cpu(d):
+    try:
+        return sum(float(x) for x in open(d + ".cpu").read().split()[-2:])
+    except (OSError, ValueError):
+        return float("nan")
+
+print("\n| world | mode | runs | success median | success min | nominal reach | "
+      "nominal distance median (m) | evaluations | simulations | reused steps | wall s | CPU s |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 verdict = []
 for w in worlds:
     for m in modes:
-        runs = [json.load(open(os.path.join(out, m, d, "summary.json")))
-                for d in sorted(os.listdir(os.path.join(out, m))) if d.startswith(w + "-")]
-        if not runs: continue
+        base = os.path.join(out, m, w)
+        dirs = sorted(os.path.join(base, d) for d in os.listdir(base)
+                      if os.path.exists(os.path.join(base, d, "summary.json"))) \
+            if os.path.isdir(base) else []
+        runs = [json.load(open(d + "/summary.json")) for d in dirs]
+        if not runs:
+            continue
         rate = [r["spread_success_rate"] for r in runs]
-        print(f"| {w} | {m} | {100*st.median(rate):.1f}% | {100*min(rate):.1f}% | "
-              f"{st.median(r['best_distance_m'] for r in runs):.4f} | "
-              f"{st.median(r['evaluations'] for r in runs):.0f} | {st.median(r['simulations'] for r in runs):.0f} | "
-              f"{st.median(r['wall_seconds'] for r in runs):.1f} |")
-        if m == "robust":
-            ok = min(rate) >= 0.95 and st.median(rate) >= 0.98 and all(r["reached_goal"] for r in runs)
-            verdict.append(f"{w}: success >= 95% every seed, median >= 98%, nominal reach {sum(r['reached_goal'] for r in runs)}/{len(runs)}: {'met' if ok else 'not met'}")
-            if w == "maze2":
-                wall = st.median(r["wall_seconds"] for r in runs)
-                verdict.append(f"maze2: median wall {wall:.1f} s <= 60 s: {'met' if wall <= 60 else 'not met'}")
+        reach = sum(r["reached_goal"] for r in runs)
+        med = lambda key: st.median(r[key] for r in runs)
+        print(f"| {w} | {m} | {len(runs)} | {100*st.median(rate):.1f}% | {100*min(rate):.1f}% | "
+              f"{reach}/{len(runs)} | {med('best_distance_m'):.4f} | {med('evaluations'):.0f} | "
+              f"{med('simulations'):.0f} | {med('reused_steps'):.0f} | {med('wall_seconds'):.1f} | "
+              f"{st.median(cpu(d) for d in dirs):.1f} |")
+        if m != "robust":
+            continue
+        if w == "stages":
+            ok = st.median(rate) >= 0.90
+            verdict.append(f"stages ({len(runs)} runs): success median {100*st.median(rate):.1f}% "
+                           f">= 90%: {'met' if ok else 'not met'}")
+            continue
+        ok = min(rate) >= 0.95 and st.median(rate) >= 0.98
+        verdict.append(f"{w} ({len(runs)} seeds): success min {100*min(rate):.1f}% >= 95%, "
+                       f"median {100*st.median(rate):.1f}% >= 98%: {'met' if ok else 'not met'}")
+        verdict.append(f"{w}: nominal reach {reach}/{len(runs)} = all: "
+                       f"{'met' if reach == len(runs) else 'not met'}")
+        if w == "maze2":
+            wall = med("wall_seconds")
+            verdict.append(f"maze2: median wall {wall:.1f} s <= 60 s with {runs[0]['jobs']} jobs: "
+                           f"{'met' if wall <= 60 else 'not met'} (moonshot 20 s: "
+                           f"{'met' if wall <= 20 else 'not met'})")
 print()
-for v in verdict: print(v)
+for v in verdict:
+    print(v)
 PY
