@@ -13,7 +13,8 @@
 #                overrides one world's (SEEDS_maze2="0 1 2")
 #   STAGE_SEEDS  seeds of each generated stage (0)
 #   K JOBS OUT   --robust K (16), --jobs (2), the run directories (a new
-#                temporary one); runs already in OUT are not run again
+#                temporary one); runs finished in OUT are not run again,
+#                interrupted ones are resumed
 #   RUN=0        only print the table of the runs in OUT
 # Prints one line per run, then the table (success rate median and min,
 # nominal reach, median nominal distance, evaluations, simulations, reused
@@ -54,15 +55,21 @@ if [ "${RUN:-1}" != 0 ]; then
       worldFiles "$w" | while read -r file name; do
         for s in $(worldSeeds "$w"); do
           d=$out/$mode/$w/$name-$s
-          [ -e "$d/summary.json" ] && continue
+          [ -e "$d/summary.json" ] && ! grep -q '"interrupted": true' "$d/summary.json" && continue
           case $mode in
             robust) extra=(--robust "$k") ;;
             nominal) extra=(--spread-samples 200) ;;
             paper) extra=(--algorithm paper --spread-samples 200) ;;
           esac
           mkdir -p "$(dirname "$d")"
-          /usr/bin/time -f "%U %S" -o "$d.cpu" "$bin" --world "$file" --seed "$s" --jobs "$jobs" \
-            --out "$d" --quiet "${extra[@]}" < /dev/null > /dev/null
+          if [ -e "$d/checkpoint" ]; then
+            # an interrupted run goes on from its checkpoint (CPU s: this part only)
+            /usr/bin/time -f "%U %S" -o "$d.cpu" "$bin" --resume "$d" --jobs "$jobs" --quiet \
+              < /dev/null > /dev/null
+          else
+            /usr/bin/time -f "%U %S" -o "$d.cpu" "$bin" --world "$file" --seed "$s" --jobs "$jobs" \
+              --out "$d" --quiet "${extra[@]}" < /dev/null > /dev/null
+          fi
           $python - "$d" "$mode $name seed $s" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1] + "/summary.json"))
@@ -98,6 +105,8 @@ for w in worlds:
         dirs = sorted(os.path.join(base, d) for d in os.listdir(base)
                       if os.path.exists(os.path.join(base, d, "summary.json"))) \
             if os.path.isdir(base) else []
+        # an interrupted run's best is not a result
+        dirs = [d for d in dirs if not json.load(open(d + "/summary.json"))["interrupted"]]
         runs = [json.load(open(d + "/summary.json")) for d in dirs]
         if not runs:
             continue
@@ -125,6 +134,9 @@ for w in worlds:
             verdict.append(f"maze2: median wall {wall:.1f} s <= 60 s with {runs[0]['jobs']} jobs: "
                            f"{'met' if wall <= 60 else 'not met'} (moonshot 20 s: "
                            f"{'met' if wall <= 20 else 'not met'})")
+            c = st.median(cpu(d) for d in dirs) / runs[0]["jobs"]
+            verdict.append(f"maze2: median CPU s / jobs = {c:.1f} s (what the wall would be on "
+                           f"an otherwise idle machine, at best)")
 print()
 for v in verdict:
     print(v)
