@@ -91,7 +91,9 @@ done
 # library pages and the pages a worker shares with its parent after fork;
 # Private_Dirty is what a worker adds of its own)
 echo "memory: microga eval parent and worker from /proc" >&2
-for _ in $(seq 400); do echo "turn 360; advance 50; turn -360; advance 50; turn 360; advance 50"; done \
+# distinct first turns, so neither the fitness cache nor prefix reuse
+# finishes the 400 plans before the worker is sampled
+for i in $(seq 400); do echo "turn $((360 - i)); advance 50; turn -360; advance 50; turn 360; advance 50"; done \
   > "$work/long.plans"
 "$bin" eval --world empty.world --format plan --jobs 1 < "$work/long.plans" > /dev/null 2>&1 &
 evalpid=$!
