@@ -560,18 +560,6 @@ typedef struct Run {
   int confirmed;          /* the run stopped on a confirmed best plan */
 } Run;
 
-/* a distance field over what the plan can reach (moves x the longest
- * advance), its obstacles inflated by the robot's bounding radius plus
- * extra_m */
-static mgDistfieldDef fieldDef(const Run *run, double extra_m) {
-  const mgCodec *codec = &run->def.codec;
-  mgDistfieldDef fdef = mgDistfield_defaultDef();
-  fdef.inflate_m = run->world->robot.bounding_radius_m + extra_m;
-  fdef.reach_m = codec->moves * fmax(fabs(codec->advance_min_cm), fabs(codec->advance_max_cm)) /
-                 100.0; /* cm -> m */
-  return fdef;
-}
-
 /* the distance field, built once here before any evaluation forks: the
  * improved algorithm's guide for selection (never a reported distance),
  * and for every run the check that the start is not closed in, a warning
@@ -581,7 +569,7 @@ static mgDistfieldDef fieldDef(const Run *run, double extra_m) {
  * build with 128 + signal. */
 static int setupField(Run *run, mgError *err) {
   const mgWorld *world = run->world;
-  mgDistfieldDef fdef = fieldDef(run, 0.0);
+  mgDistfieldDef fdef = mgDistfield_planDef(world, &run->def.codec);
   mgDistfield *field;
   if (mgDistfield_build(world, run->goal, &fdef, &field, err) != 0) return -1;
   char msg[sizeof err->msg];
@@ -601,7 +589,8 @@ static int setupField(Run *run, mgError *err) {
  * inflated MG_ROUTE_MARGIN_M more than the fitness's where it can */
 static int routeSetup(Run *run, mgError *err) {
   const mgWorld *world = run->world;
-  mgDistfieldDef fdef = fieldDef(run, MG_ROUTE_MARGIN_M);
+  mgDistfieldDef fdef = mgDistfield_planDef(world, &run->def.codec);
+  fdef.inflate_m += MG_ROUTE_MARGIN_M;
   mgDistfield *field;
   if (mgDistfield_build(world, run->goal, &fdef, &field, err) != 0) return -1;
   /* the trace ends halfway into the goal's tolerance */

@@ -4,7 +4,6 @@
  * world can be checked before an optimisation is spent on it: it refuses
  * what mgWorld_check refuses and warns, as the optimiser does, when the
  * distance field finds the robot closed in. */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -113,10 +112,7 @@ static void printJson(const mgWorld *w, FILE *fp) {
  * for the default plan (the paper's codec: moves x the longest advance) */
 static int warnClosedIn(const mgWorld *w, mgError *err) {
   mgCodec codec = mgCodec_default();
-  mgDistfieldDef def = mgDistfield_defaultDef();
-  def.inflate_m = w->robot.bounding_radius_m;
-  def.reach_m = codec.moves * fmax(fabs(codec.advance_min_cm), fabs(codec.advance_max_cm)) /
-                100.0; /* cm -> m */
+  mgDistfieldDef def = mgDistfield_planDef(w, &codec);
   mgDistfield *field;
   if (mgDistfield_build(w, w->goal, &def, &field, err) != 0) return -1;
   char msg[sizeof err->msg];

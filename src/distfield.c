@@ -61,6 +61,14 @@ mgDistfieldDef mgDistfield_defaultDef(void) {
   return d;
 }
 
+mgDistfieldDef mgDistfield_planDef(const mgWorld *world, const mgCodec *codec) {
+  mgDistfieldDef d = mgDistfield_defaultDef();
+  d.inflate_m = world->robot.bounding_radius_m;
+  d.reach_m = codec->moves * fmax(fabs(codec->advance_min_cm), fabs(codec->advance_max_cm)) /
+              100.0; /* cm -> m */
+  return d;
+}
+
 static int heapPush(Heap *hp, double d, long cell) {
   if (hp->n == hp->cap) {
     long cap = hp->cap ? hp->cap * 2 : 4096;

@@ -27,6 +27,7 @@
 
 #include "microga/common.h"
 #include "microga/fitness.h"
+#include "microga/plan.h"
 #include "microga/world.h"
 
 typedef struct mgDistfieldDef {
@@ -44,6 +45,10 @@ typedef struct mgDistfield mgDistfield;
 
 /* 1 cm cells, no inflation, 25 cm margin, 4 M cells at most, no reach bound */
 mgDistfieldDef mgDistfield_defaultDef(void);
+/* the default def for plans of codec in world: obstacles inflated by the
+ * robot's bounding radius, the grid bounded by the plan's reach (moves x
+ * the longest advance) */
+mgDistfieldDef mgDistfield_planDef(const mgWorld *world, const mgCodec *codec);
 /* builds the field of world with the goal at goal[0..1] (m). Obstacles
  * project onto the ground plane: boxes and spheres by their horizontal
  * section through their centre, cylinders as upright discs or (lying)
