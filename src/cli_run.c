@@ -536,6 +536,12 @@ static long runGenerations(const RunOptions *o) {
   return mgOptimiser_budget(o->algorithm, &def);
 }
 
+#define MG_RUN_LEGS_STOP_M 0.02 /* --robust's route ends this near the goal's centre (m) */
+#define MG_RUN_LEGS_CUT_M 0.04  /* its trace keeps this much wider of the walls than its legs (m) */
+/* its clearance beyond the robot's radius, at most: more lengthens the way,
+ * and each metre of it spreads the end (docs/optimiser.md, decision log) */
+#define MG_RUN_LEGS_MARGIN_CM 15
+
 /* one optimiser run: what runOptimiser's phases share */
 typedef struct Run {
   const RunOptions *opt;
@@ -555,7 +561,7 @@ typedef struct Run {
   int jobs;
   int stopped;            /* the stop signal that interrupted the run, else 0 */
   mgRobustStats spread;   /* the best plan under the robot's spread (spread.n 0: not run) */
-  mgChromosome route;     /* the distance field's shortest way (def.route), nominal search only */
+  mgChromosome route;     /* the first population's way to the goal (def.route) */
   int confirm;            /* --robust: fresh samples that confirm a best plan (0: no stop rule) */
   int confirmed;          /* the run stopped on a confirmed best plan */
 } Run;
@@ -585,7 +591,7 @@ static int setupField(Run *run, mgError *err) {
 }
 
 /* the nominal improved search starts from the shortest way round the walls
- * (route.h; --robust keeps its own start); the trace keeps out of a field
+ * (route.h; --robust from legsSetup's); the trace keeps out of a field
  * inflated MG_ROUTE_MARGIN_M more than the fitness's where it can */
 static int routeSetup(Run *run, mgError *err) {
   const mgWorld *world = run->world;
@@ -599,6 +605,35 @@ static int routeSetup(Run *run, mgError *err) {
                                  0.5 * run->def.goal_tolerance_m, &run->def.codec, &run->route);
   mgDistfield_free(field);
   if (moves > 0) run->def.route = &run->route;
+  return 0;
+}
+
+/* --robust starts from a way well clear of the walls: the legs (route.h)
+ * in the field inflated the most, of MG_RUN_LEGS_MARGIN_CM down to 5 cm
+ * beyond the fitness's, that still reach the goal's centre within the
+ * plan's moves; none: the search starts from random plans */
+static int legsSetup(Run *run, mgError *err) {
+  const mgWorld *world = run->world;
+  for (int margin_cm = MG_RUN_LEGS_MARGIN_CM; margin_cm >= 5; margin_cm--) {
+    mgDistfield *field[2] = {NULL, NULL};
+    for (int k = 0; k < 2; k++) {
+      mgDistfieldDef fdef = mgDistfield_planDef(world, &run->def.codec);
+      fdef.inflate_m += margin_cm / 100.0 + k * MG_RUN_LEGS_CUT_M;
+      if (mgDistfield_build(world, run->goal, &fdef, &field[k], err) != 0) {
+        mgDistfield_free(field[0]);
+        return -1;
+      }
+    }
+    int moves = mgRoute_legs(field[1], field[0], world->start_xyzrpy[0], world->start_xyzrpy[1],
+                             world->start_xyzrpy[5], MG_RUN_LEGS_STOP_M, &run->def.codec,
+                             &run->route);
+    mgDistfield_free(field[0]);
+    mgDistfield_free(field[1]);
+    if (moves > 0) {
+      run->def.route = &run->route;
+      return 0;
+    }
+  }
   return 0;
 }
 
@@ -646,6 +681,7 @@ static int runSetup(Run *run, mgError *err) {
     if (run->confirm > MG_RUN_ROBUST_CONFIRM) run->confirm = MG_RUN_ROBUST_CONFIRM;
   }
   if (re->field && opt->robust == 0 && routeSetup(run, err) != 0) return -1;
+  if (re->field && opt->robust > 0 && legsSetup(run, err) != 0) return -1;
   if (mgGa_validate(def, err) != 0 || mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
       mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
       mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)

@@ -2,6 +2,7 @@
 #include "microga/route.h"
 
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,7 +49,7 @@ static int clearOfWalls(const mgDistfield *f, double x, double y) {
  * (clearOfWalls): a blocked cell holds the distance of the nearest free cell
  * plus the way in, which may be across a thin wall, so it may leak. */
 static int trace(const mgDistfield *margin, const mgDistfield *check, double x, double y,
-                 double stop_m, double *pts) {
+                 double stop_m, double *pts, double *end_m) {
   int n = 0;
   double d = mgDistfield_distance(check, x, y), d0 = d;
   pts[2 * n] = x, pts[2 * n + 1] = y, n++;
@@ -68,6 +69,7 @@ static int trace(const mgDistfield *margin, const mgDistfield *check, double x, 
     x = bx[t], y = by[t], d = best[t];
     pts[2 * n] = x, pts[2 * n + 1] = y, n++;
   }
+  *end_m = d;
   return d < d0 - ROUTE_STEP_M ? n : 0;
 }
 
@@ -80,6 +82,49 @@ static uint32_t code(double v, double lo, double hi, int nbits) {
 
 static void setBits(mgChromosome *c, int first, int nbits, uint32_t v) {
   for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
+}
+
+/* the turn gene nearest 0 deg: with short_turns, a turn range from a whole
+ * turn decodes its lowest gene to exactly 0, which gets no spread
+ * (mgSpread_perturb keeps a zero command zero) */
+static uint32_t zeroTurn(const mgCodec *codec) {
+  if (codec->short_turns && remainder(codec->turn_min_deg, 360.0) == 0.0) return 0;
+  return code(0.0, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits);
+}
+
+/* the moves along vertices v (2 doubles a vertex, the start first) into c:
+ * each chord's heading change from the last (the start's yaw first),
+ * wrapped to +-180 deg, and its length; moves past the way's end turn 0 and
+ * advance 0. Returns the moves the way needs (c holds the first
+ * codec->moves) */
+static int encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
+                  mgChromosome *c) {
+  *c = (mgChromosome){.nbits = mgCodec_bits(codec)};
+  int block = codec->turn_bits + codec->advance_bits, moves = 0;
+  double heading = start_yaw_rad;
+  for (int i = 0; i + 1 < nv; i++) {
+    double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
+    double want = atan2(dy, dx);
+    double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+    if (moves < codec->moves) {
+      /* a move straight on from the last (a leg split, mgRoute_legs) turns exactly 0 */
+      setBits(c, moves * block, codec->turn_bits,
+              fabs(turn_deg) < 1e-9
+                  ? zeroTurn(codec)
+                  : code(turn_deg, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
+      setBits(c, moves * block + codec->turn_bits, codec->advance_bits,
+              code(hypot(dx, dy) * 100.0, codec->advance_min_cm, codec->advance_max_cm,
+                   codec->advance_bits));
+    }
+    heading = want;
+    moves++;
+  }
+  for (int m = moves; m < codec->moves; m++) {
+    setBits(c, m * block, codec->turn_bits, zeroTurn(codec));
+    setBits(c, m * block + codec->turn_bits, codec->advance_bits,
+            code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
+  }
+  return moves;
 }
 
 /* greedy chords along the trace into v (2 doubles a vertex, the start
@@ -172,7 +217,8 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
                        mgChromosome *out) {
   double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
   double *v = malloc(sizeof *v * 2 * (ROUTE_MAX_POINTS + 1));
-  int n = pts && v ? trace(margin, check, start_x, start_y, stop_m, pts) : 0;
+  double end_m;
+  int n = pts && v ? trace(margin, check, start_x, start_y, stop_m, pts, &end_m) : 0;
   if (n < 2) {
     free(pts), free(v);
     return 0;
@@ -199,31 +245,76 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
     }
     free(w);
   }
-  mgChromosome c = {.nbits = mgCodec_bits(codec)};
-  int block = codec->turn_bits + codec->advance_bits, moves = 0;
-  double heading = start_yaw_rad;
-  for (int i = 0; i + 1 < nv; i++) {
-    double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
-    double want = atan2(dy, dx);
-    double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
-    if (moves < codec->moves) {
-      setBits(&c, moves * block, codec->turn_bits,
-              code(turn_deg, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
-      setBits(&c, moves * block + codec->turn_bits, codec->advance_bits,
-              code(hypot(dx, dy) * 100.0, codec->advance_min_cm, codec->advance_max_cm,
-                   codec->advance_bits));
-    }
-    heading = want;
-    moves++;
-  }
-  /* the moves the way does not need: turn 0, advance 0 */
-  for (int m = moves; m < codec->moves; m++) {
-    setBits(&c, m * block, codec->turn_bits,
-            code(0.0, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
-    setBits(&c, m * block + codec->turn_bits, codec->advance_bits,
-            code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
-  }
+  mgChromosome c;
+  int moves = encode(v, nv, start_yaw_rad, codec, &c);
   free(pts), free(v);
   *out = c;
+  return moves;
+}
+
+/* the moves of at most reach_m the leg from a[0..1] to a[2..3] takes */
+static int legPieces(const double *a, double reach_m) {
+  return (int)ceil(hypot(a[2] - a[0], a[3] - a[1]) / reach_m - 1e-9);
+}
+
+/* the vertices (into v, the start first) of the polyline on the trace with
+ * the fewest moves of at most reach_m (each leg split evenly), then the
+ * fewest legs, its legs clear of check's blocked cells and at most
+ * max_leg_m long; returns them, or 0 (out of memory) */
+static int fewestLegs(const mgDistfield *check, const double *pts, int n, double reach_m,
+                      double max_leg_m, double *v) {
+  long *cost = malloc(sizeof *cost * (size_t)n); /* moves * n + legs to each point */
+  int *pred = malloc(sizeof *pred * (size_t)n), nv = 0;
+  if (cost && pred) {
+    for (int i = 0; i < n; i++) cost[i] = LONG_MAX, pred[i] = -1;
+    cost[0] = 0;
+    for (int i = 0; i + 1 < n; i++) {
+      if (cost[i] == LONG_MAX) continue;
+      for (int k = i + 1; k < n; k++) {
+        const double *a = &pts[2 * i], *b = &pts[2 * k];
+        double len = hypot(b[0] - a[0], b[1] - a[1]);
+        if (len > max_leg_m) break;
+        /* the trace's own steps are clear or it is stuck in the inflation anyway */
+        if (k > i + 1 && !chordClear(check, a, b)) continue;
+        long c = cost[i] + (long)ceil(len / reach_m - 1e-9) * n + 1;
+        if (c < cost[k]) cost[k] = c, pred[k] = i;
+      }
+    }
+    for (int k = n - 1; k >= 0; k = pred[k]) nv++;
+    for (int k = n - 1, at = nv - 1; k >= 0; k = pred[k], at--)
+      v[2 * at] = pts[2 * k], v[2 * at + 1] = pts[2 * k + 1];
+  }
+  free(cost), free(pred);
+  return nv;
+}
+
+int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start_x,
+                 double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
+                 mgChromosome *out) {
+  double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
+  double *v = malloc(sizeof *v * 2 * ROUTE_MAX_POINTS);
+  double *w = malloc(sizeof *w * 2 * (size_t)(codec->moves + 1));
+  double end_m = DBL_MAX;
+  int n = pts && v && w ? trace(wide, wide, start_x, start_y, stop_m, pts, &end_m) : 0;
+  int moves = 0;
+  if (n >= 2 && end_m <= stop_m) {
+    const double reach_m = codec->advance_max_cm / 100.0;
+    int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, v), total = 0;
+    for (int i = 0; i + 1 < nv; i++) total += legPieces(&v[2 * i], reach_m);
+      if (nv >= 2 && total <= codec->moves) {
+      int nw = 1;
+      w[0] = v[0], w[1] = v[1];
+      for (int i = 0; i + 1 < nv; i++) {
+        const double *a = &v[2 * i], *b = &v[2 * i + 2];
+        int pieces = legPieces(a, reach_m);
+        for (int p = 1; p <= pieces; p++, nw++) {
+          w[2 * nw] = a[0] + (b[0] - a[0]) * p / pieces;
+          w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces;
+        }
+      }
+      moves = encode(w, nw, start_yaw_rad, codec, out);
+    }
+  }
+  free(pts), free(v), free(w);
   return moves;
 }

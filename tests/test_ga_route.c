@@ -6,7 +6,7 @@
  * maze2 needs (4), the chromosome holds its first three and they get
  * nearer by about their length; and the GA's first population holds
  * the route as its last member, the other four the same random plans as
- * without it. */
+ * without it. The legs --robust starts from: see testLegs. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,7 +50,8 @@ static int route(const Maze *m, const mgCodec *codec, mgChromosome *c) {
 /* drives the plan as commanded from the start; returns the number of
  * centimetre samples inside the fitness field's inflated walls and puts
  * the end point in end[] */
-static int drive(const Maze *m, const mgCodec *codec, const mgChromosome *c, double end[2]) {
+static int driveIn(const Maze *m, const mgDistfield *walls, const mgCodec *codec,
+                   const mgChromosome *c, double end[2]) {
   mgPlan plan;
   mgCodec_decode(codec, c, &plan);
   double x = m->world->start_xyzrpy[0], y = m->world->start_xyzrpy[1];
@@ -62,13 +63,17 @@ static int drive(const Maze *m, const mgCodec *codec, const mgChromosome *c, dou
       continue;
     }
     for (double cm = 1.0; cm <= plan.cmd[i].value; cm += 1.0)
-      blocked += mgDistfield_blocked(m->field, x + cm / 100.0 * cos(heading),
+      blocked += mgDistfield_blocked(walls, x + cm / 100.0 * cos(heading),
                                      y + cm / 100.0 * sin(heading));
     x += plan.cmd[i].value / 100.0 * cos(heading);
     y += plan.cmd[i].value / 100.0 * sin(heading);
   }
   end[0] = x, end[1] = y;
   return blocked;
+}
+
+static int drive(const Maze *m, const mgCodec *codec, const mgChromosome *c, double end[2]) {
+  return driveIn(m, m->field, codec, c, end);
 }
 
 static void testMaze2(void) {
@@ -110,6 +115,63 @@ static void testMaze2(void) {
   freeMaze(&m);
 }
 
+static mgDistfield *inflated(const Maze *m, double margin_m) {
+  mgDistfieldDef def = mgDistfield_defaultDef();
+  def.inflate_m = m->world->robot.bounding_radius_m + margin_m;
+  mgDistfield *f;
+  mgError err = {0};
+  ENSURE(mgDistfield_build(m->world, m->world->goal, &def, &f, &err) == 0);
+  return f;
+}
+
+/* --robust's start (mgRoute_legs): on maze2 with 9 cm beyond the robot's
+ * radius, 4 straight legs in the plan's 6 moves, split where a leg is
+ * longer than an advance with an exact 0 deg turn (short turns), kept out
+ * of the 9 cm inflation and ending at the goal's centre; at 15 cm the way
+ * from the start is shut, and nothing is written */
+static void testLegs(void) {
+  Maze m;
+  loadMaze2(&m);
+  mgCodec codec = mgCodec_default();
+  codec.short_turns = 1;
+  const double *s = m.world->start_xyzrpy;
+  mgDistfield *field = inflated(&m, 0.09), *wide = inflated(&m, 0.13);
+  mgChromosome c;
+  int moves = mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &codec, &c);
+  printf("maze2 legs at 9 cm: %d moves\n", moves);
+  ENSURE(moves == 6);
+  mgPlan plan;
+  mgCodec_decode(&codec, &c, &plan);
+  int straight = 0;
+  for (int i = 0; i < plan.n; i += 2) {
+    straight += plan.cmd[i].value == 0.0;
+    ENSURE(plan.cmd[i + 1].value > 0 && plan.cmd[i + 1].value <= codec.advance_max_cm);
+  }
+  printf("maze2 legs: %d moves straight on\n", straight);
+  ENSURE(straight == 2);
+  double end[2];
+  ENSURE(driveIn(&m, field, &codec, &c, end) == 0);
+  double miss = hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]);
+  printf("maze2 legs end %.4f m from the goal's centre\n", miss);
+  ENSURE(miss <= 0.03);
+  /* without short turns no gene decodes to exactly 0 deg: the nearest */
+  mgCodec plain = codec;
+  plain.short_turns = 0;
+  mgChromosome p;
+  ENSURE(mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &plain, &p) == 6);
+  mgCodec_decode(&plain, &p, &plan);
+  for (int i = 0; i < plan.n; i += 2) ENSURE(plan.cmd[i].value != 0.0);
+  mgDistfield_free(field);
+  mgDistfield_free(wide);
+  field = inflated(&m, 0.15), wide = inflated(&m, 0.19);
+  mgChromosome untouched = c;
+  ENSURE(mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &codec, &c) == 0);
+  ENSURE(memcmp(&c, &untouched, sizeof c) == 0);
+  mgDistfield_free(field);
+  mgDistfield_free(wide);
+  freeMaze(&m);
+}
+
 static int countEval(void *user, const mgChromosome *chroms, int n, double *fitness,
                      mgError *err) {
   (void)chroms, (void)err;
@@ -148,6 +210,7 @@ static void testFirstPopulation(void) {
 
 int main(void) {
   testMaze2();
+  testLegs();
   testFirstPopulation();
   puts("route: ok");
   return 0;

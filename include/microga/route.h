@@ -35,4 +35,18 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *field, doub
                        double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
                        mgChromosome *out);
 
+/* the route for a plan the robot's spread must not push into a wall or
+ * off the goal: traced down wide's own distance to within stop_m of the
+ * goal, cut into the fewest straight legs clear of field's blocked cells
+ * (field: inflated for the clearance wanted; wide: a little more, so a leg
+ * may cut across the trace's bends round a wall), each leg split evenly into
+ * moves of at most the longest advance. A move straight on from the last
+ * turns 0 deg, exactly so with codec->short_turns, where it gets no spread
+ * (as moves past the way's end, which also advance 0). Returns the moves,
+ * or 0 (out untouched) when the trace ends farther than stop_m or the legs
+ * need more moves than codec->moves */
+int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start_x,
+                 double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
+                 mgChromosome *out);
+
 #endif
