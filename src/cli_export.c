@@ -23,8 +23,10 @@
 static void exportUsage(FILE *fp) {
   fputs("usage: microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
         "         [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
-        "         [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]\n"
-        "         (-o FILE is also --output FILE; -o - is stdout)\n"
+        "         [--turn-percent P] [--moves N] [--short-turns] [--world NAME] [--seed N]\n"
+        "         [-o FILE] (-o FILE is also --output FILE; -o - is stdout)\n"
+        "--short-turns decodes a chromosome's turns the short way round, as a --robust\n"
+        "run does (its best.chromosome).\n"
         "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js)\n",
         fp);
 }
@@ -32,6 +34,7 @@ static void exportUsage(FILE *fp) {
 typedef struct {
   const char *chromosome, *plan, *format, *calibration, *out, *world, *seed;
   long moves; /* 0: as many as the chromosome's bits hold */
+  int short_turns; /* --short-turns: decode as a --robust run does */
   long advance_percent, turn_percent; /* 0 = the calibration's own */
   double advance_speed_cm_s;          /* 0 = not requested */
 } ExportArgs;
@@ -53,6 +56,7 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
       {"advance-percent", 0, &advance_percent, NULL},
       {"turn-percent", 0, &turn_percent, NULL},
       {"advance-speed", 0, &advance_speed, NULL},
+      {"short-turns", 0, NULL, &a->short_turns},
   };
   int rc = mgCli_parseArgs("export", argc, argv, opts, MG_CLI_NOPTS(opts), exportUsage);
   if (rc >= 0) return rc;
@@ -67,6 +71,10 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
     return MG_EXIT_USAGE;
   if ((a->chromosome != NULL) == (a->plan != NULL)) {
     fprintf(stderr, "microga: export needs exactly one of --chromosome or --plan\n");
+    return MG_EXIT_USAGE;
+  }
+  if ((moves || a->short_turns) && !a->chromosome) {
+    fprintf(stderr, "microga: export: --%s needs --chromosome\n", moves ? "moves" : "short-turns");
     return MG_EXIT_USAGE;
   }
   if (!a->format) {
@@ -94,6 +102,7 @@ static int loadPlan(const ExportArgs *a, mgPlan *plan, char *chrom_text, mgError
                        "%s:1: '%.60s' is neither a readable file nor a string of 0/1 bits",
                        inline_src, a->chromosome);
   /* --moves N, or as many moves as the bits hold */
+  codec.short_turns = a->short_turns;
   if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
   mgCodec_decode(&codec, &c, plan);
   mgChromosome_format(&c, chrom_text);

@@ -63,6 +63,7 @@ typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
   const char *spread_text, *seed_text, *calibration, *jobs_text, *moves_text;
   int json;
+  int short_turns; /* --short-turns: decode as a --robust run does */
   long moves;    /* --moves N, 0 = from the chromosome's length */
   long spread;   /* --spread N, 0 = none */
   long seed;     /* --spread-seed */
@@ -70,13 +71,15 @@ typedef struct mgReplayArgs {
 } mgReplayArgs;
 
 static void usage(FILE *fp) {
-  fputs("usage: microga replay --world FILE (--chromosome FILE|BITS [--moves N] | --plan FILE)\n"
+  fputs("usage: microga replay --world FILE\n"
+        "                      (--chromosome FILE|BITS [--moves N] [--short-turns] | --plan FILE)\n"
         "                      [--log FILE] [--png FILE] [--json]\n"
         "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
         "Simulates the whole plan (on past any contact) and prints the final pose,\n"
         "the distance to the goal and the first contact; --json prints one JSON object.\n"
         "--moves N decodes the chromosome into N moves (default: as many as its\n"
-        "bits hold, 24 a move).\n"
+        "bits hold, 24 a move); --short-turns decodes each turn the short way\n"
+        "round, as a --robust run does (its best.chromosome).\n"
         "--log FILE writes the state log (a record every step).\n"
         "--spread N executes the plan N times under the robot's spread (the\n"
         "calibration's spread lines; --calibration FILE, default the shipped one)\n"
@@ -97,7 +100,7 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
       {"png", 0, &a->png, NULL},     {"json", 0, NULL, &a->json},
       {"spread", 0, &a->spread_text, NULL}, {"spread-seed", 0, &a->seed_text, NULL},
       {"calibration", 0, &a->calibration, NULL}, {"jobs", 0, &a->jobs_text, NULL},
-      {"moves", 0, &a->moves_text, NULL},
+      {"moves", 0, &a->moves_text, NULL},   {"short-turns", 0, NULL, &a->short_turns},
   };
   int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
@@ -107,11 +110,12 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
     return MG_EXIT_USAGE;
   }
   long v;
+  if ((a->moves_text || a->short_turns) && !a->chromosome) {
+    fprintf(stderr, "microga: replay: --%s needs --chromosome\n",
+            a->moves_text ? "moves" : "short-turns");
+    return MG_EXIT_USAGE;
+  }
   if (a->moves_text) {
-    if (!a->chromosome) {
-      fprintf(stderr, "microga: replay: --moves needs --chromosome\n");
-      return MG_EXIT_USAGE;
-    }
     mgCodec codec = mgCodec_default();
     if (mgCli_parseLong("--moves", a->moves_text, 1, mgCodec_maxMoves(&codec), &a->moves) != 0)
       return MG_EXIT_USAGE;
@@ -166,7 +170,8 @@ static int isBitText(const char *s) {
 }
 
 /* the plan to replay, from --plan or --chromosome (decoded with the paper's
- * gene widths into --moves moves, or as many as the bits hold) */
+ * gene widths into --moves moves, or as many as the bits hold; turns the
+ * short way round with --short-turns) */
 static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
   if (a->plan) return mgPlan_read(a->plan, plan, err);
   mgChromosome c;
@@ -181,6 +186,7 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
     if (mgChromosome_parse(a->chromosome, src, &c, err) != 0) return -1;
   }
   mgCodec codec = mgCodec_default();
+  codec.short_turns = a->short_turns;
   if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
   mgCodec_decode(&codec, &c, plan);
   return 0;

@@ -98,8 +98,9 @@ void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan) {
     uint32_t a = mgChromosome_gene(c, at, codec->advance_bits);
     at += codec->advance_bits;
     double turn = decodeLinear(t, codec->turn_bits, codec->turn_min_deg, codec->turn_max_deg);
-    /* the same heading the short way round: a third of the spread of 275 deg for -85 */
-    if (codec->short_turns) turn = remainder(turn, 360.0);
+    /* the same heading the short way round: a third of the spread of 275 deg
+     * for -85; + 0.0 makes -360 deg's -0 a plain 0 */
+    if (codec->short_turns) turn = remainder(turn, 360.0) + 0.0;
     plan->cmd[plan->n++] = (mgCommand){MG_CMD_TURN, turn};
     plan->cmd[plan->n++] = (mgCommand){MG_CMD_ADVANCE,
                                        decodeLinear(a, codec->advance_bits,

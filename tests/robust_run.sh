@@ -47,6 +47,20 @@ assert a["generations"] == 1 and a["evaluations"] == 15, a
 assert a["simulations"] == b["simulations"], (a, b)
 assert a["reached_goal"] and a["spread_success_rate"] >= 0.95, a
 PY
+# a --robust run decodes turns the short way round, where the lowest turn
+# gene is exactly 0 deg (no spread) and not the plain codec's -360 deg;
+# export and replay --short-turns decode a chromosome as the run did
+straight=000000000000001111111111 # turn gene 0, then an advance of 50 cm
+"$bin" export --chromosome "$straight" --short-turns --format text -o short.plan
+grep -qx 'turn 0' short.plan && grep -qx 'advance 50' short.plan || fail "--short-turns: $(cat short.plan)"
+"$bin" export --chromosome "$straight" --format text -o plain.plan
+grep -qx 'turn -360' plain.plan || fail "plain codec: $(cat plain.plan)"
+"$bin" replay --world e.world --chromosome "$straight" --short-turns --json > r1.json
+"$bin" replay --world e.world --plan short.plan --json > r2.json
+cmp r1.json r2.json
+rc=0
+"$bin" replay --world e.world --plan short.plan --short-turns 2> err || rc=$?
+[ $rc -eq 2 ] && grep -q "short-turns needs --chromosome" err || fail "--short-turns with --plan: status $rc"
 # a nominal run validates nothing unless asked, and then on the same stream
 "$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out n > /dev/null
 python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None, s"
