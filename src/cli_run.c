@@ -62,7 +62,7 @@
 /* the stop rule: a best plan that passed all K scored samples is tried on
  * this many fresh ones, and the run stops when at most _FAIL of them fail */
 #define MG_RUN_ROBUST_CONFIRM 48
-#define MG_RUN_ROBUST_CONFIRM_FAIL 0
+#define MG_RUN_ROBUST_CONFIRM_FAIL 1
 
 typedef struct RunOptions {
   const char *world;
@@ -611,7 +611,8 @@ static int routeSetup(Run *run, mgError *err) {
 /* --robust starts from a way well clear of the walls: the legs (route.h)
  * in the field inflated the most, of MG_RUN_LEGS_MARGIN_CM down to 5 cm
  * beyond the fitness's, that still reach the goal's centre within the
- * plan's moves; none: the search starts from random plans */
+ * plan's moves; none (a hard stage's way may need every move at full
+ * length): the nominal search's route */
 static int legsSetup(Run *run, mgError *err) {
   const mgWorld *world = run->world;
   for (int margin_cm = MG_RUN_LEGS_MARGIN_CM; margin_cm >= 5; margin_cm--) {
@@ -634,7 +635,7 @@ static int legsSetup(Run *run, mgError *err) {
       return 0;
     }
   }
-  return 0;
+  return routeSetup(run, err);
 }
 
 /* the GA definition, evaluator, cache, pool and optimiser of a run; for
@@ -710,6 +711,43 @@ static int runSetup(Run *run, mgError *err) {
   return mgRundir_writeConvergence(run->dir, conv, err);
 }
 
+/* the run's answer among the optimiser's best and the --robust plans tried
+ * on fresh samples (confirmBest): the largest share of its samples
+ * passed, then the most samples, the lowest fitness, the lowest bits. The
+ * K samples a plan was selected on flatter it, K + the fresh ones less so:
+ * a later best that passed its K may be worse than an earlier one tried */
+typedef struct BestChoice {
+  int samples;
+  mgChromosome best;
+  const mgEvaluation *ev;
+} BestChoice;
+
+static int betterChoice(const mgEvaluation *a, const mgChromosome *ca, const mgEvaluation *b,
+                        const mgChromosome *cb) {
+  long share = (long)a->robust_successes * b->robust_samples -
+               (long)b->robust_successes * a->robust_samples;
+  if (share != 0) return share > 0;
+  if (a->robust_samples != b->robust_samples) return a->robust_samples > b->robust_samples;
+  if (a->robust_fitness != b->robust_fitness) return a->robust_fitness < b->robust_fitness;
+  return memcmp(ca->bit, cb->bit, (size_t)ca->nbits) < 0;
+}
+
+static int visitChoice(void *user, const mgChromosome *c, const mgEvaluation *ev) {
+  BestChoice *bc = user;
+  if (ev->reached && ev->robust_samples > bc->samples && betterChoice(ev, c, bc->ev, &bc->best))
+    bc->best = *c, bc->ev = ev;
+  return 0;
+}
+
+static void runBest(const Run *run, mgChromosome *best) {
+  mgOptimiser_best(run->ga, best, NULL);
+  const mgEvaluation *ev = mgCache_find(run->re.cache, best);
+  if (run->re.robust.samples == 0 || !ev || !ev->reached) return;
+  BestChoice bc = {run->re.robust.samples, *best, ev};
+  mgCache_forEach(run->re.cache, visitChoice, &bc);
+  *best = bc.best;
+}
+
 /* the best plan's success rate under the robot's spread, on the validate
  * stream (never the samples it was optimised on): --spread-samples N,
  * by default MG_RUN_SPREAD_SAMPLES for a robust run and none otherwise */
@@ -719,7 +757,7 @@ static int validateBest(Run *run, mgError *err) {
                                          : 0;
   if (n == 0) return 0;
   mgChromosome best;
-  mgOptimiser_best(run->ga, &best, NULL);
+  runBest(run, &best);
   mgPlan *plan = &run->re.plans[0];
   mgCodec_decode(&run->def.codec, &best, plan);
   mgSpread spread = mgSpread_default();
@@ -856,8 +894,7 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
  * file, the extra outputs), then the summary on stdout */
 static int runFinish(Run *run, mgError *err) {
   mgChromosome best;
-  double best_fit;
-  mgOptimiser_best(run->ga, &best, &best_fit);
+  runBest(run, &best);
   const mgEvaluation *found = mgCache_find(run->re.cache, &best);
   if (!found && run->stopped)
     return mgError_set(err, MG_EXIT_RUNTIME,
