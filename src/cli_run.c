@@ -63,6 +63,11 @@
  * this many fresh ones, and the run stops when at most _FAIL of them fail */
 #define MG_RUN_ROBUST_CONFIRM 48
 #define MG_RUN_ROBUST_CONFIRM_FAIL 1
+/* a robust run the stop rule did not end re-tests its best tried plans
+ * and its start on this many more fresh samples each, and answers with
+ * the one that passed the largest share of all its samples */
+#define MG_RUN_ROBUST_FINALISTS 3
+#define MG_RUN_ROBUST_FINAL 200
 
 typedef struct RunOptions {
   const char *world;
@@ -564,6 +569,8 @@ typedef struct Run {
   mgChromosome route;     /* the first population's way to the goal (def.route) */
   int confirm;            /* --robust: fresh samples that confirm a best plan (0: no stop rule) */
   int confirmed;          /* the run stopped on a confirmed best plan */
+  int answered;           /* answer holds the final re-test's choice */
+  mgChromosome answer;
 } Run;
 
 /* the distance field, built once here before any evaluation forks: the
@@ -740,12 +747,71 @@ static int visitChoice(void *user, const mgChromosome *c, const mgEvaluation *ev
 }
 
 static void runBest(const Run *run, mgChromosome *best) {
+  if (run->answered) {
+    *best = run->answer;
+    return;
+  }
   mgOptimiser_best(run->ga, best, NULL);
   const mgEvaluation *ev = mgCache_find(run->re.cache, best);
   if (run->re.robust.samples == 0 || !ev || !ev->reached) return;
   BestChoice bc = {run->re.robust.samples, *best, ev};
   mgCache_forEach(run->re.cache, visitChoice, &bc);
   *best = bc.best;
+}
+
+/* the final re-test's candidates: the MG_RUN_ROBUST_FINALISTS tried plans
+ * that rank first by betterChoice */
+typedef struct Finalists {
+  int samples, n;
+  mgChromosome c[MG_RUN_ROBUST_FINALISTS + 1];
+  const mgEvaluation *ev[MG_RUN_ROBUST_FINALISTS + 1];
+} Finalists;
+
+static int visitFinalist(void *user, const mgChromosome *c, const mgEvaluation *ev) {
+  Finalists *f = user;
+  const int last = MG_RUN_ROBUST_FINALISTS - 1;
+  if (!ev->reached || ev->robust_samples <= f->samples) return 0;
+  if (f->n > last && !betterChoice(ev, c, f->ev[last], &f->c[last])) return 0;
+  int at = f->n > last ? last : f->n++;
+  for (; at > 0 && betterChoice(ev, c, f->ev[at - 1], &f->c[at - 1]); at--)
+    f->c[at] = f->c[at - 1], f->ev[at] = f->ev[at - 1];
+  f->c[at] = *c, f->ev[at] = ev;
+  return 0;
+}
+
+/* --robust, a run the stop rule did not end: its best tried plans and its
+ * start (when that reached the goal) on MG_RUN_ROBUST_FINAL fresh samples
+ * each, after the confirmation's (so none was selected on them); the
+ * answer is the one that passed the largest share of all its samples. The
+ * 64 samples of a tried plan cannot tell 95 % from 98 %: a best found late
+ * that passed them is often worse than the start (docs/optimiser.md) */
+static int finalRetest(Run *run, mgError *err) {
+  RunEval *re = &run->re;
+  Finalists f = {.samples = re->robust.samples};
+  mgCache_forEach(re->cache, visitFinalist, &f);
+  const mgEvaluation *start = run->def.route ? mgCache_find(re->cache, run->def.route) : NULL;
+  int has_start = 0;
+  for (int i = 0; start && i < f.n; i++)
+    has_start |= memcmp(f.c[i].bit, run->def.route->bit, (size_t)f.c[i].nbits) == 0;
+  if (start && start->reached && !has_start) f.c[f.n] = *run->def.route, f.ev[f.n++] = start;
+  mgRobustScore best = {0, 0, 0.0};
+  mgSpread spread = mgSpread_default();
+  for (int i = 0; i < f.n; i++) {
+    mgRobustScore sc = {f.ev[i]->robust_samples, f.ev[i]->robust_successes, 0.0};
+    mgCodec_decode(re->codec, &f.c[i], &re->plans[0]);
+    if (mgRobust_confirm(re->pool, &re->robust, &spread, &re->plans[0],
+                         re->robust.samples + run->confirm, MG_RUN_ROBUST_FINAL, &sc, err) != 0) {
+      run->stopped = mgPool_stopSignal(re->pool);
+      run->answered = 0;
+      return run->stopped ? 0 : -1;
+    }
+    if (!run->answered || (long)sc.successes * best.samples > (long)best.successes * sc.samples) {
+      best = sc;
+      run->answer = f.c[i];
+      run->answered = 1;
+    }
+  }
+  return 0;
 }
 
 /* the best plan's success rate under the robot's spread, on the validate
@@ -795,8 +861,9 @@ static int confirmBest(Run *run, mgError *err) {
   mgRobustScore sc = {ev.robust_samples, ev.robust_successes, 0.0};
   mgSpread spread = mgSpread_default();
   mgCodec_decode(run->re.codec, &best, &run->re.plans[0]);
-  if (mgRobust_confirm(run->re.pool, &run->re.robust, &spread, &run->re.plans[0], run->confirm,
-                       &sc, err) != 0)
+  /* numbered after the scored ones: samples K.. of the optimise stream */
+  if (mgRobust_confirm(run->re.pool, &run->re.robust, &spread, &run->re.plans[0],
+                       run->re.robust.samples, run->confirm, &sc, err) != 0)
     return -1;
   ev.robust_samples = sc.samples;
   ev.robust_successes = sc.successes;
@@ -847,6 +914,8 @@ static int runLoop(Run *run, mgError *err) {
   }
   if (run->prog.tty && !run->prog.quiet) fputc('\n', stderr);
   run->confirmed = !run->stopped && bestConfirmed(run);
+  if (!run->stopped && !run->confirmed && run->confirm > 0 && finalRetest(run, err) != 0)
+    return -1;
   if (!run->stopped && validateBest(run, err) != 0) return -1;
   /* no more simulations in workers: the scratch directory goes now, so a
    * second signal while the outputs are written leaves nothing in TMPDIR */

@@ -114,7 +114,7 @@ static int addSamples(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
 }
 
 int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *spread,
-                     const mgPlan *plan, int n, mgRobustScore *score, mgError *err) {
+                     const mgPlan *plan, int first, int n, mgRobustScore *score, mgError *err) {
   if (n < 1 || n > MG_ROBUST_K_MAX)
     return mgError_set(err, MG_EXIT_USAGE, "confirmation samples must be 1..%d", MG_ROBUST_K_MAX);
   mgPlan *batch = malloc(sizeof *batch * (size_t)n);
@@ -124,9 +124,7 @@ int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *sprea
     free(ev);
     return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d confirmation samples", n);
   }
-  /* numbered after the scored ones: samples K.. of the optimise stream */
-  for (int k = 0; k < n; k++)
-    mgSpread_perturb(spread, plan, def->stream, def->samples + k, &batch[k]);
+  for (int k = 0; k < n; k++) mgSpread_perturb(spread, plan, def->stream, first + k, &batch[k]);
   int rc = mgPool_evaluate(pool, batch, n, ev, err);
   for (int k = 0; rc == 0 && k < n; k++) score->successes += ev[k].reached;
   if (rc == 0) score->samples += n;

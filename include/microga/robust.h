@@ -68,13 +68,14 @@ typedef struct mgRobustScore {
 int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
                    const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
                    mgError *err);
-/* CONFIRMATION (the stop rule of a robust run). A plan that passed all its
- * K scored samples is tried on samples K..K+n-1 of the same stream under
- * `spread`: samples no candidate was selected on, so their success count is
- * an unbiased estimate of the plan's rate (the K it was selected on are not). Adds them to *score (samples and
- * successes; cost_m unchanged); -1 only when the pool fails */
+/* CONFIRMATION (the stop rule of a robust run, and the final re-test). A
+ * plan is tried on samples first..first+n-1 of the same stream under
+ * `spread` (first >= K: samples no candidate was selected on, so their
+ * success count is an unbiased estimate of the plan's rate; the K it was
+ * selected on are not). Adds them to *score (samples and successes; cost_m
+ * unchanged); -1 only when the pool fails */
 int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *spread,
-                     const mgPlan *plan, int n, mgRobustScore *score, mgError *err);
+                     const mgPlan *plan, int first, int n, mgRobustScore *score, mgError *err);
 /* the GA fitness of a nominal evaluation and its score (see above) */
 double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
                         const mgRobustScore *score);
