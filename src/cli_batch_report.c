@@ -402,7 +402,9 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
         snprintf(csv, sizeof csv, "%s/convergence.csv", r->dir);
         fputs(first ? "" : ", ", gp);
         gpString(gp, csv);
-        fprintf(gp, " skip 1 using 5:3 with lines lc %d ", a + 1);
+        /* a perfect 0 (every robust sample well inside the goal) drawn at
+         * 1 um: the y axis is logarithmic */
+        fprintf(gp, " skip 1 using 5:($3 > 1e-6 ? $3 : 1e-6) with lines lc %d ", a + 1);
         if (titled) {
           fputs("notitle", gp);
         } else {
