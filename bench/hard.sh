@@ -5,13 +5,17 @@
 #       DEAP GA, DEAP CMA-ES; bench/baselines/compare.py) on the held-out
 #       hard stages: ten `gen-maze --max-moves 6` stages from seed 1000 and
 #       ten `--max-moves 5` stages from seed 1100 (never tuned on)
+#   bash bench/hard.sh robust [BINARY]  `microga --robust K` on the same
+#       held-out hard stages: nominal reach, the evaluation that first
+#       reached the goal, the best plan's success under the robot's spread
+#       (spread_success_rate, N = 200), simulations
 #   bash bench/hard.sh curve [BINARY]   evaluations to the goal against the
 #       moves a maze needs: for N in MOVES, `gen-maze --kind grid --moves N`
 #       (3, 4 and 5 m mazes of 1 m cells for 6, 12 and 24) solved by
 #       `microga --moves N --stop-at-goal` within BUDGET evaluations
 #
 # env: OUT (kept runs; a finished run is not repeated), SEEDS (table: 0-9;
-# curve: "0 1"), ALGORITHMS (table), MOVES ("6 12 24"), BUDGET (20000),
+# robust: "0"; curve: "0 1"), K (robust: 16), ALGORITHMS (table), MOVES ("6 12 24"), BUDGET (20000),
 # MAZE_SEEDS (the curve's mazes, gen-maze --seed: "1 2 3 4 5"), JOBS (2:
 # simulations in parallel per run). The DEAP
 # baselines need Debian's /usr/bin/python3 (python3-deap), PY overrides.
@@ -37,6 +41,47 @@ table)
       --csv "$out/max$most.csv"
   done
   ;;
+robust)
+  seeds=${SEEDS:-0}
+  for set in "6 1000" "5 1100"; do
+    read -r most first <<<"$set"
+    dir=$out/robust$most
+    mkdir -p "$dir"
+    [ -e "$dir/worlds/stage-$((first + 9)).world" ] ||
+      python3 "$here/scripts/gen-maze" --set "$dir/worlds" --count 10 --max-moves "$most" \
+        --first-seed "$first" >/dev/null
+    for st in $(seq "$first" $((first + 9))); do
+      for s in $seeds; do
+        d=$dir/stage-$st-$s
+        [ -e "$d/summary.json" ] ||
+          "$bin" --world "$dir/worlds/stage-$st.world" --seed "$s" --robust "${K:-16}" \
+            --jobs "$jobs" --quiet --out "$d" >/dev/null
+      done
+    done
+  done
+  python3 - "$out" "$seeds" <<'PY'
+import csv, json, os, statistics as st, sys
+root, seeds = sys.argv[1], sys.argv[2].split()
+print("| stages | runs | nominal reach | evaluations to goal (median) | success median | success min | simulations (median) |")
+print("|---|---|---|---|---|---|---|")
+for most, first in (("6", 1000), ("5", 1100)):
+    sums, goal = [], []
+    for stage in range(first, first + 10):
+        for s in seeds:
+            d = os.path.join(root, f"robust{most}", f"stage-{stage}-{s}")
+            j = json.load(open(os.path.join(d, "summary.json")))
+            sums.append(j)
+            for row in csv.DictReader(open(os.path.join(d, "convergence.csv"))):
+                if float(row["best_distance_m"]) <= j["goal_tolerance_m"]:
+                    goal.append(int(row["evaluations"]))
+                    break
+    rates = [100 * j["spread_success_rate"] for j in sums]
+    reach = sum(j["reached_goal"] for j in sums)
+    print(f"| --max-moves {most}, {first}-{first + 9} | {len(sums)} | {reach}/{len(sums)} | "
+          f"{st.median(goal) if goal else '-'} | {st.median(rates):.1f}% | {min(rates):.1f}% | "
+          f"{st.median(j['simulations'] for j in sums):.0f} |")
+PY
+  ;;
 curve)
   seeds=${SEEDS:-"0 1"}
   budget=${BUDGET:-20000}
@@ -51,7 +96,7 @@ curve)
       for s in $seeds; do
         d=$out/curve/moves$n-maze$m-seed$s
         [ -e "$d/summary.json" ] ||
-          "$bin" --world "$w" --moves "$n" --seed "$s" --generations $((budget / 10)) \
+          "$bin" --world "$w" --moves "$n" --seed "$s" --robust 0 --generations $((budget / 10)) \
             --stop-at-goal --jobs "$jobs" --quiet --out "$d" >/dev/null
       done
     done
@@ -76,7 +121,7 @@ for n in moves:
 PY
   ;;
 *)
-  echo "usage: bench/hard.sh table|curve [BINARY]" >&2
+  echo "usage: bench/hard.sh table|robust|curve [BINARY]" >&2
   exit 2
   ;;
 esac
