@@ -168,11 +168,14 @@ for seed in $(seq 1 "$goal_seeds"); do
   for w in $goal_worlds; do
     for alg in "${algorithms[@]}"; do
       [ -z "${GOAL_ALGORITHMS:-}" ] || [[ " $GOAL_ALGORITHMS " == *" $alg "* ]] || continue
+      # the speed targets are on the nominal search (a robust run: bench/robust.sh)
+      nominal=()
+      [ "$alg" = microga ] && nominal=(--robust 0)
       # the default algorithm on maze2 also with prefix reuse off, right before
       [ "$w" = maze2 ] && [ "$alg" = "$default_alg" ] &&
-        REUSE=0 optimise "goaloff_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" \
+        REUSE=0 optimise "goaloff_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" "${nominal[@]}" \
           ${quick_goal:+--generations "$generations"}
-      optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" \
+      optimise "goal_$alg" "$w" "$seed" --stop-at-goal --algorithm "$alg" "${nominal[@]}" \
         ${quick_goal:+--generations "$generations"}
     done
   done

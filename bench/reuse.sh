@@ -60,8 +60,8 @@ for seed in $(seq 1 "$seeds"); do
   run paper "$seed" 0 --algorithm paper --generations "$generations"
   run paper "$seed" 1 --algorithm paper --generations "$generations"
   echo "reuse: seed $seed: microga full budget, off / on" >&2
-  run microga "$seed" 0 --algorithm microga ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
-  run microga "$seed" 1 --algorithm microga ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
+  run microga "$seed" 0 --algorithm microga --robust 0 ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
+  run microga "$seed" 1 --algorithm microga --robust 0 ${MICROGA_GENERATIONS:+--generations "$MICROGA_GENERATIONS"}
 done
 cp "$csv" "$results/reuse.csv"
 

@@ -58,7 +58,7 @@ if [ "${RUN:-1}" != 0 ]; then
           [ -e "$d/summary.json" ] && ! grep -q '"interrupted": true' "$d/summary.json" && continue
           case $mode in
             robust) extra=(--robust "$k") ;;
-            nominal) extra=(--spread-samples 200) ;;
+            nominal) extra=(--robust 0 --spread-samples 200) ;;
             paper) extra=(--algorithm paper --spread-samples 200) ;;
           esac
           mkdir -p "$(dirname "$d")"

@@ -211,7 +211,7 @@ static int passRunOptions(mgBatchOptions *o, const RunPass *rp) {
   }
   if (rp->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
   if (rp->restart) rc |= addPass(o, "--restart") | addPass(o, rp->restart);
-  if (rp->robust) {
+  if (rp->robust >= 0) {
     snprintf(word, sizeof word, "%ld", rp->robust);
     rc |= addPass(o, "--robust") | addPass(o, word);
   }
@@ -308,7 +308,7 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
       {NULL, 0, NULL, 0}};
   int seen[OPT_END] = {0};
   char *algorithms = NULL;
-  RunPass rp = {0};
+  RunPass rp = {.robust = -1}; /* --robust not given: each run's own default */
   memset(o, 0, sizeof *o);
   o->jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
   if (o->jobs < 1) o->jobs = 1;
@@ -355,7 +355,7 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
     o->algorithms[o->nalgorithms++] = "microga";
   }
   /* refused here, before any run, rather than by the first paper run */
-  for (int k = 0; rp.robust && k < o->nalgorithms; k++)
+  for (int k = 0; rp.robust > 0 && k < o->nalgorithms; k++)
     if (strcmp(o->algorithms[k], "paper") == 0) {
       fprintf(stderr, "microga: batch: --robust needs --algorithms microga (a paper run is the "
                       "paper's nominal search)\n");

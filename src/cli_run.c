@@ -52,6 +52,7 @@
 #define MG_RUN_SPREAD_SAMPLES 200  /* validation of a robust run's best plan */
 /* --robust K: the first samples of the race, and the failures among them
  * that end it (measured on maze2 tuning seeds: docs/optimiser.md) */
+#define MG_RUN_ROBUST_DEFAULT 16 /* --robust K of --algorithm microga */
 #define MG_RUN_ROBUST_RACE 4
 #define MG_RUN_ROBUST_RACE_FAIL 1
 /* a robust run's budget: twice the nominal generations, so that a seed that
@@ -90,7 +91,8 @@ typedef struct RunOptions {
   int quiet;
   const char *resume;     /* --resume RUN_DIR, or NULL */
   int defining;           /* an option that --resume takes from the checkpoint was given */
-  long robust;            /* --robust K: perturbed executions per candidate; 0 = nominal */
+  long robust;            /* --robust K: perturbed executions per candidate; 0 = nominal
+                           * (default MG_RUN_ROBUST_DEFAULT with microga, 0 with paper) */
   long spread_samples;    /* --spread-samples N: validation of the best; -1 = the default */
 } RunOptions;
 
@@ -293,6 +295,10 @@ static void reportBadFlag(int argc, char **argv, int rc) {
 
 /* what the options leave to check once all are read */
 static int checkOptions(RunOptions *o, int defining) {
+  /* the improved search optimises for the robot's spread unless --robust 0;
+   * the paper's stays its nominal search (a resumed run's comes from its
+   * checkpoint) */
+  if (o->robust < 0) o->robust = o->algorithm->geodesic ? MG_RUN_ROBUST_DEFAULT : 0;
   if (o->resume) {
     /* the run's definition comes from its checkpoint */
     if (!defining) return 0;
@@ -320,6 +326,7 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
   o->cycle = 10;
   o->moves = mgCodec_default().moves;
   o->spread_samples = -1;
+  o->robust = -1; /* not given */
   int seen[F_COUNT] = {0}, defining = 0, rc;
   optind = 1;
   opterr = 0; /* one message of ours instead of getopt's */

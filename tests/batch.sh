@@ -54,7 +54,9 @@ for r in rows:
     assert float(r['best_distance_m']) == s['best_distance_m'], d
     assert int(r['evaluations']) == s['evaluations'] and s['jobs'] == 1, d
     assert r['reached_goal'] == ('true' if s['reached_goal'] else 'false'), d
-    assert int(r['robust']) == s['robust'] == 0 and r['spread_success_rate'] == '', d
+    # microga runs optimise for the robot's spread by default, paper runs never
+    assert int(r['robust']) == s['robust'] == (16 if r['algorithm'] == 'microga' else 0), d
+    assert (r['spread_success_rate'] == '') == (r['algorithm'] == 'paper'), d
     assert r['host'] and open(d + '/batch.host').read().strip() == r['host'], d
     assert 'options --generations 1 --moves 3\n' in open(d + '/batch.run').read(), d
 EOF

@@ -29,7 +29,7 @@ far = '''<model name="far">
 assert '<model name="goal">' in text
 open(sys.argv[2], "w").write(text.replace('<model name="goal">', far, 1))
 PY
-run=(--seed 1 --generations 10 --jobs 2)
+run=(--seed 1 --generations 10 --jobs 2 --robust 0)
 "$bin" --world "$src/worlds/obstacle1.world" "${run[@]}" --quiet --out "$tmp/near" > /dev/null
 # a terminal, so that every generation prints its progress line
 script -qec "$(printf '%q ' "$bin" --world "$tmp/far.world" "${run[@]}" --out "$tmp/far")" \

@@ -19,7 +19,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 cp "$src/worlds/obstacle1.world" "$tmp/w.world"
 cd "$tmp"
 # microga checkpoints every 10 generations: 16 leave 6 to resume
-args=(--world w.world --seed 5 --generations 16 --moves 12)
+args=(--world w.world --seed 5 --generations 16 --moves 12 --robust 0)
 
 "$bin" "${args[@]}" --jobs 2 --quiet --export json --out full
 bits=$(tr -d '\n' <full/best.chromosome)

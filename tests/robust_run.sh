@@ -61,10 +61,15 @@ cmp r1.json r2.json
 rc=0
 "$bin" replay --world e.world --plan short.plan --short-turns 2> err || rc=$?
 [ $rc -eq 2 ] && grep -q "short-turns needs --chromosome" err || fail "--short-turns with --plan: status $rc"
+# --robust 16 is the improved micro-GA's default, --robust 0 its nominal
+# search; the paper's algorithm stays nominal
+"$bin" --world w.world --seed 3 --generations 2 --moves 3 --quiet --out d > /dev/null
+"$bin" --world w.world --algorithm paper --seed 3 --generations 2 --moves 3 --quiet --out dp > /dev/null
+python3 -c "import json; s = json.load(open('d/summary.json')); p = json.load(open('dp/summary.json')); assert s['robust'] == 16 and s['spread_samples'] == 200 and p['robust'] == 0, (s, p)"
 # a nominal run validates nothing unless asked, and then on the same stream
-"$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out n > /dev/null
+"$bin" --world w.world --seed 3 --generations 5 --moves 3 --robust 0 --quiet --out n > /dev/null
 python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None, s"
-"$bin" --world w.world --seed 3 --generations 5 --moves 3 --quiet --out v --spread-samples 20 > /dev/null
+"$bin" --world w.world --seed 3 --generations 5 --moves 3 --robust 0 --quiet --out v --spread-samples 20 > /dev/null
 python3 -c "import json; s = json.load(open('v/summary.json')); assert s['spread_samples'] == 20 and 0 <= s['spread_success_rate'] <= 1, s"
 rc=0
 "$bin" --world w.world --algorithm paper --robust 4 --out p 2> err || rc=$?

@@ -26,7 +26,7 @@ tagged() { grep -las "MICROGA_TEST_TAG=$tag" /proc/[0-9]*/environ 2>/dev/null | 
 start() {
   local name=$1
   shift
-  MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 100000 --cycle 3 --jobs 2 \
+  MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --robust 0 --seed 5 --generations 100000 --cycle 3 --jobs 2 \
     --out "$tmp/$name" "$@" > "$tmp/$name.out" 2> "$tmp/$name.err" &
   pid=$!
   for _ in $(seq 1200); do
@@ -106,9 +106,9 @@ done
 # ^C at a terminal: SIGINT to the whole process group, workers included,
 # while they simulate. No simulation counts as failed, and --resume ends
 # exactly where the uninterrupted run ends
-MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --seed 5 --generations 30 --cycle 3 --jobs 2 \
+MICROGA_TEST_TAG=$tag "$bin" --world obstacle1.world --robust 0 --seed 5 --generations 30 --cycle 3 --jobs 2 \
   --quiet --out "$tmp/whole" > /dev/null
-MICROGA_TEST_TAG=$tag setsid --wait "$bin" --world obstacle1.world --seed 5 --generations 30 \
+MICROGA_TEST_TAG=$tag setsid --wait "$bin" --world obstacle1.world --robust 0 --seed 5 --generations 30 \
   --cycle 3 --jobs 2 --quiet --out "$tmp/group" > /dev/null 2> "$tmp/group.err" &
 pid=$!
 leader=
@@ -185,7 +185,7 @@ PY
 
 # SIGKILL cannot be caught: the workers must die with their parent. Sim 3
 # hangs, so without PR_SET_PDEATHSIG its worker would sleep on forever
-MICROGA_TEST_TAG=$tag MICROGA_TEST_FAULT=hang:3 "$bin" --world obstacle1.world --seed 5 \
+MICROGA_TEST_TAG=$tag MICROGA_TEST_FAULT=hang:3 "$bin" --world obstacle1.world --robust 0 --seed 5 \
   --generations 2 --jobs 2 --quiet --out "$tmp/kill" > /dev/null 2>&1 &
 pid=$!
 for _ in $(seq 600); do

@@ -9,7 +9,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
 for world in maze2 obstacle1; do
-  "$bin" --world $world.world --seed 11 --generations 4 --jobs 2 --quiet --out "$tmp/$world" > /dev/null
+  "$bin" --world $world.world --seed 11 --generations 4 --robust 0 --jobs 2 --quiet --out "$tmp/$world" > /dev/null
   "$bin" replay --world $world.world --chromosome "$tmp/$world/best.chromosome" --json > "$tmp/$world.json"
   python3 - "$tmp/$world/summary.json" "$tmp/$world.json" <<'PY'
 import json, sys

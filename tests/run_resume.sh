@@ -11,9 +11,12 @@ set -euo pipefail
 bin=$1
 alg=${3:-paper}
 extra=()
-# robust: the improved micro-GA with --robust 4 (its cached sample scores
-# and the validation of the best must come out the same after a resume)
-[ "$alg" = robust ] && alg=microga && extra=(--robust 4)
+# microga: the improved micro-GA's nominal search (--robust 0); robust: with
+# --robust 4 (its cached sample scores and the validation of the best must
+# come out the same after a resume)
+[ "$alg" = microga ] && extra=(--robust 0)
+robust=0
+[ "$alg" = robust ] && alg=microga && extra=(--robust 4) && robust=1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
@@ -60,8 +63,8 @@ for k in ("wall_seconds", "jobs", "simulated_steps", "reused_steps"):
 assert a == b, (a, b)
 PY
 # without --generations the checkpoint records the algorithm's own default
-# budget (microga 450; paper 30 cycles of --cycle), which --resume then runs to
-"$bin" --world w.world --algorithm "$alg" --seed 31 --cycle 4 --moves 3 --quiet --out dflt &
+# budget (microga 450, robust 900; paper 30 cycles of --cycle), which --resume then runs to
+"$bin" --world w.world --algorithm "$alg" --seed 31 --cycle 4 --moves 3 "${extra[@]}" --quiet --out dflt &
 pid=$!
 for _ in $(seq 1200); do
   [ -e dflt/checkpoint ] && break
@@ -70,6 +73,7 @@ done
 kill -TERM $pid
 wait $pid || true
 want=450
+[ $robust = 1 ] && want=900
 [ "$alg" = paper ] && want=120
 grep -qx "generations $want" dflt/checkpoint || fail "default budget: $(grep '^generations' dflt/checkpoint), want $want"
 [ "$alg" = paper ] || { echo "resume $alg: ok"; exit 0; }

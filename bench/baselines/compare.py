@@ -166,6 +166,8 @@ def run_one(alg, world_arg, seed, run_dir, args):
         cmd = [args.microga, "--world", world_arg, "--seed", str(seed), "--algorithm", alg,
                "--generations", str(generations(alg, args)), "--jobs", str(args.jobs),
                "--out", run_dir, "--quiet"]
+        if alg == "microga":
+            cmd += ["--robust", "0"]  # the nominal search; robust runs: bench/robust.sh
     if not args.full_budget:
         cmd.append("--stop-at-goal")
     p = subprocess.run(cmd, capture_output=True, text=True)
