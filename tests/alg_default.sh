@@ -8,8 +8,8 @@ bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-"$bin" --world obstacle1.world --seed 3 --generations 1 --jobs 2 --quiet --out "$tmp/default"
-"$bin" --world obstacle1.world --seed 3 --generations 3 --jobs 2 --quiet --out "$tmp/three"
+"$bin" --world obstacle1.world --seed 3 --generations 1 --jobs 2 --spread-samples 0 --quiet --out "$tmp/default"
+"$bin" --world obstacle1.world --seed 3 --generations 3 --jobs 2 --robust 0 --quiet --out "$tmp/three"
 "$bin" --world obstacle1.world --seed 3 --generations 1 --jobs 2 --algorithm paper --quiet --out "$tmp/paper"
 python3 - "$tmp" <<'PY'
 import json, sys

@@ -7,9 +7,9 @@
 set -euo pipefail
 source "$2/tests/export_setup.sh"
 
-"$microga" --world "$src/worlds/maze2.world" --seed 3 --generations 1 --jobs 2 --export json \
+"$microga" --world "$src/worlds/maze2.world" --robust 0 --seed 3 --generations 1 --jobs 2 --export json \
   --out run --quiet
-"$microga" --world "$src/worlds/maze2.world" --seed 3 --generations 1 --jobs 2 --export arsdk \
+"$microga" --world "$src/worlds/maze2.world" --robust 0 --seed 3 --generations 1 --jobs 2 --export arsdk \
   --out run-c --quiet
 [[ -f run/best.json && -f run-c/best.c ]] || { echo "FAIL: no best.json / best.c"; exit 1; }
 "${CC:-cc}" -fsyntax-only -Wall -Werror -I "$src/tests/arsdk_stub" run-c/best.c

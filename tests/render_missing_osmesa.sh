@@ -24,9 +24,9 @@ expect1() { # png-that-must-not-exist command...
 expect1 top.png "$bin" render --world maze2.world -o top.png
 echo "advance 10" > one.plan
 expect1 replay.png "$bin" replay --world maze2.world --plan one.plan --png replay.png
-expect1 run/best.png "$bin" --world maze2.world --generations 1 --seed 3 --png --quiet --out run
+expect1 run/best.png "$bin" --world maze2.world --robust 0 --generations 1 --seed 3 --png --quiet --out run
 
-"$bin" --world maze2.world --generations 1 --seed 3 --quiet --out plain > /dev/null ||
+"$bin" --world maze2.world --robust 0 --generations 1 --seed 3 --quiet --out plain > /dev/null ||
   fail "a run without --png needs OSMesa"
 [[ -s plain/summary.json && ! -e plain/best.png ]] || fail "run without --png: $(ls plain)"
 echo "render without OSMesa: all checks passed"

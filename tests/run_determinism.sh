@@ -72,7 +72,7 @@ PY
 grep -q "^run directory: $tmp/a$" "$tmp/a.out"
 grep -q "^best distance: " "$tmp/a.out"
 # default run directory and a drawn seed that is printed and recorded
-(cd "$tmp" && "$bin" --world maze2.world --generations 1 --jobs 2 > d.out 2> d.err)
+(cd "$tmp" && "$bin" --world maze2.world --robust 0 --generations 1 --jobs 2 > d.out 2> d.err)
 seed=$(sed -n 's/^microga: seed \([0-9]*\)$/\1/p' "$tmp/d.err")
 [ -n "$seed" ]
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['seed']==int(sys.argv[2])" \

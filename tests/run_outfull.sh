@@ -11,12 +11,12 @@ trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
 fail() { echo "FAIL: $*"; exit 1; }
 cd "$tmp"
-"$bin" --world obstacle1.world --seed 1 --generations 2 --quiet --out prev
+"$bin" --world obstacle1.world --robust 0 --seed 1 --generations 2 --quiet --out prev
 sha256sum prev/* > before
 
 echo "a file" > plain
 rc=0
-"$bin" --world obstacle1.world --seed 2 --generations 2 --quiet --out plain/run 2> err || rc=$?
+"$bin" --world obstacle1.world --robust 0 --seed 2 --generations 2 --quiet --out plain/run 2> err || rc=$?
 [ $rc -eq 1 ] || fail "parent is a file: status $rc"
 [ "$(wc -l < err)" -eq 1 ] && grep -q "^microga: plain/run: cannot create directory: Not a directory$" err ||
   fail "parent is a file: $(cat err)"
@@ -26,7 +26,7 @@ rc=0
 # first write that does not fit fails (whichever file it is)
 for blocks in 1 4 64; do
   rc=0
-  (trap '' XFSZ; ulimit -f $blocks; exec "$bin" --world obstacle1.world --seed 2 --generations 2 \
+  (trap '' XFSZ; ulimit -f $blocks; exec "$bin" --world obstacle1.world --robust 0 --seed 2 --generations 2 \
     --quiet --out prev) 2> err || rc=$?
   [ $rc -eq 1 ] || fail "ulimit -f $blocks: status $rc: $(cat err)"
   [ "$(wc -l < err)" -eq 1 ] && grep -q "^microga: prev/.*: File too large$" err ||

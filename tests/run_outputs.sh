@@ -6,7 +6,7 @@ bin=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp
-"$bin" --world obstacle1.world --seed 9 --generations 1 --export json --png --quiet --out "$tmp/run"
+"$bin" --world obstacle1.world --robust 0 --seed 9 --generations 1 --export json --png --quiet --out "$tmp/run"
 python3 - "$tmp/run" <<'PY'
 import json, sys
 d = sys.argv[1]
@@ -19,7 +19,7 @@ assert advances == [m["advance_cm"] for m in s["best_plan"]]
 png = open(f"{d}/best.png", "rb").read()
 assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 1000
 PY
-"$bin" --world obstacle1.world --seed 9 --generations 1 --export arsdk --quiet --out "$tmp/c"
+"$bin" --world obstacle1.world --robust 0 --seed 9 --generations 1 --export arsdk --quiet --out "$tmp/c"
 grep -q "ARCONTROLLER_Device_New" "$tmp/c/best.c"
 [ ! -e "$tmp/c/best.png" ]
 echo "outputs: ok"

@@ -76,7 +76,7 @@ case $eq in '{"fitness":'*) ;; *) echo "FAIL: eval --opt=value: $eq"; fail=1 ;; 
 "$bin" --version > "$tmp/out" 2>&1 && grep -q '^microga ' "$tmp/out" ||
   { echo "FAIL: --version"; fail=1; }
 # the largest seed is accepted
-"$bin" "${w[@]}" --seed 18446744073709551615 --generations 1 --quiet > /dev/null || fail=1
+"$bin" "${w[@]}" --seed 18446744073709551615 --generations 1 --robust 0 --quiet > /dev/null || fail=1
 grep -q '"seed": 18446744073709551615,' "$tmp/run/summary.json" || fail=1
 [ $fail -eq 0 ] && echo "usage: ok"
 exit $fail
