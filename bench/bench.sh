@@ -29,7 +29,7 @@
 #           wall and CPU time of the process and its children, peak RSS)
 #   memory  microga eval's parent and one worker, read from /proc
 #   reuse   bench/reuse.sh: prefix reuse off and on back to back (paper
-#           300-generation run and a default microga run on maze2), with
+#           300-generation run and a nominal (--robust 0) microga run on maze2), with
 #           its own targets (bench/results/reuse.csv)
 #   goal    --stop-at-goal runs: wall seconds until the best is within the
 #           tolerance; unreached seeds count as never (median over all seeds),
@@ -324,7 +324,7 @@ if cut < 0.40:
                  "command no earlier plan had after the same prefix (nothing was evicted, and --jobs 1 "
                  "removes only 0.3% more: docs/benchmarks.md)")
 for run, label, limit, cond in (("paper", f"paper {gens}-generation maze2 run, wall, jobs {jobs}", 10, gens == 300),
-                                ("microga", "default microga run (full budget) on maze2, wall", 12, True)):
+                                ("microga", "nominal microga run (--robust 0, full budget) on maze2, wall", 12, True)):
     off, on = med(rcol(run, False, "wall_s")), med(rcol(run, True, "wall_s"))
     coff, con = med(rcol(run, False, "cpu_s")), med(rcol(run, True, "cpu_s"))
     ok = verdict(on <= limit) if cond and not quick else "not judged (--quick)"
