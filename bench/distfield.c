@@ -46,18 +46,12 @@ int main(int argc, char **argv) {
   double h;
   int nx, ny;
   mgDistfield_size(f, &h, &nx, &ny);
-  const double *d = mgDistfield_values(f);
-  uint64_t hash = 1469598103934665603ULL;
-  for (long c = 0; c < (long)nx * ny; c++) {
-    unsigned char bytes[sizeof(double) + 1];
-    memcpy(bytes, &d[c], sizeof(double));
-    bytes[sizeof(double)] = (unsigned char)mgDistfield_cellBlocked(f, (int)(c % nx), (int)(c / nx));
-    for (size_t k = 0; k < sizeof bytes; k++) hash = (hash ^ bytes[k]) * 1099511628211ULL;
-  }
+  uint64_t hash = mgDistfield_hash(f);
   printf("%s: %d obstacles, grid %d x %d cells of %.4g m, build %.3f s CPU, hash %016llx\n",
          argv[1], w->nobstacles, nx, ny, h, cpu_s, (unsigned long long)hash);
   int rc = 0;
   if (argc > 3) {
+    const double *d = mgDistfield_values(f);
     FILE *fp = fopen(argv[3], "wb");
     if (!fp || fwrite(d, sizeof *d, (size_t)nx * ny, fp) != (size_t)nx * ny) rc = 1;
     if (fp && fclose(fp) != 0) rc = 1;

@@ -442,6 +442,17 @@ int mgDistfield_cellBlocked(const mgDistfield *f, int i, int j) {
   return (f->flags[(long)j * f->nx + i] & MG_DF_BLOCKED) != 0;
 }
 
+uint64_t mgDistfield_hash(const mgDistfield *f) {
+  uint64_t hash = 1469598103934665603ULL;
+  for (long c = 0; c < (long)f->nx * f->ny; c++) {
+    unsigned char bytes[sizeof(double) + 1];
+    memcpy(bytes, &f->dist[c], sizeof(double));
+    bytes[sizeof(double)] = (f->flags[c] & MG_DF_BLOCKED) != 0;
+    for (size_t k = 0; k < sizeof bytes; k++) hash = (hash ^ bytes[k]) * 1099511628211ULL;
+  }
+  return hash;
+}
+
 int mgDistfield_reaches(const mgDistfield *f, double x_m, double y_m, double radius_m) {
   int i0, i1, j0, j1;
   if (!cellRange(f->x0, f->h, f->nx, x_m - radius_m, x_m + radius_m, &i0, &i1) ||

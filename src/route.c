@@ -252,10 +252,8 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
   return moves;
 }
 
-/* the moves of at most reach_m the leg from a[0..1] to a[2..3] takes */
-static int legPieces(const double *a, double reach_m) {
-  return (int)ceil(hypot(a[2] - a[0], a[3] - a[1]) / reach_m - 1e-9);
-}
+/* the moves of at most reach_m a leg of len_m takes */
+static int legPieces(double len_m, double reach_m) { return (int)ceil(len_m / reach_m - 1e-9); }
 
 /* the vertices (into v, the start first) of the polyline on the trace with
  * the fewest moves of at most reach_m (each leg split evenly), then the
@@ -276,7 +274,7 @@ static int fewestLegs(const mgDistfield *check, const double *pts, int n, double
         if (len > max_leg_m) break;
         /* the trace's own steps are clear or it is stuck in the inflation anyway */
         if (k > i + 1 && !chordClear(check, a, b)) continue;
-        long c = cost[i] + (long)ceil(len / reach_m - 1e-9) * n + 1;
+        long c = cost[i] + (long)legPieces(len, reach_m) * n + 1;
         if (c < cost[k]) cost[k] = c, pred[k] = i;
       }
     }
@@ -300,13 +298,14 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start
   if (n >= 2 && end_m <= stop_m) {
     const double reach_m = codec->advance_max_cm / 100.0;
     int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, v), total = 0;
-    for (int i = 0; i + 1 < nv; i++) total += legPieces(&v[2 * i], reach_m);
-      if (nv >= 2 && total <= codec->moves) {
+    for (int i = 0; i + 1 < nv; i++)
+      total += legPieces(hypot(v[2 * i + 2] - v[2 * i], v[2 * i + 3] - v[2 * i + 1]), reach_m);
+    if (nv >= 2 && total <= codec->moves) {
       int nw = 1;
       w[0] = v[0], w[1] = v[1];
       for (int i = 0; i + 1 < nv; i++) {
         const double *a = &v[2 * i], *b = &v[2 * i + 2];
-        int pieces = legPieces(a, reach_m);
+        int pieces = legPieces(hypot(b[0] - a[0], b[1] - a[1]), reach_m);
         for (int p = 1; p <= pieces; p++, nw++) {
           w[2 * nw] = a[0] + (b[0] - a[0]) * p / pieces;
           w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces;

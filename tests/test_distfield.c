@@ -147,21 +147,6 @@ static mgWorld *loadShipped(const char *name) {
   return w;
 }
 
-/* FNV-1a over every cell's distance bits and blocked flag */
-static uint64_t fieldHash(const mgDistfield *f) {
-  int nx, ny;
-  mgDistfield_size(f, NULL, &nx, &ny);
-  const double *d = mgDistfield_values(f);
-  uint64_t hash = 1469598103934665603ULL;
-  for (long c = 0; c < (long)nx * ny; c++) {
-    unsigned char bytes[sizeof(double) + 1];
-    memcpy(bytes, &d[c], sizeof(double));
-    bytes[sizeof(double)] = (unsigned char)mgDistfield_cellBlocked(f, (int)(c % nx), (int)(c / nx));
-    for (size_t k = 0; k < sizeof bytes; k++) hash = (hash ^ bytes[k]) * 1099511628211ULL;
-  }
-  return hash;
-}
-
 /* the shipped worlds' fields, as the optimiser builds them (the default
  * plan's reach, 6 x 50 cm) and over the whole world, are bit for bit the
  * ones the cells x obstacles rasteriser gave (the hashes were recorded with
@@ -191,7 +176,7 @@ static void testShippedPinned(void) {
       double h;
       int nx, ny;
       mgDistfield_size(f, &h, &nx, &ny);
-      uint64_t hash = fieldHash(f);
+      uint64_t hash = mgDistfield_hash(f);
       if (h != 0.01 || nx != pins[k].nx || ny != pins[k].ny || hash != pins[k].hash) {
         fprintf(stderr, "%s (reach %g m): grid %d x %d of %g m, hash %016llx; want %d x %d, %016llx\n",
                 pins[k].world, def.reach_m, nx, ny, h, (unsigned long long)hash, pins[k].nx,

@@ -30,6 +30,8 @@
 #include "microga/plan.h"
 #include "microga/world.h"
 
+#include <stdint.h>
+
 typedef struct mgDistfieldDef {
   double cell_m;    /* 0.01: grid spacing (m); grown when the grid would pass max_cells */
   double inflate_m; /* 0: clearance the robot's centre keeps from obstacles (m) */
@@ -75,6 +77,9 @@ void mgDistfield_origin(const mgDistfield *field, double *x0_m, double *y0_m);
  * y (cell (i, j) at [j * nx + i]), and whether cell (i, j) is blocked */
 const double *mgDistfield_values(const mgDistfield *field);
 int mgDistfield_cellBlocked(const mgDistfield *field, int i, int j);
+/* FNV-1a (64-bit) over every cell's distance bits and blocked flag, row by
+ * row: a fingerprint that pins a field bit for bit (tests, bench) */
+uint64_t mgDistfield_hash(const mgDistfield *field);
 /* 1 when the goal can be reached through free cells from a free cell whose
  * centre is within radius_m of (x, y) (or from the cell holding it); 0 when
  * the inflated obstacles close (x, y) off from the goal */
