@@ -28,11 +28,18 @@ if(MICROGA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# every module in src/ except the entry point forms the core library
-file(GLOB MICROGA_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/main.c)
+# every module in src/ except the entry point forms the core library; the
+# folders are layers (base, model, sim, search, io, run, cli: each uses only
+# those before it, checked by tests/layers.sh)
+set(MICROGA_LAYERS base model sim search io run cli)
+set(MICROGA_SOURCES)
+foreach(layer ${MICROGA_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.c)
+  list(APPEND MICROGA_SOURCES ${layer_sources})
+endforeach()
+list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.c)
 if(NOT MICROGA_MPI)
-  list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/cli_batch_mpi.c)
+  list(REMOVE_ITEM MICROGA_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/cli_batch_mpi.c)
 endif()
 add_library(microga_core STATIC ${MICROGA_SOURCES})
 target_include_directories(microga_core PUBLIC ${CMAKE_SOURCE_DIR}/include
@@ -41,7 +48,7 @@ target_compile_definitions(microga_core PRIVATE
   MICROGA_VERSION="${PROJECT_VERSION}"
   MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"
   MICROGA_INSTALL_WORLDS="${CMAKE_INSTALL_FULL_DATADIR}/microga/worlds")
-# OSMesa is dlopen'd when a picture is rendered (src/render.c): only its headers here
+# OSMesa is dlopen'd when a picture is rendered (src/io/render.c): only its headers here
 target_include_directories(microga_core PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2
                                           PkgConfig::PNG m ${CMAKE_DL_LIBS})
@@ -51,8 +58,7 @@ if(MICROGA_MPI)
   target_link_libraries(microga_core PUBLIC MPI::MPI_C)
 endif()
 
-add_executable(microga src/main.c)
-target_include_directories(microga PRIVATE ${CMAKE_SOURCE_DIR}/src)
+add_executable(microga src/cli/main.c)
 target_link_libraries(microga PRIVATE microga_core)
 target_compile_definitions(microga PRIVATE MICROGA_VERSION="${PROJECT_VERSION}")
 

@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "ensure.h"
-#include "ga_improved.h"
-#include "ga_paper.h"
+#include "search/ga_improved.h"
+#include "search/ga_paper.h"
 #include "microga/checkpoint.h"
 #include "microga/hash.h"
 

@@ -9,7 +9,7 @@
 
 #include "ensure.h"
 #include "microga/cache.h"
-#include "ga_paper.h"
+#include "search/ga_paper.h"
 #include "microga/algorithms.h"
 #include "microga/ga.h"
 #include "microga/optimiser.h"

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "ensure.h"
-#include "ga_improved.h"
+#include "search/ga_improved.h"
 
 static mgCodec codec6(void) { return mgCodec_default(); }
 

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "ensure.h"
-#include "ga_improved.h"
+#include "search/ga_improved.h"
 #include "microga/optimiser.h"
 #include "microga/route.h"
 

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
-#include "render_int.h"
+#include "io/render_int.h"
 #include "render_pixels.h"
 #include "world_fixture.h"
 

@@ -1,0 +1,51 @@
+#!/usr/bin/env python3
+"""The folders of src/ are layers, lowest first (the order below, which the
+top-level CMakeLists.txt also lists). A file may include only the headers of
+its own folder and of the folders below it: a public header
+include/microga/X.h belongs to the folder that holds X.c, a private header to
+the folder it sits in. Prints every include that runs upward; exit 1 if any.
+usage: layers.py SOURCE_DIR"""
+import os, re, sys
+
+LAYERS = ["base", "model", "sim", "search", "io", "run", "cli"]
+root = sys.argv[1]
+src = os.path.join(root, "src")
+inc = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+
+owner = {}  # module basename -> layer
+for layer in LAYERS:
+    for f in os.listdir(os.path.join(src, layer)):
+        if f.endswith((".c", ".h")):
+            owner[os.path.splitext(f)[0]] = layer
+strays = [f for f in os.listdir(src) if f.endswith((".c", ".h"))]
+unknown = sorted(set(os.listdir(src)) - set(LAYERS) - set(strays))
+
+def layer_of(target, here):
+    """the layer a quoted include names, or None for a non-project header"""
+    parts = target.split("/")
+    if parts[0] == "microga":
+        return owner.get(os.path.splitext(parts[-1])[0], "?")
+    if parts[0] in LAYERS:
+        return parts[0]
+    return here if os.path.exists(os.path.join(src, here, target)) else None
+
+bad = [f"src/{f}: a file outside the layer folders" for f in strays]
+bad += [f"src/{d}: a folder that is not a layer" for d in unknown]
+for pub in os.listdir(os.path.join(root, "include", "microga")):
+    if os.path.splitext(pub)[0] not in owner:
+        bad.append(f"include/microga/{pub}: no module in src/ owns it")
+files = [(layer, os.path.join(src, layer, f)) for layer in LAYERS
+         for f in sorted(os.listdir(os.path.join(src, layer))) if f.endswith((".c", ".h"))]
+files += [(owner.get(os.path.splitext(f)[0], "?"), os.path.join(root, "include", "microga", f))
+          for f in sorted(os.listdir(os.path.join(root, "include", "microga")))]
+for layer, path in files:
+    for target in inc.findall(open(path, errors="replace").read()):
+        to = layer_of(target, layer)
+        if to is None:
+            continue
+        if to == "?" or layer == "?" or LAYERS.index(to) > LAYERS.index(layer):
+            bad.append(f"{os.path.relpath(path, root)} ({layer}) includes {target} ({to})")
+for line in bad:
+    print(line)
+print(f"{len(files)} files checked, {len(bad)} upward includes" if bad else f"{len(files)} files checked, layers hold")
+sys.exit(1 if bad else 0)
