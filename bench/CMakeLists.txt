@@ -7,3 +7,7 @@ target_link_libraries(mgbench PRIVATE microga_core)
 # bench/distfield.sh: the distance field's build on one world
 add_executable(distfield_bench distfield.c)
 target_link_libraries(distfield_bench PRIVATE microga_core)
+
+# the stop rule off line: its exact rates, and its decisions on recorded outcomes
+add_executable(stoprule_bench stoprule.c)
+target_link_libraries(stoprule_bench PRIVATE microga_core)
