@@ -7,7 +7,9 @@
 #   bash bench/robust.sh [BINARY]
 # env:
 #   WORLDS       obstacle1 obstacle2 maze2 stages (stages: the ten worlds of
-#                gen-maze --set DIR --count 10 --first-seed 1000)
+#                gen-maze --set DIR --count 10 --first-seed 1000); also
+#                stages6, the held-out 6-move stages (the same with
+#                --max-moves 6, as bench/hard.sh's)
 #   MODES        robust nominal paper
 #   SEEDS        seeds of obstacle1, obstacle2 and maze2 (0..9); SEEDS_<world>
 #                overrides one world's (SEEDS_maze2="0 1 2")
@@ -18,7 +20,11 @@
 #   RUN=0        only print the table of the runs in OUT
 # Prints one line per run, then the table (success rate median and min,
 # nominal reach, median nominal distance, evaluations, simulations, reused
-# steps, wall s and CPU s) and every target as met or not met.
+# steps, wall s and CPU s) and every target as met or not met: success
+# (median >= 98 %, min >= 95 %), nominal reach, and a robust run's wall
+# time (obstacle1, obstacle2, maze2: every run <= 10 s, median <= 3 s;
+# stages and stages6: 90 % of runs within 60 s), which means something
+# only on an otherwise idle machine.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-$here/build/microga}
@@ -35,10 +41,13 @@ python=/usr/bin/python3
 
 # "world-file name" pairs of one bench world
 worldFiles() {
-  if [ "$1" = stages ]; then
-    [ -e "$out/stages/stage-1009.world" ] ||
-      $python "$here/scripts/gen-maze" --set "$out/stages" --count 10 --first-seed 1000 > /dev/null
-    for f in "$out"/stages/stage-10??.world; do echo "$f $(basename "$f" .world)"; done
+  if [ "$1" = stages ] || [ "$1" = stages6 ]; then
+    local more=()
+    [ "$1" = stages6 ] && more=(--max-moves 6)
+    [ -e "$out/$1/stage-1009.world" ] ||
+      $python "$here/scripts/gen-maze" --set "$out/$1" --count 10 --first-seed 1000 "${more[@]}" \
+        > /dev/null
+    for f in "$out/$1"/stage-10??.world; do echo "$f $(basename "$f" .world)"; done
   else
     echo "$here/worlds/$1.world $1"
   fi
@@ -46,7 +55,7 @@ worldFiles() {
 
 worldSeeds() {
   local var="SEEDS_$1"
-  if [ "$1" = stages ]; then echo "$stage_seeds"; else echo "${!var:-$seeds}"; fi
+  if [ "$1" = stages ] || [ "$1" = stages6 ]; then echo "$stage_seeds"; else echo "${!var:-$seeds}"; fi
 }
 
 if [ "${RUN:-1}" != 0 ]; then
@@ -119,16 +128,25 @@ for w in worlds:
               f"{st.median(cpu(d) for d in dirs):.1f} |")
         if m != "robust":
             continue
-        if w == "stages":
+        walls = [r["wall_seconds"] for r in runs]
+        if w.startswith("stages"):
             ok = st.median(rate) >= 0.90
-            verdict.append(f"stages ({len(runs)} runs): success median {100*st.median(rate):.1f}% "
+            verdict.append(f"{w} ({len(runs)} runs): success median {100*st.median(rate):.1f}% "
                            f">= 90%: {'met' if ok else 'not met'}")
+            within = sum(x <= 60 for x in walls)
+            verdict.append(f"{w}: {within}/{len(runs)} runs within 60 s wall (max "
+                           f"{max(walls):.1f} s) >= 90% with {runs[0]['jobs']} jobs: "
+                           f"{'met' if within >= 0.9 * len(runs) else 'not met'}")
             continue
         ok = min(rate) >= 0.95 and st.median(rate) >= 0.98
         verdict.append(f"{w} ({len(runs)} seeds): success min {100*min(rate):.1f}% >= 95%, "
                        f"median {100*st.median(rate):.1f}% >= 98%: {'met' if ok else 'not met'}")
         verdict.append(f"{w}: nominal reach {reach}/{len(runs)} = all: "
                        f"{'met' if reach == len(runs) else 'not met'}")
+        ok = max(walls) <= 10 and st.median(walls) <= 3
+        verdict.append(f"{w}: wall max {max(walls):.1f} s <= 10 s, median "
+                       f"{st.median(walls):.1f} s <= 3 s with {runs[0]['jobs']} jobs: "
+                       f"{'met' if ok else 'not met'}")
         if w == "maze2":
             wall = med("wall_seconds")
             verdict.append(f"maze2: median wall {wall:.1f} s <= 60 s with {runs[0]['jobs']} jobs: "
