@@ -117,6 +117,8 @@ static void testSequential(void) {
       mgStopRule_add(&def, &b, seq + i, i + 37 > def.n_max ? def.n_max - i : 37);
     ENSURE(a.decision != MG_STOP_UNDECIDED && a.decision == b.decision);
     ENSURE(a.n == b.n && a.failures == b.failures);
+    /* and the counts alone give the decision back */
+    ENSURE(mgStopRule_decision(&def, a.n, a.failures) == a.decision);
   }
 
   /* error rates: 20,000 synthetic plans per rate against the exact values */
@@ -157,8 +159,11 @@ static void testSequential(void) {
   /* the stated rates: exact, at most Wald's nominal ones */
   ENSURE(exact_acc[0] < exact_acc[1] && exact_acc[1] <= def.alpha);
   ENSURE(1.0 - exact_acc[2] <= def.beta && 1.0 - exact_acc[3] < 1.0 - exact_acc[2]);
-  printf("alpha (a 95 %% plan accepted) %.4f, beta (a 98 %% plan not accepted) %.4f\n",
-         exact_acc[1], 1.0 - exact_acc[2]);
+  double alpha, beta;
+  ENSURE(mgStopRule_rates(&def, &alpha, &beta) == 0);
+  ENSURE(alpha == exact_acc[1] && beta == 1.0 - exact_acc[2]);
+  printf("alpha (a 95 %% plan accepted) %.4f, beta (a 98 %% plan not accepted) %.4f\n", alpha,
+         beta);
 }
 
 static void testRace(void) {

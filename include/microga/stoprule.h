@@ -84,6 +84,10 @@ int mgStopRule_want(const mgStopRuleDef *def, const mgStopTest *t, int batch_max
  * index order, up to the one that decides; returns t->decision */
 mgStopDecision mgStopRule_add(const mgStopRuleDef *def, mgStopTest *t, const unsigned char *ok,
                               int n);
+/* the decision of a test that stopped at n samples with `failures` (the
+ * test stops at its first crossing, so a cache entry's counts give it
+ * back: no decision needs storing) */
+mgStopDecision mgStopRule_decision(const mgStopRuleDef *def, int n, int failures);
 /* the test's log likelihood ratio and its two bounds */
 double mgStopRule_llr(const mgStopRuleDef *def, int n, int failures);
 void mgStopRule_bounds(const mgStopRuleDef *def, double *reject_llr, double *accept_llr);
@@ -91,6 +95,9 @@ void mgStopRule_bounds(const mgStopRuleDef *def, double *reject_llr, double *acc
 /* for a plan whose true rate is p: the chance that the test accepts it and
  * the mean number of samples to its decision, exactly; -1 when out of memory */
 int mgStopRule_operating(const mgStopRuleDef *def, double p, double *accept, double *mean_n);
+/* the stated error rates: the exact chance of accepting a plan at p0
+ * (alpha) and of not accepting one at p1 (beta); -1 when out of memory */
+int mgStopRule_rates(const mgStopRuleDef *def, double *alpha, double *beta);
 
 /* P(rate_a > rate_b + margin) for independent posteriors Beta(1 + s, 1 + n - s)
  * of two plans with s_a of n_a and s_b of n_b successes (numerical

@@ -51,6 +51,10 @@ static mgStopDecision decide(const mgStopRuleDef *def, int n, int f) {
   return n >= def->n_max ? MG_STOP_TRUNCATED : MG_STOP_UNDECIDED;
 }
 
+mgStopDecision mgStopRule_decision(const mgStopRuleDef *def, int n, int failures) {
+  return decide(def, n, failures);
+}
+
 void mgStopRule_begin(const mgStopRuleDef *def, int64_t *next_sample, mgStopTest *t) {
   t->first = *next_sample;
   t->n = 0;
@@ -122,6 +126,16 @@ int mgStopRule_operating(const mgStopRuleDef *def, double p, double *accept, dou
   free(next);
   *accept = acc;
   *mean_n = samples;
+  return 0;
+}
+
+int mgStopRule_rates(const mgStopRuleDef *def, double *alpha, double *beta) {
+  double at_p0, at_p1, mean_n;
+  if (mgStopRule_operating(def, def->p0, &at_p0, &mean_n) != 0 ||
+      mgStopRule_operating(def, def->p1, &at_p1, &mean_n) != 0)
+    return -1;
+  *alpha = at_p0;
+  *beta = 1.0 - at_p1;
   return 0;
 }
 
