@@ -3,6 +3,7 @@
  *   stoprule_bench table
  *   stoprule_bench record WORLD PLAN N [SEED [JOBS]] > FILE
  *   stoprule_bench decide FILE...
+ *   stoprule_bench policy K MOVES START FINALIST...
  *
  * table: the exact chance of acceptance and mean sample count of the
  * default sequential test and of a few alternatives, at true rates from
@@ -13,7 +14,11 @@
  * each recorded FILE, the default test on its outcomes in consecutive
  * ranges of n_max (the repeated confirmations of one plan, each on fresh
  * samples); with two or more files, the default race among them, each
- * plan's arm reading its own file from the start. */
+ * plan's arm reading its own file from the start. policy: the calls a
+ * robust run makes, on recordings indexed by sample number (samples 0..K-1
+ * stand for the scored ones): the start's confirmation and the budget it
+ * leaves, each finalist's confirmation on the next fresh range until one
+ * is accepted, else the race among all of them on ranges after those. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -179,21 +184,84 @@ static void race(const Outcomes *o, int n) {
            arms[i].n);
 }
 
-static int decide(int argc, char **argv) {
+/* one confirmation of o on the next range of *next; the samples
+ * simulated (a pool's batches of 16: those past the decision included) */
+static int confirm(const mgStopRuleDef *def, const Outcomes *o, int64_t *next, mgStopTest *t) {
+  mgStopRule_begin(def, next, t);
+  int simulated = 0, want;
+  while ((want = mgStopRule_want(def, t, 16)) > 0) {
+    if (t->first + t->n + want > o->n) return -1;
+    mgStopRule_add(def, t, o->ok + t->first + t->n, want);
+    simulated += want;
+  }
+  return simulated;
+}
+
+static int policy(const Outcomes *o, int n, int k, int moves) {
+  mgStopRuleDef def = mgStopRule_default();
+  int64_t next = k;
+  long simulated = 0;
+  for (int i = 0; i < n; i++) {
+    mgStopTest t;
+    int sims = confirm(&def, &o[i], &next, &t);
+    if (sims < 0) {
+      printf("%s: too few samples recorded (%lld wanted)\n", o[i].path, (long long)next);
+      return 3;
+    }
+    simulated += sims;
+    printf("%s %s on samples %lld..%lld: %s after %d (%d failed), %d simulated\n",
+           i ? "finalist" : "start", o[i].path, (long long)t.first, (long long)(t.first + t.n - 1),
+           decisionName(t.decision), t.n, t.failures, sims);
+    if (i == 0) {
+      mgStopBudgetDef b = {1000, 1000, 12000, moves, t.n, t.n - t.failures, def.p1};
+      printf("  search budget: %ld simulations\n", mgStopRule_budget(&b));
+    }
+    if (t.decision == MG_STOP_ACCEPT) {
+      printf("answer: %s, %ld confirmation samples\n", o[i].path, simulated);
+      return 0;
+    }
+  }
+  mgStopRaceDef rdef = mgStopRace_default();
+  mgStopArm arms[MG_STOPRACE_ARMS_MAX];
+  mgStopRace_begin(&rdef, &next, arms, n);
+  int arm, count;
+  while (mgStopRace_next(&rdef, arms, n, &arm, &count)) {
+    if (arms[arm].first + arms[arm].n + count > o[arm].n) {
+      printf("%s: too few samples recorded for the race (%lld wanted)\n", o[arm].path,
+             (long long)next);
+      return 3;
+    }
+    mgStopRace_add(&arms[arm], o[arm].ok + arms[arm].first + arms[arm].n, count);
+    simulated += count;
+  }
+  int lead = mgStopRace_leader(arms, n);
+  for (int i = 0; i < n; i++)
+    printf("race %s on samples from %lld: %d of %d\n", o[i].path, (long long)arms[i].first,
+           arms[i].successes, arms[i].n);
+  printf("answer: %s, %ld confirmation and race samples\n", o[lead].path, simulated);
+  return 0;
+}
+
+/* decide FILE... or policy K MOVES FILE...: files from argv[first] on */
+static int decide(int argc, char **argv, int first, int k, int moves) {
   Outcomes o[MG_STOPRACE_ARMS_MAX];
-  int n = argc - 2, rc = 0;
+  int n = argc - first, rc = 0;
   if (n > MG_STOPRACE_ARMS_MAX) {
     fprintf(stderr, "at most %d files\n", MG_STOPRACE_ARMS_MAX);
     return 2;
   }
   for (int i = 0; i < n; i++)
-    if (readOutcomes(argv[2 + i], &o[i]) != 0 || o[i].n == 0) {
-      fprintf(stderr, "%s: no outcomes\n", argv[2 + i]);
+    if (readOutcomes(argv[first + i], &o[i]) != 0 || o[i].n == 0) {
+      fprintf(stderr, "%s: no outcomes\n", argv[first + i]);
       for (int j = 0; j <= i; j++) free(o[j].ok);
       return 3;
     }
-  for (int i = 0; i < n; i++) decideOne(&o[i]);
-  if (n > 1) race(o, n);
+  if (k >= 0) {
+    rc = policy(o, n, k, moves);
+  } else {
+    for (int i = 0; i < n; i++) decideOne(&o[i]);
+    if (n > 1) race(o, n);
+  }
   for (int i = 0; i < n; i++) free(o[i].ok);
   return rc;
 }
@@ -201,11 +269,14 @@ static int decide(int argc, char **argv) {
 int main(int argc, char **argv) {
   if (argc == 2 && strcmp(argv[1], "table") == 0) return table();
   if (argc >= 5 && argc <= 7 && strcmp(argv[1], "record") == 0) return record(argc, argv);
-  if (argc >= 3 && strcmp(argv[1], "decide") == 0) return decide(argc, argv);
+  if (argc >= 3 && strcmp(argv[1], "decide") == 0) return decide(argc, argv, 2, -1, 0);
+  if (argc >= 5 && strcmp(argv[1], "policy") == 0 && atoi(argv[2]) >= 0 && atoi(argv[3]) >= 1)
+    return decide(argc, argv, 4, atoi(argv[2]), atoi(argv[3]));
   fputs(
       "usage: stoprule_bench table\n"
       "       stoprule_bench record WORLD PLAN N [SEED [JOBS]] > FILE\n"
-      "       stoprule_bench decide FILE...\n",
+      "       stoprule_bench decide FILE...\n"
+      "       stoprule_bench policy K MOVES START FINALIST...\n",
       stderr);
   return 2;
 }
