@@ -54,7 +54,7 @@ typedef struct mgStopRuleDef {
 } mgStopRuleDef;
 
 /* p0 0.95, p1 0.98, alpha = beta = 0.05, n_max 800 (docs/optimiser.md:
- * exact rates 4.95 % and 4.35 %) */
+ * exact rates 4.95 % and 4.21 %) */
 mgStopRuleDef mgStopRule_default(void);
 /* 0 < p0 < p1 < 1, 0 < alpha, beta < 0.5, 1 <= n_max <= MG_STOPRULE_N_MAX */
 int mgStopRule_validate(const mgStopRuleDef *def, mgError *err);
