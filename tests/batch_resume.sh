@@ -26,6 +26,8 @@ kill -INT $pid
 rc=0
 wait $pid || rc=$?
 [ $rc -eq 130 ] || fail "interrupted batch: status $rc, want 130: $(cat part.err)"
+grep -qx "microga: batch: interrupted by SIGINT; rerun the same command to finish the batch" part.err ||
+  fail "stop message: $(cat part.err)"
 [ -e part/paper/o1-7/checkpoint ] || fail "the interrupted run left no checkpoint"
 [ ! -e part/batch.csv ] || fail "an interrupted batch wrote batch.csv"
 head -3 part/paper/o1-7/convergence.csv > before.csv

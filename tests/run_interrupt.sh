@@ -156,6 +156,9 @@ for try in 1 2 3; do
   grep -q "run directory:" "$tmp/double.out" || { cut=1; break; }
 done
 [ $cut -eq 1 ] || fail "a second SIGINT never stopped the writing"
+# a stop is named one way, as every command names it (stop.h)
+grep -Eq "^microga: interrupted by SIGINT after [0-9]+ generations; writing the best so far$" \
+  "$tmp/double.err" || fail "stop message: $(cat "$tmp/double.err")"
 python3 - "$tmp/double" <<'PY'
 import csv, json, os, re, sys
 d = sys.argv[1]

@@ -19,7 +19,7 @@
  *
  * The build costs time in proportion to the cells: each obstacle is
  * tested only against the cells of its inflated footprint's bounding box.
- * It polls for a pending stop signal (cancel.h) every few milliseconds.
+ * It polls for a pending stop signal (stop.h) every few milliseconds.
  * The field is read-only after building, so forked children may share it.
  * It only guides selection: no distance the user sees comes from it. */
 #ifndef MICROGA_DISTFIELD_H
@@ -57,7 +57,7 @@ mgDistfieldDef mgDistfield_planDef(const mgWorld *world, const mgCodec *codec);
  * boxes, planes with a horizontal normal as half planes; geometry entirely
  * above the robot's reach is still an obstacle (conservative). Returns -1
  * with err (MG_EXIT_USAGE for a bad def, MG_EXIT_RUNTIME for memory,
- * 128 + signal when a stop signal is pending: mgCancel_check). */
+ * 128 + signal when a stop signal is pending: mgStop_check). */
 int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfieldDef *def,
                       mgDistfield **out, mgError *err);
 void mgDistfield_free(mgDistfield *field);

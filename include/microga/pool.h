@@ -77,7 +77,7 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
 const mgPoolStats *mgPool_stats(const mgPool *pool);
 int mgPool_jobs(const mgPool *pool);
 /* the stop signal (SIGINT, SIGTERM, SIGHUP) that ended the last batch with
- * "interrupted by signal N", or 0 */
+ * mgStop_fail's "interrupted by SIGINT" (status 128 + signal), or 0 */
 int mgPool_stopSignal(const mgPool *pool);
 /* sets the counters, for a run resumed from a checkpoint (simulation
  * numbers, and so test faults, continue where they stopped) */

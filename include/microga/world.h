@@ -120,7 +120,7 @@ typedef struct mgWorld {
  * "file:line: message" and status MG_EXIT_INPUT. *out is NULL on error.
  * A pending (blocked) SIGINT, SIGTERM or SIGHUP stops the load at the next
  * include or within 64 collisions: -1 with status 128 + signal and
- * "interrupted by SIGTERM" (cancel.h). */
+ * "interrupted by SIGTERM" (stop.h). */
 int mgWorld_load(const char *path, mgWorld **out, mgError *err);
 /* parses a world from memory; name is used in messages and to resolve
  * relative paths (pass a path in the directory the XML belongs to) */

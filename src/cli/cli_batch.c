@@ -40,6 +40,7 @@
 #include "cli.h"
 #include "cli_batch.h"
 #include "microga/checkpoint.h"
+#include "microga/stop.h"
 #include "microga/world.h"
 
 #define MG_BATCH_POLL_NS 20000000L        /* 20 ms between looks at the children */
@@ -598,10 +599,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
     return MG_EXIT_RUNTIME;
   }
   sigset_t wait_for;
-  sigemptyset(&wait_for);
-  sigaddset(&wait_for, SIGINT);
-  sigaddset(&wait_for, SIGTERM);
-  sigaddset(&wait_for, SIGHUP);
+  mgStop_signals(&wait_for);
   sigaddset(&wait_for, SIGCHLD);
   for (;;) {
     int no_more = stop || failure || exhausted || (src->stopping && src->stopping(src->ctx));
@@ -627,7 +625,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
     if (running == 0 && no_more) break;
     struct timespec tick = {0, MG_BATCH_POLL_NS};
     int sig = sigtimedwait(&wait_for, NULL, &tick);
-    if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP) && !stop) {
+    if (sig > 0 && sig != SIGCHLD && !stop) {
       stop = sig;
       for (int s = 0; s < jobs; s++)
         if (slots[s].pid) kill(slots[s].pid, sig);
@@ -734,8 +732,8 @@ static int runBatch(mgBatch *b) {
     int stop = 0;
     status = mgBatch_schedule(b, &src, &stop);
     if (stop) {
-      fprintf(stderr, "microga: batch: interrupted by signal %d; rerun the same command to "
-                      "finish the batch\n", stop);
+      fprintf(stderr, "microga: batch: interrupted by %s; rerun the same command to "
+                      "finish the batch\n", mgStop_name(stop));
       status = 128 + stop;
     } else if (status != 0) {
       fprintf(stderr, "microga: batch: stopped after a failed run; batch.csv not written\n");
@@ -763,14 +761,11 @@ int mgCli_batch(int argc, char **argv) {
   if (status < 0 && buildRuns(&b, &err) != 0) status = mgCli_fail(&err);
   if (status < 0) {
     sigset_t stop, old;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGINT);
-    sigaddset(&stop, SIGTERM);
-    sigaddset(&stop, SIGHUP);
+    mgStop_signals(&stop);
     sigaddset(&stop, SIGCHLD);
     sigprocmask(SIG_BLOCK, &stop, &old);
     status = runBatch(&b);
-    sigprocmask(SIG_SETMASK, &old, NULL);
+    mgStop_restore(&old);
   }
   free(b.runs);
   free(b.opt.worlds);

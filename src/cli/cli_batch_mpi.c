@@ -31,6 +31,7 @@
 
 #include "cli.h"
 #include "cli_batch.h"
+#include "microga/stop.h"
 
 #define TAG_REQ 1
 #define TAG_JOB 2
@@ -119,10 +120,7 @@ static int runRoot(mgBatch *b, const int *todo, int ntodo, int size) {
   if (failure && !r.failure) r.failure = failure;
   /* the other ranks' last runs */
   sigset_t sigs;
-  sigemptyset(&sigs);
-  sigaddset(&sigs, SIGINT);
-  sigaddset(&sigs, SIGTERM);
-  sigaddset(&sigs, SIGHUP);
+  mgStop_signals(&sigs);
   while (r.byes < size - 1) {
     rootPoll(&r);
     struct timespec tick = {0, MG_BATCH_MPI_IDLE_NS};
@@ -130,8 +128,8 @@ static int runRoot(mgBatch *b, const int *todo, int ntodo, int size) {
     if (sig > 0 && !r.stop) r.stop = sig;
   }
   if (r.stop) {
-    fprintf(stderr, "microga: batch: interrupted by signal %d; rerun the same command to finish "
-                    "the batch\n", r.stop);
+    fprintf(stderr, "microga: batch: interrupted by %s; rerun the same command to finish "
+                    "the batch\n", mgStop_name(r.stop));
     return 128 + r.stop;
   }
   if (r.failure) {

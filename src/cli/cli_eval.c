@@ -42,6 +42,7 @@
 #include "microga/fitness.h"
 #include "microga/pool.h"
 #include "microga/rundir.h"
+#include "microga/stop.h"
 
 #define MG_EVAL_BATCH 64
 #define MG_EVAL_LINE_MAX (1 << 20) /* bytes; a longer line is reported and skipped */
@@ -59,12 +60,10 @@ typedef struct EvalLine {
   char error[1100];  /* when !ok */
 } EvalLine;
 
-/* the signals that end eval (see the top of this file) */
+/* the signals that end eval (see the top of this file): the stop signals
+ * and SIGPIPE */
 static void stopSignals(sigset_t *set) {
-  sigemptyset(set);
-  sigaddset(set, SIGINT);
-  sigaddset(set, SIGTERM);
-  sigaddset(set, SIGHUP);
+  mgStop_signals(set);
   sigaddset(set, SIGPIPE);
 }
 
@@ -388,6 +387,6 @@ done:
     }
     close(sigfd);
   }
-  sigprocmask(SIG_SETMASK, &old, NULL);
+  mgStop_restore(&old);
   return stopped ? 128 + stopped : status;
 }

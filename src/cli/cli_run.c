@@ -43,6 +43,7 @@
 #include "microga/robust.h"
 #include "microga/route.h"
 #include "microga/rundir.h"
+#include "microga/stop.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
 #define MG_RUN_MOVES_MAX (MG_PLAN_MAX / 2)
@@ -529,14 +530,7 @@ typedef struct RunCheckpoint {
 
 /* the stop signals unblocked: a second one, while the interrupted run
  * writes its files, ends the process at once (rename keeps every file whole) */
-static void allowSecondSignal(void) {
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGHUP);
-  sigprocmask(SIG_UNBLOCK, &stop, NULL);
-}
+static void allowSecondSignal(void) { mgStop_unblock(); }
 
 /* the run's generation budget: --generations, else the algorithm's default
  * (microga 450, at most 4,500 evaluations; paper 30 cycles of --cycle) */
@@ -974,13 +968,13 @@ static int runFinish(Run *run, mgError *err) {
   const mgEvaluation *found = mgCache_find(run->re.cache, &best);
   if (!found && run->stopped)
     return mgError_set(err, MG_EXIT_RUNTIME,
-                       "interrupted by signal %d before any plan was evaluated", run->stopped);
+                       "interrupted by %s before any plan was evaluated", mgStop_name(run->stopped));
   if (!found)
     return mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
   if (run->stopped && !run->opt->quiet)
     fprintf(stderr,
-            "microga: interrupted by signal %d after %d generations; writing the best so far\n",
-            run->stopped, mgOptimiser_counters(run->ga).generation);
+            "microga: interrupted by %s after %d generations; writing the best so far\n",
+            mgStop_name(run->stopped), mgOptimiser_counters(run->ga).generation);
   mgEvaluation ev = *found;
   mgPlan *plan = &run->re.plans[0];
   mgCodec_decode(&run->def.codec, &best, plan);
@@ -1130,12 +1124,9 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
  * 128 + signal, from the load, the distance field or the pool) the pending
  * stop signals are taken first, so restoring the mask cannot kill the
  * process after its status and files are decided */
-static void restoreSignals(int status, const sigset_t *stop, const sigset_t *old) {
-  struct timespec none = {0, 0};
-  if (status > 128)
-    while (sigtimedwait(stop, NULL, &none) > 0) {
-    }
-  sigprocmask(SIG_SETMASK, old, NULL);
+static void restoreSignals(int status, const sigset_t *old) {
+  if (status > 128) mgStop_takeAll();
+  mgStop_restore(old);
 }
 
 int mgCli_run(int argc, char **argv) {
@@ -1149,13 +1140,10 @@ int mgCli_run(int argc, char **argv) {
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)seed);
   }
   /* ^C / SIGTERM stay pending during the run; the pool notices them, stops
-   * its children and the run ends through the normal clean-up (status 1) */
-  sigset_t stop, old;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGHUP);
-  sigprocmask(SIG_BLOCK, &stop, &old);
+   * its children and the run ends through the normal clean-up (status
+   * 128 + signal) */
+  sigset_t old;
+  mgStop_block(&old);
   mgWorld *world = NULL;
   RunCheckpoint ck;
   memset(&ck, 0, sizeof ck);
@@ -1180,7 +1168,7 @@ int mgCli_run(int argc, char **argv) {
     }
   }
   if (status != 0) {
-    restoreSignals(status, &stop, &old);
+    restoreSignals(status, &old);
     return status;
   }
 
@@ -1204,7 +1192,7 @@ int mgCli_run(int argc, char **argv) {
   /* as a shell reports a death by that signal, also when nothing could be
    * written (the message above says why) */
   if (stopped) status = 128 + stopped;
-  restoreSignals(status, &stop, &old);
+  restoreSignals(status, &old);
   mgCheckpoint_free(ck.resume);
   mgWorld_free(world);
   return status;

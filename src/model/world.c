@@ -32,7 +32,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "microga/cancel.h"
+#include "microga/stop.h"
 #include "microga/world.h"
 #include "sdf.h"
 
@@ -288,7 +288,7 @@ static int loadModel(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const
       g.line = mgSdf_line(c);
       g.collide_bitmask = MG_COLLIDE_BITMASK_ALL; /* walls collide with everything */
       if (mgSdf_surfaceMu(doc, c, &g.mu, err) != 0) return -1;
-      if (++L->collisions % MG_WORLD_POLL_EVERY == 0 && mgCancel_check(err) != 0) return -1;
+      if (++L->collisions % MG_WORLD_POLL_EVERY == 0 && mgStop_check(err) != 0) return -1;
       if (L->w->nobstacles >= MG_WORLD_OBSTACLES_MAX)
         return mgSdf_fail(doc, c, err, "more than %d obstacles in the world (includes included)",
                           MG_WORLD_OBSTACLES_MAX);
@@ -337,7 +337,7 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
                        int parent_static, int depth, mgError *err) {
   /* every include reads and parses a file: a world fanning out to
    * thousands of them takes seconds, and a stop signal ends it here */
-  if (mgCancel_check(err) != 0) return -1;
+  if (mgStop_check(err) != 0) return -1;
   char uri[1024], rename[MG_NAME_MAX] = "";
   xmlNode *u = mgSdf_child(inc, "uri"), *n = mgSdf_child(inc, "name");
   xmlNode *s = mgSdf_child(inc, "static");

@@ -21,11 +21,11 @@
  * knight move needs the cells it sweeps to be open too, so no path cuts a
  * corner of a one-cell wall.
  *
- * Both phases poll for a pending stop signal (cancel.h) every
+ * Both phases poll for a pending stop signal (stop.h) every
  * MG_DF_POLL_CELLS cells of work, a few milliseconds. */
 #include "microga/distfield.h"
 
-#include "microga/cancel.h"
+#include "microga/stop.h"
 
 #include <float.h>
 #include <math.h>
@@ -200,7 +200,7 @@ static int propagate(mgDistfield *f, Heap *hp, int free_only, mgError *err) {
   for (int m = 0; m < MG_DF_MOVES; m++) len[m] = f->h * hypot(kMove[m][0], kMove[m][1]);
   long settled = 0;
   while (hp->n > 0) {
-    if (++settled % MG_DF_POLL_CELLS == 0 && mgCancel_check(err) != 0) return -1;
+    if (++settled % MG_DF_POLL_CELLS == 0 && mgStop_check(err) != 0) return -1;
     HeapItem it = heapPop(hp);
     if (it.d > f->dist[it.cell]) continue; /* stale entry */
     int i = (int)(it.cell % f->nx), j = (int)(it.cell / f->nx);
@@ -293,7 +293,7 @@ static int workDone(long *work, long cells, mgError *err) {
   *work += cells;
   if (*work < MG_DF_POLL_CELLS) return 0;
   *work = 0;
-  return mgCancel_check(err);
+  return mgStop_check(err);
 }
 
 /* flags every cell whose centre is within inflate_m of an obstacle */
@@ -364,7 +364,7 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
   if (!(def->cell_m > 0) || !(def->inflate_m >= 0) || !(def->margin_m >= 0) ||
       def->max_cells < 4 || !(def->reach_m >= 0) || !isfinite(def->reach_m))
     return mgError_set(err, MG_EXIT_USAGE, "distance field: bad cell size, inflation, margin or reach");
-  if (mgCancel_check(err) != 0) return -1; /* one that came while the world loaded */
+  if (mgStop_check(err) != 0) return -1; /* one that came while the world loaded */
   double lo[2], hi[2];
   gridBounds(world, goal, def, lo, hi);
   double h = def->cell_m;

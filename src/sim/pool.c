@@ -51,8 +51,9 @@
  * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs,
  * in the workers too (a terminal's ^C reaches the whole process group);
  * the loop checks for them at least every 50 ms, kills and reaps every
- * worker, removes their logs and returns "interrupted by signal N", so the
- * caller can remove the scratch directory and exit. A signal that arrives
+ * worker, removes their logs and fails as mgStop_fail does ("interrupted
+ * by SIGINT", status 128 + signal), so the caller can remove the scratch
+ * directory and exit. A signal that arrives
  * between batches acts as usual (the scratch directory is then empty, and
  * the idle workers die with the parent, below),
  * unless the caller keeps the signals blocked for its whole run, as the
@@ -78,6 +79,7 @@
 #include <unistd.h>
 
 #include "microga/prefix.h"
+#include "microga/stop.h"
 #include "prefix_wire.h"
 
 #define MG_POOL_FAULTS_MAX 64
@@ -277,30 +279,11 @@ void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) {
   pool->stats.workers_forked = forked;
 }
 
-/* the signals that end an interactive run; held pending during a batch */
-static void stopSignals(sigset_t *set) {
-  sigemptyset(set);
-  sigaddset(set, SIGINT);
-  sigaddset(set, SIGTERM);
-  sigaddset(set, SIGHUP);
-}
-
 /* the stop signal pending (blocked), or 0; it is then taken and named in err */
 static int interrupted(mgError *err) {
-  sigset_t pending, stop;
-  stopSignals(&stop);
-  if (sigpending(&pending) != 0) return 0;
-  for (int sig = 1; sig < 65; sig++)
-    if (sigismember(&stop, sig) == 1 && sigismember(&pending, sig) == 1) {
-      sigset_t one;
-      sigemptyset(&one);
-      sigaddset(&one, sig);
-      struct timespec zero = {0, 0};
-      sigtimedwait(&one, NULL, &zero);
-      mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d", sig);
-      return sig;
-    }
-  return 0;
+  int sig = mgStop_take();
+  if (sig != 0) mgStop_fail(err, sig);
+  return sig;
 }
 
 /* ------------------------------------------------------------ the worker */
@@ -451,9 +434,7 @@ static int spawn(mgPool *pool, int slot, mgError *err) {
     /* a terminal's ^C reaches the whole process group: the worker keeps the
      * stop signals blocked (inherited from the batch) so that the parent,
      * not the signal, ends it, and the simulation is not mistaken for a crash */
-    sigset_t stop;
-    stopSignals(&stop);
-    sigprocmask(SIG_BLOCK, &stop, NULL);
+    mgStop_block(NULL);
     close(sv[0]);
     /* the other workers' sockets: holding them would keep those workers
      * from seeing their socket close */
@@ -538,9 +519,8 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
   /* SIGINT / SIGTERM / SIGHUP stay pending while workers run, so the
    * batch can kill and reap them and remove their logs; the signal is then
    * consumed and reported as an error and the caller cleans up the rest */
-  sigset_t stop, old;
-  stopSignals(&stop);
-  sigprocmask(SIG_BLOCK, &stop, &old);
+  sigset_t old;
+  mgStop_block(&old);
   Pass ps = {pool->workers, pool->def.jobs < n ? pool->def.jobs : n, plans, index, n, out};
   int rc = runPass(pool, &ps, err);
   /* a failure may be the machine's (a timeout under load, a worker killed
@@ -562,7 +542,7 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
         pool->stats.failed_total++;
       }
   }
-  sigprocmask(SIG_SETMASK, &old, NULL);
+  mgStop_restore(&old);
   free(index);
   return rc;
 }
