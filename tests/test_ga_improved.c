@@ -18,33 +18,33 @@ static void fill(mgChromosome *c, int nbits, uint8_t v) {
 
 static uint32_t gene(const mgCodec *k, const mgChromosome *c, int g) {
   int first, nbits;
-  mgGaImp_geneSpan(k, g, &first, &nbits);
+  mgCodec_geneSpan(k, g, &first, &nbits);
   return mgChromosome_gene(c, first, nbits);
 }
 
 static void testGenes(void) {
   mgCodec k = codec6();
   int first, nbits;
-  ENSURE(mgGaImp_geneSpan(&k, 0, &first, &nbits) == 1 && first == 0 && nbits == 14);
-  ENSURE(mgGaImp_geneSpan(&k, 1, &first, &nbits) == 0 && first == 14 && nbits == 10);
-  ENSURE(mgGaImp_geneSpan(&k, 3, &first, &nbits) == 0 && first == 38 && nbits == 10);
-  ENSURE(mgGaImp_geneSpan(&k, 11, &first, &nbits) == 0 && first == 134 && nbits == 10);
+  ENSURE(mgCodec_geneSpan(&k, 0, &first, &nbits) == 1 && first == 0 && nbits == 14);
+  ENSURE(mgCodec_geneSpan(&k, 1, &first, &nbits) == 0 && first == 14 && nbits == 10);
+  ENSURE(mgCodec_geneSpan(&k, 3, &first, &nbits) == 0 && first == 38 && nbits == 10);
+  ENSURE(mgCodec_geneSpan(&k, 11, &first, &nbits) == 0 && first == 134 && nbits == 10);
   mgChromosome c;
   fill(&c, 144, 0);
-  mgGaImp_setGene(&k, &c, 2, 12345);
+  mgCodec_setGene(&k, &c, 2, 12345);
   ENSURE(gene(&k, &c, 2) == 12345 && gene(&k, &c, 1) == 0 && gene(&k, &c, 3) == 0);
   ENSURE(c.bit[24] == 1 && c.bit[25] == 0); /* 12345 is odd: first bit is the LSB */
 
   /* creep: turns wrap round, advances clamp */
-  mgGaImp_setGene(&k, &c, 0, 16380);
+  mgCodec_setGene(&k, &c, 0, 16380);
   mgGaImp_creep(&k, &c, 0, 10);
   ENSURE(gene(&k, &c, 0) == 6);
   mgGaImp_creep(&k, &c, 0, -7);
   ENSURE(gene(&k, &c, 0) == 16383);
-  mgGaImp_setGene(&k, &c, 1, 1020);
+  mgCodec_setGene(&k, &c, 1, 1020);
   mgGaImp_creep(&k, &c, 1, 10);
   ENSURE(gene(&k, &c, 1) == 1023);
-  mgGaImp_setGene(&k, &c, 1, 5);
+  mgCodec_setGene(&k, &c, 1, 5);
   mgGaImp_creep(&k, &c, 1, -10);
   ENSURE(gene(&k, &c, 1) == 0);
   ENSURE(gene(&k, &c, 2) == 12345); /* neighbours untouched */
@@ -68,7 +68,7 @@ static void testCrossover(void) {
     int ones = 0;
     for (int g = 0; g < 12; g++) {
       int first, nbits;
-      mgGaImp_geneSpan(&k, g, &first, &nbits);
+      mgCodec_geneSpan(&k, g, &first, &nbits);
       uint32_t v = gene(&k, &child, g);
       ENSURE(v == 0 || v == (1u << nbits) - 1u); /* whole genes only */
       ones += v != 0;
@@ -93,7 +93,7 @@ static void testRefine(void) {
     int changed = 0;
     for (int g = 0; g < 12; g++) {
       int first, nbits;
-      mgGaImp_geneSpan(&k, g, &first, &nbits);
+      mgCodec_geneSpan(&k, g, &first, &nbits);
       long a = gene(&k, &best, g), b = gene(&k, &child, g), span = 1L << nbits;
       long d = labs(a - b);
       if (g % 2 == 0 && d > span / 2) d = span - d; /* turns wrap */
@@ -123,8 +123,8 @@ static void testCompact(void) {
   src.nbits = 144;
   /* turns of 100 deg and more; advances 7, 107, ..., 507 levels (0.3 to 25 cm) */
   for (int m = 0; m < 6; m++) {
-    mgGaImp_setGene(&k, &src, 2 * m, 8192u + 2300u * (uint32_t)m);
-    mgGaImp_setGene(&k, &src, 2 * m + 1, 100u * (uint32_t)m + 7u);
+    mgCodec_setGene(&k, &src, 2 * m, 8192u + 2300u * (uint32_t)m);
+    mgCodec_setGene(&k, &src, 2 * m + 1, 100u * (uint32_t)m + 7u);
   }
   mgRng rng;
   mgRng_seed(&rng, 5);
@@ -154,12 +154,12 @@ static void testCompact(void) {
   ENSURE(drops[5][1] == 0 && drops[4][2] == 0);
 
   /* an advance and its way back (0.3 cm net) goes before a 1 cm advance */
-  mgGaImp_setGene(&k, &src, 2, turnCode0(&k, 0.0));
-  mgGaImp_setGene(&k, &src, 3, 1000u);                /* move 1: 48.9 cm */
-  mgGaImp_setGene(&k, &src, 4, turnCode0(&k, 180.0));
-  mgGaImp_setGene(&k, &src, 5, 994u);                 /* move 2: 48.6 cm back */
+  mgCodec_setGene(&k, &src, 2, turnCode0(&k, 0.0));
+  mgCodec_setGene(&k, &src, 3, 1000u);                /* move 1: 48.9 cm */
+  mgCodec_setGene(&k, &src, 4, turnCode0(&k, 180.0));
+  mgCodec_setGene(&k, &src, 5, 994u);                 /* move 2: 48.6 cm back */
   for (int m = 0; m < 6; m++)
-    if (m != 1 && m != 2) mgGaImp_setGene(&k, &src, 2 * m + 1, 20u + (uint32_t)m); /* ~1 cm */
+    if (m != 1 && m != 2) mgCodec_setGene(&k, &src, 2 * m + 1, 20u + (uint32_t)m); /* ~1 cm */
   int pair = 0, single_short = 0;
   for (int trial = 0; trial < 400; trial++) {
     int len, m = mgGaImp_compact(&k, &src, 0.01, &rng, &child, &len);

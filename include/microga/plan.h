@@ -74,8 +74,34 @@ int mgCodec_validate(const mgCodec *codec, mgError *err);
 /* decodes into alternating turn / advance commands; chromosome must have
  * mgCodec_bits(codec) bits */
 void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan);
+
+/* One gene at a time, for the operators and encoders that work on genes:
+ * gene g is move g / 2's turn (g even) or advance (g odd). A gene's code v
+ * is its unsigned value, 0 .. 2^nbits - 1. */
+
+/* gene g's first bit and width; returns 1 for a turn gene, 0 for an advance */
+int mgCodec_geneSpan(const mgCodec *codec, int g, int *first, int *nbits);
+/* gene g's code in c */
+uint32_t mgCodec_gene(const mgCodec *codec, const mgChromosome *c, int g);
+/* writes code v (its low nbits bits) into gene g of c */
+void mgCodec_setGene(const mgCodec *codec, mgChromosome *c, int g, uint32_t v);
+/* code v's level in gene g's unit (deg or cm), linear in v over the range;
+ * mgCodec_decode gives this, a turn then wrapped with short_turns */
+double mgCodec_level(const mgCodec *codec, int g, uint32_t v);
+/* what mgCodec_decode makes of code v in gene g: the level, a turn wrapped
+ * to -180..180 deg with short_turns */
+double mgCodec_command(const mgCodec *codec, int g, uint32_t v);
+/* the code whose level is nearest value (deg or cm), clamped to the range */
+uint32_t mgCodec_nearest(const mgCodec *codec, int g, double value);
+/* the turn code that turns least: with short_turns and a range from a
+ * whole turn, the lowest code, which decodes to exactly 0 (and so gets no
+ * spread: mgSpread_perturb keeps a zero command zero); else the nearest to 0 */
+uint32_t mgCodec_zeroTurn(const mgCodec *codec);
+
 /* the unsigned value of nbits bits starting at bit first (first = LSB) */
 uint32_t mgChromosome_gene(const mgChromosome *c, int first, int nbits);
+/* writes the low nbits bits of v from bit first on (first = LSB) */
+void mgChromosome_setGene(mgChromosome *c, int first, int nbits, uint32_t v);
 
 /* parses the text forms above; src names the input in messages ("file:line:") */
 int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err);

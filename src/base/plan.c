@@ -84,29 +84,70 @@ uint32_t mgChromosome_gene(const mgChromosome *c, int first, int nbits) {
   return v;
 }
 
-static double decodeLinear(uint32_t v, int nbits, double lo, double hi) {
-  double vmax = (double)((1u << nbits) - 1u);
-  return lo + (double)v * (hi - lo) / vmax;
+void mgChromosome_setGene(mgChromosome *c, int first, int nbits, uint32_t v) {
+  for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
+}
+
+int mgCodec_geneSpan(const mgCodec *codec, int g, int *first, int *nbits) {
+  int block = codec->turn_bits + codec->advance_bits, turn = (g % 2) == 0;
+  *first = (g / 2) * block + (turn ? 0 : codec->turn_bits);
+  *nbits = turn ? codec->turn_bits : codec->advance_bits;
+  return turn;
+}
+
+uint32_t mgCodec_gene(const mgCodec *codec, const mgChromosome *c, int g) {
+  int first, nbits;
+  mgCodec_geneSpan(codec, g, &first, &nbits);
+  return mgChromosome_gene(c, first, nbits);
+}
+
+void mgCodec_setGene(const mgCodec *codec, mgChromosome *c, int g, uint32_t v) {
+  int first, nbits;
+  mgCodec_geneSpan(codec, g, &first, &nbits);
+  mgChromosome_setGene(c, first, nbits, v);
+}
+
+/* gene g's range and its highest code, as a double */
+static void geneRange(const mgCodec *codec, int g, double *lo, double *hi, double *levels) {
+  int turn = (g % 2) == 0, nbits = turn ? codec->turn_bits : codec->advance_bits;
+  *lo = turn ? codec->turn_min_deg : codec->advance_min_cm;
+  *hi = turn ? codec->turn_max_deg : codec->advance_max_cm;
+  *levels = (double)((1u << nbits) - 1u);
+}
+
+double mgCodec_level(const mgCodec *codec, int g, uint32_t v) {
+  double lo, hi, levels;
+  geneRange(codec, g, &lo, &hi, &levels);
+  return lo + (double)v * (hi - lo) / levels;
+}
+
+double mgCodec_command(const mgCodec *codec, int g, uint32_t v) {
+  double value = mgCodec_level(codec, g, v);
+  /* the same heading the short way round: a third of the spread of 275 deg
+   * for -85; + 0.0 makes -360 deg's -0 a plain 0 */
+  if ((g % 2) == 0 && codec->short_turns) value = remainder(value, 360.0) + 0.0;
+  return value;
+}
+
+uint32_t mgCodec_nearest(const mgCodec *codec, int g, double value) {
+  double lo, hi, levels;
+  geneRange(codec, g, &lo, &hi, &levels);
+  double c = (value - lo) / (hi - lo) * levels;
+  if (c < 0) c = 0;
+  if (c > levels) c = levels;
+  return (uint32_t)lround(c);
+}
+
+uint32_t mgCodec_zeroTurn(const mgCodec *codec) {
+  if (codec->short_turns && remainder(codec->turn_min_deg, 360.0) == 0.0) return 0;
+  return mgCodec_nearest(codec, 0, 0.0);
 }
 
 void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan) {
-  int at = 0;
   plan->n = 0;
-  for (int m = 0; m < codec->moves; m++) {
-    uint32_t t = mgChromosome_gene(c, at, codec->turn_bits);
-    at += codec->turn_bits;
-    uint32_t a = mgChromosome_gene(c, at, codec->advance_bits);
-    at += codec->advance_bits;
-    double turn = decodeLinear(t, codec->turn_bits, codec->turn_min_deg, codec->turn_max_deg);
-    /* the same heading the short way round: a third of the spread of 275 deg
-     * for -85; + 0.0 makes -360 deg's -0 a plain 0 */
-    if (codec->short_turns) turn = remainder(turn, 360.0) + 0.0;
-    plan->cmd[plan->n++] = (mgCommand){MG_CMD_TURN, turn};
-    plan->cmd[plan->n++] = (mgCommand){MG_CMD_ADVANCE,
-                                       decodeLinear(a, codec->advance_bits,
-                                                    codec->advance_min_cm,
-                                                    codec->advance_max_cm)};
-  }
+  for (int g = 0; g < 2 * codec->moves; g++)
+    plan->cmd[plan->n++] = (mgCommand){(g % 2) == 0 ? MG_CMD_TURN : MG_CMD_ADVANCE,
+                                       mgCodec_command(codec, g, mgCodec_gene(codec, c, g))};
 }
 
 int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err) {

@@ -83,19 +83,6 @@ typedef struct mgGaImp {
   double pool_fit[IMP_POOL];
 } mgGaImp;
 
-int mgGaImp_geneSpan(const mgCodec *codec, int g, int *first, int *nbits) {
-  int block = codec->turn_bits + codec->advance_bits, turn = (g % 2) == 0;
-  *first = (g / 2) * block + (turn ? 0 : codec->turn_bits);
-  *nbits = turn ? codec->turn_bits : codec->advance_bits;
-  return turn;
-}
-
-void mgGaImp_setGene(const mgCodec *codec, mgChromosome *c, int g, uint32_t v) {
-  int first, nbits;
-  mgGaImp_geneSpan(codec, g, &first, &nbits);
-  for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
-}
-
 int mgGaImp_geneCrossover(const mgCodec *codec, const mgChromosome *dominant,
                           const mgChromosome *other, double take, mgRng *rng,
                           mgChromosome *child) {
@@ -104,13 +91,13 @@ int mgGaImp_geneCrossover(const mgCodec *codec, const mgChromosome *dominant,
   for (int g = 0; g < ngenes; g++)
     if (mgRng_double(rng) < take) {
       int first, nbits;
-      mgGaImp_geneSpan(codec, g, &first, &nbits);
+      mgCodec_geneSpan(codec, g, &first, &nbits);
       memcpy(&child->bit[first], &other->bit[first], (size_t)nbits);
       taken++;
     }
   if (taken == 0 && take > 0) {
     int g = (int)mgRng_below(rng, (uint64_t)ngenes), first, nbits;
-    mgGaImp_geneSpan(codec, g, &first, &nbits);
+    mgCodec_geneSpan(codec, g, &first, &nbits);
     memcpy(&child->bit[first], &other->bit[first], (size_t)nbits);
     taken = 1;
   }
@@ -119,7 +106,7 @@ int mgGaImp_geneCrossover(const mgCodec *codec, const mgChromosome *dominant,
 
 void mgGaImp_creep(const mgCodec *codec, mgChromosome *c, int g, long delta) {
   int first, nbits;
-  int turn = mgGaImp_geneSpan(codec, g, &first, &nbits);
+  int turn = mgCodec_geneSpan(codec, g, &first, &nbits);
   long span = 1L << nbits, v = (long)mgChromosome_gene(c, first, nbits) + delta;
   if (turn) {
     v %= span;
@@ -128,7 +115,7 @@ void mgGaImp_creep(const mgCodec *codec, mgChromosome *c, int g, long delta) {
     if (v < 0) v = 0;
     if (v > span - 1) v = span - 1;
   }
-  mgGaImp_setGene(codec, c, g, (uint32_t)v);
+  mgCodec_setGene(codec, c, g, (uint32_t)v);
 }
 
 /* standard normal (Box-Muller; one draw of two uniforms) */
@@ -149,7 +136,7 @@ void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma
     int g = (int)mgRng_below(rng, (uint64_t)ngenes), first, nbits;
     while (picked[g]) g = (g + 1) % ngenes; /* distinct genes */
     picked[g] = 1;
-    mgGaImp_geneSpan(codec, g, &first, &nbits);
+    mgCodec_geneSpan(codec, g, &first, &nbits);
     double step = gaussian(rng) * sigma * (double)((1L << nbits) - 1);
     long delta = lround(step);
     if (delta == 0) delta = step < 0 ? -1 : 1; /* a refinement always moves */
@@ -160,31 +147,9 @@ void mgGaImp_refine(const mgCodec *codec, const mgChromosome *best, double sigma
   }
 }
 
-/* a turn gene's code for t degrees (nearest level, clamped to the range) */
-static uint32_t turnCode(const mgCodec *codec, double t_deg) {
-  double levels = (double)((1L << codec->turn_bits) - 1);
-  double v = (t_deg - codec->turn_min_deg) / (codec->turn_max_deg - codec->turn_min_deg) * levels;
-  if (v < 0) v = 0;
-  if (v > levels) v = levels;
-  return (uint32_t)lround(v);
-}
-
-static double turnDegrees(const mgCodec *codec, uint32_t v) {
-  double levels = (double)((1L << codec->turn_bits) - 1);
-  return codec->turn_min_deg + v * (codec->turn_max_deg - codec->turn_min_deg) / levels;
-}
-
-static double advanceCm(const mgCodec *codec, uint32_t v) {
-  double levels = (double)((1L << codec->advance_bits) - 1);
-  return codec->advance_min_cm + v * (codec->advance_max_cm - codec->advance_min_cm) / levels;
-}
-
 /* gene g's value in its unit (deg or cm) */
 static double geneValue(const mgCodec *codec, const mgChromosome *c, int g) {
-  int first, nbits;
-  int turn = mgGaImp_geneSpan(codec, g, &first, &nbits);
-  uint32_t v = mgChromosome_gene(c, first, nbits);
-  return turn ? turnDegrees(codec, v) : advanceCm(codec, v);
+  return mgCodec_level(codec, g, mgCodec_gene(codec, c, g));
 }
 
 /* the length (cm) of the straight line from the start to the end of moves
@@ -224,14 +189,14 @@ int mgGaImp_compact(const mgCodec *codec, const mgChromosome *src, double sigma,
   int block = codec->turn_bits + codec->advance_bits;
   memmove(&child->bit[drop * block], &src->bit[(drop + len) * block],
           (size_t)((n - len - drop) * block));
-  mgGaImp_setGene(codec, child, 2 * drop, turnCode(codec, t));
+  mgCodec_setGene(codec, child, 2 * drop, mgCodec_nearest(codec, 0, t));
   /* the freed last moves: about straight on, any length */
   double levels = (double)((1L << codec->turn_bits) - 1);
-  uint32_t straight = turnCode(codec, 0.0);
+  uint32_t straight = mgCodec_nearest(codec, 0, 0.0);
   for (int j = n - len; j < n; j++) {
-    mgGaImp_setGene(codec, child, 2 * j, straight);
+    mgCodec_setGene(codec, child, 2 * j, straight);
     mgGaImp_creep(codec, child, 2 * j, lround(gaussian(rng) * sigma * levels));
-    mgGaImp_setGene(codec, child, 2 * j + 1,
+    mgCodec_setGene(codec, child, 2 * j + 1,
                     (uint32_t)mgRng_below(rng, 1ull << codec->advance_bits));
   }
   *dropped = len;

@@ -11,11 +11,7 @@ extern const mgOptimiserClass mgGaImproved_class;
 
 /* --- operators, exposed for tests --- */
 
-/* genes of a codec: 2 per move (turn, then advance); gene g starts at bit
- * *first and has *nbits bits; returns 1 for a turn gene */
-int mgGaImp_geneSpan(const mgCodec *codec, int g, int *first, int *nbits);
-/* writes value v (LSB first) into gene g of c */
-void mgGaImp_setGene(const mgCodec *codec, mgChromosome *c, int g, uint32_t v);
+/* genes are addressed as plan.h's codec does (mgCodec_geneSpan, _setGene) */
 /* crossover on gene boundaries: child = dominant, then each gene is taken
  * whole from other with probability take (at least one gene when take > 0);
  * returns the genes taken */

@@ -73,25 +73,6 @@ static int trace(const mgDistfield *margin, const mgDistfield *check, double x, 
   return d < d0 - ROUTE_STEP_M ? n : 0;
 }
 
-static uint32_t code(double v, double lo, double hi, int nbits) {
-  double levels = (double)((1UL << nbits) - 1), c = (v - lo) / (hi - lo) * levels;
-  if (c < 0) c = 0;
-  if (c > levels) c = levels;
-  return (uint32_t)lround(c);
-}
-
-static void setBits(mgChromosome *c, int first, int nbits, uint32_t v) {
-  for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
-}
-
-/* the turn gene nearest 0 deg: with short_turns, a turn range from a whole
- * turn decodes its lowest gene to exactly 0, which gets no spread
- * (mgSpread_perturb keeps a zero command zero) */
-static uint32_t zeroTurn(const mgCodec *codec) {
-  if (codec->short_turns && remainder(codec->turn_min_deg, 360.0) == 0.0) return 0;
-  return code(0.0, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits);
-}
-
 /* the moves along vertices v (2 doubles a vertex, the start first) into c:
  * each chord's heading change from the last (the start's yaw first),
  * wrapped to +-180 deg, and its length; moves past the way's end turn 0 and
@@ -100,7 +81,7 @@ static uint32_t zeroTurn(const mgCodec *codec) {
 static int encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
                   mgChromosome *c) {
   *c = (mgChromosome){.nbits = mgCodec_bits(codec)};
-  int block = codec->turn_bits + codec->advance_bits, moves = 0;
+  int moves = 0;
   double heading = start_yaw_rad;
   for (int i = 0; i + 1 < nv; i++) {
     double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
@@ -108,21 +89,18 @@ static int encode(const double *v, int nv, double start_yaw_rad, const mgCodec *
     double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
     if (moves < codec->moves) {
       /* a move straight on from the last (a leg split, mgRoute_legs) turns exactly 0 */
-      setBits(c, moves * block, codec->turn_bits,
-              fabs(turn_deg) < 1e-9
-                  ? zeroTurn(codec)
-                  : code(turn_deg, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
-      setBits(c, moves * block + codec->turn_bits, codec->advance_bits,
-              code(hypot(dx, dy) * 100.0, codec->advance_min_cm, codec->advance_max_cm,
-                   codec->advance_bits));
+      mgCodec_setGene(codec, c, 2 * moves,
+                      fabs(turn_deg) < 1e-9 ? mgCodec_zeroTurn(codec)
+                                            : mgCodec_nearest(codec, 2 * moves, turn_deg));
+      mgCodec_setGene(codec, c, 2 * moves + 1,
+                      mgCodec_nearest(codec, 2 * moves + 1, hypot(dx, dy) * 100.0));
     }
     heading = want;
     moves++;
   }
   for (int m = moves; m < codec->moves; m++) {
-    setBits(c, m * block, codec->turn_bits, zeroTurn(codec));
-    setBits(c, m * block + codec->turn_bits, codec->advance_bits,
-            code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
+    mgCodec_setGene(codec, c, 2 * m, mgCodec_zeroTurn(codec));
+    mgCodec_setGene(codec, c, 2 * m + 1, mgCodec_nearest(codec, 2 * m + 1, 0.0));
   }
   return moves;
 }
