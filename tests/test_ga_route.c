@@ -6,7 +6,8 @@
  * maze2 needs (4), the chromosome holds its first three and they get
  * nearer by about their length; and the GA's first population holds
  * the route as its last member, the other four the same random plans as
- * without it. The legs --robust starts from: see testLegs. */
+ * without it. The legs --robust starts from: see testLegs; the encoder's
+ * heading over 85 moves: testEncodeHeading. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -208,7 +209,50 @@ static void testFirstPopulation(void) {
   ENSURE(mgGa_validate(&def, &err) != 0 && err.status == MG_EXIT_USAGE);
 }
 
+/* mgRoute_encode on a spiral of 85 chords, each turning 100.9 turn levels
+ * from the last (a level: 720 / 16383 deg): every turn rounds by 0.4 of a
+ * level, so turns encoded from the chords' own headings would be 34 levels
+ * (1.5 deg) off by the end; tracking the decoded heading keeps every
+ * decoded heading within half a level of its chord. Two chords straight on
+ * (from the start's yaw, then along the first) turn mgCodec_zeroTurn. */
+static void testEncodeHeading(void) {
+  mgCodec codec = mgCodec_default();
+  codec.moves = mgCodec_maxMoves(&codec);
+  ENSURE(codec.moves == 85);
+  const double level_deg = 720.0 / 16383.0, start_yaw = 0.3;
+  double v[2 * 86], dir[85], x = 0.0, y = 0.0;
+  v[0] = x, v[1] = y;
+  for (int i = 0; i < 85; i++) {
+    dir[i] = i < 2 ? start_yaw : dir[i - 1] + 100.9 * level_deg * MG_RAD_PER_DEG;
+    x += 0.3 * cos(dir[i]), y += 0.3 * sin(dir[i]);
+    v[2 * i + 2] = x, v[2 * i + 3] = y;
+  }
+  mgChromosome c;
+  ENSURE(mgRoute_encode(v, 86, start_yaw, &codec, &c) == 85);
+  ENSURE(c.nbits == mgCodec_bits(&codec));
+  ENSURE(mgCodec_gene(&codec, &c, 0) == mgCodec_zeroTurn(&codec));
+  ENSURE(mgCodec_gene(&codec, &c, 2) == mgCodec_zeroTurn(&codec));
+  mgPlan plan;
+  mgCodec_decode(&codec, &c, &plan);
+  double heading = start_yaw, worst = 0.0;
+  for (int i = 0; i < 85; i++) {
+    heading += plan.cmd[2 * i].value * MG_RAD_PER_DEG;
+    ENSURE_NEAR(plan.cmd[2 * i + 1].value, 30.0, 0.5 * 50.0 / 1023.0 + 1e-9);
+    if (i < 2) continue;
+    double off = fabs(remainder(heading - dir[i], 2.0 * MG_PI)) * MG_DEG_PER_RAD;
+    if (off > worst) worst = off;
+  }
+  ENSURE(worst <= 0.5 * level_deg + 1e-9);
+  ENSURE(worst > 0.3 * level_deg); /* the rounding is there, and made good */
+  /* a way longer than the codec: its first moves, and the moves it needs */
+  mgCodec six = mgCodec_default();
+  mgChromosome first;
+  ENSURE(mgRoute_encode(v, 86, start_yaw, &six, &first) == 85);
+  ENSURE(memcmp(first.bit, c.bit, (size_t)mgCodec_bits(&six)) == 0);
+}
+
 int main(void) {
+  testEncodeHeading();
   testMaze2();
   testLegs();
   testFirstPopulation();

@@ -8,14 +8,18 @@
  *            outside it still gets nearer, until stop_m from the goal
  *   moves:   greedy chords along the trace, each as long as the codec's
  *            longest advance allows and clear of the fitness field's
- *            blocked cells
- *   encode:  each chord's heading change from the last (the start's yaw
- *            first), wrapped to +-180 deg, and its length; moves the way
- *            does not need turn 0 and advance 0; a way that needs more
- *            moves than the codec has keeps its first ones
+ *            blocked cells; when they are more than the codec's moves, the
+ *            fewest moves instead where that finds fewer (breadth first
+ *            over a 4 cm grid within a metre of the trace, the moves clear
+ *            of the margin field, else of the fitness field)
+ *   encode:  mgRoute_encode: each chord's heading change from the heading
+ *            the decoded turns before it give (the start's yaw first),
+ *            wrapped to +-180 deg, and its length; moves the way does not
+ *            need turn 0 and advance 0; a way that needs more moves than
+ *            the codec has keeps its first ones
  *
- * The moves are not the fewest a maze needs (a chord's ends lie on the
- * trace): a stage that needs 6 may take 7. */
+ * The greedy chords are not the fewest a maze needs (a chord's ends lie on
+ * the trace): a stage that needs 6 may take 7 when 7 fit the codec. */
 #ifndef MICROGA_ROUTE_H
 #define MICROGA_ROUTE_H
 
@@ -34,6 +38,18 @@
 int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *field, double start_x,
                        double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
                        mgChromosome *out);
+
+/* the moves along vertices v (2 doubles a vertex, nv vertices, the start
+ * first) into c (mgCodec_bits(codec) bits): each chord's heading change
+ * from the heading the decoded turns before it give (start_yaw_rad first),
+ * wrapped to +-180 deg, and its length. Tracking the decoded heading, not
+ * the chords', keeps each decoded heading within half a turn level of its
+ * chord however many moves there are: the rounding does not add up. A
+ * chord straight on from the last turns mgCodec_zeroTurn; moves past the
+ * way's end turn so and advance 0. Returns nv - 1, the moves the way needs
+ * (c holds the first codec->moves) */
+int mgRoute_encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
+                   mgChromosome *c);
 
 /* the route for a plan the robot's spread must not push into a wall or
  * off the goal: traced down wide's own distance to within stop_m of the

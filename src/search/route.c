@@ -73,29 +73,29 @@ static int trace(const mgDistfield *margin, const mgDistfield *check, double x, 
   return d < d0 - ROUTE_STEP_M ? n : 0;
 }
 
-/* the moves along vertices v (2 doubles a vertex, the start first) into c:
- * each chord's heading change from the last (the start's yaw first),
- * wrapped to +-180 deg, and its length; moves past the way's end turn 0 and
- * advance 0. Returns the moves the way needs (c holds the first
- * codec->moves) */
-static int encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
-                  mgChromosome *c) {
+/* mgRoute_encode (route.h) */
+int mgRoute_encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
+                   mgChromosome *c) {
   *c = (mgChromosome){.nbits = mgCodec_bits(codec)};
   int moves = 0;
-  double heading = start_yaw_rad;
+  /* the heading the decoded turns give, not the chords' own: each turn
+   * makes good the rounding of those before it, so the quantisation of
+   * up to 85 turns does not add up along the way */
+  double heading = start_yaw_rad, last = start_yaw_rad; /* rad; last: the last chord's */
   for (int i = 0; i + 1 < nv; i++) {
     double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
     double want = atan2(dy, dx);
-    double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+    /* a move straight on from the last chord (a leg split, mgRoute_legs) turns exactly 0 */
+    int straight = fabs(remainder(want - last, 2.0 * MG_PI) * MG_DEG_PER_RAD) < 1e-9;
     if (moves < codec->moves) {
-      /* a move straight on from the last (a leg split, mgRoute_legs) turns exactly 0 */
-      mgCodec_setGene(codec, c, 2 * moves,
-                      fabs(turn_deg) < 1e-9 ? mgCodec_zeroTurn(codec)
-                                            : mgCodec_nearest(codec, 2 * moves, turn_deg));
+      double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+      uint32_t turn = straight ? mgCodec_zeroTurn(codec) : mgCodec_nearest(codec, 2 * moves, turn_deg);
+      mgCodec_setGene(codec, c, 2 * moves, turn);
       mgCodec_setGene(codec, c, 2 * moves + 1,
                       mgCodec_nearest(codec, 2 * moves + 1, hypot(dx, dy) * 100.0));
+      heading += mgCodec_command(codec, 2 * moves, turn) * MG_RAD_PER_DEG;
     }
-    heading = want;
+    last = want;
     moves++;
   }
   for (int m = moves; m < codec->moves; m++) {
@@ -224,7 +224,7 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
     free(w);
   }
   mgChromosome c;
-  int moves = encode(v, nv, start_yaw_rad, codec, &c);
+  int moves = mgRoute_encode(v, nv, start_yaw_rad, codec, &c);
   free(pts), free(v);
   *out = c;
   return moves;
@@ -289,7 +289,7 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start
           w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces;
         }
       }
-      moves = encode(w, nw, start_yaw_rad, codec, out);
+      moves = mgRoute_encode(w, nw, start_yaw_rad, codec, out);
     }
   }
   free(pts), free(v), free(w);
