@@ -167,8 +167,8 @@ int main(int argc, char **argv) {
   row(&b, "inproc_wall_ms_p90", quantile(wall, count, 0.9) * 1e3, "ms");
 
   if (pool_too) {
-    mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m, 3.0,
-                                     world->robot.bounding_radius_m);
+    mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m,
+                                     MG_FITNESS_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
     /* three pools with 1 job, alive for every round as in a run: rounds of
      * ~10 plans with prefix reuse off and on, and one plan per batch. Their
      * workers live until mgPool_free, and a child's CPU time reaches

@@ -5,10 +5,14 @@
 
 #include "ensure.h"
 #include "microga/fitness.h"
+#include "microga/ga.h"
 
 int main(void) {
   const double goal[2] = {2.0, 0.0};
-  mgFitnessDef def = mgFitness_def(goal, 0.2, 3.0, 0.1);
+  /* the paper's penalty, one constant, the runs' default */
+  ENSURE(MG_FITNESS_COLLISION_PENALTY_RADII == 3.0);
+  ENSURE(mgGa_defaultDef().collision_penalty_radii == MG_FITNESS_COLLISION_PENALTY_RADII);
+  mgFitnessDef def = mgFitness_def(goal, 0.2, MG_FITNESS_COLLISION_PENALTY_RADII, 0.1);
   ENSURE_NEAR(def.penalty_m, 0.3, 1e-15);
   mgSimResult r;
   mgEvaluation ev;

@@ -57,6 +57,10 @@ int mgFile_writeAtomic(const char *path, const void *data, size_t len, mgError *
  * max_bytes; errors (missing, directory, too large) use MG_EXIT_INPUT */
 int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgError *err);
 
+/* seconds on the monotonic clock (CLOCK_MONOTONIC): for intervals only,
+ * never a time of day */
+double mgClock_seconds(void);
+
 /* writes s as a JSON string literal, or null for NULL: quotes, backslash
  * and control characters escaped, and every byte that is not part of a
  * valid UTF-8 sequence written as U+FFFD, so the output is always valid

@@ -15,6 +15,9 @@
 /* fitness of a failed evaluation (m): finite so means and sorting stay
  * well defined, and far beyond any distance in a maze (1000 km) */
 #define MG_FITNESS_FAILED 1.0e6
+/* the collision penalty in bounding radii (the authors' Micro AG.c): every
+ * command's default, mgGaDef.collision_penalty_radii */
+#define MG_FITNESS_COLLISION_PENALTY_RADII 3.0
 
 /* why an evaluation produced no result; MG_EVAL_OK when it did */
 typedef enum mgEvalFailure {

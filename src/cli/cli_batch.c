@@ -48,12 +48,6 @@
 #define MG_BATCH_PAPER_CYCLES 30          /* the paper's budget: 30 cycles of --cycle */
 #define MG_BATCH_MICROGA_GENERATIONS 450  /* the default algorithm's budget (README) */
 
-double mgBatch_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 /* ------------------------------------------------------------ options */
 
 static int parseSeed(const char *text, uint64_t *out) {
@@ -563,7 +557,7 @@ void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who)
 void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double wall_s) {
   if (b->opt.quiet) return;
   const mgBatchRun *r = &b->runs[run];
-  double elapsed = mgBatch_now() - b->start_s;
+  double elapsed = mgClock_seconds() - b->start_s;
   double eta = finished > 0 ? elapsed / finished * (total - finished) : 0.0;
   double dist = NAN;
   int reached = 0;
@@ -619,7 +613,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
         no_more = 1;
         break;
       }
-      slots[s] = (Slot){pid, run, mgBatch_now()};
+      slots[s] = (Slot){pid, run, mgClock_seconds()};
       running++;
     }
     if (running == 0 && no_more) break;
@@ -634,7 +628,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
       int ws;
       if (!slots[s].pid || waitpid(slots[s].pid, &ws, WNOHANG) != slots[s].pid) continue;
       int status = mgBatch_childStatus(ws);
-      double wall_s = mgBatch_now() - slots[s].start_s;
+      double wall_s = mgClock_seconds() - slots[s].start_s;
       slots[s].pid = 0;
       running--;
       /* an interrupted run is not a failure: a rerun resumes it */
@@ -748,7 +742,7 @@ static int runBatch(mgBatch *b) {
 int mgCli_batch(int argc, char **argv) {
   mgBatch b;
   memset(&b, 0, sizeof b);
-  b.start_s = mgBatch_now();
+  b.start_s = mgClock_seconds();
   int rc = parseOptions(argc, argv, &b.opt);
   int status = rc > 0 ? MG_EXIT_OK : rc < 0 ? MG_EXIT_USAGE : -1;
   mgError err = {0};

@@ -70,7 +70,6 @@ typedef enum mgBatchAction { MG_BATCH_KEEP, MG_BATCH_RESUME, MG_BATCH_FRESH } mg
 
 int mgCli_batch(int argc, char **argv); /* microga batch ... (the entry point) */
 
-double mgBatch_now(void); /* monotonic seconds */
 /* what to do with run i: keep it, resume it from its checkpoint, or start it afresh */
 mgBatchAction mgBatch_decide(const mgBatch *b, int i);
 /* prepares run i's directory for its action and starts the child run;

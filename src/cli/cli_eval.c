@@ -308,8 +308,8 @@ int mgCli_eval(int argc, char **argv) {
   if (status != 0) return status;
 
   mgCodec codec = mgCodec_default();
-  mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m, 3.0,
-                                   world->robot.bounding_radius_m);
+  mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m,
+                                   MG_FITNESS_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
   mgPoolDef pdef = mgPool_defaultDef();
   pdef.jobs = jobs;
   pdef.faults = getenv("MICROGA_TEST_FAULT");

@@ -44,6 +44,7 @@
 #include "cli.h"
 #include "microga/calibration.h"
 #include "microga/clearance.h"
+#include "microga/fitness.h"
 #include "microga/plan.h"
 #include "microga/render.h"
 #include "microga/robust.h"
@@ -51,8 +52,6 @@
 
 /* replay logs every step: a trajectory to look at, not a fitness */
 #define MG_REPLAY_RECORD_PERIOD 1
-/* the collision rule's penalty, in robot bounding radii (include/microga/fitness.h) */
-#define MG_COLLISION_PENALTY_RADII 3.0
 /* report clearance at the final pose up to this far (m) */
 #define MG_REPLAY_CLEARANCE_MAX_M 1.0
 /* the spread picture's samples: a record every this many steps is a smooth
@@ -215,7 +214,7 @@ typedef struct mgReplaySpread {
 static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *plan,
                      mgReplaySpread *sp, mgError *err) {
   mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m,
-                                   MG_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
+                                   MG_FITNESS_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
   mgPoolDef pdef = mgPool_defaultDef();
   pdef.jobs = a->jobs;
   sp->stream = mgSpread_stream((uint64_t)a->seed, MG_SPREAD_STREAM_VALIDATE);
@@ -321,7 +320,7 @@ static void printSummary(const mgWorld *w, const mgPlan *plan, const mgSimResult
          distance_m, distance_m <= w->goal_tolerance_m ? "reached" : "not reached",
          w->goal_tolerance_m);
   if (r->collided) {
-    double penalty = MG_COLLISION_PENALTY_RADII * w->robot.bounding_radius_m;
+    double penalty = MG_FITNESS_COLLISION_PENALTY_RADII * w->robot.bounding_radius_m;
     double dc = hypot(r->contact_pos[0] - w->goal[0], r->contact_pos[1] - w->goal[1]);
     printf("contact first at t %.3f s, robot at x %.4f m, y %.4f m; optimiser fitness %.4f m "
            "(%.4f m + %.4f m penalty)\n",

@@ -119,12 +119,6 @@ typedef struct RunProgress {
   int failed;
 } RunProgress;
 
-static double monotonicSeconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static int parseSeed(const char *text, uint64_t *seed) {
   /* strtoull accepts "-1" and wraps it; a seed is digits only */
   char *end;
@@ -411,7 +405,7 @@ static double plainBest(const RunProgress *p, const mgGaReport *r) {
 
 static void progress(void *user, const mgGaReport *r) {
   RunProgress *p = user;
-  double elapsed = monotonicSeconds() - p->start_s;
+  double elapsed = mgClock_seconds() - p->start_s;
   mgConvergenceRow row = {r->generation + 1, r->cycle, r->best, r->mean, r->evaluations, elapsed};
   if (!p->failed && mgConvergence_add(&p->conv, &row, &p->err) != 0) p->failed = 1;
   if (p->quiet) return;
@@ -715,7 +709,7 @@ static int runSetup(Run *run, mgError *err) {
   if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, &check, err) != 0)
     return -1;
   mgPool_restoreStats(re->pool, &stats);
-  if (conv->n > 0) run->prog.start_s = monotonicSeconds() - conv->rows[conv->n - 1].elapsed_s;
+  if (conv->n > 0) run->prog.start_s = mgClock_seconds() - conv->rows[conv->n - 1].elapsed_s;
   return mgRundir_writeConvergence(run->dir, conv, err);
 }
 
@@ -949,7 +943,7 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.best_chromosome = best;
   s.best_plan = plan;
   s.best = ev;
-  s.wall_seconds = monotonicSeconds() - run->start_s;
+  s.wall_seconds = mgClock_seconds() - run->start_s;
   s.failed_total = run->pstats.failed_total;
   s.failed_by_kind = run->pstats.failed;
   s.version = MICROGA_VERSION;
@@ -1130,7 +1124,7 @@ static void restoreSignals(int status, const sigset_t *old) {
 }
 
 int mgCli_run(int argc, char **argv) {
-  double start_s = monotonicSeconds();
+  double start_s = mgClock_seconds();
   RunOptions opt;
   if (parseOptions(argc, argv, &opt) != 0) return MG_EXIT_USAGE;
   mgError err = {0};

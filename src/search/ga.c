@@ -9,6 +9,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "microga/fitness.h"
+
 mgGaDef mgGa_defaultDef(void) {
   mgGaDef d;
   memset(&d, 0, sizeof d);
@@ -18,7 +20,7 @@ mgGaDef mgGa_defaultDef(void) {
   d.generations = 0;
   d.codec = mgCodec_default();
   d.mutation_rate = -1.0;
-  d.collision_penalty_radii = 3.0;
+  d.collision_penalty_radii = MG_FITNESS_COLLISION_PENALTY_RADII;
   d.restart = MG_GA_RESTART_NONE;
   d.diversity_min = 0.05;
   d.stop_at_goal = 0;

@@ -124,12 +124,6 @@ struct mgPool {
   Worker *workers;       /* def.jobs slots, kept across batches; pid 0 = none */
 };
 
-static double nowSeconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 mgPoolDef mgPool_defaultDef(void) {
   mgPoolDef d;
   memset(&d, 0, sizeof d);
@@ -485,7 +479,7 @@ static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
   w->busy = 1;
   w->index = index;
   w->sim = sim;
-  w->deadline = nowSeconds() + limit;
+  w->deadline = mgClock_seconds() + limit;
   logPath(pool, sim, w->log, sizeof w->log);
   return 0;
 }
@@ -566,7 +560,7 @@ static int feed(mgPool *pool, const Pass *ps, int slot, int i, mgError *err) {
  * worker polled in fds[0..nfds-1]; returns how many finished */
 static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const int *slot_of,
                    int nfds, int ready) {
-  double now = nowSeconds();
+  double now = mgClock_seconds();
   int done = 0;
   for (int k = 0; k < nfds; k++) {
     Worker *w = &ps->workers[slot_of[k]];
@@ -626,7 +620,7 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
     }
     if (rc != 0) break;
     int nfds = 0;
-    double now = nowSeconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
+    double now = mgClock_seconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
     for (int i = 0; i < ps->nworkers; i++) {
       if (!ps->workers[i].busy) continue;
       fds[nfds].fd = ps->workers[i].fd;
