@@ -20,6 +20,8 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(XML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# reading JSON back (batch reads its runs' summary.json); writing is our own
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 add_compile_options(-Wall -Wextra -Werror)
 add_compile_definitions(_POSIX_C_SOURCE=200809L)
@@ -51,7 +53,7 @@ target_compile_definitions(microga_core PRIVATE
 # OSMesa is dlopen'd when a picture is rendered (src/io/render.c): only its headers here
 target_include_directories(microga_core PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2
-                                          PkgConfig::PNG m ${CMAKE_DL_LIBS})
+                                          PkgConfig::PNG PkgConfig::CJSON m ${CMAKE_DL_LIBS})
 if(MICROGA_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
   target_compile_definitions(microga_core PUBLIC MICROGA_MPI=1)

@@ -88,6 +88,20 @@ grep -q "4 of 4 runs kept" rerun.err || fail "rerun did not keep the runs: $(cat
 [ "$(stat -c %Y.%i b/batch.* b/convergence.*)" = "$outputs" ] || fail "rerun redrew the batch files"
 echo "rerun of 4 kept runs: $(python3 -c "print('%.2f' % ($end - $start))") s"
 
+# summaries are read as JSON, not by their layout: laid out anew (one line,
+# keys sorted), the runs are still kept and give the same batch.csv
+cp -a b relaid
+rm relaid/batch.csv relaid/batch.md
+python3 - <<'EOF'
+import glob, json
+for p in glob.glob('relaid/*/*/summary.json'):
+    s = json.load(open(p))
+    json.dump(s, open(p, 'w'), sort_keys=True, separators=(',', ':'))
+EOF
+"$bin" batch "${args[@]::${#args[@]}-2}" --out relaid > /dev/null 2> relaid.err || fail "relaid: $(cat relaid.err)"
+grep -q "4 of 4 runs kept" relaid.err || fail "relaid summaries were not kept: $(cat relaid.err)"
+cmp b/batch.csv relaid/batch.csv || fail "relaid summaries give another batch.csv"
+
 # one changed chromosome: exit 4, that run named
 python3 - <<'EOF'
 import csv

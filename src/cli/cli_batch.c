@@ -447,12 +447,7 @@ mgBatchAction mgBatch_decide(const mgBatch *b, int i) {
   if (!same) return MG_BATCH_FRESH;
   if (fileExists(r->dir, MG_CHECKPOINT_NAME)) return MG_BATCH_RESUME;
   /* a summary without a checkpoint, not interrupted: the run finished */
-  snprintf(path, sizeof path, "%s/summary.json", r->dir);
-  char *summary = NULL;
-  if (mgFile_read(path, 1 << 20, &summary, &len, &err) != 0) return MG_BATCH_FRESH;
-  int finished = strstr(summary, "\"interrupted\": false") != NULL;
-  free(summary);
-  return finished ? MG_BATCH_KEEP : MG_BATCH_FRESH;
+  return mgBatch_summaryFinished(r->dir) ? MG_BATCH_KEEP : MG_BATCH_FRESH;
 }
 
 static void removeIn(const char *dir, const char *name) {

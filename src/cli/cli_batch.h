@@ -110,6 +110,12 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
  * OUT/batch.md and (with gnuplot) OUT/convergence.png, then checks
  * --expect / --expect-reach. Returns the batch's exit status */
 int mgBatch_report(const mgBatch *b);
+/* dir/summary.json parsed (cJSON; the caller frees it with cJSON_Delete):
+ * MG_EXIT_INPUT when it is missing or not a JSON object */
+struct cJSON;
+int mgBatch_readSummary(const char *dir, struct cJSON **out, mgError *err);
+/* 1 when dir/summary.json is a finished run's ("interrupted": false), else 0 */
+int mgBatch_summaryFinished(const char *dir);
 /* the best distance and reached flag in run i's summary.json (for progress) */
 int mgBatch_readBest(const mgBatch *b, int i, double *distance_m, int *reached);
 

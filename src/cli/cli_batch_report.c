@@ -19,6 +19,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cJSON.h>
+
 #include "cli.h"
 #include "cli_batch.h"
 
@@ -52,42 +54,52 @@ static void freeRow(Row *row) {
   memset(row, 0, sizeof *row);
 }
 
-/* the raw JSON value of "key" in a summary.json as rundir.c writes it
- * (one key per line, two-space indent); strings lose their quotes */
-static int jsonValue(const char *doc, const char *key, char *out, size_t size) {
-  char pat[128];
-  snprintf(pat, sizeof pat, "\n  \"%s\": ", key);
-  const char *p = strstr(doc, pat);
-  if (!p) return -1;
-  p += strlen(pat);
-  size_t n = 0;
-  if (*p == '"') {
-    for (p++; *p && *p != '"' && n + 1 < size; p++) {
-      if (*p == '\\' && p[1]) p++;
-      out[n++] = *p;
-    }
-  } else {
-    int depth = 0;
-    for (; *p && n + 1 < size; p++) {
-      if (*p == '[' || *p == '{') depth++;
-      if (*p == ']' || *p == '}') depth--;
-      if (depth < 0 || (depth == 0 && (*p == ',' || *p == '\n'))) break;
-      out[n++] = *p;
-    }
+int mgBatch_readSummary(const char *dir, struct cJSON **out, mgError *err) {
+  char path[4400], *doc = NULL;
+  size_t len;
+  *out = NULL;
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  if (mgFile_read(path, MG_BATCH_SUMMARY_MAX_BYTES, &doc, &len, err) != 0) return -1;
+  *out = cJSON_ParseWithLength(doc, len);
+  free(doc);
+  if (!*out || !cJSON_IsObject(*out)) {
+    cJSON_Delete(*out);
+    *out = NULL;
+    return mgError_set(err, MG_EXIT_INPUT, "%s: not valid JSON", path);
   }
-  out[n] = '\0';
+  return 0;
+}
+
+int mgBatch_summaryFinished(const char *dir) {
+  cJSON *doc;
+  mgError err = {0};
+  if (mgBatch_readSummary(dir, &doc, &err) != 0) return 0;
+  int finished = cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(doc, "interrupted"));
+  cJSON_Delete(doc);
+  return finished;
+}
+
+/* a summary value as batch.csv holds it: a string unquoted, a number as
+ * summary.json spells it (%.17g reads back to the same double and prints
+ * the same text; integers below 2^53 are exact), true / false, null as
+ * empty; -1 for a missing key or another type */
+static int jsonText(const cJSON *item, char *out, size_t size) {
+  if (cJSON_IsString(item)) snprintf(out, size, "%s", item->valuestring);
+  else if (cJSON_IsNumber(item)) snprintf(out, size, "%.17g", item->valuedouble);
+  else if (cJSON_IsBool(item)) snprintf(out, size, "%s", cJSON_IsTrue(item) ? "true" : "false");
+  else if (cJSON_IsNull(item)) out[0] = '\0';
+  else return -1;
   return 0;
 }
 
 /* run i's row, from its directory's files */
 static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], mgError *err) {
   const mgBatchRun *r = &b->runs[i];
-  char path[4400], *doc = NULL;
-  size_t len;
-  snprintf(path, sizeof path, "%s/summary.json", r->dir);
-  if (mgFile_read(path, MG_BATCH_SUMMARY_MAX_BYTES, &doc, &len, err) != 0) return -1;
+  char path[4400];
+  cJSON *doc;
+  if (mgBatch_readSummary(r->dir, &doc, err) != 0) return -1;
   static const struct { int col; const char *key; } keys[] = {
-      {C_ALGORITHM, "algorithm"}, {C_WORLD, "world"}, {C_SEED, "seed"}, {C_RESTART, "restart"},
+      {C_ALGORITHM, "algorithm"}, {C_WORLD, "world"}, {C_RESTART, "restart"},
       {C_STOP_AT_GOAL, "stop_at_goal"}, {C_JOBS, "jobs"}, {C_GENERATIONS, "generations"},
       {C_EVALUATIONS, "evaluations"}, {C_SIMULATIONS, "simulations"},
       {C_BEST_DISTANCE, "best_distance_m"}, {C_TOLERANCE, "goal_tolerance_m"},
@@ -95,21 +107,23 @@ static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], m
       {C_PLAN_DURATION, "plan_duration_s"}, {C_FAILED, "failed_evaluations"},
       {C_WALL, "wall_seconds"}, {C_VERSION, "version"}, {C_ROBUST, "robust"},
       {C_SPREAD, "spread_success_rate"}};
-  char goal[256];
   int bad = 0;
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
-    bad |= jsonValue(doc, keys[k].key, v[keys[k].col], MG_BATCH_VALUE_MAX);
-  bad |= jsonValue(doc, "goal", goal, sizeof goal);
-  free(doc);
-  if (strcmp(v[C_SPREAD], "null") == 0) v[C_SPREAD][0] = '\0'; /* not validated */
-  double gx, gy;
-  if (bad || sscanf(goal, "[%lf, %lf]", &gx, &gy) != 2)
-    return mgError_set(err, MG_EXIT_INPUT, "%s: not a finished run's summary", path);
-  /* the goal's two numbers as the summary wrote them */
-  char *comma = strchr(goal, ',');
-  *comma = '\0';
-  snprintf(v[C_GOAL_X], MG_BATCH_VALUE_MAX, "%s", goal + 1);
-  snprintf(v[C_GOAL_Y], MG_BATCH_VALUE_MAX, "%.*s", (int)strcspn(comma + 2, "]"), comma + 2);
+    bad |= jsonText(cJSON_GetObjectItemCaseSensitive(doc, keys[k].key), v[keys[k].col],
+                    MG_BATCH_VALUE_MAX);
+  /* a seed is a 64-bit integer, which a JSON reader's double cannot hold:
+   * the summary's must be the run's own, which the row then spells */
+  const cJSON *seed = cJSON_GetObjectItemCaseSensitive(doc, "seed");
+  bad |= !cJSON_IsNumber(seed) || seed->valuedouble != (double)r->seed;
+  snprintf(v[C_SEED], MG_BATCH_VALUE_MAX, "%llu", (unsigned long long)r->seed);
+  const cJSON *goal = cJSON_GetObjectItemCaseSensitive(doc, "goal");
+  bad |= !cJSON_IsArray(goal) || cJSON_GetArraySize(goal) != 2 ||
+         jsonText(cJSON_GetArrayItem(goal, 0), v[C_GOAL_X], MG_BATCH_VALUE_MAX) != 0 ||
+         jsonText(cJSON_GetArrayItem(goal, 1), v[C_GOAL_Y], MG_BATCH_VALUE_MAX) != 0 ||
+         !cJSON_IsNumber(cJSON_GetArrayItem(goal, 0)) || !cJSON_IsNumber(cJSON_GetArrayItem(goal, 1));
+  cJSON_Delete(doc);
+  snprintf(path, sizeof path, "%s/summary.json", r->dir);
+  if (bad) return mgError_set(err, MG_EXIT_INPUT, "%s: not a finished run's summary", path);
 
   double tolerance = strtod(v[C_TOLERANCE], NULL);
   snprintf(path, sizeof path, "%s/convergence.csv", r->dir);
