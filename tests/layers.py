@@ -4,6 +4,8 @@ top-level CMakeLists.txt also lists). A file may include only the headers of
 its own folder and of the folders below it: a public header
 include/microga/X.h belongs to the folder that holds X.c, a private header to
 the folder it sits in. Prints every include that runs upward; exit 1 if any.
+Calls run one way too: no two modules (.c files) call each other's mg
+functions, directly or round a longer loop.
 usage: layers.py SOURCE_DIR"""
 import os, re, sys
 
@@ -45,7 +47,47 @@ for layer, path in files:
             continue
         if to == "?" or layer == "?" or LAYERS.index(to) > LAYERS.index(layer):
             bad.append(f"{os.path.relpath(path, root)} ({layer}) includes {target} ({to})")
+
+# module call graph: who defines each non-static mg function, who calls it
+define = re.compile(r"^(?!static\b)[A-Za-z_][\w \*]*?\b(mg[A-Za-z0-9_]+)\([^;]*$", re.M)
+call = re.compile(r"\b(mg[A-Za-z0-9_]+)\s*\(")
+sources = [p for _, p in files if p.endswith(".c")]
+text = {p: open(p, errors="replace").read() for p in sources}
+definer = {}
+for p in sources:
+    for name in define.findall(text[p]):
+        definer.setdefault(name, p)
+edges = {p: sorted({definer[n] for n in call.findall(text[p]) if definer.get(n, p) != p})
+         for p in sources}
+# strongly connected components (Tarjan): any of more than one module is a loop
+index, low, stack, on, loops = {}, {}, [], set(), []
+def visit(v):
+    index[v] = low[v] = len(index)
+    stack.append(v)
+    on.add(v)
+    for w in edges[v]:
+        if w not in index:
+            visit(w)
+            low[v] = min(low[v], low[w])
+        elif w in on:
+            low[v] = min(low[v], index[w])
+    if low[v] == index[v]:
+        comp = []
+        while True:
+            w = stack.pop()
+            on.discard(w)
+            comp.append(w)
+            if w == v:
+                break
+        if len(comp) > 1:
+            loops.append(sorted(os.path.relpath(c, root) for c in comp))
+sys.setrecursionlimit(10000)
+for v in sources:
+    if v not in index:
+        visit(v)
+bad += ["modules that call each other: " + ", ".join(c) for c in loops]
 for line in bad:
     print(line)
-print(f"{len(files)} files checked, {len(bad)} upward includes" if bad else f"{len(files)} files checked, layers hold")
+print(f"{len(files)} files checked, {len(bad)} upward includes or call loops" if bad
+      else f"{len(files)} files checked, layers hold, calls run one way")
 sys.exit(1 if bad else 0)

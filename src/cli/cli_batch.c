@@ -2,8 +2,9 @@
  * (docs/batch.md).
  *
  *   parse options -> load each world once (hashes) -> run list in
- *   canonical order -> keep / resume / start each -> scheduler (or MPI
- *   dispatcher) -> batch.csv, batch.md, convergence.png -> --expect
+ *   canonical order -> keep / resume / start each -> scheduler
+ *   (cli_batch_sched.c; or the MPI dispatcher, cli_batch_mpi.c) ->
+ *   batch.csv, batch.md, convergence.png (cli_batch_report.c) -> --expect
  *
  * Each run is a child process of this same binary with the usual run flags
  * plus --out, --quiet and --jobs 1 (or `--resume DIR` where a checkpoint is
@@ -17,24 +18,15 @@
  * whose batch.run matches and that has a checkpoint is resumed; anything
  * else starts afresh (old outputs removed first).
  *
- * Signals: SIGINT, SIGTERM and SIGHUP are blocked and waited for; each is
- * forwarded once to every running child (each in its own process group, so
- * a terminal's ^C reaches them only through the batch), which checkpoints
- * and exits; the batch then exits 128 + signal without writing its files.
- * A child gets SIGTERM when the batch process dies (PR_SET_PDEATHSIG). */
-#define _GNU_SOURCE /* prctl's PR_SET_PDEATHSIG */
+ * Signals: the stop signals (and SIGCHLD) are blocked for the whole batch;
+ * the scheduler waits for them and forwards them to the runs
+ * (cli_batch_sched.c). */
 #include <errno.h>
-#include <fcntl.h>
 #include <getopt.h>
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/prctl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -43,8 +35,6 @@
 #include "microga/stop.h"
 #include "microga/world.h"
 
-#define MG_BATCH_POLL_NS 20000000L        /* 20 ms between looks at the children */
-#define MG_BATCH_ERR_TAIL_BYTES 2000      /* of a failed run's stderr, printed */
 #define MG_BATCH_PAPER_CYCLES 30          /* the paper's budget: 30 cycles of --cycle */
 #define MG_BATCH_MICROGA_GENERATIONS 450  /* the default algorithm's budget (README) */
 
@@ -411,259 +401,6 @@ static int hashWorlds(mgBatch *b) {
   return 0;
 }
 
-/* run i's batch.run text */
-static void settingsText(const mgBatch *b, int i, char *buf, size_t size) {
-  const mgBatchRun *r = &b->runs[i];
-  const mgBatchWorld *w = &b->opt.worlds[r->world];
-  int n = snprintf(buf, size,
-                   "# microga batch: the run's definition; a finished run is kept while it matches\n"
-                   "version %s\nworld %s\nworld_hash %016llx\nmodel_hash %016llx\nseed %llu\n"
-                   "algorithm %s\noptions",
-                   MICROGA_VERSION, w->arg, (unsigned long long)w->world_hash,
-                   (unsigned long long)w->model_hash, (unsigned long long)r->seed,
-                   b->opt.algorithms[r->algorithm]);
-  for (int k = 0; k < b->opt.npass && n > 0 && (size_t)n < size; k++)
-    n += snprintf(buf + n, size - (size_t)n, " %s", b->opt.pass_buf[k]);
-  if (n > 0 && (size_t)n < size) snprintf(buf + n, size - (size_t)n, "\n");
-}
-
-static int fileExists(const char *dir, const char *name) {
-  char path[4400];
-  struct stat st;
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  return stat(path, &st) == 0;
-}
-
-mgBatchAction mgBatch_decide(const mgBatch *b, int i) {
-  const mgBatchRun *r = &b->runs[i];
-  char want[8192], path[4400], *have = NULL;
-  size_t len;
-  settingsText(b, i, want, sizeof want);
-  snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
-  mgError err = {0};
-  if (mgFile_read(path, sizeof want, &have, &len, &err) != 0) return MG_BATCH_FRESH;
-  int same = strcmp(have, want) == 0;
-  free(have);
-  if (!same) return MG_BATCH_FRESH;
-  if (fileExists(r->dir, MG_CHECKPOINT_NAME)) return MG_BATCH_RESUME;
-  /* a summary without a checkpoint, not interrupted: the run finished */
-  return mgBatch_summaryFinished(r->dir) ? MG_BATCH_KEEP : MG_BATCH_FRESH;
-}
-
-static void removeIn(const char *dir, const char *name) {
-  char path[4400];
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  unlink(path);
-}
-
-pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
-  const mgBatchRun *r = &b->runs[i];
-  mgBatchAction action = mgBatch_decide(b, i);
-  if (mgRundir_create(r->dir, err) != 0) return -1;
-  if (action == MG_BATCH_FRESH) {
-    /* nothing of an earlier definition may be read back as this run's */
-    static const char *const old[] = {"summary.json", "convergence.csv", "best.chromosome",
-                                      "best.plan", "best.log", MG_CHECKPOINT_NAME,
-                                      MG_BATCH_HOST_NAME};
-    for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) removeIn(r->dir, old[k]);
-    char text[8192], path[4400];
-    settingsText(b, i, text, sizeof text);
-    snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
-    if (mgFile_writeAtomic(path, text, strlen(text), err) != 0) return -1;
-  }
-  const char *argv[64];
-  int n = 0;
-  char seed[32];
-  argv[n++] = "microga";
-  if (action == MG_BATCH_RESUME) {
-    argv[n++] = "--resume";
-    argv[n++] = r->dir;
-  } else {
-    snprintf(seed, sizeof seed, "%llu", (unsigned long long)r->seed);
-    argv[n++] = "--world";
-    argv[n++] = b->opt.worlds[r->world].arg;
-    argv[n++] = "--seed";
-    argv[n++] = seed;
-    argv[n++] = "--algorithm";
-    argv[n++] = b->opt.algorithms[r->algorithm];
-    for (int k = 0; k < b->opt.npass; k++) argv[n++] = b->opt.pass_buf[k];
-    argv[n++] = "--out";
-    argv[n++] = r->dir;
-  }
-  argv[n++] = "--jobs";
-  argv[n++] = "1";
-  argv[n++] = "--quiet";
-  argv[n] = NULL;
-  char errpath[4400];
-  snprintf(errpath, sizeof errpath, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
-  pid_t parent = getpid();
-  fflush(NULL);
-  pid_t pid = fork();
-  if (pid < 0) return mgError_set(err, MG_EXIT_RUNTIME, "fork: %s", strerror(errno));
-  if (pid == 0) {
-    /* own process group: a terminal's ^C reaches the run only once, via
-     * the batch; and the run stops (checkpointing) if the batch dies */
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(128 + SIGTERM);
-    int out = open("/dev/null", O_WRONLY);
-    int errfd = open(errpath, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (out < 0 || errfd < 0 || dup2(out, STDOUT_FILENO) < 0 || dup2(errfd, STDERR_FILENO) < 0)
-      _exit(MG_EXIT_RUNTIME);
-    close(out);
-    close(errfd);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, NULL);
-    execv(b->self, (char *const *)argv);
-    fprintf(stderr, "microga: batch: cannot run %s: %s\n", b->self, strerror(errno));
-    _exit(MG_EXIT_RUNTIME);
-  }
-  setpgid(pid, pid); /* also here, so a kill of the group cannot race the child's own call */
-  return pid;
-}
-
-int mgBatch_childStatus(int wstatus) {
-  if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
-  if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
-  return MG_EXIT_RUNTIME;
-}
-
-void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who) {
-  const mgBatchRun *r = &b->runs[i];
-  fprintf(stderr, "microga: batch: %s%srun %s/%s-%llu failed (exit %d); its stderr, %s/%s:\n",
-          who ? who : "", who ? ": " : "", b->opt.algorithms[r->algorithm],
-          b->opt.worlds[r->world].name, (unsigned long long)r->seed, status, r->dir,
-          MG_BATCH_ERR_NAME);
-  char path[4400];
-  snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
-  FILE *fp = fopen(path, "r");
-  if (!fp) return;
-  fseek(fp, 0, SEEK_END);
-  long size = ftell(fp);
-  if (size > MG_BATCH_ERR_TAIL_BYTES) fseek(fp, size - MG_BATCH_ERR_TAIL_BYTES, SEEK_SET);
-  else fseek(fp, 0, SEEK_SET);
-  char buf[512];
-  size_t got;
-  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, got, stderr);
-  fclose(fp);
-}
-
-void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double wall_s) {
-  if (b->opt.quiet) return;
-  const mgBatchRun *r = &b->runs[run];
-  double elapsed = mgClock_seconds() - b->start_s;
-  double eta = finished > 0 ? elapsed / finished * (total - finished) : 0.0;
-  double dist = NAN;
-  int reached = 0;
-  mgBatch_readBest(b, run, &dist, &reached);
-  fprintf(stderr, "batch: %d/%d %s %s seed %llu: %.4f m%s, %.1f s; ETA %.0f s\n", finished, total,
-          b->opt.algorithms[r->algorithm], b->opt.worlds[r->world].name,
-          (unsigned long long)r->seed, dist, reached ? ", goal reached" : "", wall_s, eta);
-}
-
-void mgBatch_writeHost(const mgBatch *b, int run) {
-  char host[256] = "", path[4400];
-  gethostname(host, sizeof host - 1);
-  size_t len = strlen(host);
-  host[len] = '\n';
-  snprintf(path, sizeof path, "%s/%s", b->runs[run].dir, MG_BATCH_HOST_NAME);
-  /* only a column of batch.csv: a failure here must not fail the run */
-  mgFile_writeAtomic(path, host, len + 1, NULL);
-}
-
-/* ---------------------------------------------------------- scheduler */
-
-typedef struct Slot {
-  pid_t pid; /* 0 = free */
-  int run;
-  double start_s;
-} Slot;
-
-int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out) {
-  int jobs = b->opt.jobs, running = 0, exhausted = 0, failure = 0, stop = 0;
-  Slot *slots = calloc((size_t)jobs, sizeof *slots);
-  if (!slots) {
-    fprintf(stderr, "microga: batch: out of memory\n");
-    return MG_EXIT_RUNTIME;
-  }
-  sigset_t wait_for;
-  mgStop_signals(&wait_for);
-  sigaddset(&wait_for, SIGCHLD);
-  for (;;) {
-    int no_more = stop || failure || exhausted || (src->stopping && src->stopping(src->ctx));
-    for (int s = 0; s < jobs && !no_more; s++) {
-      if (slots[s].pid) continue;
-      int run;
-      if (!src->next(src->ctx, &run)) {
-        exhausted = no_more = 1;
-        break;
-      }
-      mgError err = {0};
-      pid_t pid = mgBatch_spawn(b, run, &err);
-      if (pid < 0) {
-        mgCli_fail(&err);
-        failure = err.status ? err.status : MG_EXIT_RUNTIME;
-        src->done(src->ctx, run, failure, 0, 0.0);
-        no_more = 1;
-        break;
-      }
-      slots[s] = (Slot){pid, run, mgClock_seconds()};
-      running++;
-    }
-    if (running == 0 && no_more) break;
-    struct timespec tick = {0, MG_BATCH_POLL_NS};
-    int sig = sigtimedwait(&wait_for, NULL, &tick);
-    if (sig > 0 && sig != SIGCHLD && !stop) {
-      stop = sig;
-      for (int s = 0; s < jobs; s++)
-        if (slots[s].pid) kill(slots[s].pid, sig);
-    }
-    for (int s = 0; s < jobs; s++) {
-      int ws;
-      if (!slots[s].pid || waitpid(slots[s].pid, &ws, WNOHANG) != slots[s].pid) continue;
-      int status = mgBatch_childStatus(ws);
-      double wall_s = mgClock_seconds() - slots[s].start_s;
-      slots[s].pid = 0;
-      running--;
-      /* an interrupted run is not a failure: a rerun resumes it */
-      int interrupted = stop && status == 128 + stop;
-      if (status != 0 && !interrupted && !failure) failure = status;
-      src->done(src->ctx, slots[s].run, status, interrupted, wall_s);
-    }
-    if (src->poll) src->poll(src->ctx);
-  }
-  free(slots);
-  *signal_out = stop;
-  return failure;
-}
-
-/* ------------------------------------------------------ serial batch */
-
-typedef struct Serial {
-  const mgBatch *b;
-  const int *todo;
-  int ntodo, next, finished;
-} Serial;
-
-static int serialNext(void *ctx, int *run) {
-  Serial *s = ctx;
-  if (s->next >= s->ntodo) return 0;
-  *run = s->todo[s->next++];
-  return 1;
-}
-
-static void serialDone(void *ctx, int run, int status, int interrupted, double wall_s) {
-  Serial *s = ctx;
-  s->finished++;
-  if (status == 0) {
-    mgBatch_writeHost(s->b, run);
-    mgBatch_progress(s->b, run, s->finished, s->ntodo, wall_s);
-  } else if (!interrupted) {
-    mgBatch_reportFailure(s->b, run, status, NULL);
-  }
-}
-
 /* a run to do with its estimate, for sorting longest first; equal
  * estimates stay in canonical order */
 typedef struct Todo {
@@ -712,24 +449,7 @@ static int runBatch(mgBatch *b) {
     return MG_EXIT_USAGE;
   }
 #endif
-  {
-    if (!b->opt.quiet && ntodo < b->nruns)
-      fprintf(stderr, "batch: %d of %d runs kept (finished, same settings and world)\n",
-              b->nruns - ntodo, b->nruns);
-    Serial s = {b, todo, ntodo, 0, 0};
-    mgBatchSource src = {&s, serialNext, serialDone, NULL, NULL};
-    int stop = 0;
-    status = mgBatch_schedule(b, &src, &stop);
-    if (stop) {
-      fprintf(stderr, "microga: batch: interrupted by %s; rerun the same command to "
-                      "finish the batch\n", mgStop_name(stop));
-      status = 128 + stop;
-    } else if (status != 0) {
-      fprintf(stderr, "microga: batch: stopped after a failed run; batch.csv not written\n");
-    } else {
-      status = mgBatch_report(b);
-    }
-  }
+  status = mgBatch_runSerial(b, todo, ntodo);
   free(todo);
   return status;
 }

@@ -1,7 +1,10 @@
 /* `microga batch`: internals shared by cli_batch.c (options, the run list,
- * keep/resume decisions, the local scheduler), cli_batch_report.c
- * (batch.csv, batch.md, --expect, convergence.png) and cli_batch_mpi.c
- * (the MPI dispatcher, only in a -DMICROGA_MPI=ON build).
+ * the entry point), cli_batch_sched.c (keep/resume decisions, the local
+ * scheduler, the serial batch), cli_batch_report.c (batch.csv, batch.md,
+ * --expect, convergence.png) and cli_batch_mpi.c (the MPI dispatcher, only
+ * in a -DMICROGA_MPI=ON build). Calls run one way: cli_batch.c uses the
+ * other three, cli_batch_mpi.c the scheduler and the report, the scheduler
+ * the report.
  *
  * A batch is a list of runs (algorithm x world x seed) in canonical order:
  * algorithms as given, then worlds as given, then seeds as given. Every
@@ -70,6 +73,8 @@ typedef enum mgBatchAction { MG_BATCH_KEEP, MG_BATCH_RESUME, MG_BATCH_FRESH } mg
 
 int mgCli_batch(int argc, char **argv); /* microga batch ... (the entry point) */
 
+/* ------------------------------------------------ cli_batch_sched.c */
+
 /* what to do with run i: keep it, resume it from its checkpoint, or start it afresh */
 mgBatchAction mgBatch_decide(const mgBatch *b, int i);
 /* prepares run i's directory for its action and starts the child run;
@@ -103,6 +108,13 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
 void mgBatch_writeHost(const mgBatch *b, int run);
 /* the progress line of a finished run (stderr) */
 void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double wall_s);
+/* the end of a batch that its scheduler(s) left with stop (a signal, or
+ * 0) and failure (the first failed run's status, or 0): a line saying why
+ * the batch files are not written, else mgBatch_report. Returns the
+ * batch's exit status (128 + signal, the failure, or the report's) */
+int mgBatch_finish(const mgBatch *b, int stop, int failure);
+/* the runs todo[0..ntodo) on this process (--jobs at once), then mgBatch_finish */
+int mgBatch_runSerial(const mgBatch *b, const int *todo, int ntodo);
 
 /* ----------------------------------------------- cli_batch_report.c */
 

@@ -127,16 +127,7 @@ static int runRoot(mgBatch *b, const int *todo, int ntodo, int size) {
     int sig = sigtimedwait(&sigs, NULL, &tick);
     if (sig > 0 && !r.stop) r.stop = sig;
   }
-  if (r.stop) {
-    fprintf(stderr, "microga: batch: interrupted by %s; rerun the same command to finish "
-                    "the batch\n", mgStop_name(r.stop));
-    return 128 + r.stop;
-  }
-  if (r.failure) {
-    fprintf(stderr, "microga: batch: stopped after a failed run; batch.csv not written\n");
-    return r.failure;
-  }
-  return mgBatch_report(b);
+  return mgBatch_finish(b, r.stop, r.failure);
 }
 
 /* ------------------------------------------------------ other ranks */
