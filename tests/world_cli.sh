@@ -111,4 +111,43 @@ if [ "$(id -u)" -ne 0 ]; then
   bad locked.world "locked\.world: cannot open: "
 fi
 
+# --json: every collision with its world pose [x y z roll pitch yaw]: an
+# obstacle's model, link and collision poses composed; the robot's
+# collisions where it starts (start * link * collision)
+cat >posed.world <<'EOF'
+<?xml version="1.0"?>
+<sdf version="1.6">
+  <world name="posed">
+    <include><uri>model://ground_plane</uri></include>
+    <model name="turned"><static>true</static><pose>1 0 0.1 0 0 1.5707963267948966</pose>
+      <link name="link"><pose>0.2 0 0 0 0 0</pose><collision name="c"><pose>0 0.05 0 0 0 0</pose>
+        <geometry><box><size>0.3 0.01 0.2</size></box></geometry></collision></link></model>
+    <include><uri>model://tuktuk</uri><pose>0.5 -0.25 0 0 0 1.5707963267948966</pose></include>
+    <model name="goal"><static>true</static><pose>2 0 0 0 0 0</pose>
+      <link name="link"><visual name="visual"><geometry>
+        <cylinder><radius>0.2</radius><length>0.001</length></cylinder></geometry></visual></link></model>
+  </world>
+</sdf>
+EOF
+"$bin" world --world posed.world --json >posed.json 2>err.txt || fail "posed.world --json: $(cat err.txt)"
+"$bin" world --world maze2.world --json >maze2.json 2>err.txt || fail "maze2 --json: $(cat err.txt)"
+python3 - posed.json maze2.json <<'EOF' || fail "--json poses: $(cat posed.json)"
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+m = {x["name"]: x for x in d["models"]}
+def near(got, want):
+    assert len(got) == 6 and all(abs(g - w) <= 1e-12 for g, w in zip(got, want)), (got, want)
+# model (1, 0, 0.1) turned 90 deg; link 0.2 along the model's x, collision 0.05 along its y
+near(m["turned"]["links"][0]["collisions"][0]["pose"], [0.95, 0.2, 0.1, 0, 0, math.pi / 2])
+links = {l["name"]: l["collisions"] for l in m["tuktuk"]["links"]}
+# the chassis link 0.058 up, its tail skid (-0.075, 0, -0.048) in it: behind
+# the robot, which the start turns to face +y
+near(links["chassis"][1]["pose"], [0.5, -0.325, 0.01, 0, 0, math.pi / 2])
+# the left wheel 0.0625 to the robot's left (-x once turned), its rim rolled 90 deg
+near(links["left_wheel"][1]["pose"], [0.5 - 0.0625, -0.25, 0.058, math.pi / 2, 0, math.pi / 2])
+assert all("pose" in c for x in d["models"] for l in x["links"] for c in l["collisions"])
+w = {x["name"]: x for x in json.load(open(sys.argv[2]))["models"]}
+assert w["wall_north"]["links"][0]["collisions"][0]["pose"] == [1, 0.75, 0.1, 0, 0, 0]
+EOF
+
 echo "world_cli: ok"

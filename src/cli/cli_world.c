@@ -3,19 +3,24 @@
  * world coordinates, start, goal, physics, robot), one line per item, so a
  * world can be checked before an optimisation is spent on it: it refuses
  * what mgWorld_check refuses and warns, as the optimiser does, when the
- * distance field finds the robot closed in. */
+ * distance field finds the robot closed in. --json gives the same as one
+ * object for programs (a peer planner): every collision with its shape and
+ * its pose in the world frame, the robot's as placed at its start. */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "microga/distfield.h"
+#include "microga/geom.h"
 #include "microga/rundir.h"
 
 static void usage(FILE *fp) {
   fputs("usage: microga world --world FILE [--json]\n"
         "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
         "and prints its obstacles, start, goal, physics and robot; --json prints one\n"
-        "JSON object: models, their links and collision shapes, lights, start, goal.\n"
+        "JSON object: models, their links and collision shapes, each with its world\n"
+        "pose [x, y, z, roll, pitch, yaw] (m, rad; the robot's at its start), lights,\n"
+        "start, goal.\n"
         "Warns on stderr when the robot looks closed in (no way to the goal keeps its\n"
         "bounding radius clear of the obstacles).\n"
         "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
@@ -24,9 +29,15 @@ static void usage(FILE *fp) {
 
 /* ---- --json: models -> links -> collisions, as SDF nests them ---- */
 
-static void jsonShape(const mgGeom *g, FILE *fp) {
+/* a collision: name, world pose (x y z m, roll pitch yaw rad), shape */
+static void jsonShape(const mgGeom *g, const mgPose *world, FILE *fp) {
   fputs("{\"name\":", fp);
   mgJson_string(fp, g->name);
+  double rpy[3];
+  mgPose_rpy(world, rpy);
+  /* + 0.0: a -0 angle is written 0 */
+  fprintf(fp, ",\"pose\":[%.17g,%.17g,%.17g,%.17g,%.17g,%.17g]", world->pos[0] + 0.0,
+          world->pos[1] + 0.0, world->pos[2] + 0.0, rpy[0] + 0.0, rpy[1] + 0.0, rpy[2] + 0.0);
   switch (g->type) {
   case MG_SHAPE_BOX:
     fprintf(fp, ",\"shape\":\"box\",\"size\":[%.17g,%.17g,%.17g]}", g->size[0], g->size[1],
@@ -46,7 +57,7 @@ static void jsonShape(const mgGeom *g, FILE *fp) {
   }
 }
 
-/* static geometry (n geoms, world frame) regrouped into models and links:
+/* static geometry (n geoms, poses in the world frame) regrouped into models and links:
  * the loader adds a model's collisions one after another */
 static void jsonStatic(const mgGeom *g, int n, const char *kind, int *first, FILE *fp) {
   for (int i = 0; i < n; i++) {
@@ -68,7 +79,7 @@ static void jsonStatic(const mgGeom *g, int n, const char *kind, int *first, FIL
       mgJson_string(fp, g[i].link);
       fputs(",\"collisions\":[", fp);
     }
-    jsonShape(&g[i], fp);
+    jsonShape(&g[i], &g[i].pose, fp);
   }
 }
 
@@ -85,13 +96,17 @@ static void printJson(const mgWorld *w, FILE *fp) {
   fputs("{\"name\":", fp);
   mgJson_string(fp, r->name);
   fputs(",\"kind\":\"robot\",\"links\":[", fp);
+  /* the robot's collisions where it starts: start * link * collision */
+  mgPose start = mgPose_fromXyzRpy(w->start_xyzrpy);
   for (int i = 0; i < r->nlinks; i++) {
+    mgPose link = mgPose_compose(&start, &r->links[i].pose);
     fputs(i ? ",{\"name\":" : "{\"name\":", fp);
     mgJson_string(fp, r->links[i].name);
     fputs(",\"collisions\":[", fp);
     for (int k = 0; k < r->links[i].ngeoms; k++) {
       if (k) fputc(',', fp);
-      jsonShape(&r->links[i].geoms[k], fp);
+      mgPose at = mgPose_compose(&link, &r->links[i].geoms[k].pose);
+      jsonShape(&r->links[i].geoms[k], &at, fp);
     }
     fputs("]}", fp);
   }
