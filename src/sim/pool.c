@@ -16,11 +16,9 @@
  * A worker that lives for the whole run instead of a child per simulation
  * or per batch keeps its faulted-in heap and ODE's resolved symbols, and
  * the parent pays no fork, exit or copy-on-write faults of its own pages
- * (the prefix cache's above all) per batch: forked per batch, these and a
- * fresh heap's page faults cost 16% of a paper run's CPU time and 35% of a
- * microga run's (docs/benchmarks.md). The simulation
- * itself is the same call in a fresh ODE world, so results are
- * bit-identical either way. A worker that dies, hangs past a simulation's
+ * (the prefix cache's above all) per batch; what forking per batch cost
+ * is measured in docs/benchmarks.md. The simulation itself is the same
+ * call in a fresh ODE world, so results are bit-identical either way. A worker that dies, hangs past a simulation's
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
  * that simulation only: it is reaped and a new worker takes the next plan.
  * When the batch is done, its failed plans run once more, in input order;
