@@ -32,7 +32,7 @@ endif()
 
 # every module in src/ except the entry point forms the core library; the
 # folders are layers (base, model, sim, search, io, run, cli: each uses only
-# those before it, checked by tests/layers.sh)
+# those before it, checked by tests/layers.py)
 set(MICROGA_LAYERS base model sim search io run cli)
 set(MICROGA_SOURCES)
 foreach(layer ${MICROGA_LAYERS})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Simulation cost per evaluation with many static obstacles (the static
-# geometry index in src/sim.c): obstacle1 against obstacle1 plus 5,000 small
+# geometry index in src/sim/sim.c): obstacle1 against obstacle1 plus 5,000 small
 # boxes, the same N random chromosomes through `microga eval --jobs 1` for
 # each. Two box worlds:
 #   far    the boxes at ground level in x 3..10 m, y -3.5..3.5 m, beyond the

@@ -5,7 +5,8 @@ its own folder and of the folders below it: a public header
 include/microga/X.h belongs to the folder that holds X.c, a private header to
 the folder it sits in. Prints every include that runs upward; exit 1 if any.
 Calls run one way too: no two modules (.c files) call each other's mg
-functions, directly or round a longer loop.
+functions, directly or round a longer loop. And the README's source layout
+names every folder and module (README at most 250 lines).
 usage: layers.py SOURCE_DIR"""
 import os, re, sys
 
@@ -86,8 +87,28 @@ for v in sources:
     if v not in index:
         visit(v)
 bad += ["modules that call each other: " + ", ".join(c) for c in loops]
+
+# the README's source layout: a line "  <folder>/  modules..." for every
+# layer, naming each of its modules (a{b,c} reads as ab, ac), and the README
+# at most 250 lines
+readme = open(os.path.join(root, "README.md")).read()
+if readme.count("\n") > 250:
+    bad.append(f"README.md: {readme.count(chr(10))} lines, more than 250")
+def expand(line):
+    return set(re.findall(r"[A-Za-z0-9_]+", re.sub(
+        r"([A-Za-z0-9_]*)\{([^}]*)\}",
+        lambda m: " ".join(m.group(1) + part.strip() for part in m.group(2).split(",")), line)))
+for layer in LAYERS:
+    rows = [l for l in readme.splitlines() if l.startswith(f"  {layer}/ ")]
+    if len(rows) != 1:
+        bad.append(f"README.md: source layout has {len(rows)} lines for src/{layer}/, not 1")
+        continue
+    named = expand(rows[0].split("/", 1)[1])
+    for f in sorted(os.listdir(os.path.join(src, layer))):
+        if f.endswith(".c") and f[:-2] not in named:
+            bad.append(f"README.md: source layout does not name src/{layer}/{f}")
 for line in bad:
     print(line)
-print(f"{len(files)} files checked, {len(bad)} upward includes or call loops" if bad
+print(f"{len(files)} files checked, {len(bad)} upward includes, call loops or layout gaps" if bad
       else f"{len(files)} files checked, layers hold, calls run one way")
 sys.exit(1 if bad else 0)

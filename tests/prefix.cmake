@@ -1,4 +1,4 @@
-# Prefix reuse (src/prefix.c, src/snapshot.c, src/prefix_wire.c): one binary,
+# Prefix reuse (src/sim/prefix.c, src/sim/snapshot.c, src/sim/prefix_wire.c): one binary,
 # four tests. The full check (1,000 maze2 chromosomes and 5 mutants of each)
 # is `test_prefix sim 1000`; CTest runs fewer, and fewer again under the
 # sanitizers, where a simulation is ~10x slower.

@@ -1,5 +1,5 @@
-# ODE simulation, libccd clearance and microga replay (src/sim.c, src/drive.c,
-# src/clearance.c, src/cli_replay.c)
+# ODE simulation, libccd clearance and microga replay (src/sim/sim.c, src/sim/drive.c,
+# src/sim/clearance.c, src/cli/cli_replay.c)
 microga_unit_test(test_clearance test_clearance.c)
 microga_unit_test(test_sim test_sim.c)
 microga_unit_test(test_sim_shapes test_sim_shapes.c)

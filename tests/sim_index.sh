@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The static-geometry index (src/sim.c) keeps every result bit-identical:
+# The static-geometry index (src/sim/sim.c) keeps every result bit-identical:
 # in a world of 400 small boxes scattered around the start plus one block in
 # no grid cell (more static geoms than robot geoms, so the index is used),
 # seven plans give the same replay (whole plan, pushing against boxes) and

@@ -1,2 +1,2 @@
-# State log writer and reader (src/statelog.c)
+# State log writer and reader (src/sim/statelog.c)
 microga_unit_test(test_statelog test_statelog.c)

@@ -1,4 +1,4 @@
-/* Improved micro-GA (src/ga_improved.c): each operator on chromosomes whose
+/* Improved micro-GA (src/search/ga_improved.c): each operator on chromosomes whose
  * answer is known by construction, then whole runs on a synthetic fitness
  * (no ODE): the distance of the decoded plan from a hidden target plan.
  * Checks convergence, the evaluation count, restarts and determinism. */

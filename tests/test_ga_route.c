@@ -1,4 +1,4 @@
-/* The distance field's shortest way as a plan (src/route.c) and the
+/* The distance field's shortest way as a plan (src/search/route.c) and the
  * improved micro-GA that starts from it: on maze2 the route's moves,
  * driven as commanded (turns in place, straight advances) from the start,
  * end within the goal's tolerance without crossing an inflated wall; with

@@ -1,6 +1,6 @@
 /* The table of optimiser algorithms by name (--algorithm NAME). A new
  * algorithm is one file that defines its mgOptimiserClass (optimiser.h)
- * plus one entry in the table in src/algorithms.c. */
+ * plus one entry in the table in src/search/algorithms.c. */
 #ifndef MICROGA_ALGORITHMS_H
 #define MICROGA_ALGORITHMS_H
 

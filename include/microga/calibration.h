@@ -11,7 +11,7 @@
  * plus the percentages the scripts drive and turn at, a settle margin
  * waited after every command, and the robot's spread (spread.h): optional
  * `spread turn` / `spread advance` lines, mgSpread_default() without them. The file format is drawn at the top of
- * src/calibration.c; worlds/calibration/tuktuk-default.cal is the shipped
+ * src/model/calibration.c; worlds/calibration/tuktuk-default.cal is the shipped
  * default (a datasheet estimate that must be measured on the real robot). */
 #ifndef MICROGA_CALIBRATION_H
 #define MICROGA_CALIBRATION_H

@@ -2,7 +2,7 @@
  * optimiser run so that it ends exactly as the uninterrupted run would.
  *
  * A checkpoint is one versioned text file (the format is drawn at the top
- * of src/checkpoint.c) holding the run's definition (every option that
+ * of src/run/checkpoint.c) holding the run's definition (every option that
  * affects the result, the world path and hashes of the world and robot
  * model files), the GA's whole state, every fitness cache entry, the pool's
  * counters and the convergence rows so far. It is written atomically.

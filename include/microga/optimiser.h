@@ -1,8 +1,8 @@
 /* One interface for every optimiser algorithm (--algorithm NAME).
  *
  * An algorithm is a class: a struct of function pointers over its own
- * state (mgOptimiserClass), defined in its own file (src/ga_paper.c,
- * src/ga_improved.c) and listed by name in the table of algorithms.h.
+ * state (mgOptimiserClass), defined in its own file (src/search/ga_paper.c,
+ * src/search/ga_improved.c) and listed by name in the table of algorithms.h.
  * Callers drive any of them through a handle, one generation at a time, so
  * a checkpoint can be taken between generations:
  *

@@ -40,7 +40,7 @@ typedef struct mgPoolDef {
   mgSimDef sim;               /* simulation settings (stop_at_contact = 1: optimiser mode) */
   double time_limit_s;        /* wall-clock limit per simulation (s); 0 = mgPool_timeLimit */
   const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
-  const char *faults;         /* test-only fault spec (see src/pool.c), NULL in normal use */
+  const char *faults;         /* test-only fault spec (see src/sim/pool.c), NULL in normal use */
   size_t prefix_cache_bytes;  /* prefix reuse (include/microga/prefix.h): the cache's bound; 0 = off */
 } mgPoolDef;
 

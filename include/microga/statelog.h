@@ -1,5 +1,5 @@
 /* State log: the text record of one simulation.
- * The exact line format is documented at the top of src/statelog.c.
+ * The exact line format is documented at the top of src/sim/statelog.c.
  *
  * The writer is what a simulation (in a forked child or in-process) writes;
  * the reader is how the parent gets the result back, and how replay and

@@ -1,6 +1,6 @@
-/* The improved micro-GA (--algorithm microga; see src/ga_improved.h).
+/* The improved micro-GA (--algorithm microga; see src/search/ga_improved.h).
  *
- * Same shape as the paper's (src/ga.c): 5 individuals of 144-bit
+ * Same shape as the paper's (src/search/ga_paper.c): 5 individuals of 144-bit
  * binary chromosomes, 10 children a generation, the paper's ranking and
  * self-regulation (elitism + genetic drift), restarts with stochastic
  * noise. What changed, each for a measured reason (the decision log is in

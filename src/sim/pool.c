@@ -29,7 +29,7 @@
  * Prefix reuse (mgPoolDef.prefix_cache_bytes > 0): the parent owns the
  * prefix cache. A request carries the snapshot of the plan's longest cached
  * prefix, and the reply byte is followed by the snapshots of the boundaries
- * the worker simulated, which the parent stores (src/prefix_wire.h). The
+ * the worker simulated, which the parent stores (src/sim/prefix_wire.h). The
  * parent looks up at dispatch rather than the worker in its forked copy,
  * because the parent's cache already holds the earlier results of the same
  * batch. Which prefixes are cached, and so the step counters, depend on

@@ -1,4 +1,4 @@
-/* Prefix reuse across the pool's worker socket (see src/prefix_wire.h). */
+/* Prefix reuse across the pool's worker socket (see src/sim/prefix_wire.h). */
 #include "prefix_wire.h"
 
 #include <errno.h>

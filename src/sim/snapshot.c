@@ -1,4 +1,4 @@
-/* Simulation snapshots at command boundaries (see src/snapshot.h). */
+/* Simulation snapshots at command boundaries (see src/sim/snapshot.h). */
 #include "snapshot.h"
 
 #include <stdint.h>
@@ -12,7 +12,7 @@
 
 /* a field added to the controller state must be added to the snapshot too */
 _Static_assert(sizeof(mgDriveState) == 8 + 12 * sizeof(double),
-               "mgDriveState changed: update the drive words of src/snapshot.c");
+               "mgDriveState changed: update the drive words of src/sim/snapshot.c");
 
 typedef struct Words {
   unsigned char *p;

@@ -1,4 +1,4 @@
-/* libFuzzer harness: mgCalibration_parse (src/calibration.c) on arbitrary
+/* libFuzzer harness: mgCalibration_parse (src/model/calibration.c) on arbitrary
  * text. On success the tables must be the monotone tables the header
  * promises, the chosen percentages drivable, and every timing query
  * finite and non-negative (the exported robot scripts sleep for them). */

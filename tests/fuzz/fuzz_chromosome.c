@@ -1,4 +1,4 @@
-/* libFuzzer harness: mgChromosome_parse (src/plan.c) on arbitrary text.
+/* libFuzzer harness: mgChromosome_parse (src/base/plan.c) on arbitrary text.
  * On success the bits must be 0/1, at most MG_CHROM_MAX of them, and the
  * chromosome must read back unchanged from its own written form; decoding
  * a full-length chromosome with the paper's codec must give a plan inside

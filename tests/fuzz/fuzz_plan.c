@@ -1,4 +1,4 @@
-/* libFuzzer harness: mgPlan_parse (src/plan.c) on arbitrary text.
+/* libFuzzer harness: mgPlan_parse (src/base/plan.c) on arbitrary text.
  * On success every command must be a turn or an advance with a finite
  * value inside the reader's limits, and the plan must read back bit for
  * bit from its own written form (%.17g), as best.plan relies on. */

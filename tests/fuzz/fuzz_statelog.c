@@ -1,4 +1,4 @@
-/* libFuzzer harness: the state log reader (src/statelog.c). The reader
+/* libFuzzer harness: the state log reader (src/sim/statelog.c). The reader
  * takes a path, so the input goes into an anonymous in-memory file
  * (memfd_create) read back through /proc/self/fd/N: nothing touches the
  * file system. Both entry points must agree: mgStatelog_read and

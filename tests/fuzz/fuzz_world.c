@@ -1,5 +1,5 @@
-/* libFuzzer harness: the world loader (src/world.c, src/sdf.c,
- * src/robot.c) through mgWorld_loadString on arbitrary bytes.
+/* libFuzzer harness: the world loader (src/model/world.c, src/model/sdf.c,
+ * src/model/robot.c) through mgWorld_loadString on arbitrary bytes.
  *
  * The input is named as a file in a directory that does not exist, so a
  * relative file:// include resolves to nothing, and the model search path
