@@ -40,7 +40,7 @@ typedef struct mgPoolDef {
   mgSimDef sim;               /* simulation settings (stop_at_contact = 1: optimiser mode) */
   double time_limit_s;        /* wall-clock limit per simulation (s); 0 = mgPool_timeLimit */
   const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
-  const char *faults;         /* test-only fault spec (see src/pool.c), NULL in normal use */
+  const char *faults;         /* test-only fault spec (see src/sim/pool.c), NULL in normal use */
   size_t prefix_cache_bytes;  /* prefix reuse (include/microga/prefix.h): the cache's bound; 0 = off */
 } mgPoolDef;
 
@@ -77,7 +77,7 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
 const mgPoolStats *mgPool_stats(const mgPool *pool);
 int mgPool_jobs(const mgPool *pool);
 /* the stop signal (SIGINT, SIGTERM, SIGHUP) that ended the last batch with
- * "interrupted by signal N", or 0 */
+ * mgStop_fail's "interrupted by SIGINT" (status 128 + signal), or 0 */
 int mgPool_stopSignal(const mgPool *pool);
 /* sets the counters, for a run resumed from a checkpoint (simulation
  * numbers, and so test faults, continue where they stopped) */

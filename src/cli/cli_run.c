@@ -43,6 +43,7 @@
 #include "microga/robust.h"
 #include "microga/route.h"
 #include "microga/rundir.h"
+#include "microga/stop.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
 #define MG_RUN_MOVES_MAX (MG_PLAN_MAX / 2)
@@ -117,12 +118,6 @@ typedef struct RunProgress {
   mgError err;
   int failed;
 } RunProgress;
-
-static double monotonicSeconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 static int parseSeed(const char *text, uint64_t *seed) {
   /* strtoull accepts "-1" and wraps it; a seed is digits only */
@@ -410,7 +405,7 @@ static double plainBest(const RunProgress *p, const mgGaReport *r) {
 
 static void progress(void *user, const mgGaReport *r) {
   RunProgress *p = user;
-  double elapsed = monotonicSeconds() - p->start_s;
+  double elapsed = mgClock_seconds() - p->start_s;
   mgConvergenceRow row = {r->generation + 1, r->cycle, r->best, r->mean, r->evaluations, elapsed};
   if (!p->failed && mgConvergence_add(&p->conv, &row, &p->err) != 0) p->failed = 1;
   if (p->quiet) return;
@@ -529,14 +524,7 @@ typedef struct RunCheckpoint {
 
 /* the stop signals unblocked: a second one, while the interrupted run
  * writes its files, ends the process at once (rename keeps every file whole) */
-static void allowSecondSignal(void) {
-  sigset_t stop;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGHUP);
-  sigprocmask(SIG_UNBLOCK, &stop, NULL);
-}
+static void allowSecondSignal(void) { mgStop_unblock(); }
 
 /* the run's generation budget: --generations, else the algorithm's default
  * (microga 450, at most 4,500 evaluations; paper 30 cycles of --cycle) */
@@ -721,7 +709,7 @@ static int runSetup(Run *run, mgError *err) {
   if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, &check, err) != 0)
     return -1;
   mgPool_restoreStats(re->pool, &stats);
-  if (conv->n > 0) run->prog.start_s = monotonicSeconds() - conv->rows[conv->n - 1].elapsed_s;
+  if (conv->n > 0) run->prog.start_s = mgClock_seconds() - conv->rows[conv->n - 1].elapsed_s;
   return mgRundir_writeConvergence(run->dir, conv, err);
 }
 
@@ -955,7 +943,7 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.best_chromosome = best;
   s.best_plan = plan;
   s.best = ev;
-  s.wall_seconds = monotonicSeconds() - run->start_s;
+  s.wall_seconds = mgClock_seconds() - run->start_s;
   s.failed_total = run->pstats.failed_total;
   s.failed_by_kind = run->pstats.failed;
   s.version = MICROGA_VERSION;
@@ -974,13 +962,13 @@ static int runFinish(Run *run, mgError *err) {
   const mgEvaluation *found = mgCache_find(run->re.cache, &best);
   if (!found && run->stopped)
     return mgError_set(err, MG_EXIT_RUNTIME,
-                       "interrupted by signal %d before any plan was evaluated", run->stopped);
+                       "interrupted by %s before any plan was evaluated", mgStop_name(run->stopped));
   if (!found)
     return mgError_set(err, MG_EXIT_RUNTIME, "the best chromosome is missing from the cache");
   if (run->stopped && !run->opt->quiet)
     fprintf(stderr,
-            "microga: interrupted by signal %d after %d generations; writing the best so far\n",
-            run->stopped, mgOptimiser_counters(run->ga).generation);
+            "microga: interrupted by %s after %d generations; writing the best so far\n",
+            mgStop_name(run->stopped), mgOptimiser_counters(run->ga).generation);
   mgEvaluation ev = *found;
   mgPlan *plan = &run->re.plans[0];
   mgCodec_decode(&run->def.codec, &best, plan);
@@ -1130,16 +1118,13 @@ static int resumeRun(RunOptions *o, RunCheckpoint *ck, mgWorld **world) {
  * 128 + signal, from the load, the distance field or the pool) the pending
  * stop signals are taken first, so restoring the mask cannot kill the
  * process after its status and files are decided */
-static void restoreSignals(int status, const sigset_t *stop, const sigset_t *old) {
-  struct timespec none = {0, 0};
-  if (status > 128)
-    while (sigtimedwait(stop, NULL, &none) > 0) {
-    }
-  sigprocmask(SIG_SETMASK, old, NULL);
+static void restoreSignals(int status, const sigset_t *old) {
+  if (status > 128) mgStop_takeAll();
+  mgStop_restore(old);
 }
 
 int mgCli_run(int argc, char **argv) {
-  double start_s = monotonicSeconds();
+  double start_s = mgClock_seconds();
   RunOptions opt;
   if (parseOptions(argc, argv, &opt) != 0) return MG_EXIT_USAGE;
   mgError err = {0};
@@ -1149,13 +1134,10 @@ int mgCli_run(int argc, char **argv) {
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)seed);
   }
   /* ^C / SIGTERM stay pending during the run; the pool notices them, stops
-   * its children and the run ends through the normal clean-up (status 1) */
-  sigset_t stop, old;
-  sigemptyset(&stop);
-  sigaddset(&stop, SIGINT);
-  sigaddset(&stop, SIGTERM);
-  sigaddset(&stop, SIGHUP);
-  sigprocmask(SIG_BLOCK, &stop, &old);
+   * its children and the run ends through the normal clean-up (status
+   * 128 + signal) */
+  sigset_t old;
+  mgStop_block(&old);
   mgWorld *world = NULL;
   RunCheckpoint ck;
   memset(&ck, 0, sizeof ck);
@@ -1180,7 +1162,7 @@ int mgCli_run(int argc, char **argv) {
     }
   }
   if (status != 0) {
-    restoreSignals(status, &stop, &old);
+    restoreSignals(status, &old);
     return status;
   }
 
@@ -1204,7 +1186,7 @@ int mgCli_run(int argc, char **argv) {
   /* as a shell reports a death by that signal, also when nothing could be
    * written (the message above says why) */
   if (stopped) status = 128 + stopped;
-  restoreSignals(status, &stop, &old);
+  restoreSignals(status, &old);
   mgCheckpoint_free(ck.resume);
   mgWorld_free(world);
   return status;

@@ -73,56 +73,34 @@ static int trace(const mgDistfield *margin, const mgDistfield *check, double x, 
   return d < d0 - ROUTE_STEP_M ? n : 0;
 }
 
-static uint32_t code(double v, double lo, double hi, int nbits) {
-  double levels = (double)((1UL << nbits) - 1), c = (v - lo) / (hi - lo) * levels;
-  if (c < 0) c = 0;
-  if (c > levels) c = levels;
-  return (uint32_t)lround(c);
-}
-
-static void setBits(mgChromosome *c, int first, int nbits, uint32_t v) {
-  for (int i = 0; i < nbits; i++) c->bit[first + i] = (uint8_t)((v >> i) & 1u);
-}
-
-/* the turn gene nearest 0 deg: with short_turns, a turn range from a whole
- * turn decodes its lowest gene to exactly 0, which gets no spread
- * (mgSpread_perturb keeps a zero command zero) */
-static uint32_t zeroTurn(const mgCodec *codec) {
-  if (codec->short_turns && remainder(codec->turn_min_deg, 360.0) == 0.0) return 0;
-  return code(0.0, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits);
-}
-
-/* the moves along vertices v (2 doubles a vertex, the start first) into c:
- * each chord's heading change from the last (the start's yaw first),
- * wrapped to +-180 deg, and its length; moves past the way's end turn 0 and
- * advance 0. Returns the moves the way needs (c holds the first
- * codec->moves) */
-static int encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
-                  mgChromosome *c) {
+/* mgRoute_encode (route.h) */
+int mgRoute_encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
+                   mgChromosome *c) {
   *c = (mgChromosome){.nbits = mgCodec_bits(codec)};
-  int block = codec->turn_bits + codec->advance_bits, moves = 0;
-  double heading = start_yaw_rad;
+  int moves = 0;
+  /* the heading the decoded turns give, not the chords' own: each turn
+   * makes good the rounding of those before it, so the quantisation of
+   * up to 85 turns does not add up along the way */
+  double heading = start_yaw_rad, last = start_yaw_rad; /* rad; last: the last chord's */
   for (int i = 0; i + 1 < nv; i++) {
     double dx = v[2 * i + 2] - v[2 * i], dy = v[2 * i + 3] - v[2 * i + 1];
     double want = atan2(dy, dx);
-    double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+    /* a move straight on from the last chord (a leg split, mgRoute_legs) turns exactly 0 */
+    int straight = fabs(remainder(want - last, 2.0 * MG_PI) * MG_DEG_PER_RAD) < 1e-9;
     if (moves < codec->moves) {
-      /* a move straight on from the last (a leg split, mgRoute_legs) turns exactly 0 */
-      setBits(c, moves * block, codec->turn_bits,
-              fabs(turn_deg) < 1e-9
-                  ? zeroTurn(codec)
-                  : code(turn_deg, codec->turn_min_deg, codec->turn_max_deg, codec->turn_bits));
-      setBits(c, moves * block + codec->turn_bits, codec->advance_bits,
-              code(hypot(dx, dy) * 100.0, codec->advance_min_cm, codec->advance_max_cm,
-                   codec->advance_bits));
+      double turn_deg = remainder(want - heading, 2.0 * MG_PI) * MG_DEG_PER_RAD;
+      uint32_t turn = straight ? mgCodec_zeroTurn(codec) : mgCodec_nearest(codec, 2 * moves, turn_deg);
+      mgCodec_setGene(codec, c, 2 * moves, turn);
+      mgCodec_setGene(codec, c, 2 * moves + 1,
+                      mgCodec_nearest(codec, 2 * moves + 1, hypot(dx, dy) * 100.0));
+      heading += mgCodec_command(codec, 2 * moves, turn) * MG_RAD_PER_DEG;
     }
-    heading = want;
+    last = want;
     moves++;
   }
   for (int m = moves; m < codec->moves; m++) {
-    setBits(c, m * block, codec->turn_bits, zeroTurn(codec));
-    setBits(c, m * block + codec->turn_bits, codec->advance_bits,
-            code(0.0, codec->advance_min_cm, codec->advance_max_cm, codec->advance_bits));
+    mgCodec_setGene(codec, c, 2 * m, mgCodec_zeroTurn(codec));
+    mgCodec_setGene(codec, c, 2 * m + 1, mgCodec_nearest(codec, 2 * m + 1, 0.0));
   }
   return moves;
 }
@@ -246,7 +224,7 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
     free(w);
   }
   mgChromosome c;
-  int moves = encode(v, nv, start_yaw_rad, codec, &c);
+  int moves = mgRoute_encode(v, nv, start_yaw_rad, codec, &c);
   free(pts), free(v);
   *out = c;
   return moves;
@@ -311,7 +289,7 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start
           w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces;
         }
       }
-      moves = encode(w, nw, start_yaw_rad, codec, out);
+      moves = mgRoute_encode(w, nw, start_yaw_rad, codec, out);
     }
   }
   free(pts), free(v), free(w);

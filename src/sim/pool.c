@@ -16,11 +16,9 @@
  * A worker that lives for the whole run instead of a child per simulation
  * or per batch keeps its faulted-in heap and ODE's resolved symbols, and
  * the parent pays no fork, exit or copy-on-write faults of its own pages
- * (the prefix cache's above all) per batch: forked per batch, these and a
- * fresh heap's page faults cost 16% of a paper run's CPU time and 35% of a
- * microga run's (docs/benchmarks.md). The simulation
- * itself is the same call in a fresh ODE world, so results are
- * bit-identical either way. A worker that dies, hangs past a simulation's
+ * (the prefix cache's above all) per batch; what forking per batch cost
+ * is measured in docs/benchmarks.md. The simulation itself is the same
+ * call in a fresh ODE world, so results are bit-identical either way. A worker that dies, hangs past a simulation's
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
  * that simulation only: it is reaped and a new worker takes the next plan.
  * When the batch is done, its failed plans run once more, in input order;
@@ -31,7 +29,7 @@
  * Prefix reuse (mgPoolDef.prefix_cache_bytes > 0): the parent owns the
  * prefix cache. A request carries the snapshot of the plan's longest cached
  * prefix, and the reply byte is followed by the snapshots of the boundaries
- * the worker simulated, which the parent stores (src/prefix_wire.h). The
+ * the worker simulated, which the parent stores (src/sim/prefix_wire.h). The
  * parent looks up at dispatch rather than the worker in its forked copy,
  * because the parent's cache already holds the earlier results of the same
  * batch. Which prefixes are cached, and so the step counters, depend on
@@ -51,8 +49,9 @@
  * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs,
  * in the workers too (a terminal's ^C reaches the whole process group);
  * the loop checks for them at least every 50 ms, kills and reaps every
- * worker, removes their logs and returns "interrupted by signal N", so the
- * caller can remove the scratch directory and exit. A signal that arrives
+ * worker, removes their logs and fails as mgStop_fail does ("interrupted
+ * by SIGINT", status 128 + signal), so the caller can remove the scratch
+ * directory and exit. A signal that arrives
  * between batches acts as usual (the scratch directory is then empty, and
  * the idle workers die with the parent, below),
  * unless the caller keeps the signals blocked for its whole run, as the
@@ -78,6 +77,7 @@
 #include <unistd.h>
 
 #include "microga/prefix.h"
+#include "microga/stop.h"
 #include "prefix_wire.h"
 
 #define MG_POOL_FAULTS_MAX 64
@@ -121,12 +121,6 @@ struct mgPool {
   mgPrefixCache *prefix; /* NULL: reuse off */
   Worker *workers;       /* def.jobs slots, kept across batches; pid 0 = none */
 };
-
-static double nowSeconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 mgPoolDef mgPool_defaultDef(void) {
   mgPoolDef d;
@@ -277,30 +271,11 @@ void mgPool_restoreStats(mgPool *pool, const mgPoolStats *stats) {
   pool->stats.workers_forked = forked;
 }
 
-/* the signals that end an interactive run; held pending during a batch */
-static void stopSignals(sigset_t *set) {
-  sigemptyset(set);
-  sigaddset(set, SIGINT);
-  sigaddset(set, SIGTERM);
-  sigaddset(set, SIGHUP);
-}
-
 /* the stop signal pending (blocked), or 0; it is then taken and named in err */
 static int interrupted(mgError *err) {
-  sigset_t pending, stop;
-  stopSignals(&stop);
-  if (sigpending(&pending) != 0) return 0;
-  for (int sig = 1; sig < 65; sig++)
-    if (sigismember(&stop, sig) == 1 && sigismember(&pending, sig) == 1) {
-      sigset_t one;
-      sigemptyset(&one);
-      sigaddset(&one, sig);
-      struct timespec zero = {0, 0};
-      sigtimedwait(&one, NULL, &zero);
-      mgError_set(err, MG_EXIT_RUNTIME, "interrupted by signal %d", sig);
-      return sig;
-    }
-  return 0;
+  int sig = mgStop_take();
+  if (sig != 0) mgStop_fail(err, sig);
+  return sig;
 }
 
 /* ------------------------------------------------------------ the worker */
@@ -451,9 +426,7 @@ static int spawn(mgPool *pool, int slot, mgError *err) {
     /* a terminal's ^C reaches the whole process group: the worker keeps the
      * stop signals blocked (inherited from the batch) so that the parent,
      * not the signal, ends it, and the simulation is not mistaken for a crash */
-    sigset_t stop;
-    stopSignals(&stop);
-    sigprocmask(SIG_BLOCK, &stop, NULL);
+    mgStop_block(NULL);
     close(sv[0]);
     /* the other workers' sockets: holding them would keep those workers
      * from seeing their socket close */
@@ -504,7 +477,7 @@ static int dispatch(mgPool *pool, Worker *w, const mgPlan *plan, int index) {
   w->busy = 1;
   w->index = index;
   w->sim = sim;
-  w->deadline = nowSeconds() + limit;
+  w->deadline = mgClock_seconds() + limit;
   logPath(pool, sim, w->log, sizeof w->log);
   return 0;
 }
@@ -538,9 +511,8 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
   /* SIGINT / SIGTERM / SIGHUP stay pending while workers run, so the
    * batch can kill and reap them and remove their logs; the signal is then
    * consumed and reported as an error and the caller cleans up the rest */
-  sigset_t stop, old;
-  stopSignals(&stop);
-  sigprocmask(SIG_BLOCK, &stop, &old);
+  sigset_t old;
+  mgStop_block(&old);
   Pass ps = {pool->workers, pool->def.jobs < n ? pool->def.jobs : n, plans, index, n, out};
   int rc = runPass(pool, &ps, err);
   /* a failure may be the machine's (a timeout under load, a worker killed
@@ -562,7 +534,7 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
         pool->stats.failed_total++;
       }
   }
-  sigprocmask(SIG_SETMASK, &old, NULL);
+  mgStop_restore(&old);
   free(index);
   return rc;
 }
@@ -586,7 +558,7 @@ static int feed(mgPool *pool, const Pass *ps, int slot, int i, mgError *err) {
  * worker polled in fds[0..nfds-1]; returns how many finished */
 static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const int *slot_of,
                    int nfds, int ready) {
-  double now = nowSeconds();
+  double now = mgClock_seconds();
   int done = 0;
   for (int k = 0; k < nfds; k++) {
     Worker *w = &ps->workers[slot_of[k]];
@@ -646,7 +618,7 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
     }
     if (rc != 0) break;
     int nfds = 0;
-    double now = nowSeconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
+    double now = mgClock_seconds(), soonest = now + MG_POLL_MAX_MS / 1000.0;
     for (int i = 0; i < ps->nworkers; i++) {
       if (!ps->workers[i].busy) continue;
       fds[nfds].fd = ps->workers[i].fd;
