@@ -24,10 +24,10 @@ expect 2 "microga: --seed given twice" "${w[@]}" --seed 1 --seed 1
 expect 2 "microga: --seed given twice" "${w[@]}" --seed=1 --seed 2
 expect 2 "microga: --quiet given twice" "${w[@]}" --quiet --quiet
 expect 2 "microga: --world given twice" "${w[@]}" --world obstacle1.world
-expect 2 "microga: --world needs a world file, not an empty string" --world ""
-expect 2 "microga: --world needs a world file, not an empty string" --world=
-expect 2 "microga: --out needs a directory name, not an empty string" --world obstacle1.world --out=
-expect 2 "microga: --resume needs a run directory, not an empty string" --resume ""
+expect 2 "microga: --world needs a value, not an empty string" --world ""
+expect 2 "microga: --world needs a value, not an empty string" --world=
+expect 2 "microga: --out needs a value, not an empty string" --world obstacle1.world --out=
+expect 2 "microga: --resume needs a value, not an empty string" --resume ""
 expect 2 "microga: --moves must be between 1 and 85, not 86" "${w[@]}" --moves 86
 expect 2 "microga: --moves must be between 1 and 85, not 256" "${w[@]}" --moves=256
 expect 2 "microga: unknown option '--wor' (try --help; did you mean --world?)" --wor obstacle1.world

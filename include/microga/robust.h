@@ -21,6 +21,36 @@ typedef struct mgRobustStats {
   double distance_q50_m, distance_q90_m, distance_max_m; /* final distance to the goal */
 } mgRobustStats;
 
+/* SAMPLING. Every perturbed execution goes through one helper: plans[0..n)
+ * each on samples [first, end) of stream under spread, perturbed
+ * (mgSpread_perturb) and evaluated MG_ROBUST_BATCH at a time, plan after
+ * plan, and handed to visit in that order. A sampler is that helper bound
+ * to a pool, a spread and a stream (mgRobust_poolSampler), or a test's fake
+ * that answers without simulating. */
+#define MG_ROBUST_BATCH 256 /* perturbed plans per pool batch: bounds memory (8 KB a plan) */
+
+typedef void (*mgRobustVisit)(void *user, int plan, long k, const mgEvaluation *ev);
+
+typedef struct mgSampler {
+  /* -1 only when the evaluations fail (an interrupt included) */
+  int (*sample)(void *ctx, const mgPlan *const *plans, int n, long first, long end,
+                mgRobustVisit visit, void *user, mgError *err);
+  void *ctx;
+} mgSampler;
+
+/* the pool's sampler: what it binds must outlive it */
+typedef struct mgRobustPoolSampler {
+  mgPool *pool;
+  const mgSpread *spread;
+  uint64_t stream;
+} mgRobustPoolSampler;
+mgSampler mgRobust_poolSampler(mgRobustPoolSampler *ps);
+
+/* the helper itself, through pool */
+int mgRobust_sample(mgPool *pool, const mgSpread *spread, uint64_t stream,
+                    const mgPlan *const *plans, int n, long first, long end, mgRobustVisit visit,
+                    void *user, mgError *err);
+
 /* simulates samples 0..n-1 of stream for plan through pool and fills st;
  * each[] (n entries) receives every sample's evaluation when not NULL.
  * -1 only when the pool fails (an interrupt included), as mgPool_evaluate */
@@ -64,18 +94,19 @@ typedef struct mgRobustScore {
 } mgRobustScore;
 
 /* scores n candidates whose nominal plans[] were evaluated into nominal[];
- * writes score[] and the GA's fitness[]; -1 only when the pool fails */
-int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
+ * writes score[] and the GA's fitness[]; samples come from sampler (bound
+ * to def's spread and stream); -1 only when it fails */
+int mgRobust_score(const mgSampler *sampler, const mgRobustDef *def, const mgPlan *plans,
                    const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
                    mgError *err);
 /* CONFIRMATION (the stop rule of a robust run, and the final re-test). A
- * plan is tried on samples first..first+n-1 of the same stream under
- * `spread` (first >= K: samples no candidate was selected on, so their
- * success count is an unbiased estimate of the plan's rate; the K it was
- * selected on are not). Adds them to *score (samples and successes; cost_m
- * unchanged); -1 only when the pool fails */
-int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *spread,
-                     const mgPlan *plan, int first, int n, mgRobustScore *score, mgError *err);
+ * plan is tried on samples first..first+n-1 of the sampler's stream
+ * (first >= K: samples no candidate was selected on, so their success count
+ * is an unbiased estimate of the plan's rate; the K it was selected on are
+ * not). Adds them to *score (samples and successes; cost_m unchanged); -1
+ * only when the sampler fails */
+int mgRobust_confirm(const mgSampler *sampler, const mgPlan *plan, int first, int n,
+                     mgRobustScore *score, mgError *err);
 /* the GA fitness of a nominal evaluation and its score (see above) */
 double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
                         const mgRobustScore *score);

@@ -5,7 +5,10 @@
 #ifndef MICROGA_CLI_H
 #define MICROGA_CLI_H
 
+#include <stdint.h>
+
 #include "microga/common.h"
+#include "microga/run.h"
 #include "microga/world.h"
 
 int mgCli_run(int argc, char **argv);    /* microga --world FILE ... (cli_run.c) */
@@ -31,10 +34,31 @@ typedef struct mgCliOption {
 #define MG_CLI_OPTIONS_MAX 32
 #define MG_CLI_NOPTS(opts) ((int)(sizeof(opts) / sizeof((opts)[0])))
 
+/* a seed: digits only, 0..UINT64_MAX; -1 (nothing printed) otherwise */
+int mgCli_seedValue(const char *text, uint64_t *seed);
+/* the same, printing why for flag */
+int mgCli_parseSeed(const char *flag, const char *text, uint64_t *seed);
+
+/* THE OPTIONS THAT DEFINE A RUN, shared by the optimiser run and batch, so
+ * both take the same flags with the same ranges and refuse a bad value
+ * before anything is made */
+typedef struct mgCliRunArgs {
+  const char *generations, *cycle, *moves, *goal, *tolerance, *restart, *robust; /* NULL: not given */
+  int stop_at_goal;
+} mgCliRunArgs;
+#define MG_CLI_RUN_ARGS 8 /* the options mgCli_runArgOptions writes */
+/* the mgCliOption entries of a's flags into opts; returns how many */
+int mgCli_runArgOptions(mgCliRunArgs *a, mgCliOption *opts);
+/* the values given in a into o (mgRun_defaultOptions first); -1 after
+ * printing why one is bad */
+int mgCli_runArgs(const mgCliRunArgs *a, mgRunOptions *o);
+
 /* Parses argv[1..] with getopt_long against opts[0..n) and --help/-h. Every
  * value is given as "--name VALUE" or "--name=VALUE" and may not be empty;
  * an option given twice, an abbreviated name and a stray argument are usage
- * errors. Returns -1 when the command goes on; otherwise the exit status
+ * errors (an abbreviation names the option it would have been); command
+ * NULL is the optimiser run (messages without a subcommand). Returns -1
+ * when the command goes on; otherwise the exit status
  * after printing usage on stdout (--help, MG_EXIT_OK) or a one-line error
  * on stderr (MG_EXIT_USAGE). */
 int mgCli_parseArgs(const char *command, int argc, char **argv, const mgCliOption *opts, int n,

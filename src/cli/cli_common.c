@@ -61,6 +61,65 @@ int mgCli_parseXY(const char *flag, const char *text, double xy[2]) {
   return 0;
 }
 
+int mgCli_seedValue(const char *text, uint64_t *seed) {
+  /* strtoull accepts "-1" and " 1" and wraps or skips; a seed is digits only */
+  char *end;
+  errno = 0;
+  if (text[0] < '0' || text[0] > '9') return -1;
+  unsigned long long v = strtoull(text, &end, 10);
+  if (*end != '\0' || errno == ERANGE) return -1;
+  *seed = (uint64_t)v;
+  return 0;
+}
+
+int mgCli_parseSeed(const char *flag, const char *text, uint64_t *seed) {
+  if (mgCli_seedValue(text, seed) == 0) return 0;
+  fprintf(stderr, "microga: %s expects a whole number from 0 to %llu, not '%s'\n", flag,
+          (unsigned long long)UINT64_MAX, text);
+  return -1;
+}
+
+int mgCli_runArgOptions(mgCliRunArgs *a, mgCliOption *opts) {
+  const mgCliOption list[] = {
+      {"generations", 0, &a->generations, NULL}, {"cycle", 0, &a->cycle, NULL},
+      {"moves", 0, &a->moves, NULL},             {"goal", 0, &a->goal, NULL},
+      {"tolerance", 0, &a->tolerance, NULL},     {"stop-at-goal", 0, NULL, &a->stop_at_goal},
+      {"restart", 0, &a->restart, NULL},         {"robust", 0, &a->robust, NULL}};
+  memcpy(opts, list, sizeof list);
+  return MG_CLI_NOPTS(list);
+}
+
+int mgCli_runArgs(const mgCliRunArgs *a, mgRunOptions *o) {
+  if ((a->generations &&
+       mgCli_parseLong("--generations", a->generations, 1, MG_RUN_GENERATIONS_MAX,
+                       &o->generations) != 0) ||
+      (a->cycle && mgCli_parseLong("--cycle", a->cycle, 1, MG_RUN_GENERATIONS_MAX, &o->cycle) != 0) ||
+      (a->moves && mgCli_parseLong("--moves", a->moves, 1, mgRun_maxMoves(), &o->moves) != 0) ||
+      (a->goal && mgCli_parseXY("--goal", a->goal, o->goal) != 0) ||
+      (a->robust && mgCli_parseLong("--robust", a->robust, 0, MG_ROBUST_K_MAX, &o->robust) != 0))
+    return -1;
+  o->has_goal = a->goal != NULL;
+  o->stop_at_goal = a->stop_at_goal;
+  if (a->tolerance) {
+    if (mgCli_parseDouble("--tolerance", a->tolerance, 0.0, MG_RUN_TOLERANCE_MAX_M,
+                          &o->tolerance_m) != 0)
+      return -1;
+    if (!(o->tolerance_m > 0.0)) {
+      fprintf(stderr, "microga: --tolerance must be greater than 0 metres\n");
+      return -1;
+    }
+    o->has_tolerance = 1;
+  }
+  if (!a->restart) return 0;
+  if (strcmp(a->restart, "diversity") == 0) o->restart = MG_GA_RESTART_DIVERSITY;
+  else if (strcmp(a->restart, "none") == 0) o->restart = MG_GA_RESTART_NONE;
+  else {
+    fprintf(stderr, "microga: --restart expects diversity or none, not '%s'\n", a->restart);
+    return -1;
+  }
+  return 0;
+}
+
 /* getopt_long's val for opts[k] without a short name; above any char */
 #define LONG_ONLY_VAL 256
 
@@ -119,7 +178,7 @@ static int parseOptions(const char *command, int argc, char **argv, const mgCliO
   char shortopts[2 * MG_CLI_OPTIONS_MAX + 4];
   int seen[MG_CLI_OPTIONS_MAX] = {0}, help = 0; /* 1 after --help, returned when all parsed */
   if (n > MG_CLI_OPTIONS_MAX) {
-    fprintf(stderr, "microga: %s: too many options (%d)\n", command, n);
+    fprintf(stderr, "microga: %s: too many options (%d)\n", command ? command : "run", n);
     return -1;
   }
   optionTables(opts, n, longopts, shortopts);
@@ -142,8 +201,14 @@ static int parseOptions(const char *command, int argc, char **argv, const mgCliO
       return -1;
     }
     if (c == '?' || abbreviated(typed, c == 'h' ? "help" : opts[k].name)) {
-      fprintf(stderr, "microga: %s: unknown option '%s' (try microga %s --help)\n", command,
-              c == '?' && strncmp(arg, "--", 2) != 0 ? typed : arg, command);
+      char hint[96] = "";
+      if (c != '?') snprintf(hint, sizeof hint, "; did you mean --%s?", c == 'h' ? "help" : opts[k].name);
+      const char *shown = c == '?' && strncmp(arg, "--", 2) != 0 ? typed : arg;
+      if (command)
+        fprintf(stderr, "microga: %s: unknown option '%s' (try microga %s --help%s)\n", command,
+                shown, command, hint);
+      else
+        fprintf(stderr, "microga: unknown option '%s' (try --help%s)\n", shown, hint);
       return -1;
     }
     if (c == 'h') {
@@ -164,8 +229,11 @@ static int parseOptions(const char *command, int argc, char **argv, const mgCliO
     }
   }
   if (optind < argc) {
-    fprintf(stderr, "microga: %s: unexpected argument '%s' (try microga %s --help)\n", command,
-            argv[optind], command);
+    if (command)
+      fprintf(stderr, "microga: %s: unexpected argument '%s' (try microga %s --help)\n", command,
+              argv[optind], command);
+    else
+      fprintf(stderr, "microga: unexpected argument '%s' (try --help)\n", argv[optind]);
     return -1;
   }
   return help;

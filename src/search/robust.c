@@ -7,9 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* perturbed plans simulated per pool batch: bounds memory (8 KB a plan) */
-#define MG_ROBUST_BATCH 256
-
 static int cmpDouble(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -23,33 +20,71 @@ static double quantile(const double *v, long n, double q) {
   return v[i];
 }
 
+int mgRobust_sample(mgPool *pool, const mgSpread *spread, uint64_t stream,
+                    const mgPlan *const *plans, int n, long first, long end, mgRobustVisit visit,
+                    void *user, mgError *err) {
+  long per = end - first, total = per * n;
+  if (total <= 0) return 0;
+  int size = total < MG_ROBUST_BATCH ? (int)total : MG_ROBUST_BATCH;
+  mgPlan *batch = malloc(sizeof *batch * (size_t)size);
+  mgEvaluation *ev = malloc(sizeof *ev * (size_t)size);
+  if (!batch || !ev) {
+    free(batch);
+    free(ev);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %ld spread samples", total);
+  }
+  int rc = 0;
+  /* t numbers the executions plan after plan: plan t / per, sample first + t % per */
+  for (long t0 = 0; t0 < total && rc == 0; t0 += MG_ROBUST_BATCH) {
+    int m = (int)(total - t0 < MG_ROBUST_BATCH ? total - t0 : MG_ROBUST_BATCH);
+    for (int i = 0; i < m; i++)
+      mgSpread_perturb(spread, plans[(t0 + i) / per], stream, first + (t0 + i) % per, &batch[i]);
+    rc = mgPool_evaluate(pool, batch, m, ev, err);
+    for (int i = 0; rc == 0 && i < m; i++)
+      visit(user, (int)((t0 + i) / per), first + (t0 + i) % per, &ev[i]);
+  }
+  free(batch);
+  free(ev);
+  return rc;
+}
+
+static int poolSample(void *ctx, const mgPlan *const *plans, int n, long first, long end,
+                      mgRobustVisit visit, void *user, mgError *err) {
+  const mgRobustPoolSampler *ps = ctx;
+  return mgRobust_sample(ps->pool, ps->spread, ps->stream, plans, n, first, end, visit, user, err);
+}
+
+mgSampler mgRobust_poolSampler(mgRobustPoolSampler *ps) {
+  mgSampler s = {poolSample, ps};
+  return s;
+}
+
+/* mgRobust_run's tally */
+typedef struct RunTally {
+  mgRobustStats *st;
+  double *dist;
+  mgEvaluation *each;
+} RunTally;
+
+static void tallyRun(void *user, int plan, long k, const mgEvaluation *ev) {
+  (void)plan;
+  RunTally *t = user;
+  t->st->successes += ev->reached;
+  t->st->collisions += ev->collided;
+  t->st->failed += ev->failure != MG_EVAL_OK;
+  t->dist[k] = ev->distance_m;
+  if (t->each) t->each[k] = *ev;
+}
+
 int mgRobust_run(mgPool *pool, const mgSpread *spread, const mgPlan *plan, uint64_t stream,
                  long n, mgRobustStats *st, mgEvaluation *each, mgError *err) {
   memset(st, 0, sizeof *st);
   if (n < 1 || n > MG_ROBUST_SAMPLES_MAX)
     return mgError_set(err, MG_EXIT_USAGE, "spread samples must be 1..%d", MG_ROBUST_SAMPLES_MAX);
-  mgPlan *plans = malloc(sizeof *plans * MG_ROBUST_BATCH);
-  mgEvaluation *ev = malloc(sizeof *ev * MG_ROBUST_BATCH);
   double *dist = malloc(sizeof *dist * (size_t)n);
-  if (!plans || !ev || !dist) {
-    free(plans);
-    free(ev);
-    free(dist);
-    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %ld spread samples", n);
-  }
-  int rc = 0;
-  for (long k0 = 0; k0 < n && rc == 0; k0 += MG_ROBUST_BATCH) {
-    int m = (int)(n - k0 < MG_ROBUST_BATCH ? n - k0 : MG_ROBUST_BATCH);
-    for (int i = 0; i < m; i++) mgSpread_perturb(spread, plan, stream, k0 + i, &plans[i]);
-    rc = mgPool_evaluate(pool, plans, m, ev, err);
-    for (int i = 0; rc == 0 && i < m; i++) {
-      st->successes += ev[i].reached;
-      st->collisions += ev[i].collided;
-      st->failed += ev[i].failure != MG_EVAL_OK;
-      dist[k0 + i] = ev[i].distance_m;
-      if (each) each[k0 + i] = ev[i];
-    }
-  }
+  if (!dist) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %ld spread samples", n);
+  RunTally t = {st, dist, each};
+  int rc = mgRobust_sample(pool, spread, stream, &plan, 1, 0, n, tallyRun, &t, err);
   if (rc == 0) {
     st->n = n;
     st->rate = (double)st->successes / (double)n;
@@ -59,8 +94,6 @@ int mgRobust_run(mgPool *pool, const mgSpread *spread, const mgPlan *plan, uint6
     st->distance_q90_m = quantile(dist, n, 0.9);
     st->distance_max_m = dist[n - 1];
   }
-  free(plans);
-  free(ev);
   free(dist);
   return rc;
 }
@@ -81,59 +114,69 @@ double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
   return def->tolerance_m * c / (c + MG_ROBUST_SCALE_M);
 }
 
+/* addSamples' tally: sums of sample costs per candidate */
+typedef struct ScoreTally {
+  const mgRobustDef *def;
+  const int *want;
+  mgRobustScore *score;
+  double *sum; /* per want[] entry: the cost sum so far */
+} ScoreTally;
+
+static void tallyScore(void *user, int w, long k, const mgEvaluation *ev) {
+  (void)k;
+  ScoreTally *t = user;
+  t->score[t->want[w]].successes += ev->reached;
+  t->sum[w] += sampleCost(t->def, ev);
+}
+
 /* simulates samples [k0, k1) of every candidate in want[] and adds them to score[] */
-static int addSamples(mgPool *pool, const mgRobustDef *def, const mgPlan *plans, const int *want,
-                      int nwant, int k0, int k1, mgRobustScore *score, mgError *err) {
-  int per = k1 - k0, total = nwant * per;
-  if (total == 0) return 0;
-  mgPlan *batch = calloc((size_t)total, sizeof *batch);
-  mgEvaluation *ev = malloc(sizeof *ev * (size_t)total);
-  if (!batch || !ev) {
-    free(batch);
-    free(ev);
-    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d spread samples", total);
+static int addSamples(const mgSampler *sampler, const mgRobustDef *def, const mgPlan *plans,
+                      const int *want, int nwant, int k0, int k1, mgRobustScore *score,
+                      mgError *err) {
+  int per = k1 - k0;
+  if (nwant * per == 0) return 0;
+  const mgPlan **list = calloc((size_t)nwant, sizeof *list);
+  double *sum = malloc(sizeof *sum * (size_t)nwant);
+  if (!list || !sum) {
+    free(list);
+    free(sum);
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d spread samples", nwant * per);
   }
-  for (int w = 0; w < nwant; w++)
-    for (int k = k0; k < k1; k++)
-      mgSpread_perturb(&def->spread, &plans[want[w]], def->stream, k, &batch[w * per + k - k0]);
-  int rc = mgPool_evaluate(pool, batch, total, ev, err);
+  for (int w = 0; w < nwant; w++) {
+    list[w] = &plans[want[w]];
+    sum[w] = score[want[w]].cost_m * score[want[w]].samples;
+  }
+  ScoreTally t = {def, want, score, sum};
+  int rc = sampler->sample(sampler->ctx, list, nwant, k0, k1, tallyScore, &t, err);
   for (int w = 0; rc == 0 && w < nwant; w++) {
     mgRobustScore *s = &score[want[w]];
-    double sum = s->cost_m * s->samples;
-    for (int k = 0; k < per; k++) {
-      const mgEvaluation *e = &ev[w * per + k];
-      s->successes += e->reached;
-      sum += sampleCost(def, e);
-    }
     s->samples += per;
-    s->cost_m = sum / s->samples;
+    s->cost_m = sum[w] / s->samples;
   }
-  free(batch);
-  free(ev);
+  free(list);
+  free(sum);
   return rc;
 }
 
-int mgRobust_confirm(mgPool *pool, const mgRobustDef *def, const mgSpread *spread,
-                     const mgPlan *plan, int first, int n, mgRobustScore *score, mgError *err) {
+static void tallyConfirm(void *user, int plan, long k, const mgEvaluation *ev) {
+  (void)plan;
+  (void)k;
+  ((mgRobustScore *)user)->successes += ev->reached;
+}
+
+int mgRobust_confirm(const mgSampler *sampler, const mgPlan *plan, int first, int n,
+                     mgRobustScore *score, mgError *err) {
   if (n < 1 || n > MG_ROBUST_K_MAX)
     return mgError_set(err, MG_EXIT_USAGE, "confirmation samples must be 1..%d", MG_ROBUST_K_MAX);
-  mgPlan *batch = malloc(sizeof *batch * (size_t)n);
-  mgEvaluation *ev = malloc(sizeof *ev * (size_t)n);
-  if (!batch || !ev) {
-    free(batch);
-    free(ev);
-    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for %d confirmation samples", n);
-  }
-  for (int k = 0; k < n; k++) mgSpread_perturb(spread, plan, def->stream, first + k, &batch[k]);
-  int rc = mgPool_evaluate(pool, batch, n, ev, err);
-  for (int k = 0; rc == 0 && k < n; k++) score->successes += ev[k].reached;
-  if (rc == 0) score->samples += n;
-  free(batch);
-  free(ev);
-  return rc;
+  mgRobustScore add = {0, 0, 0.0};
+  if (sampler->sample(sampler->ctx, &plan, 1, first, first + n, tallyConfirm, &add, err) != 0)
+    return -1;
+  score->successes += add.successes;
+  score->samples += n;
+  return 0;
 }
 
-int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
+int mgRobust_score(const mgSampler *sampler, const mgRobustDef *def, const mgPlan *plans,
                    const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
                    mgError *err) {
   int *want = calloc((size_t)(n > 0 ? n : 1), sizeof *want);
@@ -143,12 +186,12 @@ int mgRobust_score(mgPool *pool, const mgRobustDef *def, const mgPlan *plans,
     memset(&score[i], 0, sizeof score[i]);
     if (nominal[i].reached) want[nwant++] = i;
   }
-  rc = addSamples(pool, def, plans, want, nwant, 0, def->race, score, err);
+  rc = addSamples(sampler, def, plans, want, nwant, 0, def->race, score, err);
   if (rc == 0) {
     int keep = 0;
     for (int w = 0; w < nwant; w++)
       if (score[want[w]].samples - score[want[w]].successes <= def->race_fail) want[keep++] = want[w];
-    rc = addSamples(pool, def, plans, want, keep, def->race, def->samples, score, err);
+    rc = addSamples(sampler, def, plans, want, keep, def->race, def->samples, score, err);
   }
   for (int i = 0; rc == 0 && i < n; i++) fitness[i] = mgRobust_fitness(def, &nominal[i], &score[i]);
   free(want);

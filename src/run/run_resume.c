@@ -1,0 +1,178 @@
+/* The run's entry point: the world loaded (or a checkpoint's, for
+ * --resume), the run directory made and locked, the stop signals held for
+ * the whole run (see include/microga/run.h). */
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "microga/world.h"
+#include "run/run_int.h"
+
+void mgRun_stopSignals(sigset_t *set) {
+  sigemptyset(set);
+  sigaddset(set, SIGINT);
+  sigaddset(set, SIGTERM);
+  sigaddset(set, SIGHUP);
+}
+
+/* the definition a checkpoint records, from the options and the loaded world */
+static int checkpointDef(const mgRunOptions *o, const mgWorld *world, uint64_t seed,
+                         mgCheckpointDef *d, mgError *err) {
+  memset(d, 0, sizeof *d);
+  snprintf(d->world, sizeof d->world, "%s", o->world);
+  snprintf(d->world_path, sizeof d->world_path, "%s", world->path);
+  if (!getcwd(d->world_dir, sizeof d->world_dir)) d->world_dir[0] = '\0';
+  if (mgCheckpoint_hashFile(world->path, &d->world_hash, err) != 0 ||
+      mgCheckpoint_hashFile(world->robot.path, &d->model_hash, err) != 0)
+    return -1;
+  d->seed = seed;
+  d->algorithm = o->algorithm;
+  d->restart = o->restart;
+  d->generations = mgRun_generations(o);
+  d->cycle = o->cycle;
+  d->moves = o->moves;
+  d->has_goal = o->has_goal;
+  d->goal[0] = o->goal[0];
+  d->goal[1] = o->goal[1];
+  d->has_tolerance = o->has_tolerance;
+  d->tolerance_m = o->tolerance_m;
+  d->stop_at_goal = o->stop_at_goal;
+  d->robust = o->robust;
+  return 0;
+}
+
+/* resolves and loads name; 0, or -1 with err */
+static int loadWorld(const char *name, mgWorld **world, mgError *err) {
+  char path[4096];
+  *world = NULL;
+  return mgWorld_resolve(name, path, sizeof path, err) != 0 || mgWorld_load(path, world, err) != 0
+             ? -1
+             : 0;
+}
+
+/* the run's options from its checkpoint (a resumed run's definition) */
+static void optionsFrom(const mgCheckpointDef *d, mgRunOptions *o) {
+  o->has_seed = 1;
+  o->seed = d->seed;
+  o->out = o->resume;
+  o->generations = d->generations;
+  o->cycle = d->cycle;
+  o->moves = d->moves;
+  o->has_goal = d->has_goal;
+  o->goal[0] = d->goal[0];
+  o->goal[1] = d->goal[1];
+  o->has_tolerance = d->has_tolerance;
+  o->tolerance_m = d->tolerance_m;
+  o->stop_at_goal = d->stop_at_goal;
+  o->robust = d->robust;
+  o->algorithm = d->algorithm;
+  o->restart = d->restart;
+}
+
+/* --resume DIR: the options from DIR/checkpoint; its world must be the
+ * same bytes (world file and robot model) as when the run started */
+static int resumeRun(mgRunOptions *o, RunCheckpoint *ck, mgWorld **world, mgError *err) {
+  if (mgRundir_path(o->resume, MG_CHECKPOINT_NAME, ck->path, sizeof ck->path, err) != 0 ||
+      mgCheckpoint_read(ck->path, &ck->resume, err) != 0)
+    return -1;
+  const mgCheckpointDef *d = mgCheckpoint_def(ck->resume);
+  /* the limits the command line would have enforced */
+  const char *over = d->generations > MG_RUN_GENERATIONS_MAX ? "generations"
+                     : d->cycle > MG_RUN_GENERATIONS_MAX     ? "cycle"
+                     : d->moves > mgRun_maxMoves()           ? "moves"
+                     : d->has_tolerance && d->tolerance_m > MG_RUN_TOLERANCE_MAX_M ? "tolerance"
+                                                                                   : NULL;
+  if (over) return mgCheckpoint_failAt(ck->resume, over, "beyond what the command line accepts", err);
+  ck->def = *d;
+  o->world = ck->def.world;
+  optionsFrom(d, o);
+  /* the world as the run opened it: from the same directory the same
+   * path (so best.log's header is the same), from elsewhere through the
+   * directory the run started in */
+  char path[8200], cwd[4096];
+  if (d->world_path[0] == '/' || !d->world_dir[0] ||
+      (getcwd(cwd, sizeof cwd) && strcmp(cwd, d->world_dir) == 0))
+    snprintf(path, sizeof path, "%s", d->world_path);
+  else
+    snprintf(path, sizeof path, "%s/%s", d->world_dir, d->world_path);
+  if (loadWorld(path, world, err) != 0) return -1;
+  uint64_t wh, mh;
+  if (mgCheckpoint_hashFile((*world)->path, &wh, err) != 0 ||
+      mgCheckpoint_hashFile((*world)->robot.path, &mh, err) != 0)
+    return -1;
+  if (wh != d->world_hash || mh != d->model_hash)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: the %s changed since the checkpoint was written (%s); refusing to resume",
+                       ck->path, wh != d->world_hash ? "world file" : "robot model",
+                       wh != d->world_hash ? (*world)->path : (*world)->robot.path);
+  return 0;
+}
+
+/* restores the caller's signal mask; after a stop by signal (status
+ * 128 + signal, from the load, the distance field or the pool) the pending
+ * stop signals are taken first, so restoring the mask cannot kill the
+ * process after its status and files are decided */
+static void restoreSignals(int status, const sigset_t *stop, const sigset_t *old) {
+  struct timespec none = {0, 0};
+  if (status > 128)
+    while (sigtimedwait(stop, NULL, &none) > 0) {
+    }
+  sigprocmask(SIG_SETMASK, old, NULL);
+}
+
+static int statusOf(const mgError *err) { return err->status ? err->status : MG_EXIT_RUNTIME; }
+
+int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError *err) {
+  /* ^C / SIGTERM stay pending during the run; the pool notices them, stops
+   * its children and the run ends through the normal clean-up (128 + signal) */
+  sigset_t stop, old;
+  mgRun_stopSignals(&stop);
+  sigprocmask(SIG_BLOCK, &stop, &old);
+  mgWorld *world = NULL;
+  RunCheckpoint ck;
+  memset(&ck, 0, sizeof ck);
+  /* loading polls for those signals (mgWorld_load): one that stops it ends
+   * the run here with 128 + signal and its message, before the run
+   * directory exists (a resumed run's directory is left as it was) */
+  int failed = o->resume ? resumeRun(o, &ck, &world, err) != 0
+                         : loadWorld(o->world, &world, err) != 0 || mgWorld_check(world, err) != 0;
+  if (failed) {
+    int status = statusOf(err);
+    mgCheckpoint_free(ck.resume);
+    mgWorld_free(world);
+    restoreSignals(status, &stop, &old);
+    return status;
+  }
+  char dir[4096];
+  if (o->out) {
+    snprintf(dir, sizeof dir, "%s", o->out);
+  } else {
+    char name[256];
+    mgRun_worldName(o->world, name, sizeof name);
+    snprintf(dir, sizeof dir, "runs/%s-%llu", name, (unsigned long long)o->seed);
+  }
+  Run run;
+  memset(&run, 0, sizeof run);
+  run.opt = o;
+  run.hooks = hooks;
+  run.world = world;
+  run.dir = dir;
+  run.seed = o->seed;
+  run.start_s = start_s;
+  run.ck = &ck;
+  int status = 0;
+  if (mgRundir_create(dir, err) != 0 || mgRundir_lock(dir, err) != 0 ||
+      (!ck.resume && (checkpointDef(o, world, o->seed, &ck.def, err) != 0 ||
+                      mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, err) != 0)) ||
+      mgRun_optimise(&run, err) != 0)
+    status = statusOf(err);
+  /* as a shell reports a death by that signal, also when nothing could be
+   * written (the message says why) */
+  if (run.stopped) status = 128 + run.stopped;
+  restoreSignals(status, &stop, &old);
+  mgCheckpoint_free(ck.resume);
+  mgWorld_free(world);
+  return status;
+}
