@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# microga batch end to end (serial): usage errors exit 2; a 2 worlds x 1
+# microga batch end to end (serial): usage errors exit 2 (the run's
+# option layer: abbreviations and the run's out-of-range values refused
+# before any directory exists); a 2 worlds x 1
 # seed x 2 algorithms batch writes every run directory, batch.csv rows that
 # match each run's own files, batch.md rows; a batch run equals the same run
 # started by hand; a rerun keeps every run (no file rewritten); --expect
@@ -25,7 +27,15 @@ usage() { # expected message fragment, then arguments
 }
 usage "--seeds given twice" --worlds o1.world --seeds 1 --seeds 2 --out x
 usage "unknown option" --worlds o1.world --seeds 1 --out x --bogus
-usage "needs a non-empty value" --worlds o1.world --seeds 1 --out=
+usage "--out needs a value, not an empty string" --worlds o1.world --seeds 1 --out=
+# one option layer with the run's: no abbreviation (--world is not --worlds),
+# the run's ranges, all checked before any directory is made
+usage "unknown option '--world' (try microga batch --help; did you mean --worlds?)" --world o1.world --seeds 1 --out x
+usage "unknown option '--see'" --worlds o1.world --see 1 --out x
+usage "--moves must be between 1 and 85, not 86" --worlds o1.world --seeds 1 --moves 86 --out x
+usage "--tolerance must be greater than 0 metres" --worlds o1.world --seeds 1 --tolerance 0 --out x
+usage "--generations must be between" --worlds o1.world --seeds 1 --generations 0 --out x
+usage "--robust must be between 0 and 256" --worlds o1.world --seeds 1 --robust 257 --out x
 usage "expects A-B" --worlds o1.world --seeds 3-x --out x
 usage "seed 2 given twice" --worlds o1.world --seeds 1-3,2 --out x
 usage "expects microga and/or paper" --worlds o1.world --seeds 1 --algorithms cmaes --out x

@@ -5,9 +5,10 @@
  *   canonical order -> keep / resume / start each -> scheduler (or MPI
  *   dispatcher) -> batch.csv, batch.md, convergence.png -> --expect
  *
- * Each run is a child process of this same binary with the usual run flags
- * plus --out, --quiet and --jobs 1 (or `--resume DIR` where a checkpoint is
- * there), so a batch run is exactly the run a user would start by hand.
+ * Each run is a forked child that calls the run module (run.h) with the
+ * batch's run options plus its world, seed, algorithm, --out, --quiet and
+ * --jobs 1 (or `--resume DIR` where a checkpoint is there), so a batch run
+ * is exactly the run a user would start by hand.
  * --jobs N runs N of them at once; one evaluation worker each keeps every
  * summary identical whatever N is.
  *
@@ -39,43 +40,59 @@
 
 #include "cli.h"
 #include "cli_batch.h"
+#include "microga/algorithms.h"
 #include "microga/checkpoint.h"
+#include "microga/hash.h"
+#include "microga/run.h"
 #include "microga/world.h"
 
 #define MG_BATCH_POLL_NS 20000000L        /* 20 ms between looks at the children */
 #define MG_BATCH_ERR_TAIL_BYTES 2000      /* of a failed run's stderr, printed */
-#define MG_BATCH_PAPER_CYCLES 30          /* the paper's budget: 30 cycles of --cycle */
-#define MG_BATCH_MICROGA_GENERATIONS 450  /* the default algorithm's budget (README) */
 
-double mgBatch_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
+double mgBatch_now(void) { return mgRun_now(); }
 
 /* ------------------------------------------------------------ options */
 
-static int parseSeed(const char *text, uint64_t *out) {
-  char *end;
-  errno = 0;
-  if (text[0] < '0' || text[0] > '9') return -1;
-  unsigned long long v = strtoull(text, &end, 10);
-  if (*end || errno == ERANGE) return -1;
-  *out = (uint64_t)v;
+/* the seeds seen so far, for a duplicate check in O(1) each: open
+ * addressing over a power-of-two table at most half full */
+typedef struct SeedSet {
+  uint64_t *slot;
+  unsigned char *used;
+  size_t mask;
+} SeedSet;
+
+static int seedSetInit(SeedSet *set, size_t n) {
+  size_t size = 16;
+  while (size < 2 * n) size *= 2;
+  set->slot = malloc(sizeof *set->slot * size);
+  set->used = calloc(size, 1);
+  set->mask = size - 1;
+  return set->slot && set->used ? 0 : -1;
+}
+
+/* 1 when s was in the set already (else adds it) */
+static int seedSetAdd(SeedSet *set, uint64_t s) {
+  size_t i = (size_t)(mgFnv1a64(MG_FNV1A64_OFFSET, &s, sizeof s) & set->mask);
+  for (; set->used[i]; i = (i + 1) & set->mask)
+    if (set->slot[i] == s) return 1;
+  set->used[i] = 1;
+  set->slot[i] = s;
   return 0;
 }
 
-/* "A-B[,C...]": each item a seed or an inclusive range */
+/* "A-B[,C...]": each item a seed or an inclusive range; items parsed
+ * once, so the list costs O(seeds) */
 static int parseSeeds(const char *text, mgBatchOptions *o) {
   char *copy = strdup(text);
   if (!copy) return -1;
-  int rc = 0;
+  int rc = 0, cap = 0;
+  SeedSet set = {0};
   for (char *save = NULL, *item = strtok_r(copy, ",", &save); item && rc == 0;
        item = strtok_r(NULL, ",", &save)) {
     uint64_t a, b;
     char *dash = strchr(item, '-');
     if (dash) *dash = '\0';
-    if (parseSeed(item, &a) != 0 || (dash && parseSeed(dash + 1, &b) != 0)) {
+    if (mgCli_seedValue(item, &a) != 0 || (dash && mgCli_seedValue(dash + 1, &b) != 0)) {
       fprintf(stderr, "microga: batch: --seeds expects A-B[,C...] of whole numbers, not '%s'\n", text);
       rc = -1;
       break;
@@ -86,20 +103,37 @@ static int parseSeeds(const char *text, mgBatchOptions *o) {
       rc = -1;
       break;
     }
-    uint64_t *grown = realloc(o->seeds, sizeof *grown * (size_t)(o->nseeds + (int)(b - a) + 1));
-    if (!grown) { rc = -1; break; }
-    o->seeds = grown;
+    int need = o->nseeds + (int)(b - a) + 1;
+    if (need > cap) {
+      cap = need > 2 * cap ? need : 2 * cap;
+      uint64_t *grown = realloc(o->seeds, sizeof *grown * (size_t)cap);
+      SeedSet bigger = {0};
+      if (!grown || seedSetInit(&bigger, (size_t)cap) != 0) {
+        if (grown) o->seeds = grown;
+        free(bigger.slot);
+        free(bigger.used);
+        rc = -1;
+        break;
+      }
+      o->seeds = grown;
+      for (int k = 0; k < o->nseeds; k++) seedSetAdd(&bigger, o->seeds[k]);
+      free(set.slot);
+      free(set.used);
+      set = bigger;
+    }
     for (uint64_t s = a;; s++) {
-      for (int k = 0; k < o->nseeds; k++)
-        if (o->seeds[k] == s) {
-          fprintf(stderr, "microga: batch: seed %llu given twice in --seeds\n", (unsigned long long)s);
-          rc = -1;
-        }
+      if (seedSetAdd(&set, s)) {
+        fprintf(stderr, "microga: batch: seed %llu given twice in --seeds\n", (unsigned long long)s);
+        rc = -1;
+        break;
+      }
       o->seeds[o->nseeds++] = s;
-      if (s == b || rc) break;
+      if (s == b) break;
     }
   }
   free(copy);
+  free(set.slot);
+  free(set.used);
   if (rc == 0 && o->nseeds == 0) {
     fprintf(stderr, "microga: batch: --seeds lists no seed\n");
     rc = -1;
@@ -115,12 +149,7 @@ static int parseWorlds(char *text, mgBatchOptions *o) {
     mgBatchWorld *w = &o->worlds[o->nworlds++];
     memset(w, 0, sizeof *w);
     w->arg = item;
-    const char *base = strrchr(item, '/');
-    base = base ? base + 1 : item;
-    size_t len = strcspn(base, ".");
-    if (len == 0) len = strlen(base);
-    if (len >= sizeof w->name) len = sizeof w->name - 1;
-    memcpy(w->name, base, len);
+    mgRun_worldName(item, w->name, sizeof w->name);
     for (int k = 0; k < o->nworlds - 1; k++)
       if (strcmp(o->worlds[k].name, w->name) == 0) {
         fprintf(stderr, "microga: batch: two worlds in --worlds are both named '%s' (their run "
@@ -162,20 +191,6 @@ static int addPass(mgBatchOptions *o, const char *word) {
   return 0;
 }
 
-enum {
-  OPT_WORLDS = 256, OPT_SEEDS, OPT_ALGORITHMS, OPT_OUT, OPT_JOBS, OPT_EXPECT, OPT_EXPECT_REACH,
-  OPT_QUIET, OPT_GENERATIONS, OPT_CYCLE, OPT_MOVES, OPT_GOAL, OPT_TOLERANCE, OPT_STOP_AT_GOAL,
-  OPT_RESTART, OPT_ROBUST, OPT_END
-};
-
-/* the run options a batch passes on to every run */
-typedef struct RunPass {
-  long moves, robust;
-  double goal[2], tolerance;
-  int has_goal, has_tolerance, stop_at_goal;
-  const char *restart;
-} RunPass;
-
 static void batchUsage(FILE *fp) {
   fputs("usage: microga batch --worlds W1,W2,... --seeds A-B[,C...] [--algorithms microga,paper]\n"
         "         [--generations N] [--cycle N] [--moves N] [--goal X,Y] [--tolerance R]\n"
@@ -184,35 +199,36 @@ static void batchUsage(FILE *fp) {
         "         [--expect EXPECTED.csv] [--expect-reach N/M]\n", fp);
 }
 
-/* the run options into o's pass-through words, canonical, so "--moves=03"
- * and "--moves 3" define the same run */
-static int passRunOptions(mgBatchOptions *o, const RunPass *rp) {
+/* the run options given (a) into o's pass-through words, canonical, so
+ * "--moves=03" and "--moves 3" define the same run (batch.run) */
+static int passRunOptions(mgBatchOptions *o, const mgCliRunArgs *a) {
+  const mgRunOptions *r = &o->run;
   char word[64];
   int rc = 0;
-  if (o->generations) {
-    snprintf(word, sizeof word, "%ld", o->generations);
+  if (a->generations) {
+    snprintf(word, sizeof word, "%ld", r->generations);
     rc |= addPass(o, "--generations") | addPass(o, word);
   }
-  if (o->cycle) {
-    snprintf(word, sizeof word, "%ld", o->cycle);
+  if (a->cycle) {
+    snprintf(word, sizeof word, "%ld", r->cycle);
     rc |= addPass(o, "--cycle") | addPass(o, word);
   }
-  if (rp->moves) {
-    snprintf(word, sizeof word, "%ld", rp->moves);
+  if (a->moves) {
+    snprintf(word, sizeof word, "%ld", r->moves);
     rc |= addPass(o, "--moves") | addPass(o, word);
   }
-  if (rp->has_goal) {
-    snprintf(word, sizeof word, "%.17g,%.17g", rp->goal[0], rp->goal[1]);
+  if (a->goal) {
+    snprintf(word, sizeof word, "%.17g,%.17g", r->goal[0], r->goal[1]);
     rc |= addPass(o, "--goal") | addPass(o, word);
   }
-  if (rp->has_tolerance) {
-    snprintf(word, sizeof word, "%.17g", rp->tolerance);
+  if (a->tolerance) {
+    snprintf(word, sizeof word, "%.17g", r->tolerance_m);
     rc |= addPass(o, "--tolerance") | addPass(o, word);
   }
-  if (rp->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
-  if (rp->restart) rc |= addPass(o, "--restart") | addPass(o, rp->restart);
-  if (rp->robust >= 0) {
-    snprintf(word, sizeof word, "%ld", rp->robust);
+  if (a->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
+  if (a->restart) rc |= addPass(o, "--restart") | addPass(o, a->restart);
+  if (a->robust) {
+    snprintf(word, sizeof word, "%ld", r->robust);
     rc |= addPass(o, "--robust") | addPass(o, word);
   }
   if (rc) {
@@ -222,159 +238,98 @@ static int passRunOptions(mgBatchOptions *o, const RunPass *rp) {
   return 0;
 }
 
-/* one batch flag's value; -1 after printing why it is bad */
-static int applyFlag(int c, const char *flag, char *v, mgBatchOptions *o, RunPass *rp,
-                     char **algorithms) {
-  long n;
-  switch (c) {
-  case OPT_WORLDS:
-    if (parseWorlds(v, o) != 0) return -1;
-    return 0;
-  case OPT_SEEDS:
-    if (parseSeeds(v, o) != 0) return -1;
-    return 0;
-  case OPT_ALGORITHMS: *algorithms = v; return 0;
-  case OPT_OUT: o->out = v; return 0;
-  case OPT_JOBS:
-    if (mgCli_parseLong(flag, v, 1, 4096, &n) != 0) return -1;
-    o->jobs = (int)n;
-    return 0;
-  case OPT_EXPECT: o->expect = v; return 0;
-  case OPT_EXPECT_REACH: {
-    char *end;
-    o->reach_n = strtol(v, &end, 10);
-    if (end == v || *end != '/' || (o->reach_m = strtol(end + 1, &end, 10)) < 1 || *end ||
-        o->reach_n < 0 || o->reach_n > o->reach_m) {
-      fprintf(stderr, "microga: batch: --expect-reach expects N/M with 0 <= N <= M, M >= 1, not '%s'\n",
-              v);
-      return -1;
-    }
-    o->has_reach = 1;
-    return 0;
+/* --expect-reach N/M */
+static int parseReach(const char *v, mgBatchOptions *o) {
+  char *end;
+  errno = 0;
+  o->reach_n = strtol(v, &end, 10);
+  if (end == v || *end != '/' || (o->reach_m = strtol(end + 1, &end, 10)) < 1 || *end ||
+      o->reach_n < 0 || o->reach_n > o->reach_m || errno == ERANGE) {
+    fprintf(stderr, "microga: batch: --expect-reach expects N/M with 0 <= N <= M, M >= 1, not '%s'\n",
+            v);
+    return -1;
   }
-  case OPT_QUIET: o->quiet = 1; return 0;
-  case OPT_GENERATIONS:
-    if (mgCli_parseLong(flag, v, 1, 10000000L, &o->generations) != 0) return -1;
-    return 0;
-  case OPT_CYCLE:
-    if (mgCli_parseLong(flag, v, 1, 10000000L, &o->cycle) != 0) return -1;
-    return 0;
-  case OPT_MOVES:
-    if (mgCli_parseLong(flag, v, 1, 10000, &rp->moves) != 0) return -1;
-    return 0;
-  case OPT_GOAL:
-    if (mgCli_parseXY(flag, v, rp->goal) != 0) return -1;
-    rp->has_goal = 1;
-    return 0;
-  case OPT_TOLERANCE:
-    if (mgCli_parseDouble(flag, v, 0.0, 1000.0, &rp->tolerance) != 0) return -1;
-    rp->has_tolerance = 1;
-    return 0;
-  case OPT_ROBUST:
-    if (mgCli_parseLong(flag, v, 0, 256, &rp->robust) != 0) return -1;
-    return 0;
-  case OPT_STOP_AT_GOAL: rp->stop_at_goal = 1; return 0;
-  case OPT_RESTART:
-    if (strcmp(v, "diversity") != 0 && strcmp(v, "none") != 0) {
-      fprintf(stderr, "microga: batch: --restart expects diversity or none, not '%s'\n", v);
-      return -1;
-    }
-    rp->restart = v;
-    return 0;
-  }
+  o->has_reach = 1;
   return 0;
 }
 
-/* argv[0] is "batch"; words point into argv (parseWorlds keeps pointers) */
+/* the batch's own flags as typed; NULL: not given */
+typedef struct BatchArgs {
+  mgCliRunArgs run;
+  const char *worlds, *seeds, *algorithms, *out, *jobs, *expect, *reach;
+  int quiet;
+} BatchArgs;
+
+/* argv[0] is "batch"; words point into argv (parseWorlds keeps pointers).
+ * Every value is checked here, with the ranges of every run, before any
+ * directory is made. -1 to go on, else the exit status */
 static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
-  static const struct option longs[] = {
-      {"worlds", required_argument, NULL, OPT_WORLDS},
-      {"seeds", required_argument, NULL, OPT_SEEDS},
-      {"algorithms", required_argument, NULL, OPT_ALGORITHMS},
-      {"out", required_argument, NULL, OPT_OUT},
-      {"jobs", required_argument, NULL, OPT_JOBS},
-      {"expect", required_argument, NULL, OPT_EXPECT},
-      {"expect-reach", required_argument, NULL, OPT_EXPECT_REACH},
-      {"quiet", no_argument, NULL, OPT_QUIET},
-      {"generations", required_argument, NULL, OPT_GENERATIONS},
-      {"cycle", required_argument, NULL, OPT_CYCLE},
-      {"moves", required_argument, NULL, OPT_MOVES},
-      {"goal", required_argument, NULL, OPT_GOAL},
-      {"tolerance", required_argument, NULL, OPT_TOLERANCE},
-      {"stop-at-goal", no_argument, NULL, OPT_STOP_AT_GOAL},
-      {"restart", required_argument, NULL, OPT_RESTART},
-      {"robust", required_argument, NULL, OPT_ROBUST},
-      {"help", no_argument, NULL, 'h'},
-      {NULL, 0, NULL, 0}};
-  int seen[OPT_END] = {0};
-  char *algorithms = NULL;
-  RunPass rp = {.robust = -1}; /* --robust not given: each run's own default */
+  BatchArgs a;
+  memset(&a, 0, sizeof a);
+  mgCliOption opts[MG_CLI_OPTIONS_MAX];
+  const mgCliOption own[] = {
+      {"worlds", 0, &a.worlds, NULL},         {"seeds", 0, &a.seeds, NULL},
+      {"algorithms", 0, &a.algorithms, NULL}, {"out", 0, &a.out, NULL},
+      {"jobs", 0, &a.jobs, NULL},             {"expect", 0, &a.expect, NULL},
+      {"expect-reach", 0, &a.reach, NULL},    {"quiet", 0, NULL, &a.quiet}};
+  memcpy(opts, own, sizeof own);
+  int n = MG_CLI_NOPTS(own);
+  n += mgCli_runArgOptions(&a.run, opts + n);
+  int rc = mgCli_parseArgs("batch", argc, argv, opts, n, batchUsage);
+  if (rc >= 0) return rc;
   memset(o, 0, sizeof *o);
-  o->jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
-  if (o->jobs < 1) o->jobs = 1;
-  opterr = 0;
-  optind = 1;
-  int c;
-  while ((c = getopt_long(argc, argv, "+:h", longs, NULL)) != -1) {
-    if (c == 'h') {
-      batchUsage(stdout);
-      return 1;
-    }
-    if (c == '?' || c == ':') {
-      const char *a = argv[optind - 1];
-      fprintf(stderr, c == ':' ? "microga: batch: %s needs a value\n"
-                               : "microga: batch: unknown option '%s' (try --help)\n", a);
-      return -1;
-    }
-    const char *name = NULL;
-    for (int k = 0; longs[k].name; k++)
-      if (longs[k].val == c) name = longs[k].name;
-    if (seen[c]++) {
-      fprintf(stderr, "microga: batch: --%s given twice\n", name);
-      return -1;
-    }
-    if (longs[c - OPT_WORLDS].has_arg == required_argument && !optarg[0]) {
-      fprintf(stderr, "microga: batch: --%s needs a non-empty value\n", name);
-      return -1;
-    }
-    char flag[64];
-    snprintf(flag, sizeof flag, "--%s", name);
-    if (applyFlag(c, flag, optarg, o, &rp, &algorithms) != 0) return -1;
-  }
-  if (optind < argc) {
-    fprintf(stderr, "microga: batch: unexpected argument '%s' (try --help)\n", argv[optind]);
-    return -1;
-  }
-  if (!o->nworlds || !o->nseeds || !o->out) {
+  mgRun_defaultOptions(&o->run);
+  long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+  o->jobs = jobs < 1 ? 1 : (int)jobs;
+  o->quiet = a.quiet;
+  o->out = a.out;
+  o->expect = a.expect;
+  if (mgCli_runArgs(&a.run, &o->run) != 0) return MG_EXIT_USAGE;
+  o->generations = a.run.generations ? o->run.generations : 0;
+  o->cycle = a.run.cycle ? o->run.cycle : 0;
+  if ((a.jobs && mgCli_parseLong("--jobs", a.jobs, 1, 4096, &jobs) != 0) ||
+      (a.reach && parseReach(a.reach, o) != 0))
+    return MG_EXIT_USAGE;
+  if (a.jobs) o->jobs = (int)jobs;
+  if (!a.worlds || !a.seeds || !a.out) {
     fprintf(stderr, "microga: batch: --worlds, --seeds and --out are required (try --help)\n");
-    return -1;
+    return MG_EXIT_USAGE;
   }
-  if (algorithms) {
-    if (parseAlgorithms(algorithms, o) != 0) return -1;
+  if (parseWorlds((char *)a.worlds, o) != 0 || parseSeeds(a.seeds, o) != 0) return MG_EXIT_USAGE;
+  if (a.algorithms) {
+    if (parseAlgorithms((char *)a.algorithms, o) != 0) return MG_EXIT_USAGE;
   } else {
     o->algorithms[o->nalgorithms++] = "microga";
   }
   /* refused here, before any run, rather than by the first paper run */
-  for (int k = 0; rp.robust > 0 && k < o->nalgorithms; k++)
+  for (int k = 0; o->run.robust > 0 && k < o->nalgorithms; k++)
     if (strcmp(o->algorithms[k], "paper") == 0) {
       fprintf(stderr, "microga: batch: --robust needs --algorithms microga (a paper run is the "
                       "paper's nominal search)\n");
-      return -1;
+      return MG_EXIT_USAGE;
     }
   if ((long)o->nworlds * o->nseeds * o->nalgorithms > MG_BATCH_RUNS_MAX) {
     fprintf(stderr, "microga: batch: more than %d runs\n", MG_BATCH_RUNS_MAX);
-    return -1;
+    return MG_EXIT_USAGE;
   }
-  return passRunOptions(o, &rp);
+  return passRunOptions(o, &a.run) != 0 ? MG_EXIT_USAGE : -1;
 }
 
 /* ------------------------------------------------------------ run list */
 
-/* the generation budget a run of algorithm alg will use (cli_run.c's defaults) */
-static double budget(const mgBatchOptions *o, const char *alg) {
-  if (o->generations) return (double)o->generations;
-  if (strcmp(alg, "microga") == 0) return MG_BATCH_MICROGA_GENERATIONS;
-  return MG_BATCH_PAPER_CYCLES * (double)(o->cycle ? o->cycle : 10);
+/* the options of run r: the batch's run options, its world, seed and
+ * algorithm, each default resolved as the run resolves it */
+static mgRunOptions runOptions(const mgBatch *b, const mgBatchRun *r) {
+  mgRunOptions ro = b->opt.run;
+  ro.world = b->opt.worlds[r->world].arg;
+  ro.has_seed = 1;
+  ro.seed = r->seed;
+  ro.algorithm = mgAlgorithms_find(b->opt.algorithms[r->algorithm]);
+  if (ro.robust < 0) ro.robust = mgRun_defaultRobust(ro.algorithm);
+  ro.out = r->dir;
+  ro.jobs = 1;
+  ro.quiet = 1;
+  return ro;
 }
 
 static int buildRuns(mgBatch *b, mgError *err) {
@@ -390,7 +345,9 @@ static int buildRuns(mgBatch *b, mgError *err) {
         r->algorithm = a;
         r->world = w;
         r->seed = o->seeds[s];
-        r->cost = budget(o, o->algorithms[a]);
+        /* the generation budget the run will use (a robust run's included) */
+        mgRunOptions ro = runOptions(b, r);
+        r->cost = (double)mgRun_generations(&ro);
         if (snprintf(r->dir, sizeof r->dir, "%s/%s/%s-%llu", o->out, o->algorithms[a],
                      o->worlds[w].name, (unsigned long long)r->seed) >= (int)sizeof r->dir)
           return mgError_set(err, MG_EXIT_USAGE, "--out '%s' is too long", o->out);
@@ -481,29 +438,15 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
     if (mgFile_writeAtomic(path, text, strlen(text), err) != 0) return -1;
   }
-  const char *argv[64];
-  int n = 0;
-  char seed[32];
-  argv[n++] = "microga";
+  mgRunOptions ro;
   if (action == MG_BATCH_RESUME) {
-    argv[n++] = "--resume";
-    argv[n++] = r->dir;
+    mgRun_defaultOptions(&ro);
+    ro.resume = r->dir;
+    ro.jobs = 1;
+    ro.quiet = 1;
   } else {
-    snprintf(seed, sizeof seed, "%llu", (unsigned long long)r->seed);
-    argv[n++] = "--world";
-    argv[n++] = b->opt.worlds[r->world].arg;
-    argv[n++] = "--seed";
-    argv[n++] = seed;
-    argv[n++] = "--algorithm";
-    argv[n++] = b->opt.algorithms[r->algorithm];
-    for (int k = 0; k < b->opt.npass; k++) argv[n++] = b->opt.pass_buf[k];
-    argv[n++] = "--out";
-    argv[n++] = r->dir;
+    ro = runOptions(b, r);
   }
-  argv[n++] = "--jobs";
-  argv[n++] = "1";
-  argv[n++] = "--quiet";
-  argv[n] = NULL;
   char errpath[4400];
   snprintf(errpath, sizeof errpath, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
   pid_t parent = getpid();
@@ -525,9 +468,12 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, NULL);
-    execv(b->self, (char *const *)argv);
-    fprintf(stderr, "microga: batch: cannot run %s: %s\n", b->self, strerror(errno));
-    _exit(MG_EXIT_RUNTIME);
+    /* the run, as `microga --world ... --jobs 1 --quiet` or `--resume DIR` would run it */
+    mgError rerr = {0};
+    int status = mgRun_main(&ro, mgRun_now(), NULL, &rerr);
+    if (status != 0 && rerr.msg[0]) fprintf(stderr, "microga: %s\n", rerr.msg);
+    fflush(NULL);
+    _exit(status);
   }
   setpgid(pid, pid); /* also here, so a kill of the group cannot race the child's own call */
   return pid;
@@ -751,14 +697,8 @@ int mgCli_batch(int argc, char **argv) {
   mgBatch b;
   memset(&b, 0, sizeof b);
   b.start_s = mgBatch_now();
-  int rc = parseOptions(argc, argv, &b.opt);
-  int status = rc > 0 ? MG_EXIT_OK : rc < 0 ? MG_EXIT_USAGE : -1;
+  int status = parseOptions(argc, argv, &b.opt);
   mgError err = {0};
-  ssize_t len = readlink("/proc/self/exe", b.self, sizeof b.self - 1);
-  if (status < 0 && len <= 0) {
-    mgError_set(&err, MG_EXIT_RUNTIME, "cannot find this binary (/proc/self/exe): %s", strerror(errno));
-    status = mgCli_fail(&err);
-  }
   if (status < 0 && (status = hashWorlds(&b)) == 0) status = -1;
   if (status < 0 && buildRuns(&b, &err) != 0) status = mgCli_fail(&err);
   if (status < 0) {

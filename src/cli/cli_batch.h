@@ -14,6 +14,7 @@
 #include <sys/types.h>
 
 #include "microga/common.h"
+#include "microga/run.h"
 
 #define MG_BATCH_RUNS_MAX 1000000 /* runs in one batch */
 #define MG_BATCH_PASS_MAX 16      /* run option words passed to every run */
@@ -51,7 +52,8 @@ typedef struct mgBatchOptions {
   int quiet;
   long generations;          /* 0 = each algorithm's default budget */
   long cycle;
-  /* canonical run options, as words, passed to every fresh run */
+  mgRunOptions run;           /* the run options every run gets (robust -1: its algorithm's) */
+  /* the run options given, canonical, as words: batch.run's definition */
   char pass_buf[MG_BATCH_PASS_MAX][64];
   int npass;
 } mgBatchOptions;
@@ -60,7 +62,6 @@ typedef struct mgBatch {
   mgBatchOptions opt;
   mgBatchRun *runs;          /* canonical order */
   int nruns;
-  char self[4096];           /* this binary, for the child runs */
   double start_s;            /* monotonic clock at the start */
 } mgBatch;
 
@@ -74,7 +75,8 @@ double mgBatch_now(void); /* monotonic seconds */
 /* what to do with run i: keep it, resume it from its checkpoint, or start it afresh */
 mgBatchAction mgBatch_decide(const mgBatch *b, int i);
 /* prepares run i's directory for its action and starts the child run;
- * its stderr goes to <dir>/batch.err. Returns the child's pid, -1 on error */
+ * the child calls the run module (run.h) and exits with its status; its
+ * stderr goes to <dir>/batch.err. Returns the child's pid, -1 on error */
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err);
 /* the child's wait status as a batch status: 0, 128 + signal for a run
  * that was interrupted or killed, else its exit status */
