@@ -3,9 +3,11 @@
 # fixed-seed run uninterrupted, and the same run stopped with SIGTERM after
 # its first checkpoint and resumed (with another --jobs): the same
 # best.chromosome and best.plan bytes, the same convergence.csv bytes apart
-# from the elapsed_s column, the same summary apart from timing, and no
+# from the elapsed_s column, the same summary apart from timing (every
+# counter, a retry's included; the physics steps' sum), and no
 # checkpoint once the run has finished; a run without --generations
-# records its algorithm's default budget. For paper also: --resume refuses
+# records its algorithm's default budget. For paper also: a stop before
+# the first checkpoint leaves a resumable one; --resume refuses
 # other options (2), a missing or garbled checkpoint and a changed world (3).
 set -euo pipefail
 bin=$1
@@ -29,10 +31,13 @@ gens=12
 [ "$alg" = paper ] || gens=16
 args=(--world w.world --algorithm "$alg" --seed 31 --generations $gens --cycle 4 --moves 3 "${extra[@]}")
 
-"$bin" "${args[@]}" --jobs 2 --quiet --out full
+# a worker killed at simulation 3 and its plan run again: the retry is
+# counted, and the count must survive the checkpoint (a robust run's
+# budget is its simulations without retries)
+MICROGA_TEST_FAULT=kill:3 "$bin" "${args[@]}" --jobs 2 --quiet --out full
 [ ! -e full/checkpoint ] || fail "a finished run kept its checkpoint"
 
-"$bin" "${args[@]}" --jobs 2 --quiet --out part 2> part.err &
+MICROGA_TEST_FAULT=kill:3 "$bin" "${args[@]}" --jobs 2 --quiet --out part 2> part.err &
 pid=$!
 for _ in $(seq 1200); do
   [ -e part/checkpoint ] && break
@@ -46,7 +51,7 @@ python3 -c "import json; s = json.load(open('part/summary.json')); assert s['int
 gen=$(sed -n 's/^\(ga\|imp\)\.generation //p' part/checkpoint)
 echo "$alg ${extra[*]}: interrupted after generation $(python3 -c "import json; print(json.load(open('part/summary.json'))['generations'])"), checkpoint at $gen, $(wc -c < part/checkpoint) bytes"
 
-"$bin" --resume part --jobs 1 --quiet
+MICROGA_TEST_FAULT=kill:3 "$bin" --resume part --jobs 1 --quiet
 [ ! -e part/checkpoint ] || fail "the resumed run kept its checkpoint"
 cmp full/best.chromosome part/best.chromosome
 cmp full/best.plan part/best.plan
@@ -55,10 +60,13 @@ cmp <(cut -d, -f1-5 full/convergence.csv) <(cut -d, -f1-5 part/convergence.csv)
 python3 - full/summary.json part/summary.json <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
-assert b["interrupted"] is False
-# the physics step counters cover this process only (the prefix cache is
-# not in the checkpoint, so a resumed run simulates more of its steps)
-for k in ("wall_seconds", "jobs", "simulated_steps", "reused_steps"):
+assert b["interrupted"] is False and a["failed_by_kind"]["retried"] == 1, (a, b)
+# every counter is in the checkpoint; the prefix cache is not, so a resumed
+# run takes fewer of its steps from it (and with --jobs 2 the split depends
+# on which worker's snapshot came first): the steps' sum is the same
+steps = [s.pop("simulated_steps") + s.pop("reused_steps") for s in (a, b)]
+assert steps[0] == steps[1], steps
+for k in ("wall_seconds", "jobs"):
     a.pop(k), b.pop(k)
 assert a == b, (a, b)
 PY
@@ -77,6 +85,32 @@ want=450
 [ "$alg" = paper ] && want=120
 grep -qx "generations $want" dflt/checkpoint || fail "default budget: $(grep '^generations' dflt/checkpoint), want $want"
 [ "$alg" = paper ] || { echo "resume $alg: ok"; exit 0; }
+
+# a stop before the first checkpoint (here while simulation 2 hangs, in
+# the first generation) leaves the run's generation-0 state as its
+# checkpoint: --resume runs it as the uninterrupted run
+MICROGA_TEST_FAULT=hang:2,limit:60 "$bin" "${args[@]}" --jobs 1 --quiet --out early 2> early.err &
+pid=$!
+for _ in $(seq 1200); do
+  [ -d early ] && break
+  sleep 0.05
+done
+sleep 2
+[ ! -e early/checkpoint ] || fail "a checkpoint before the first cycle ended"
+kill -INT $pid
+rc=0
+wait $pid || rc=$?
+[ $rc -eq 130 ] || fail "early interrupt: status $rc, want 130: $(cat early.err)"
+grep -qx "optimiser start" early/checkpoint || fail "early checkpoint: $(grep optimiser early/checkpoint)"
+"$bin" --resume early --jobs 1 --quiet || fail "early checkpoint does not resume"
+cmp full/best.chromosome early/best.chromosome
+cmp full/best.log early/best.log
+python3 - full/summary.json early/summary.json <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for k in ("generations", "evaluations", "best_distance_m", "best_chromosome"):
+    assert a[k] == b[k], (k, a[k], b[k])
+PY
 
 "$bin" --help | grep -q -- "--resume RUN_DIR" || fail "--help does not list --resume"
 # --resume takes only --jobs, --quiet, --png and --export

@@ -121,6 +121,9 @@ static void roundTrip(const mgOptimiserClass *alg, const char *file) {
   stats.failed[MG_EVAL_TIMEOUT] = 3;
   stats.failed[MG_EVAL_NAN] = 1;
   stats.failed_total = 4;
+  stats.retried = 6; /* every counter comes back, so a resumed run's budget is the same */
+  stats.simulated_steps = 912345;
+  stats.reused_steps = 40213;
   mgCheckpointDef d = sampleDef(alg);
   ENSURE(mgCheckpoint_write(file, &d, a, fa.cache, &stats, &conv, &err) == 0);
 

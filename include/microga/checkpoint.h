@@ -65,6 +65,10 @@ int mgCheckpoint_hashFile(const char *path, uint64_t *hash, mgError *err);
 int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOptimiser *opt,
                        const mgCache *cache, const mgPoolStats *stats,
                        const mgConvergence *conv, mgError *err);
+/* the checkpoint of a run at its start, before any generation (no state,
+ * counters or cache): written when a run is stopped before its first
+ * checkpoint, so --resume starts it as it would have run */
+int mgCheckpoint_writeStart(const char *path, const mgCheckpointDef *def, mgError *err);
 
 typedef struct mgCheckpoint mgCheckpoint;
 

@@ -20,6 +20,9 @@
  *   tolerance -                           "-" (the world's) or R (m)
  *   stop_at_goal 0
  *   robust 0                              --robust K
+ *   optimiser saved                       saved: its state follows; start: none (the
+ *                                         run stopped before its first checkpoint,
+ *                                         and its seed makes that state again)
  *   ga.rng 9e37... x 4                    the optimiser's state (its class's save):
  *   ga.pop 0110...  x 5                   ga.* lines, plus imp.* lines for
  *   ga.fit 0.51 ... x 5                   --algorithm microga; one line per
@@ -27,6 +30,9 @@
  *   pool.simulations 2582                 mgPoolStats
  *   pool.failed 0 0 0 0 0 0               by mgEvalFailure kind
  *   pool.failed_total 0
+ *   pool.retried 0                        failed simulations run once more
+ *   pool.simulated_steps 912345           physics steps simulated, and taken from
+ *   pool.reused_steps 40213               the prefix cache (which is not saved)
  *   conv_rows 40                          then exactly that many rows:
  *   conv 1 0 0.51 0.87 15 0.154           generation cycle best mean evaluations elapsed_s
  *   cache_entries 512                     then exactly that many entries:
@@ -70,6 +76,9 @@ static const mgStateField kStats[] = {
     {"simulations", MG_STATE_LONG, offsetof(mgPoolStats, simulations), 1, 0, LONG_MAX},
     {"failed", MG_STATE_LONG, offsetof(mgPoolStats, failed), MG_EVAL_FAILURE_KINDS, 0, LONG_MAX},
     {"failed_total", MG_STATE_LONG, offsetof(mgPoolStats, failed_total), 1, 0, LONG_MAX},
+    {"retried", MG_STATE_LONG, offsetof(mgPoolStats, retried), 1, 0, LONG_MAX},
+    {"simulated_steps", MG_STATE_LONG, offsetof(mgPoolStats, simulated_steps), 1, 0, LONG_MAX},
+    {"reused_steps", MG_STATE_LONG, offsetof(mgPoolStats, reused_steps), 1, 0, LONG_MAX},
 };
 
 static const mgStateField kConvRow[] = {
@@ -141,9 +150,9 @@ static void writeBody(FILE *fp, const mgCheckpointDef *def, const mgOptimiser *o
   else fputs("goal -\n", fp);
   if (def->has_tolerance) fprintf(fp, "tolerance %.17g\n", def->tolerance_m);
   else fputs("tolerance -\n", fp);
-  fprintf(fp, "stop_at_goal %d\nrobust %ld\n# optimiser state\n", def->stop_at_goal ? 1 : 0,
-          def->robust);
-  mgOptimiser_save(opt, fp);
+  fprintf(fp, "stop_at_goal %d\nrobust %ld\n# optimiser state\noptimiser %s\n",
+          def->stop_at_goal ? 1 : 0, def->robust, opt ? "saved" : "start");
+  if (opt) mgOptimiser_save(opt, fp);
   fputs("# pool counters\n", fp);
   mgState_write(fp, "pool.", kStats, COUNT(kStats), stats);
   fprintf(fp, "# convergence\nconv_rows %d\n", conv->n);
@@ -152,8 +161,8 @@ static void writeBody(FILE *fp, const mgCheckpointDef *def, const mgOptimiser *o
     mgState_writeValues(fp, kConvRow, COUNT(kConvRow), &conv->rows[i]);
     fputc('\n', fp);
   }
-  fprintf(fp, "# fitness cache\ncache_entries %ld\n", mgCache_count(cache));
-  mgCache_forEach(cache, writeCacheEntry, fp);
+  fprintf(fp, "# fitness cache\ncache_entries %ld\n", cache ? mgCache_count(cache) : 0L);
+  if (cache) mgCache_forEach(cache, writeCacheEntry, fp);
 }
 
 int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOptimiser *opt,
@@ -178,6 +187,13 @@ int mgCheckpoint_write(const char *path, const mgCheckpointDef *def, const mgOpt
   mgState_writeChecksum(af.fp, body, len);
   free(body);
   return mgAtomicFile_commit(&af, err);
+}
+
+int mgCheckpoint_writeStart(const char *path, const mgCheckpointDef *def, mgError *err) {
+  mgPoolStats none;
+  memset(&none, 0, sizeof none);
+  mgConvergence empty = {0, 0, NULL};
+  return mgCheckpoint_write(path, def, NULL, NULL, &none, &empty, err);
 }
 
 static int parseDef(mgStateDoc *doc, mgCheckpointDef *d, mgError *err) {
@@ -373,7 +389,8 @@ static int checkState(const mgCheckpoint *ck, const mgOptimiser *opt, const mgCa
   mgOptimiserCounters n = mgOptimiser_counters(opt);
   long failed = 0;
   for (int k = 0; k < MG_EVAL_FAILURE_KINDS; k++) failed += stats->failed[k];
-  if (failed != stats->failed_total || stats->simulations < mgCache_count(cache))
+  if (failed != stats->failed_total || stats->simulations < mgCache_count(cache) ||
+      stats->retried > stats->simulations)
     return mgCheckpoint_failAt(ck, "pool.simulations", "counters disagree with the cache", err);
   if (n.generation == 0) return 0;
   for (int i = 0; i < MG_GA_POPULATION; i++)
@@ -415,7 +432,14 @@ int mgCheckpoint_restore(mgCheckpoint *ck, mgOptimiser *opt, mgCache *cache,
   mgStateDoc *doc = &ck->doc;
   mgChromosome initial[MG_GA_POPULATION]; /* what the seed drew, before the state replaces it */
   mgOptimiser_population(opt, initial, NULL, NULL);
-  if (mgOptimiser_load(opt, doc, err) != 0) return -1;
+  /* "start": the run was stopped before its first checkpoint; the
+   * optimiser as its seed makes it is that state */
+  mgStateLine *l = mgStateDoc_unique(doc, "optimiser", err);
+  if (!l) return -1;
+  int start = strcmp(l->val, "start") == 0;
+  if (!start && strcmp(l->val, "saved") != 0)
+    return mgStateDoc_error(doc, l->lineno, err, "bad optimiser '%s' (saved or start)", l->val);
+  if (!start && mgOptimiser_load(opt, doc, err) != 0) return -1;
   memset(stats, 0, sizeof *stats);
   if (mgState_read(doc, "pool.", kStats, COUNT(kStats), 0, stats, err) != 0 ||
       restoreConvergence(doc, mgOptimiser_counters(opt).generation, conv, err) != 0 ||

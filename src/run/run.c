@@ -283,8 +283,18 @@ static int runDone(const Run *run) {
 }
 
 static int writeCheckpoint(Run *run, mgError *err) {
+  run->ck_written = 1;
   return mgCheckpoint_write(run->ck->path, &run->ck->def, run->ga, run->re.cache,
                             mgPool_stats(run->re.pool), &run->conv, err);
+}
+
+/* a stop before this new run's first checkpoint: the run's start goes
+ * there, so --resume starts it again (as it would have run) instead of
+ * finding no checkpoint */
+static int checkpointOnStop(Run *run, mgError *err) {
+  if (run->ck_written || run->ck->resume) return 0;
+  run->ck_written = 1;
+  return mgCheckpoint_writeStart(run->ck->path, &run->ck->def, err);
 }
 
 /* generations until done or a stop signal, with checkpoints after every
@@ -304,7 +314,8 @@ static int runLoop(Run *run, mgError *err) {
       failed = mgPolicy_confirm(&run->policy, &best, err) != 0;
     }
     if (failed) {
-      if ((run->stopped = mgPool_stopSignal(run->re.pool)) == 0) return -1;
+      if ((run->stopped = mgPool_stopSignal(run->re.pool)) == 0 || checkpointOnStop(run, err) != 0)
+        return -1;
       allowSecondSignal();
       break;
     }

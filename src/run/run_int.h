@@ -60,6 +60,7 @@ typedef struct Run {
   mgRobustStats spread;   /* the best plan under the run's spread (spread.n 0: not run) */
   mgChromosome route;     /* the first population's way to the goal (def.route) */
   int confirmed;          /* the run stopped on a confirmed best plan */
+  int ck_written;         /* this process wrote a checkpoint */
 } Run;
 
 /* SIGINT, SIGTERM and SIGHUP */
