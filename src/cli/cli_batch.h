@@ -17,6 +17,7 @@
 #include <sys/types.h>
 
 #include "microga/common.h"
+#include "microga/run.h"
 
 #define MG_BATCH_RUNS_MAX 1000000 /* runs in one batch */
 #define MG_BATCH_PASS_MAX 16      /* run option words passed to every run */
@@ -54,7 +55,8 @@ typedef struct mgBatchOptions {
   int quiet;
   long generations;          /* 0 = each algorithm's default budget */
   long cycle;
-  /* canonical run options, as words, passed to every fresh run */
+  mgRunOptions run;           /* the run options every run gets (robust -1: its algorithm's) */
+  /* the run options given, canonical, as words: batch.run's definition */
   char pass_buf[MG_BATCH_PASS_MAX][64];
   int npass;
 } mgBatchOptions;
@@ -63,7 +65,6 @@ typedef struct mgBatch {
   mgBatchOptions opt;
   mgBatchRun *runs;          /* canonical order */
   int nruns;
-  char self[4096];           /* this binary, for the child runs */
   double start_s;            /* monotonic clock at the start */
 } mgBatch;
 
@@ -78,7 +79,11 @@ int mgCli_batch(int argc, char **argv); /* microga batch ... (the entry point) *
 /* what to do with run i: keep it, resume it from its checkpoint, or start it afresh */
 mgBatchAction mgBatch_decide(const mgBatch *b, int i);
 /* prepares run i's directory for its action and starts the child run;
- * its stderr goes to <dir>/batch.err. Returns the child's pid, -1 on error */
+ * the child calls the run module (run.h) and exits with its status; its
+ * stderr goes to <dir>/batch.err. Returns the child's pid, -1 on error */
+/* the options of run i: the batch's run options, its world, seed and
+ * algorithm, each default resolved as the run resolves it */
+mgRunOptions mgBatch_runOptions(const mgBatch *b, const mgBatchRun *r);
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err);
 /* the child's wait status as a batch status: 0, 128 + signal for a run
  * that was interrupted or killed, else its exit status */

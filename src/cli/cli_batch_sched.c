@@ -26,6 +26,7 @@
 
 #include "cli.h"
 #include "cli_batch.h"
+#include "microga/algorithms.h"
 #include "microga/checkpoint.h"
 #include "microga/stop.h"
 
@@ -77,6 +78,19 @@ static void removeIn(const char *dir, const char *name) {
   unlink(path);
 }
 
+mgRunOptions mgBatch_runOptions(const mgBatch *b, const mgBatchRun *r) {
+  mgRunOptions ro = b->opt.run;
+  ro.world = b->opt.worlds[r->world].arg;
+  ro.has_seed = 1;
+  ro.seed = r->seed;
+  ro.algorithm = mgAlgorithms_find(b->opt.algorithms[r->algorithm]);
+  if (ro.robust < 0) ro.robust = mgRun_defaultRobust(ro.algorithm);
+  ro.out = r->dir;
+  ro.jobs = 1;
+  ro.quiet = 1;
+  return ro;
+}
+
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
   const mgBatchRun *r = &b->runs[i];
   mgBatchAction action = mgBatch_decide(b, i);
@@ -92,29 +106,15 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
     if (mgFile_writeAtomic(path, text, strlen(text), err) != 0) return -1;
   }
-  const char *argv[64];
-  int n = 0;
-  char seed[32];
-  argv[n++] = "microga";
+  mgRunOptions ro;
   if (action == MG_BATCH_RESUME) {
-    argv[n++] = "--resume";
-    argv[n++] = r->dir;
+    mgRun_defaultOptions(&ro);
+    ro.resume = r->dir;
+    ro.jobs = 1;
+    ro.quiet = 1;
   } else {
-    snprintf(seed, sizeof seed, "%llu", (unsigned long long)r->seed);
-    argv[n++] = "--world";
-    argv[n++] = b->opt.worlds[r->world].arg;
-    argv[n++] = "--seed";
-    argv[n++] = seed;
-    argv[n++] = "--algorithm";
-    argv[n++] = b->opt.algorithms[r->algorithm];
-    for (int k = 0; k < b->opt.npass; k++) argv[n++] = b->opt.pass_buf[k];
-    argv[n++] = "--out";
-    argv[n++] = r->dir;
+    ro = mgBatch_runOptions(b, r);
   }
-  argv[n++] = "--jobs";
-  argv[n++] = "1";
-  argv[n++] = "--quiet";
-  argv[n] = NULL;
   char errpath[4400];
   snprintf(errpath, sizeof errpath, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
   pid_t parent = getpid();
@@ -136,9 +136,12 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, NULL);
-    execv(b->self, (char *const *)argv);
-    fprintf(stderr, "microga: batch: cannot run %s: %s\n", b->self, strerror(errno));
-    _exit(MG_EXIT_RUNTIME);
+    /* the run, as `microga --world ... --jobs 1 --quiet` or `--resume DIR` would run it */
+    mgError rerr = {0};
+    int status = mgRun_main(&ro, mgClock_seconds(), NULL, &rerr);
+    if (status != 0 && rerr.msg[0]) fprintf(stderr, "microga: %s\n", rerr.msg);
+    fflush(NULL);
+    _exit(status);
   }
   setpgid(pid, pid); /* also here, so a kill of the group cannot race the child's own call */
   return pid;
