@@ -4,6 +4,7 @@
  * Asserts the decisions: who is confirmed on which fresh samples, when the
  * stop rule stops, which finalists the re-test tries and what the run
  * answers. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "ensure.h"
@@ -248,11 +249,35 @@ static void testScoreRace(void) {
   mgCache_free(cache);
 }
 
+/* maze2's start: the robust legs and the nominal route both reach the
+ * goal and are different ways (the legs keep wider of the walls) */
+static void testStart(void) {
+  const char *src = getenv("MICROGA_SOURCE_DIR");
+  char path[4096];
+  snprintf(path, sizeof path, "%s/worlds/maze2.world", src ? src : "..");
+  mgWorld *w;
+  mgError err = {0};
+  ENSURE(mgWorld_load(path, &w, &err) == 0);
+  mgCodec codec = mgCodec_default();
+  codec.short_turns = 1;
+  mgDistfieldDef fdef = mgDistfield_planDef(w, &codec);
+  mgDistfield *field;
+  ENSURE(mgDistfield_build(w, w->goal, &fdef, &field, &err) == 0);
+  mgChromosome legs, route;
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 1, &legs, &err) == 1);
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 0, &route, &err) == 1);
+  ENSURE(legs.nbits == mgCodec_bits(&codec) && route.nbits == legs.nbits);
+  ENSURE(memcmp(legs.bit, route.bit, (size_t)legs.nbits) != 0);
+  mgDistfield_free(field);
+  mgWorld_free(w);
+}
+
 int main(void) {
   testMake();
   testConfirmAndStop();
   testRetestAndAnswer();
   testScoreRace();
+  testStart();
   printf("robust policy: ok\n");
   return 0;
 }

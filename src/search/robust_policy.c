@@ -9,8 +9,9 @@
 /* ---------------------------------------------------------------- start */
 
 /* the distance fields the legs' margins need, built once each: margin m's
- * wide field is margin m + 4 cm's own where the inflations are the same
- * number, so a hard stage builds 15 fields instead of 22 */
+ * wide field is margin m + 4 cm's own where the two inflations are the
+ * same double (reused only then, so every field is the one built before),
+ * so a stage that tries every margin builds 15 or 16 fields, not 22 */
 #define LEGS_FIELDS_MAX 2 * (MG_POLICY_LEGS_MARGIN_CM - MG_POLICY_LEGS_MARGIN_MIN_CM + 1)
 
 typedef struct LegFields {
