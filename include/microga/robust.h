@@ -21,10 +21,10 @@ typedef struct mgRobustStats {
   double distance_q50_m, distance_q90_m, distance_max_m; /* final distance to the goal */
 } mgRobustStats;
 
-/* SAMPLING. Every perturbed execution goes through one helper: plans[0..n)
+/* SAMPLING. Every perturbed execution goes through one function: plans[0..n)
  * each on samples [first, end) of stream under spread, perturbed
  * (mgSpread_perturb) and evaluated MG_ROBUST_BATCH at a time, plan after
- * plan, and handed to visit in that order. A sampler is that helper bound
+ * plan, and handed to visit in that order. A sampler is that function bound
  * to a pool, a spread and a stream (mgRobust_poolSampler), or a test's fake
  * that answers without simulating. */
 #define MG_ROBUST_BATCH 256 /* perturbed plans per pool batch: bounds memory (8 KB a plan) */
@@ -46,7 +46,7 @@ typedef struct mgRobustPoolSampler {
 } mgRobustPoolSampler;
 mgSampler mgRobust_poolSampler(mgRobustPoolSampler *ps);
 
-/* the helper itself, through pool */
+/* that function itself, through pool */
 int mgRobust_sample(mgPool *pool, const mgSpread *spread, uint64_t stream,
                     const mgPlan *const *plans, int n, long first, long end, mgRobustVisit visit,
                     void *user, mgError *err);
