@@ -5,3 +5,5 @@ microga_script_test(install install.sh)
 set_tests_properties(install PROPERTIES TIMEOUT 900)
 microga_script_test(manpage manpage.sh)
 set_tests_properties(manpage PROPERTIES SKIP_RETURN_CODE 77)
+# microga --help, each subcommand's --help and the man page's synopsis agree
+microga_script_test(help_agree help_agree.sh)

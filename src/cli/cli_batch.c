@@ -181,7 +181,26 @@ static void batchUsage(FILE *fp) {
         "         [--generations N] [--cycle N] [--moves N] [--goal X,Y] [--tolerance R]\n"
         "         [--stop-at-goal] [--restart diversity|none] [--robust K] --out DIR [--jobs N]\n"
         "         [--quiet]\n"
-        "         [--expect EXPECTED.csv] [--expect-reach N/M]\n", fp);
+        "         [--expect EXPECTED.csv] [--expect-reach N/M]\n"
+        "Runs every world x seed x algorithm as `microga --world W --seed S --algorithm A\n"
+        "[run options] --jobs 1 --quiet` into DIR/<algorithm>/<world>-<seed>/, keeps the\n"
+        "finished runs of the same settings and worlds, resumes interrupted ones, and\n"
+        "writes DIR/batch.csv (a row per run) and DIR/batch.md (per world and algorithm).\n"
+        "  --worlds        world files, found as microga --world finds them (required)\n"
+        "  --seeds         seeds and inclusive ranges, e.g. 0-9 or 1,5,10-12 (required)\n"
+        "  --algorithms    microga, paper or both (default: microga)\n"
+        "  --out DIR       the batch directory (required)\n"
+        "  --generations ... --robust   run options, as for microga --world, for every\n"
+        "                  run (--robust K above 0 only with --algorithms microga)\n"
+        "  --jobs N        runs at once (default: the online CPUs; each run uses one worker)\n"
+        "  --quiet         no progress lines on stderr\n"
+        "  --expect FILE   compare each run's best chromosome, distance and evaluations\n"
+        "                  with FILE, a previous batch.csv; the runs that differ on stdout\n"
+        "  --expect-reach N/M  require that at least the fraction N/M of the runs reach\n"
+        "                  the goal\n"
+        "Exit status: 0 done, 1 runtime failure, 2 usage error, 3 bad input file,\n"
+        "4 a regression (--expect found a changed result, or --expect-reach too few),\n"
+        "128+N stopped by signal N (rerun the same command to finish).\n", fp);
 }
 
 /* the run options into o's pass-through words, canonical, so "--moves=03"
