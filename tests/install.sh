@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # `cmake --install` gives a microga that works with no source tree present.
 # A copy of the sources is configured with a scratch prefix, built and
-# installed twice: into the prefix itself (the binary finds the worlds through
-# the install directory compiled into it) and into a DESTDIR staging tree
-# (nothing exists at the compiled-in paths, so it finds them beside itself,
-# <prefix>/bin/../share/microga/worlds). The copy and its build are deleted
-# before either binary runs, so neither can fall back on the source's worlds/.
-# Checks the installed files (binary, man page, worlds, the Tuk-Tuk model),
-# that `microga world --world maze2.world` loads the maze from an empty
-# directory, and that it exits 3 once the installed worlds are removed.
+# installed twice: into the prefix itself and into a DESTDIR staging tree
+# (nothing exists at the compiled-in paths). Either binary finds its data
+# beside itself, <prefix>/bin/../share/microga/worlds: the prefix binary even
+# while the source copy it was built from still exists (its worlds/ must not
+# shadow the installed ones); then the copy and its build are deleted, so no
+# binary can fall back on the source's worlds/. Checks the installed files
+# (binary, man page, worlds, the Tuk-Tuk model, the calibration), that
+# `microga world --world maze2.world` loads the maze from an empty directory,
+# that export and `replay --spread` use the installed calibration file (not
+# the built-in figures) in the relocated tree, and that world exits 3 once
+# the installed worlds are removed.
 set -euo pipefail
 src=$2
 tmp=$(mktemp -d)
@@ -28,6 +31,8 @@ cmake -S "$copy" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DMICROGA_TESTS=OFF \
 cmake --build "$build" --target microga -j2 > "$tmp/build.txt"
 cmake --install "$build" > "$tmp/install.txt"
 DESTDIR=$stage cmake --install "$build" > "$tmp/install-destdir.txt"
+# the source copy still exists: the installed binary reads its own worlds
+(cd "$tmp/empty" && "$prefix/bin/microga" world --world maze2.world > "$tmp/world-beside.txt")
 rm -rf -- "$copy" "$build"
 
 check_tree() {  # ROOT: the installed prefix, under DESTDIR or not
@@ -53,8 +58,9 @@ check_output() {  # OUT DIR: the maze and the robot were loaded from the worlds 
 
 # 1. installed into the configured prefix: the compiled-in install directory
 check_tree "$prefix"
+check_output "$tmp/world-beside.txt" "$prefix/bin/../share/microga/worlds"
 run_world "$prefix/bin/microga" "$tmp/world-prefix.txt"
-check_output "$tmp/world-prefix.txt" "$prefix/share/microga/worlds"
+check_output "$tmp/world-prefix.txt" "$prefix/bin/../share/microga/worlds"
 rm -rf -- "$prefix"
 
 # 2. staged through DESTDIR: nothing at the prefix, the worlds beside the binary
@@ -62,6 +68,17 @@ root=$stage$prefix
 check_tree "$root"
 run_world "$root/bin/microga" "$tmp/world-stage.txt"
 check_output "$tmp/world-stage.txt" "$root/bin/../share/microga/worlds"
+
+# the relocated tree's calibration file, not the figures built in
+cal=$root/bin/../share/microga/worlds/calibration/tuktuk-default.cal
+printf 'turn 10\nadvance 20\n' > "$tmp/empty/two.plan"
+(cd "$tmp/empty" && "$root/bin/microga" export --plan two.plan --format json > "$tmp/export.json")
+grep -qF "\"calibration\": {\"source\": \"$cal\"" "$tmp/export.json" ||
+  { echo "FAIL: export did not use $cal:"; grep calibration "$tmp/export.json"; exit 1; }
+(cd "$tmp/empty" && "$root/bin/microga" replay --world maze2.world --plan two.plan --spread 2 \
+   --jobs 1 > "$tmp/spread.txt")
+grep -qF "spread $cal:" "$tmp/spread.txt" ||
+  { echo "FAIL: replay --spread did not use $cal:"; cat "$tmp/spread.txt"; exit 1; }
 
 # without its installed worlds the same binary finds no maze: exit 3
 rm -rf -- "$root/share/microga/worlds"

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ensure.h"
 #include "microga/world.h"
@@ -345,7 +346,16 @@ static void testModelPaths(const char *models) {
   ENSURE(w && strcmp(w->robot.name, "tuktuk") == 0);
   ENSURE(strstr(w->robot.path, "worlds/models/tuktuk/model.sdf") != NULL);
   mgWorld_free(w);
-  ENSURE(mgWorld_bundledDir() != NULL);
+  {
+    /* a build-tree binary has no <bin>/../share/microga/worlds: the source's */
+    char bundled[4096];
+    ENSURE(mgWorld_bundledDir(bundled, sizeof bundled) == 0);
+    char maze[4200];
+    snprintf(maze, sizeof maze, "%s/maze2.world", bundled);
+    ENSURE(access(maze, F_OK) == 0);
+    char tiny[4];
+    ENSURE(mgWorld_bundledDir(tiny, sizeof tiny) == -1);
+  }
   setenv("MICROGA_MODEL_PATH", models, 1);
 
   /* file:// URIs are model directories relative to the world file's own */

@@ -129,11 +129,14 @@ void mgWorld_free(mgWorld *world);
 
 /* finds a world given on the command line: as written / in the current
  * directory, then each MICROGA_WORLD_PATH directory, then the bundled
- * worlds/ directory (source tree, then installed). Writes the path found. */
+ * worlds/ directory (mgWorld_bundledDir). Writes the path found. */
 int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err);
 
-/* the bundled worlds/ directory (for models and shipped worlds), or NULL */
-const char *mgWorld_bundledDir(void);
+/* the bundled worlds/ directory (models, shipped worlds, calibration) into
+ * buf: beside an installed binary (<bin>/../share/microga/worlds), else the
+ * source tree's, else the configured install directory; 0, or -1 when
+ * none exists or it does not fit */
+int mgWorld_bundledDir(char *buf, size_t size);
 
 /* refuses (-1, MG_EXIT_INPUT, "file:line: ...") a world in which no plan
  * can be good: the robot starts inside an obstacle or within the goal

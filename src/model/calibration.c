@@ -358,11 +358,12 @@ int mgCalibration_load(const char *path, mgCalibration *cal, mgError *err) {
 }
 
 int mgCalibration_default(mgCalibration *cal, mgError *err) {
-  /* the bundled worlds/ directory (source tree, then installed) holds the
-   * shipped file; without one, the same figures built in */
-  const char *dir = mgWorld_bundledDir();
-  if (dir) {
-    char path[4096];
+  /* the bundled worlds/ directory (mgWorld_bundledDir: an installed
+   * binary's own first) holds the shipped file; without one, the same
+   * figures built in */
+  char dir[4096];
+  if (mgWorld_bundledDir(dir, sizeof dir) == 0) {
+    char path[4200];
     struct stat st;
     snprintf(path, sizeof path, "%s/%s", dir, MG_CAL_DEFAULT_FILE);
     if (stat(path, &st) == 0) return mgCalibration_load(path, cal, err);

@@ -397,6 +397,19 @@ static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
 }
 
 int mgSdf_bundledDir(char *buf, size_t size) {
+  /* an installed binary's own data first: <prefix>/bin/microga beside
+   * <prefix>/share/microga/worlds, wherever the prefix was moved, so that
+   * neither a source tree nor the configured prefix can shadow it */
+  char exe[4096];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  char *slash = n > 0 ? (exe[n] = '\0', strrchr(exe, '/')) : NULL;
+  if (slash) {
+    *slash = '\0';
+    if ((size_t)snprintf(buf, size, "%s/../share/microga/worlds", exe) < size && isDir(buf))
+      return 0;
+  }
+  /* a build tree's binary: the source tree's worlds/, then the configured
+   * install directory */
   const char *fixed[] = {
 #ifdef MICROGA_SOURCE_WORLDS
       MICROGA_SOURCE_WORLDS,
@@ -410,17 +423,7 @@ int mgSdf_bundledDir(char *buf, size_t size) {
       snprintf(buf, size, "%s", fixed[i]);
       return 0;
     }
-  /* a relocated install: <prefix>/bin/microga beside <prefix>/share/microga/worlds */
-  char exe[4096];
-  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return -1;
-  exe[n] = '\0';
-  char *slash = strrchr(exe, '/');
-  if (!slash) return -1;
-  *slash = '\0';
-  if ((size_t)snprintf(buf, size, "%s/../share/microga/worlds", exe) >= size || !isDir(buf))
-    return -1;
-  return 0;
+  return -1;
 }
 
 /* appends dir to the "looked in" list of a not-found message */

@@ -495,19 +495,7 @@ void mgWorld_free(mgWorld *world) {
 
 /* ---- finding world files ---- */
 
-const char *mgWorld_bundledDir(void) {
-  /* only the compiled-in directories: a pointer must outlive the call and
-   * there is no global buffer; the loader also tries the relocated one */
-  char buf[4096];
-  if (mgSdf_bundledDir(buf, sizeof buf) != 0) return NULL;
-#ifdef MICROGA_SOURCE_WORLDS
-  if (strcmp(buf, MICROGA_SOURCE_WORLDS) == 0) return MICROGA_SOURCE_WORLDS;
-#endif
-#ifdef MICROGA_INSTALL_WORLDS
-  if (strcmp(buf, MICROGA_INSTALL_WORLDS) == 0) return MICROGA_INSTALL_WORLDS;
-#endif
-  return NULL;
-}
+int mgWorld_bundledDir(char *buf, size_t size) { return mgSdf_bundledDir(buf, size); }
 
 static int tryPath(const char *dir, size_t dirlen, const char *name, char *path, size_t size) {
   char candidate[8192];
