@@ -9,3 +9,5 @@ microga_unit_test(test_render_sim test_render_sim.c)
 microga_script_test(render_cli render_cli.sh)
 microga_unit_test(test_render_lazy test_render_lazy.c)
 microga_script_test(render_missing_osmesa render_missing_osmesa.sh)
+# walls in a big maze's map stand out from the 1 m grid lines they lie on
+microga_unit_test(test_render_walls test_render_walls.c)

@@ -121,6 +121,13 @@ cmp -s a.png b.png || fail "the picture depends on --log"
 [[ -z "$(ls | grep -v -e '^a\.' -e '^b\.' -e '\.plan$' -e '\.chromosome$' -e '\.txt$' -e '\.json$' -e '\.log$' || true)" ]] ||
   fail "left behind: $(ls)"
 expect 1 'no-dir/x.png' -- "$bin" replay --world maze2.world --plan c.plan --png no-dir/x.png
+# --size WxH sizes the picture as render's does; it needs --png
+"$bin" replay --world maze2.world --plan c.plan --png s.png --size 320x200 >/dev/null || fail "--size"
+[[ "$(od -An -tu1 -j16 -N8 s.png | tr -s ' ')" == " 0 0 1 64 0 0 0 200" ]] || fail "PNG is not 320x200"
+rm -f s.png
+expect 2 'needs --png' -- "$bin" replay --world maze2.world --plan c.plan --size 320x200
+expect 2 'expects WxH' -- "$bin" replay --world maze2.world --plan c.plan --png s.png --size 8x8
+[[ ! -e s.png ]] || fail "a refused --size wrote s.png"
 "$bin" replay --help >out.txt 2>err.txt || fail "--help exited $?"
 grep -q 'usage: microga replay' out.txt || fail "--help: no usage on stdout"
 [[ ! -s err.txt ]] || fail "--help wrote to stderr"

@@ -2,8 +2,9 @@
  * logs: without samples it is the single-trajectory picture byte for byte;
  * with them every sample's line is blended over the ground (darker where
  * two coincide), its end point and first contact are dotted in their
- * colours, the nominal path stays on top, and the view grows to hold a
- * sample that strays outside the nominal picture. */
+ * colours, the nominal path stays on top, the view grows to hold a
+ * sample that strays outside the nominal picture, and a legend in a corner
+ * names the marks. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,6 +84,32 @@ int main(void) {
   ENSURE(colourAt(&img, &cam, 1.5, 0, 0) == MG_COLOR_PATH);
   ENSURE(colourAt(&img, &cam, 1.5, 0.9, 0) == MG_COLOR_GROUND ||
          colourAt(&img, &cam, 1.5, 0.9, 0) == MG_COLOR_GRID_FINE);
+
+  /* the legend: a panel in one corner holding a swatch of every mark and
+   * line the picture uses, in their exact colours, and its text */
+  {
+    int x0 = img.width_px, y0 = img.height_px, x1 = -1, y1 = -1;
+    for (int j = 0; j < img.height_px; j++)
+      for (int i = 0; i < img.width_px; i++)
+        if (mgImage_pixel(&img, i, j) == MG_COLOR_LEGEND) {
+          if (i < x0) x0 = i;
+          if (i > x1) x1 = i;
+          if (j < y0) y0 = j;
+          if (j > y1) y1 = j;
+        }
+    ENSURE(x1 > x0 + 100 && y1 > y0 + 60); /* five rows of text at 2 px a font pixel */
+    ENSURE(x1 - x0 < img.width_px / 3 && y1 - y0 < img.height_px / 3);
+    ENSURE((x0 < img.width_px / 2) != (x1 >= img.width_px / 2)); /* in a corner */
+    const unsigned marks[] = {MG_COLOR_SPREAD_HIT, MG_COLOR_SPREAD_MISS, MG_COLOR_CONTACT,
+                              MG_COLOR_SPREAD, MG_COLOR_PATH, MG_COLOR_LEGEND_INK};
+    for (size_t m = 0; m < sizeof marks / sizeof marks[0]; m++) {
+      int found = 0;
+      for (int j = y0; j <= y1 && !found; j++)
+        for (int i = x0; i <= x1 && !found; i++) found = mgImage_pixel(&img, i, j) == marks[m];
+      ENSURE(found);
+    }
+    ENSURE(mgRender_legendScale(1024) == 2 && mgRender_legendScale(800) == 1);
+  }
 
   /* the PNG is that image */
   char path[] = "render-spread-XXXXXX";

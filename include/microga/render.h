@@ -52,6 +52,8 @@
 #define MG_COLOR_SPREAD 0x2850b4u      /* sample trajectories, blended faint over the ground */
 #define MG_COLOR_SPREAD_HIT 0xffffffu  /* end point of a sample that reached the goal (inside the green disc) */
 #define MG_COLOR_SPREAD_MISS 0x101010u /* end point of one that did not */
+#define MG_COLOR_LEGEND 0xf7f5efu      /* its legend's panel, lighter than the ground */
+#define MG_COLOR_LEGEND_INK 0x202020u  /* the legend's text, border and swatch outlines */
 
 /* image size bounds for each dimension (px) */
 #define MG_RENDER_SIZE_MIN 16
@@ -133,8 +135,9 @@ int mgRender_png(const mgWorld *world, const mgLog *log, const mgRenderDef *def,
  * shows where the plan fans out), and over everything but the heading
  * arrow each sample's first contact as a small MG_COLOR_CONTACT dot and its
  * end point as a small dot, MG_COLOR_SPREAD_HIT when reached[k] is set and
- * MG_COLOR_SPREAD_MISS otherwise. The view fits the samples too. With
- * n = 0 it draws exactly what mgRender_image draws for nominal. */
+ * MG_COLOR_SPREAD_MISS otherwise. The view fits the samples too. A legend
+ * in the top-left corner names those marks and lines. With n = 0 it draws
+ * exactly what mgRender_image draws for nominal (no legend). */
 int mgRender_spreadImage(const mgWorld *world, const mgLog *nominal, const mgLog *samples,
                          const int *reached, int n, const mgRenderDef *def, mgImage *img,
                          mgError *err);

@@ -224,7 +224,7 @@ void mgCli_usage(FILE *fp) {
       "          [--spread-samples N]\n"
       "  microga world --world FILE [--json]\n"
       "  microga replay --world FILE (--chromosome FILE|BITS [--moves N] [--short-turns]\n"
-      "          | --plan FILE) [--log FILE] [--png FILE] [--json]\n"
+      "          | --plan FILE) [--log FILE] [--png FILE [--size WxH]] [--json]\n"
       "          [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
       "  microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
       "  microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"

@@ -3,7 +3,7 @@
  * the physics shows what the robot would do -- and reports where it ends.
  *
  *   microga replay --world FILE (--chromosome FILE|BITS [--moves N] | --plan FILE)
- *                  [--log FILE] [--png FILE] [--json]
+ *                  [--log FILE] [--png FILE [--size WxH]] [--json]
  *                  [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]
  *
  * stdout: a human summary, or with --json exactly one JSON object
@@ -61,7 +61,8 @@
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
-  const char *spread_text, *seed_text, *calibration, *jobs_text, *moves_text;
+  const char *spread_text, *seed_text, *calibration, *jobs_text, *moves_text, *size_text;
+  mgRenderDef render; /* --png's picture: the default top view, --size WxH */
   int json;
   int short_turns; /* --short-turns: decode as a --robust run does */
   long moves;    /* --moves N, 0 = from the chromosome's length */
@@ -73,14 +74,15 @@ typedef struct mgReplayArgs {
 static void usage(FILE *fp) {
   fputs("usage: microga replay --world FILE\n"
         "                      (--chromosome FILE|BITS [--moves N] [--short-turns] | --plan FILE)\n"
-        "                      [--log FILE] [--png FILE] [--json]\n"
+        "                      [--log FILE] [--png FILE [--size WxH]] [--json]\n"
         "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
         "Simulates the whole plan (on past any contact) and prints the final pose,\n"
         "the distance to the goal and the first contact; --json prints one JSON object.\n"
         "--moves N decodes the chromosome into N moves (default: as many as its\n"
         "bits hold, 24 a move); --short-turns decodes each turn the short way\n"
         "round, as a --robust run does (its best.chromosome).\n"
-        "--log FILE writes the state log (a record every step).\n"
+        "--log FILE writes the state log (a record every step); --png FILE a top-view\n"
+        "picture of the trajectory, --size WxH pixels (each 16..8192, default 1024x768).\n"
         "--spread N executes the plan N times under the robot's spread (the\n"
         "calibration's spread lines; --calibration FILE, default the shipped one)\n"
         "and prints the success rate with its 95% interval, collisions and\n"
@@ -101,12 +103,24 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
       {"spread", 0, &a->spread_text, NULL}, {"spread-seed", 0, &a->seed_text, NULL},
       {"calibration", 0, &a->calibration, NULL}, {"jobs", 0, &a->jobs_text, NULL},
       {"moves", 0, &a->moves_text, NULL},   {"short-turns", 0, NULL, &a->short_turns},
+      {"size", 0, &a->size_text, NULL},
   };
   int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
   if (!a->spread_text && (a->seed_text || a->calibration || a->jobs_text)) {
     fprintf(stderr, "microga: replay: --%s needs --spread N\n",
             a->seed_text ? "spread-seed" : a->calibration ? "calibration" : "jobs");
+    return MG_EXIT_USAGE;
+  }
+  a->render = mgRender_defaultDef();
+  if (a->size_text && !a->png) {
+    fprintf(stderr, "microga: replay: --size needs --png FILE\n");
+    return MG_EXIT_USAGE;
+  }
+  if (a->size_text &&
+      mgRender_parseSize(a->size_text, &a->render.width_px, &a->render.height_px) != 0) {
+    fprintf(stderr, "microga: --size expects WxH with each %d..%d pixels, not '%s'\n",
+            MG_RENDER_SIZE_MIN, MG_RENDER_SIZE_MAX, a->size_text);
     return MG_EXIT_USAGE;
   }
   long v;
@@ -195,9 +209,10 @@ static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
 /* --png: renders the world and the replayed trajectory. log_path is always a
  * complete state log of this replay (the --log file, or a temporary one
  * removed afterwards). */
-static int writePng(const mgWorld *world, const char *log_path, const char *png_path) {
+static int writePng(const mgWorld *world, const char *log_path, const mgRenderDef *def,
+                    const char *png_path) {
   mgError err = {0};
-  if (mgRender_pngFromLog(world, log_path, NULL, png_path, &err) != 0) return mgCli_fail(&err);
+  if (mgRender_pngFromLog(world, log_path, def, png_path, &err) != 0) return mgCli_fail(&err);
   return MG_EXIT_OK;
 }
 
@@ -233,7 +248,8 @@ static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *
  * a record every MG_REPLAY_SAMPLE_RECORD_PERIOD steps) through the scratch
  * log at tmp_path, and renders them under the nominal log at log_path */
 static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgReplaySpread *sp,
-                          const char *log_path, const char *tmp_path, const char *png_path) {
+                          const char *log_path, const char *tmp_path, const mgRenderDef *rdef,
+                          const char *png_path) {
   mgError err = {0};
   long n = sp->st.n;
   mgLog nominal;
@@ -267,7 +283,7 @@ static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgRepl
     if (sim_rc != 0 || mgStatelog_read(tmp_path, &logs[done], &err) != 0) goto out;
     reached[done] = sp->each[done].reached;
   }
-  rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, NULL, png_path, &err);
+  rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, rdef, png_path, &err);
 out:
   for (long k = 0; k < done; k++) mgLog_free(&logs[k]);
   free(logs);
@@ -416,8 +432,8 @@ int mgCli_replay(int argc, char **argv) {
 
   /* the picture first, so a failed --png leaves stdout empty like every failure */
   status = !a.png     ? MG_EXIT_OK
-           : a.spread ? writeSpreadPng(world, &plan, &sp, a.log, tmp_log, a.png)
-                      : writePng(world, a.log, a.png);
+           : a.spread ? writeSpreadPng(world, &plan, &sp, a.log, tmp_log, &a.render, a.png)
+                      : writePng(world, a.log, &a.render, a.png);
   if (tmp_log[0]) unlink(tmp_log);
   double distance_m = hypot(res.final_pos[0] - world->goal[0], res.final_pos[1] - world->goal[1]);
   if (status == MG_EXIT_OK) {

@@ -157,6 +157,7 @@ static void unloadGl(mgGl *gl) {
 #define HEADING_GAP 0.6 /* heading arrow starts this many bounding radii ahead */
 #define GRID_FINE_SPACING_M 0.1
 #define GRID_FINE_MIN_PX 6.0 /* 10 cm lines only when at least this far apart */
+#define WALL_MIN_PX 2.0      /* top view: walls never drawn thinner (grid lines are 1 px) */
 #define ROUND_SEGMENTS 48    /* discs and cylinders */
 #define SPHERE_STACKS 16
 #define ALL_BITS_MASK 65535.0 /* SDF's default collide_bitmask */
@@ -418,6 +419,18 @@ static void drawSpreadDots(const mgGl *gl, const mgSpreadSamples *sp, double sca
   gl->End();
 }
 
+/* g at least min_m across in the ground plane; a box's local z is its
+ * height only when it stands upright, so only an upright box's x and y are
+ * widened (a tilted one, or a round shape, is drawn as it is) */
+static void widenForMap(mgGeom *g, double min_m) {
+  const double upright = 1 - 1e-9; /* |R_zz| of an upright box */
+  if (g->type == MG_SHAPE_BOX && fabs(g->pose.rot[8]) >= upright)
+    for (int k = 0; k < 2; k++)
+      if (g->size[k] < min_m) g->size[k] = min_m;
+  if (g->type == MG_SHAPE_CYLINDER && fabs(g->pose.rot[8]) >= upright && 2 * g->radius < min_m)
+    g->radius = min_m / 2;
+}
+
 static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, const mgCamera *cam,
                       const mgSpreadSamples *sp) {
   int top = cam->view == MG_VIEW_TOP;
@@ -477,10 +490,16 @@ static void drawScene(const mgGl *gl, const mgWorld *world, const mgLog *log, co
   }
   color(gl, MG_COLOR_WALL);
   gl->LineWidth(1);
+  /* top view: a wall thinner than WALL_MIN_PX is drawn that wide about its
+   * centre line, so that it stands out from the 1 px grid lines it may lie
+   * on (a grid maze's 1 m cell walls); thicker ones are exactly to scale */
+  double wall_min_m = top ? WALL_MIN_PX / px_per_m : 0;
   for (int i = 0; i < world->nobstacles; i++)
     if (world->obstacles[i].type != MG_SHAPE_PLANE) {
-      drawGeom(gl, &world->obstacles[i]);
-      if (top) drawGeomEdges(gl, &world->obstacles[i]);
+      mgGeom g = world->obstacles[i];
+      if (top) widenForMap(&g, wall_min_m);
+      drawGeom(gl, &g);
+      if (top) drawGeomEdges(gl, &g);
     }
   drawRobot(gl, world, log, top);
   gl->Disable(GL_LIGHTING);
@@ -627,7 +646,9 @@ int mgRender_spreadImage(const mgWorld *world, const mgLog *nominal, const mgLog
                          const int *reached, int n, const mgRenderDef *def, mgImage *img,
                          mgError *err) {
   mgSpreadSamples sp = {samples, reached, n > 0 ? n : 0};
-  return renderImage(world, nominal, &sp, def, img, err);
+  if (renderImage(world, nominal, &sp, def, img, err) != 0) return -1;
+  if (sp.n > 0) mgRender_spreadLegend(img);
+  return 0;
 }
 
 int mgRender_spreadPng(const mgWorld *world, const mgLog *nominal, const mgLog *samples,

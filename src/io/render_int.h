@@ -13,4 +13,10 @@ void mgRender_geomBounds(const mgGeom *g, double lo[3], double hi[3]);
 void mgRender_cameraSpread(const mgWorld *world, const mgLog *log, const mgLog *samples, int n,
                            const mgRenderDef *def, mgCamera *cam);
 
+/* the spread picture's legend (render_legend.c): a panel in the top-left
+ * corner naming the end-point, contact and line colours, drawn into img */
+void mgRender_spreadLegend(mgImage *img);
+/* the legend font's pixel scale for a picture width_px wide */
+int mgRender_legendScale(int width_px);
+
 #endif
