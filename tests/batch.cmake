@@ -7,3 +7,7 @@ if(MICROGA_MPI)
   microga_script_test(batch_mpi batch_mpi.sh)
   set_tests_properties(batch_mpi PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# docs/batch.md's CI recipe, its two code blocks run as the page writes them
+# (20 short nominal runs, about 40 CPU seconds)
+microga_script_test(docs_ci_recipe docs_ci_recipe.sh)
+set_tests_properties(docs_ci_recipe PROPERTIES TIMEOUT 900)
