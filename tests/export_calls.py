@@ -1,6 +1,15 @@
 """The robot-program tests' shared reading (export_arsdk.sh, export_node.sh):
-a plan file as (kind, value) pairs, and the calls a stand-in robot library
-logged, one a line, taken in order."""
+a plan file as (kind, value) pairs, the calls a stand-in robot library
+logged, one a line, taken in order, and a command's calibrated hold time."""
+
+
+def hold(d, rate, accel):
+    """how long a command of d (cm or deg) is held at rate with symmetric
+    ramps of accel (0: none): d / rate once d >= rate^2 / accel, else
+    sqrt(d / accel) (src/model/calibration.c)"""
+    if accel <= 0 or d >= rate * rate / accel:
+        return d / rate
+    return (d / accel) ** 0.5
 
 
 def read_plan(path):

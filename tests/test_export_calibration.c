@@ -1,6 +1,8 @@
 /* Calibration tables: parsing (with file:line errors), piecewise-linear
  * interpolation, inversion, timing, and that the shipped default file says
  * the same as the built-in table. */
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "ensure.h"
@@ -32,11 +34,22 @@ static void testBuiltin(void) {
   ENSURE(mgCalibration_turnDegS(&cal, 50, &v, NULL) == 0);
   ENSURE_NEAR(v, 200.0, 1e-12);
   ENSURE(cal.advance_percent == 50 && cal.turn_percent == 50);
-  ENSURE_NEAR(cal.settle_s, 0.5, 0);
-  /* the contract the JSON test relies on: 50 cm at 50 % takes 50 / 180.5 s */
-  ENSURE_NEAR(mgCalibration_advanceSeconds(&cal, 50.0), 50.0 / 180.5, 1e-15);
+  ENSURE_NEAR(cal.settle_s, 0.6, 0);
+  /* the simulated Tuk-Tuk's ramps: 1.5 m/s^2 and 30 rad/s^2 */
+  ENSURE_NEAR(cal.advance_accel_cm_s2, 150.0, 0);
+  ENSURE_NEAR(cal.turn_accel_deg_s2, 30.0 * 180.0 / MG_PI, 1e-12);
+  /* the contract the JSON test relies on: 50 cm at 50 % (180.5 cm/s) is
+   * shorter than 180.5^2 / 150 = 217 cm, so the robot never reaches
+   * 180.5 cm/s: held sqrt(50 / 150) s, then as long again to stop */
+  ENSURE_NEAR(mgCalibration_advanceSeconds(&cal, 50.0), sqrt(50.0 / 150.0), 1e-15);
+  ENSURE_NEAR(mgCalibration_advanceMotionSeconds(&cal, 50.0), 2 * sqrt(50.0 / 150.0), 1e-15);
+  /* 90 deg is longer than 200^2 / 1718.9 = 23.3 deg: held 90 / 200 s, and
+   * the ramp down (200 / 1718.9 s) follows */
   ENSURE_NEAR(mgCalibration_turnSeconds(&cal, -90.0), 0.45, 1e-15);
+  ENSURE_NEAR(mgCalibration_turnMotionSeconds(&cal, -90.0), 0.45 + 200.0 / cal.turn_accel_deg_s2,
+              1e-15);
   ENSURE_NEAR(mgCalibration_turnSeconds(&cal, 360.0), 1.8, 1e-15);
+  ENSURE(mgCalibration_advanceMotionSeconds(&cal, 0.0) == 0.0);
   ENSURE(mgCalibration_advanceSeconds(&cal, 0.0) == 0.0);
   ENSURE(mgCalibration_turnSeconds(&cal, 0.0) == 0.0);
 }
@@ -60,6 +73,8 @@ static void testDefaultIsShippedFile(void) {
   ENSURE(def.advance_percent == builtin.advance_percent);
   ENSURE(def.turn_percent == builtin.turn_percent);
   ENSURE(def.settle_s == builtin.settle_s);
+  ENSURE(def.advance_accel_cm_s2 == builtin.advance_accel_cm_s2);
+  ENSURE(def.turn_accel_deg_s2 == builtin.turn_accel_deg_s2);
 }
 
 static void testInterpolation(void) {
@@ -85,6 +100,35 @@ static void testInterpolation(void) {
   ENSURE_NEAR(mgCalibration_advanceSeconds(&cal, 30.0), 0.2, 1e-15);
   ENSURE_NEAR(mgCalibration_turnSeconds(&cal, -105.0), 0.5, 1e-15);
   ENSURE_NEAR(cal.settle_s, 0.25, 0);
+}
+
+/* accel lines: optional ramps; without them a rate is reached at once */
+static void testAccel(void) {
+  mgCalibration cal;
+  mgError err = {0};
+  ENSURE(mgCalibration_parse(measured, "lab.cal", &cal, &err) == 0);
+  ENSURE(cal.advance_accel_cm_s2 == 0 && cal.turn_accel_deg_s2 == 0);
+  ENSURE_NEAR(mgCalibration_advanceMotionSeconds(&cal, 30.0), 0.2, 1e-15);
+  char text[1024];
+  snprintf(text, sizeof text, "%saccel advance 100\naccel turn 420\n", measured);
+  ENSURE(mgCalibration_parse(text, "ramp.cal", &cal, &err) == 0);
+  /* 150 cm/s at 60 %: 150^2 / 100 = 225 cm, so 30 cm is held sqrt(0.3) s */
+  ENSURE_NEAR(mgCalibration_advanceSeconds(&cal, 30.0), sqrt(0.3), 1e-15);
+  /* 210 deg/s at 50 %: 210^2 / 420 = 105 deg, so 210 deg is held 1 s and
+   * stops 0.5 s later */
+  ENSURE_NEAR(mgCalibration_turnSeconds(&cal, 210.0), 1.0, 1e-15);
+  ENSURE_NEAR(mgCalibration_turnMotionSeconds(&cal, -210.0), 1.5, 1e-15);
+  const char *bad[][2] = {{"accel advance 0\n", "must be above 0"},
+                          {"accel advance -5\n", "must be above 0"},
+                          {"accel sideways 5\n", "accel takes"},
+                          {"accel turn\n", "accel takes"},
+                          {"accel turn 5\naccel turn 6\n", "set twice"},
+                          {"accel turn x\n", "not a finite number"}};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    snprintf(text, sizeof text, "%s%s", measured, bad[k][0]);
+    ENSURE(mgCalibration_parse(text, "bad.cal", &cal, &err) == -1);
+    ENSURE(err.status == MG_EXIT_INPUT && strstr(err.msg, "bad.cal:") && strstr(err.msg, bad[k][1]));
+  }
 }
 
 static void testInverse(void) {
@@ -213,6 +257,7 @@ int main(void) {
   testDefaultIsShippedFile();
   testInterpolation();
   testInverse();
+  testAccel();
   testUsePercents();
   testParseErrors();
   testLoadErrors();

@@ -9,7 +9,8 @@
  *   turn     0 deg/s .. 200 ..... 400 deg/s    (spin in place)
  *
  * plus the percentages the scripts drive and turn at, a settle margin
- * waited after every command, and the robot's spread (spread.h): optional
+ * waited after every command, the accelerations (`accel advance` /
+ * `accel turn` lines; at once without them), and the robot's spread (spread.h): optional
  * `spread turn` / `spread advance` lines, mgSpread_default() without them. The file format is drawn at the top of
  * src/calibration.c; worlds/calibration/tuktuk-default.cal is the shipped
  * default (a datasheet estimate that must be measured on the real robot). */
@@ -36,6 +37,12 @@ typedef struct mgCalibration {
   int advance_percent;                /* speed percent the scripts drive at, 1..100 */
   int turn_percent;                   /* speed percent the scripts turn at, 1..100 */
   double settle_s;                    /* wait after each command (s) */
+  /* how fast the robot gets up to speed and stops again (symmetric ramps);
+   * 0 = at once. The default is the simulated Tuk-Tuk's (model.sdf's
+   * maxAcceleration and maxYawAcceleration), so that a command's timing and
+   * the simulation are one model of the robot */
+  double advance_accel_cm_s2;
+  double turn_accel_deg_s2;
   mgSpread spread;                    /* how far the robot strays from a command;
                                          mgSpread_default() unless the file sets it */
 } mgCalibration;
@@ -50,8 +57,9 @@ typedef struct mgCalibration {
 int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, mgError *err);
 /* reads and parses a calibration file (MG_EXIT_INPUT when unreadable) */
 int mgCalibration_load(const char *path, mgCalibration *cal, mgError *err);
-/* the built-in table: the same datasheet figures as the shipped file
- * (361 cm/s and 400 deg/s at 100 %, linear from 0; 50 %; settle 0.5 s) */
+/* the built-in table: the same figures as the shipped file (361 cm/s and
+ * 400 deg/s at 100 %, linear from 0; 50 %; settle 0.6 s; the model's
+ * accelerations, 150 cm/s^2 and 30 rad/s^2) */
 void mgCalibration_builtin(mgCalibration *cal);
 /* loads the shipped default from the bundled worlds/ directory (source tree,
  * then installed). Only when no such file exists does it fall back to
@@ -73,10 +81,18 @@ int mgCalibration_percentForSpeed(const mgCalibration *cal, double cm_s, double 
 int mgCalibration_usePercents(mgCalibration *cal, int advance_percent, int turn_percent,
                               mgError *err);
 
-/* motion time (s) of one advance / turn at the chosen percentages, without
- * the settle margin; 0 for a zero command. cal must have parsed or passed
+/* how long (s) one advance / turn is commanded at the chosen percentages,
+ * without the settle margin; 0 for a zero command. With an acceleration a
+ * and the table's rate v, a robot that ramps up at a and, once stopped,
+ * ramps down at a covers v T in T = d / v when d >= v^2 / a (what the ramp
+ * up loses the ramp down gives back), and a T^2 in T = sqrt(d / a) for a
+ * shorter d, when it never reaches v; it then moves on for its ramp down,
+ * mgCalibration_*MotionSeconds. cal must have parsed or passed
  * mgCalibration_usePercents. */
 double mgCalibration_advanceSeconds(const mgCalibration *cal, double advance_cm);
 double mgCalibration_turnSeconds(const mgCalibration *cal, double turn_deg);
+/* the whole motion (s) of that command: its time plus the ramp down */
+double mgCalibration_advanceMotionSeconds(const mgCalibration *cal, double advance_cm);
+double mgCalibration_turnMotionSeconds(const mgCalibration *cal, double turn_deg);
 
 #endif

@@ -9,9 +9,11 @@
  *                 {"index": 2, "type": "advance", "centimetres": 50, "duration_s": 0.277},
  *                 ...],
  *    "total_duration_s": <sum of duration_s>,
+ *    "motion_duration_s": <the same with every command's ramp down>,
  *    "settle_s": 0.5, "script_duration_s": <total + settle_s per moving command>,
  *    "calibration": {"source", "advance_percent", "advance_speed_cm_s",
- *                    "turn_percent", "turn_rate_deg_s", "settle_s"},
+ *                    "turn_percent", "turn_rate_deg_s", "settle_s",
+ *                    "advance_accel_cm_s2", "turn_accel_deg_s2"},
  *    "provenance": {"world", "seed", "chromosome", "predicted_final_pose":
  *                   {"x_m", "y_m", "yaw_deg"}, "predicted_distance_m",
  *                   "predicted_collision", ["spread_success_rate", "spread_samples",]
@@ -21,7 +23,9 @@
  * validation of its best plan under the robot's spread), so an export
  * without them is what it always was.
  *
- * duration_s is the motion time alone, from the calibration; the robot
+ * duration_s is how long a command is held, from the calibration's rates
+ * and ramps (mgCalibration_advanceSeconds: the robot still moves for its
+ * ramp down after it, which settle_s must cover); the robot
  * programs skip zero commands and wait settle_s more after every other one
  * so it has stopped before the next starts (the ARSDK program settles after
  * each quarter-turn piece of a long turn, so it takes a little longer). Strings are escaped; bytes that are not UTF-8 become
@@ -135,6 +139,12 @@ static double commandSeconds(const mgCalibration *cal, const mgCommand *c) {
                                 : mgCalibration_advanceSeconds(cal, c->value);
 }
 
+/* the command's whole motion, its ramp down included (s) */
+static double motionSeconds(const mgCalibration *cal, const mgCommand *c) {
+  return c->type == MG_CMD_TURN ? mgCalibration_turnMotionSeconds(cal, c->value)
+                                : mgCalibration_advanceMotionSeconds(cal, c->value);
+}
+
 /* motion plus one settle margin per command that moves (s) */
 static double scriptSeconds(const mgCalibration *cal, const mgPlan *plan) {
   double total_s = 0;
@@ -193,18 +203,19 @@ static void writeText(const mgPlan *plan, const mgExportInfo *info, FILE *fp) {
 
 static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCalibration *cal,
                       FILE *fp) {
-  double cm_s, deg_s, total_s = 0;
+  double cm_s, deg_s, total_s = 0, motion_s = 0;
   rates(cal, &cm_s, &deg_s);
   fputs("{\n  \"format\": \"microga-plan\",\n  \"format_version\": 1,\n", fp);
   fputs("  \"units\": {\"degrees\": \"degrees, positive = counter-clockwise seen from above\", "
-        "\"centimetres\": \"centimetres, straight ahead\", \"duration_s\": \"seconds of "
-        "motion, from the calibration\", \"x_m\": \"metres\", \"yaw_deg\": \"degrees\"},\n",
+        "\"centimetres\": \"centimetres, straight ahead\", \"duration_s\": \"seconds the "
+        "command is held, from the calibration's rates and ramps\", \"x_m\": \"metres\", \"yaw_deg\": \"degrees\"},\n",
         fp);
   fputs("  \"commands\": [\n", fp);
   for (int i = 0; i < plan->n; i++) {
     const mgCommand *c = &plan->cmd[i];
     double s = commandSeconds(cal, c);
     total_s += s;
+    motion_s += motionSeconds(cal, c);
     fprintf(fp, "    {\"index\": %d, \"type\": \"%s\", \"%s\": ", i + 1,
             c->type == MG_CMD_TURN ? "turn" : "advance",
             c->type == MG_CMD_TURN ? "degrees" : "centimetres");
@@ -215,6 +226,8 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
   }
   fputs("  ],\n  \"total_duration_s\": ", fp);
   jsonNumber(fp, total_s);
+  fputs(",\n  \"motion_duration_s\": ", fp);
+  jsonNumber(fp, motion_s);
   fputs(",\n  \"settle_s\": ", fp);
   jsonNumber(fp, cal->settle_s);
   fputs(",\n  \"script_duration_s\": ", fp);
@@ -227,6 +240,10 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
   jsonNumber(fp, deg_s);
   fputs(", \"settle_s\": ", fp);
   jsonNumber(fp, cal->settle_s);
+  fputs(", \"advance_accel_cm_s2\": ", fp);
+  jsonNumber(fp, cal->advance_accel_cm_s2);
+  fputs(", \"turn_accel_deg_s2\": ", fp);
+  jsonNumber(fp, cal->turn_accel_deg_s2);
   fputs("},\n  \"provenance\": {\"world\": ", fp);
   mgJson_string(fp, info->world);
   fputs(", \"seed\": ", fp);
@@ -278,6 +295,8 @@ static void programHeader(FILE *fp, const char *prefix, const char *what, const 
   fprintf(fp, "%scalibration: %s\n", prefix, safe);
   fprintf(fp, "%s  advance at %d %% = %.6g cm/s, turn at %d %% = %.6g deg/s, settle %.6g s\n",
           prefix, cal->advance_percent, cm_s, cal->turn_percent, deg_s, cal->settle_s);
+  fprintf(fp, "%s  ramps %.6g cm/s^2 and %.6g deg/s^2 (0: at once)\n", prefix,
+          cal->advance_accel_cm_s2, cal->turn_accel_deg_s2);
   fprintf(fp, "%s  motion %.3f s, with settling %.3f s\n", prefix, total_s,
           scriptSeconds(cal, plan));
   fprintf(fp, "%sTimings are only as good as the calibration, and the shipped default is\n"

@@ -13,6 +13,8 @@
  *   settle_s        0.5   wait after each command (s, 0..60)
  *   spread turn     2 0.012   a turn strays +-(2 deg + 1.2 % of |turn|)
  *   spread advance  2 0.05    an advance strays +-(2 cm + 5 % of the advance)
+ *   accel advance   150       ramp to speed and back at 150 cm/s^2
+ *   accel turn      1718.87   ramp to the spin rate and back at 1718.87 deg/s^2
  *
  * Each table needs at least one row, rows in strictly increasing percent
  * (0..100) and a rate that never decreases (>= 0): a monotone table, so
@@ -22,7 +24,9 @@
  * settings must each appear exactly once, and each chosen percent must
  * lie in its table at a rate above zero. The spread lines are optional
  * (each at most once; mgSpread_default() for a missing one): an absolute
- * term >= 0 and a relative one in [0, 1), see include/microga/spread.h. */
+ * term >= 0 and a relative one in [0, 1), see include/microga/spread.h.
+ * The accel lines are optional too (each at most once, above 0); without
+ * one the robot is taken to reach its rate at once. */
 #include "microga/calibration.h"
 
 #include <errno.h>
@@ -41,7 +45,11 @@
 #define MG_CAL_TOP_SPEED_CM_S 361.0 /* 13 km/h at 100 % */
 #define MG_CAL_TOP_TURN_DEG_S 400.0 /* 360 deg in under a second at 100 % */
 #define MG_CAL_DEFAULT_PERCENT 50
-#define MG_CAL_DEFAULT_SETTLE_S 0.5
+#define MG_CAL_DEFAULT_SETTLE_S 0.6 /* covers the 0.58 s ramp down after a 50 cm advance */
+/* worlds/models/tuktuk/model.sdf: maxAcceleration 1.5 m/s^2, maxYawAcceleration
+ * 30 rad/s^2 (tests/export_sim_time.sh holds the two files together) */
+#define MG_CAL_ADVANCE_ACCEL_CM_S2 150.0
+#define MG_CAL_TURN_ACCEL_DEG_S2 (30.0 * 180.0 / MG_PI)
 
 /* interpolates a monotone table at percent; -1 when outside it */
 static int interpolate(const mgCalPoint *t, int n, double percent, double *rate) {
@@ -131,20 +139,47 @@ int mgCalibration_usePercents(mgCalibration *cal, int advance_percent, int turn_
   return 0;
 }
 
-/* seconds to cover |amount| (cm or deg) at the rate table's value for
- * percent; 0 for no motion or no positive rate */
-static double secondsFor(const mgCalPoint *table, int n, int percent, double amount) {
-  double rate = 0;
+/* the command time to cover |amount| (cm or deg) at the rate table's value
+ * for percent with symmetric ramps of accel (0: none), and in *motion_s
+ * that time plus the ramp down; 0 for no motion or no positive rate */
+static double secondsFor(const mgCalPoint *table, int n, int percent, double amount,
+                         double accel, double *motion_s) {
+  double rate = 0, d = fabs(amount);
+  *motion_s = 0;
   if (amount == 0 || interpolate(table, n, percent, &rate) != 0 || !(rate > 0)) return 0;
-  return fabs(amount) / rate;
+  if (!(accel > 0) || d >= rate * rate / accel) {
+    *motion_s = d / rate + (accel > 0 ? rate / accel : 0);
+    return d / rate;
+  }
+  double t = sqrt(d / accel); /* up for t to a t, then down for as long */
+  *motion_s = 2 * t;
+  return t;
 }
 
 double mgCalibration_advanceSeconds(const mgCalibration *cal, double advance_cm) {
-  return secondsFor(cal->speed, cal->nspeed, cal->advance_percent, advance_cm);
+  double motion_s;
+  return secondsFor(cal->speed, cal->nspeed, cal->advance_percent, advance_cm,
+                    cal->advance_accel_cm_s2, &motion_s);
 }
 
 double mgCalibration_turnSeconds(const mgCalibration *cal, double turn_deg) {
-  return secondsFor(cal->turn, cal->nturn, cal->turn_percent, turn_deg);
+  double motion_s;
+  return secondsFor(cal->turn, cal->nturn, cal->turn_percent, turn_deg, cal->turn_accel_deg_s2,
+                    &motion_s);
+}
+
+double mgCalibration_advanceMotionSeconds(const mgCalibration *cal, double advance_cm) {
+  double motion_s;
+  secondsFor(cal->speed, cal->nspeed, cal->advance_percent, advance_cm, cal->advance_accel_cm_s2,
+             &motion_s);
+  return motion_s;
+}
+
+double mgCalibration_turnMotionSeconds(const mgCalibration *cal, double turn_deg) {
+  double motion_s;
+  secondsFor(cal->turn, cal->nturn, cal->turn_percent, turn_deg, cal->turn_accel_deg_s2,
+             &motion_s);
+  return motion_s;
 }
 
 void mgCalibration_builtin(mgCalibration *cal) {
@@ -159,6 +194,8 @@ void mgCalibration_builtin(mgCalibration *cal) {
   cal->advance_percent = MG_CAL_DEFAULT_PERCENT;
   cal->turn_percent = MG_CAL_DEFAULT_PERCENT;
   cal->settle_s = MG_CAL_DEFAULT_SETTLE_S;
+  cal->advance_accel_cm_s2 = MG_CAL_ADVANCE_ACCEL_CM_S2;
+  cal->turn_accel_deg_s2 = MG_CAL_TURN_ACCEL_DEG_S2;
   cal->spread = mgSpread_default();
 }
 
@@ -259,11 +296,35 @@ static int setSpread(mgCalibration *cal, char **tok, int ntok, const char *src, 
   return 0;
 }
 
+/* "accel advance|turn <rate>": a ramp above 0; line_of[0] / [1] mark turn /
+ * advance seen */
+static int setAccel(mgCalibration *cal, char **tok, int ntok, const char *src, int line,
+                    int line_of[2], mgError *err) {
+  int turn = ntok >= 2 && strcmp(tok[1], "turn") == 0;
+  if (ntok != 3 || (!turn && strcmp(tok[1], "advance") != 0))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: accel takes 'advance <cm_per_s2>' or 'turn <deg_per_s2>'", src,
+                       line);
+  int *seen = &line_of[turn ? 0 : 1];
+  if (*seen)
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: accel %s is set twice (first on line %d)",
+                       src, line, tok[1], *seen);
+  *seen = line;
+  double a;
+  if (parseNumber(tok[2], src, line, "accel", &a, err) != 0) return -1;
+  if (!(a > 0))
+    return mgError_set(err, MG_EXIT_INPUT, "%s:%d: accel %s must be above 0, not %g", src, line,
+                       tok[1], a);
+  *(turn ? &cal->turn_accel_deg_s2 : &cal->advance_accel_cm_s2) = a;
+  return 0;
+}
+
 int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, mgError *err) {
   memset(cal, 0, sizeof *cal);
   snprintf(cal->source, sizeof cal->source, "%s", src);
   cal->spread = mgSpread_default();
   int line = 0, advance_line = 0, turn_line = 0, settle_line = 0, spread_line[2] = {0, 0};
+  int accel_line[2] = {0, 0};
   const char *p = text;
   while (*p) {
     line++;
@@ -291,13 +352,17 @@ int mgCalibration_parse(const char *text, const char *src, mgCalibration *cal, m
       if (setSpread(cal, tok, ntok, src, line, spread_line, err) != 0) return -1;
       continue;
     }
+    if (strcmp(key, "accel") == 0) {
+      if (setAccel(cal, tok, ntok, src, line, accel_line, err) != 0) return -1;
+      continue;
+    }
     int is_row = strcmp(key, "speed") == 0 || strcmp(key, "turn") == 0;
     int is_setting = strcmp(key, "advance_percent") == 0 || strcmp(key, "turn_percent") == 0 ||
                      strcmp(key, "settle_s") == 0;
     if (!is_row && !is_setting)
       return mgError_set(err, MG_EXIT_INPUT,
                          "%s:%d: unknown entry '%.40s' (expected speed, turn, advance_percent, "
-                         "turn_percent, settle_s or spread)",
+                         "turn_percent, settle_s, spread or accel)",
                          src, line, key);
     int want = is_row ? 3 : 2;
     if (ntok != want)
