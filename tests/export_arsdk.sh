@@ -17,14 +17,15 @@ run_plan() { # plan-file calibration-args...
   ./plan >calls.txt
 }
 
-check() { # plan-file advance-cm/s turn-deg/s advance-percent settle-s
+check() { # plan-file advance-cm/s turn-deg/s advance-percent settle-s accel-cm/s2 accel-deg/s2
   "$py" - "$@" calls.txt <<'EOF'
 import math, sys
-from export_calls import Calls, read_plan
-plan_path, cm_s, deg_s, percent, settle = sys.argv[1:6]
+from export_calls import Calls, hold, read_plan
+plan_path, cm_s, deg_s, percent, settle, acc, yaw_acc = sys.argv[1:8]
 cm_s, deg_s, percent, settle = float(cm_s), float(deg_s), int(percent), float(settle)
+acc, yaw_acc = float(acc), float(yaw_acc)
 plan = read_plan(plan_path)
-c = Calls(sys.argv[6])
+c = Calls(sys.argv[8])
 calls = c.calls
 head = [call[0] for call in calls[:6]]
 assert head == ['discovery_new', 'init_wifi', 'controller_new', 'discovery_delete',
@@ -35,17 +36,18 @@ take = c.take
 for kind, value in plan:
     if kind == 'turn':
         want = math.radians(value)
+        turn_s = hold(abs(value), deg_s, yaw_acc)
         done = 0.0
         while abs(want - done) > 1e-6:
             (piece,) = take('cap')
             assert abs(piece) <= math.pi / 2 + 1e-6 and piece * want > 0, piece
             (wait,) = take('sleep')
-            assert abs(wait - (abs(math.degrees(piece)) / deg_s + settle)) < 1e-6, (wait, piece)
+            assert abs(wait - (turn_s * abs(piece / want) + settle)) < 1e-6, (wait, piece)
             done += piece
     elif value > 0:
         assert take('pcmd') == [1, percent, 0]
         (wait,) = take('sleep')
-        assert abs(wait - value / cm_s) < 1e-6, (wait, value)
+        assert abs(wait - hold(value, cm_s, acc)) < 1e-6, (wait, value)
         assert take('pcmd') == [0, 0, 0]
         assert take('sleep') == [settle] or settle == 0
 assert [call[0] for call in c.rest()] == ['pcmd', 'stop', 'controller_delete'], c.rest()
@@ -53,20 +55,22 @@ assert c.rest()[0][1:] == ['0', '0', '0']
 EOF
 }
 
-# the default calibration: 180.5 cm/s and 200 deg/s at 50 %, settle 0.5 s
+# the default calibration: 180.5 cm/s and 200 deg/s at 50 %, settle 0.6 s,
+# the model's ramps
+ramps="150 1718.8733853924698"
 run_plan "$data/sample.plan"
-check "$data/sample.plan" 180.5 200 50 0.5
+check "$data/sample.plan" 180.5 200 50 0.6 $ramps
 # -200 deg goes as -90, -90, -20
 [[ $(grep -c '^cap ' calls.txt) -eq 4 ]] || { echo "FAIL: expected 4 cap offsets"; exit 1; }
 
 # a measured calibration, and an overridden percent: 80 % = 210 cm/s
 run_plan "$data/sample.plan" --calibration "$data/measured.cal" --advance-percent 80
-check "$data/sample.plan" 210 210 80 0.25
+check "$data/sample.plan" 210 210 80 0.25 0 0
 
 # a decoded chromosome, every turn and advance of it
 "$microga" export --chromosome "$data/sample.chromosome" --format text -o chrom.plan
 run_plan chrom.plan
-check chrom.plan 180.5 200 50 0.5
+check chrom.plan 180.5 200 50 0.6 $ramps
 # Ctrl-C during the second advance: the robot stops at once, nothing more is
 # sent but the stop, and the program disconnects and fails
 rc=0

@@ -59,10 +59,16 @@ import json, sys
 p, m, s = (json.load(open(f)) for f in sys.argv[1:4])
 bits = sys.argv[4]
 z = json.load(open(sys.argv[5]))
+# the default calibration's timing: held d / v once d >= v^2 / a (the model's
+# ramps, 150 cm/s^2 and 1718.87 deg/s^2), else sqrt(d / a)
+AV, AT = 150.0, 1718.8733853924698
+def hold(d, v, a):
+    return d / v if d >= v * v / a else (d / a) ** 0.5
 # zero commands take no time and get no settle margin: 4 of 6 move
 assert [c['duration_s'] == 0 for c in z['commands']] == [False] * 3 + [True] * 2 + [False]
-assert abs(z['script_duration_s'] - (z['total_duration_s'] + 4 * 0.5)) < 1e-12
-assert abs(z['total_duration_s'] - (45 / 200 + 50 / 180.5 + 200 / 200 + 12.5 / 180.5)) < 1e-12
+assert abs(z['script_duration_s'] - (z['total_duration_s'] + 4 * 0.6)) < 1e-12
+assert abs(z['total_duration_s'] - (hold(45, 200, AT) + hold(50, 180.5, AV) + hold(200, 200, AT) +
+                                    hold(12.5, 180.5, AV))) < 1e-12
 def check_sum(d):
     total = sum(c['duration_s'] for c in d['commands'])
     assert abs(total - d['total_duration_s']) < 1e-12, (total, d['total_duration_s'])
@@ -76,10 +82,14 @@ for d in (p, m, s):
 c = p['commands']
 assert [x['type'] for x in c] == ['turn', 'advance', 'turn', 'advance', 'advance']
 assert c[0]['degrees'] == 90 and abs(c[0]['duration_s'] - 90 / 200) < 1e-15
-assert c[1]['centimetres'] == 50 and abs(c[1]['duration_s'] - 50 / 180.5) < 1e-15
+assert c[1]['centimetres'] == 50 and abs(c[1]['duration_s'] - (50 / 150) ** 0.5) < 1e-15
 assert c[2]['degrees'] == -45.5 and abs(c[2]['duration_s'] - 45.5 / 200) < 1e-15
 assert c[3]['duration_s'] == 0
-assert abs(c[4]['duration_s'] - 12.25 / 180.5) < 1e-15
+assert abs(c[4]['duration_s'] - (12.25 / 150) ** 0.5) < 1e-15
+assert p['calibration']['advance_accel_cm_s2'] == AV and p['calibration']['turn_accel_deg_s2'] == AT
+# the motion lasts each hold plus its ramp down
+ramps = (90 / 200 + 200 / AT) + 2 * (50 / 150) ** 0.5 + (45.5 / 200 + 200 / AT) + 2 * (12.25 / 150) ** 0.5
+assert abs(p['motion_duration_s'] - ramps) < 1e-12, (p['motion_duration_s'], ramps)
 assert p['calibration']['advance_speed_cm_s'] == 180.5
 assert p['calibration']['source'].endswith('calibration/tuktuk-default.cal')
 assert p['provenance']['seed'] is None and p['provenance']['chromosome'] is None
@@ -112,7 +122,7 @@ grep -q 'command 3 of 6: turn -200 (deg)' plan.c || fail "arsdk commands lack th
 assert c["advance_percent"] == 28 and abs(c["advance_speed_cm_s"] - 101.08) < 1e-9, c' v.json
 "$microga" export --plan p.plan --format json --advance-percent 100 --turn-percent 25 >w.json
 "$py" -c 'import json,sys; d=json.load(open(sys.argv[1])); c=d["commands"]
-assert abs(c[1]["duration_s"] - 50/361) < 1e-15 and abs(c[0]["duration_s"] - 0.9) < 1e-15' w.json
+assert abs(c[1]["duration_s"] - (50/150) ** 0.5) < 1e-15 and abs(c[0]["duration_s"] - 0.9) < 1e-15' w.json
 
 # --- errors: status and message --------------------------------------------------
 expect_error 2 "unknown export format 'yaml'" --plan p.plan --format yaml

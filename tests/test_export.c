@@ -103,15 +103,16 @@ static void testJson(void) {
   char *json = exportString(MG_EXPORT_JSON, &plan, &info, &cal);
   ENSURE(strstr(json, "\"world\": \"a\\\"b\\\\c\\u0001\xc3\xa9\\ufffd.world\""));
   ENSURE(strstr(json, "{\"index\": 1, \"type\": \"turn\", \"degrees\": 90, \"duration_s\": 0.45}"));
-  /* shortest form that reads back to 50 / 180.5 exactly */
+  /* shortest form that reads back to sqrt(50 / 150) exactly: 50 cm at
+   * 180.5 cm/s with the model's 150 cm/s^2 ramps never reaches full speed */
   ENSURE(strstr(json, "{\"index\": 2, \"type\": \"advance\", \"centimetres\": 50, "
-                      "\"duration_s\": 0.2770083102493075}"));
+                      "\"duration_s\": 0.5773502691896257}"));
   /* and the digits written read back to the exact seconds the calibration gives */
   const char *d = strstr(json, "\"centimetres\": 50, \"duration_s\": ");
   ENSURE(d && strtod(d + strlen("\"centimetres\": 50, \"duration_s\": "), NULL) ==
                   mgCalibration_advanceSeconds(&cal, 50));
   ENSURE(strstr(json, "{\"index\": 3, \"type\": \"turn\", \"degrees\": -45, \"duration_s\": 0.225}"));
-  ENSURE(strstr(json, "\"total_duration_s\": 0.9520083102493074,"));
+  ENSURE(strstr(json, "\"total_duration_s\": 1.2523502691896258,"));
   ENSURE(strstr(json, "{\"index\": 4, \"type\": \"advance\", \"centimetres\": 0, \"duration_s\": 0}"));
   ENSURE(strstr(json, "\"seed\": null"));
   ENSURE(strstr(json, "\"chromosome\": null"));
@@ -134,7 +135,8 @@ static void testRobotPrograms(void) {
   /* the radians written read back to the exact turn the plan asks for */
   const char *r = strstr(c, "{TURN, ");
   ENSURE(r && strtod(r + strlen("{TURN, "), NULL) == -200.0 / MG_DEG_PER_RAD);
-  ENSURE(strstr(c, "{ADVANCE, 0.0, 0.2}, /* command 2 of 3: advance 36.1 (cm)"));
+  /* 36.1 cm with the model's ramps: held sqrt(36.1 / 150) s (never at 180.5 cm/s) */
+  ENSURE(strstr(c, "{ADVANCE, 0.0, 0.49057789051960615}, /* command 2 of 3: advance 36.1 (cm)"));
   ENSURE(strstr(c, "{TURN, 0.5235987755982988, 0.15}, /* command 3 of 3: turn 30 (deg)"));
   ENSURE(strstr(c, "ARDISCOVERY_Device_InitWifi(device, ARDISCOVERY_PRODUCT_JS, \"JS\""));
   ENSURE(strstr(c, "#define JS_IP_ADDRESS \"192.168.2.1\""));
@@ -142,15 +144,15 @@ static void testRobotPrograms(void) {
   ENSURE(strstr(c, "js->sendPilotingAddCapOffset(js, (float)piece_rad)"));
   ENSURE(strstr(c, "js->setPilotingPCMD(js, 1, ADVANCE_PERCENT, 0)"));
   ENSURE(strstr(c, "#define ADVANCE_PERCENT 50"));
-  ENSURE(strstr(c, "#define SETTLE_S 0.5 "));
+  ENSURE(strstr(c, "#define SETTLE_S 0.6 "));
   ENSURE(strstr(c, "ARCONTROLLER_Device_Delete(&deviceController);"));
   free(c);
   char *js = exportString(MG_EXPORT_NODE_SUMO, &plan, &info, &cal);
   ENSURE(strstr(js, "var sumo = require('node-sumo');"));
   ENSURE(strstr(js, "{ action: 'right', speed: 50, ms: 1000 }"));
-  ENSURE(strstr(js, "{ action: 'forward', speed: 50, ms: 200 }"));
+  ENSURE(strstr(js, "{ action: 'forward', speed: 50, ms: 490.57789051960617 }"));
   ENSURE(strstr(js, "{ action: 'left', speed: 50, ms: 150 }"));
-  ENSURE(strstr(js, "var SETTLE_MS = 500;"));
+  ENSURE(strstr(js, "var SETTLE_MS = 600;"));
   ENSURE(strstr(js, "process.exit(code)"));
   free(js);
 }
@@ -185,7 +187,8 @@ static void testErrorsLeaveNoFile(void) {
   /* a good export replaces the old file whole */
   ENSURE(mgExport_writeFile(MG_EXPORT_JSON, &plan, NULL, NULL, path, &err) == 0);
   ENSURE(mgFile_read(path, 1 << 16, &text, NULL, &err) == 0);
-  ENSURE(text[0] == '{' && strstr(text, "\"total_duration_s\": 0.05,"));
+  /* turn 10 is shorter than 200^2 / 1718.9 deg: held sqrt(10 / 1718.9) s */
+  ENSURE(text[0] == '{' && strstr(text, "\"total_duration_s\": 0.07627426940531408,"));
   free(text);
   ENSURE(access(tmp, F_OK) != 0);
   unlink(path);
