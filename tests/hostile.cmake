@@ -8,3 +8,5 @@ microga_script_test(eval_signals eval_signals.sh)
 microga_script_test(eval_json_fuzz eval_json_fuzz.sh)
 microga_script_test(plan_limits plan_limits.sh)
 microga_script_test(run_lock run_lock.sh)
+# the run directory's lock: refused while held, its file removed by unlock
+microga_unit_test(test_rundir_lock test_rundir_lock.c)

@@ -6,7 +6,8 @@
  *   <dir>/best.plan         the best plan (plan file form, '#' header: world, seed, distance)
  *   <dir>/best.log          the best plan re-simulated in optimiser mode with every step recorded
  *   <dir>/checkpoint        the run's state for --resume (checkpoint.h); removed when the run finishes
- *   <dir>/.lock             empty; locked by the run writing the directory (mgRundir_lock)
+ *   <dir>/.lock             empty; locked by the run writing the directory (mgRundir_lock),
+ *                           removed when it ends (mgRundir_unlock)
  *
  * Every file is written atomically (mgAtomicFile). Doubles are printed with
  * %.17g so they read back exactly. best_distance_m is the best fitness: the
@@ -80,8 +81,13 @@ int mgRundir_create(const char *dir, mgError *err);
  * its descriptor stays open until exit), so two runs cannot write one
  * directory: the second gets "DIR is in use by process N" (MG_EXIT_RUNTIME).
  * The kernel drops the lock with its process, so a run that was killed
- * (even with SIGKILL) leaves nothing that blocks the next one */
+ * (even with SIGKILL) leaves nothing that blocks the next one, only the
+ * empty file */
 int mgRundir_lock(const char *dir, mgError *err);
+/* ends mgRundir_lock's lock and removes <dir>/.lock, so that a finished
+ * run leaves no lock file; call it once every output is written. A lock
+ * taken again afterwards (also by this process) works as before */
+void mgRundir_unlock(const char *dir);
 /* <dir>/<name> into buf; -1 when it does not fit */
 int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err);
 

@@ -75,25 +75,55 @@ int mgRundir_create(const char *dir, mgError *err) {
   return 0;
 }
 
+/* a lock file removed by mgRundir_unlock while another process had it open
+ * can be locked by that process although a new one holds the new file;
+ * the lock holds only when the locked file is still the one at the path.
+ * A few tries are enough: each retry follows a finished run's removal. */
+#define MG_RUNDIR_LOCK_TRIES 8
+
 int mgRundir_lock(const char *dir, mgError *err) {
   char path[4200];
   if (mgRundir_path(dir, MG_RUNDIR_LOCK_NAME, path, sizeof path, err) != 0) return -1;
-  int fd = open(path, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
-  if (fd < 0)
-    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(errno));
-  /* a POSIX record lock, not flock: forked workers do not inherit it, so
-   * it ends exactly with this process, and F_GETLK names the holder */
-  struct flock lk = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
-  if (fcntl(fd, F_SETLK, &lk) == 0) return 0; /* held until the process exits */
-  int e = errno;
-  struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
-  int known = (e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK;
-  close(fd);
-  if (known)
-    return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by process %ld", dir, (long)who.l_pid);
-  if (e == EACCES || e == EAGAIN)
-    return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by another process", dir);
-  return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(e));
+  for (int attempt = 0; attempt < MG_RUNDIR_LOCK_TRIES; attempt++) {
+    int fd = open(path, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0)
+      return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(errno));
+    /* a POSIX record lock, not flock: forked workers do not inherit it, so
+     * it ends exactly with this process, and F_GETLK names the holder */
+    struct flock lk = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
+    if (fcntl(fd, F_SETLK, &lk) == 0) {
+      struct stat held, now;
+      if (fstat(fd, &held) == 0 && stat(path, &now) == 0 && held.st_dev == now.st_dev &&
+          held.st_ino == now.st_ino)
+        return 0; /* held until mgRundir_unlock or the process exits */
+      close(fd);  /* removed under us: lock the file that is there now */
+      continue;
+    }
+    int e = errno;
+    struct flock who = {.l_type = F_WRLCK, .l_whence = SEEK_SET, .l_start = 0, .l_len = 0};
+    int known =
+        (e == EACCES || e == EAGAIN) && fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK;
+    close(fd);
+    if (known)
+      return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by process %ld", dir,
+                         (long)who.l_pid);
+    if (e == EACCES || e == EAGAIN)
+      return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by another process", dir);
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot lock: %s", path, strerror(e));
+  }
+  return mgError_set(err, MG_EXIT_RUNTIME, "%s is in use by another process", dir);
+}
+
+void mgRundir_unlock(const char *dir) {
+  char path[4200];
+  mgError err = {0};
+  if (mgRundir_path(dir, MG_RUNDIR_LOCK_NAME, path, sizeof path, &err) != 0) return;
+  /* removed while still locked, so no other run can take the old file for
+   * a lock (mgRundir_lock checks it locked the file at the path); closing
+   * any descriptor of the file then drops this process's lock on it */
+  int fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  unlink(path);
+  if (fd >= 0) close(fd);
 }
 
 int mgRundir_path(const char *dir, const char *name, char *buf, size_t size, mgError *err) {
