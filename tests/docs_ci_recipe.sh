@@ -26,10 +26,10 @@ for k, (indent, body) in enumerate(blocks, 1):
 EOF
 grep -q -- '--expect-reach' "$tmp/step2.sh" || fail "step 2 has no --expect-reach"
 
-mkdir -p "$tmp/bin" "$tmp/work/tests"
+mkdir -p "$tmp/bin" "$tmp/repo/tests"
 ln -s "$(readlink -f "$bin")" "$tmp/bin/microga"
 export PATH="$tmp/bin:$PATH"
-cd "$tmp/work"
+cd "$tmp/repo"
 git init -q . 2> /dev/null || fail "git init"
 
 bash -e "$tmp/step1.sh" > "$tmp/step1.out" 2>&1 || { cat "$tmp/step1.out"; fail "step 1 exits $?"; }
