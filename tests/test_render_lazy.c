@@ -66,11 +66,16 @@ int main(void) {
   mgImage img;
   ENSURE(mgRender_image(world, NULL, &def, &img, &err) == 0);
   ENSURE(img.width_px == 32 && img.height_px == 32);
-  /* a real picture: the maze's ground covers most of it */
-  int ground = 0;
+  /* a real picture: the maze's ground and walls cover most of it (at this
+   * size each wall is drawn 2 px wide, with its edge lines 3) */
+  int ground = 0, wall = 0;
   for (int y = 0; y < 32; y++)
-    for (int x = 0; x < 32; x++) ground += mgImage_pixel(&img, x, y) == MG_COLOR_GROUND;
-  ENSURE(ground > 32 * 32 / 2);
+    for (int x = 0; x < 32; x++) {
+      ground += mgImage_pixel(&img, x, y) == MG_COLOR_GROUND;
+      wall += mgImage_pixel(&img, x, y) == MG_COLOR_WALL;
+    }
+  printf("32 x 32: %d ground, %d wall pixels\n", ground, wall);
+  ENSURE(ground > 32 * 32 / 4 && wall > 32 * 4 && ground + wall > 32 * 32 * 2 / 3);
   mgImage_free(&img);
   ENSURE(mapped("libOSMesa"));
   /* a second render reuses the loaded library */
