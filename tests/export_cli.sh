@@ -147,6 +147,16 @@ expect_error 3 "bad-number.cal:3: speed: '3x61' is not a finite number" \
   --plan p.plan --format arsdk --calibration "$data/bad-number.cal"
 expect_error 3 "unreachable.cal:6: advance_percent 60 is outside the speed table" \
   --plan p.plan --format json --calibration "$data/unreachable.cal"
+# a rate near 0 would time a command as inf seconds (invalid C, a JS ReferenceError)
+printf 'speed 0 0\nspeed 100 1e-307\nturn 0 0\nturn 100 400\nadvance_percent 50\nturn_percent 50\nsettle_s 0.5\n' >slow.cal
+for fmt in arsdk node-sumo json; do
+  expect_error 3 "slow.cal:2: speed: a rate of 1e-307 cm/s is too slow to time" \
+    --plan p.plan --format $fmt --calibration slow.cal
+done
+# one between two rows, interpolated at the chosen percent
+printf 'speed 0 0\nspeed 100 0.01\nturn 0 0\nturn 100 400\nadvance_percent 1\nturn_percent 50\nsettle_s 0.5\n' >slow2.cal
+expect_error 3 "slow2.cal:5: advance_percent 1 gives a rate of 0.0001 cm/s, too slow to time" \
+  --plan p.plan --format arsdk --calibration slow2.cal
 expect_error 3 "missing.cal: cannot open" --plan p.plan --format json --calibration missing.cal
 expect_error 3 "missing.plan: cannot open" --plan missing.plan --format text
 printf 'turn 10\nadvance -5\n' >neg.plan

@@ -212,6 +212,10 @@ void mgJson_string(FILE *fp, const char *s) {
       if (len == 0) {
         fputs("\\ufffd", fp);
         p++;
+      } else if (len == 3 && p[0] == 0xe2 && p[1] == 0x80 && (p[2] == 0xa8 || p[2] == 0xa9)) {
+        /* U+2028, U+2029: valid JSON, but line breaks to JavaScript */
+        fprintf(fp, "\\u%04x", 0x2028 + (p[2] - 0xa8));
+        p += 3;
       } else {
         fwrite(p, 1, (size_t)len, fp);
         p += len;

@@ -24,9 +24,9 @@
  * duration_s is the motion time alone, from the calibration; the robot
  * programs skip zero commands and wait settle_s more after every other one
  * so it has stopped before the next starts (the ARSDK program settles after
- * each quarter-turn piece of a long turn, so it takes a little longer). Strings are escaped; bytes that are not UTF-8 become
- * U+FFFD. Text that goes into comments of the generated programs has control
- * characters and comment terminators defused. */
+ * each quarter-turn piece of a long turn, so it takes a little longer). JSON strings are escaped; bytes that are not UTF-8 become
+ * U+FFFD. Text that goes into comments of the generated programs and plan
+ * files is printable ASCII with everything else escaped (commentPut). */
 #include "microga/export.h"
 
 #include <math.h>
@@ -78,16 +78,24 @@ const char *mgExport_extension(mgExportFormat fmt) {
 
 /* --- formatting and checks ---------------------------------------------- */
 
-/* s made safe for a one-line comment: control characters become '?', and
- * "*" "/" is split so a C block comment cannot end early */
-static void commentSafe(const char *s, char *out, size_t size) {
-  size_t n = 0;
-  for (; s && *s && n + 2 < size; s++) {
-    unsigned char c = (unsigned char)*s;
-    out[n++] = c < 0x20 || c == 0x7f ? '?' : (char)c;
-    if (c == '*' && s[1] == '/') out[n++] = ' ';
+/* text written for a one-line comment of C, JS, Python or a plan file, as
+ * printable ASCII: every other byte (controls, DEL, UTF-8 and so also
+ * U+2028/U+2029, which end a JS line comment) becomes \xNN, a backslash
+ * too, so a name reads back unambiguously and can never end the comment
+ * (no line break, no backslash-newline splice); a '/' beside a '*' becomes
+ * \x2f, so no block comment ends or opens (-Wcomment), and the second '?' of
+ * "??" becomes \x3f, so no trigraph forms */
+static void commentPut(FILE *fp, const char *text) {
+  const char *s = text ? text : "";
+  for (const char *p = s; *p; p++) {
+    unsigned char c = (unsigned char)*p;
+    int star_slash = c == '/' && ((p > s && p[-1] == '*') || p[1] == '*');
+    int trigraph = c == '?' && p > s && p[-1] == '?';
+    if (c < 0x20 || c > 0x7e || c == '\\' || star_slash || trigraph)
+      fprintf(fp, "\\x%02x", c);
+    else
+      fputc(c, fp);
   }
-  out[n] = '\0';
 }
 
 /* the shortest %g form of v that reads back to the same double (at most
@@ -154,17 +162,18 @@ static void commandText(const mgCommand *c, char *buf, size_t size) {
 
 /* provenance lines, each starting with prefix (a comment leader) */
 static void provenance(FILE *fp, const char *prefix, const mgExportInfo *info) {
-  char safe[4200];
-  commentSafe(info->version ? info->version : MICROGA_VERSION, safe, sizeof safe);
-  fprintf(fp, "%sexported by microga %s\n", prefix, safe);
+  fprintf(fp, "%sexported by microga ", prefix);
+  commentPut(fp, info->version ? info->version : MICROGA_VERSION);
   if (info->world) {
-    commentSafe(info->world, safe, sizeof safe);
-    fprintf(fp, "%sworld: %s\n", prefix, safe);
+    fprintf(fp, "\n%sworld: ", prefix);
+    commentPut(fp, info->world);
   }
+  fputc('\n', fp);
   if (info->has_seed) fprintf(fp, "%sseed: %llu\n", prefix, (unsigned long long)info->seed);
   if (info->chromosome) {
-    commentSafe(info->chromosome, safe, sizeof safe);
-    fprintf(fp, "%schromosome: %s\n", prefix, safe);
+    fprintf(fp, "%schromosome: ", prefix);
+    commentPut(fp, info->chromosome);
+    fputc('\n', fp);
   }
   if (info->has_prediction)
     fprintf(fp,
@@ -267,15 +276,15 @@ static void writeJson(const mgPlan *plan, const mgExportInfo *info, const mgCali
 static void programHeader(FILE *fp, const char *prefix, const char *what, const mgPlan *plan,
                           const mgExportInfo *info, const mgCalibration *cal) {
   double cm_s, deg_s, total_s = 0;
-  char safe[4200];
   rates(cal, &cm_s, &deg_s);
   for (int i = 0; i < plan->n; i++) total_s += commandSeconds(cal, &plan->cmd[i]);
   fprintf(fp, "%sParrot Tuk-Tuk (Jumping Sumo) %s: runs a microga plan of %d commands\n",
           prefix, what, plan->n);
   fprintf(fp, "%sopen loop, timed from a calibration.\n", prefix);
   provenance(fp, prefix, info);
-  commentSafe(cal->source, safe, sizeof safe);
-  fprintf(fp, "%scalibration: %s\n", prefix, safe);
+  fprintf(fp, "%scalibration: ", prefix);
+  commentPut(fp, cal->source);
+  fputc('\n', fp);
   fprintf(fp, "%s  advance at %d %% = %.6g cm/s, turn at %d %% = %.6g deg/s, settle %.6g s\n",
           prefix, cal->advance_percent, cm_s, cal->turn_percent, deg_s, cal->settle_s);
   fprintf(fp, "%s  motion %.3f s, with settling %.3f s\n", prefix, total_s,

@@ -36,6 +36,9 @@
 /* a calibration file is a few lines; anything larger is something else */
 #define MG_CAL_FILE_MAX (64u * 1024u)
 #define MG_CAL_SETTLE_MAX_S 60.0 /* a longer settle is a typo, not a margin */
+/* a moving rate (cm/s or deg/s) below this is a typo: 50 cm would take over
+ * an hour, and a rate near 0 makes a command's time overflow to inf */
+#define MG_CAL_RATE_MIN 0.01
 
 /* the datasheet figures (see worlds/calibration/tuktuk-default.cal) */
 #define MG_CAL_TOP_SPEED_CM_S 361.0 /* 13 km/h at 100 % */
@@ -116,6 +119,10 @@ static int checkPercent(const mgCalPoint *t, int n, const char *table, const cha
   if (!(rate > 0))
     return mgError_set(err, status, "%s: %s %d gives a rate of 0 %s: the robot would not move",
                        where, key, percent, unit);
+  if (rate < MG_CAL_RATE_MIN)
+    return mgError_set(err, status,
+                       "%s: %s %d gives a rate of %g %s, too slow to time (at least %g)", where,
+                       key, percent, rate, unit, MG_CAL_RATE_MIN);
   return 0;
 }
 
@@ -183,6 +190,10 @@ static int addRow(mgCalPoint *t, int *n, const char *key, const char *unit, doub
   if (rate < 0)
     return mgError_set(err, MG_EXIT_INPUT, "%s:%d: %s: a rate of %g %s is negative", src, line,
                        key, rate, unit);
+  if (rate > 0 && rate < MG_CAL_RATE_MIN)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: %s: a rate of %g %s is too slow to time (0 or at least %g)", src,
+                       line, key, rate, unit, MG_CAL_RATE_MIN);
   if (*n >= MG_CAL_ROWS_MAX)
     return mgError_set(err, MG_EXIT_INPUT, "%s:%d: more than %d %s rows", src, line,
                        MG_CAL_ROWS_MAX, key);
