@@ -7,3 +7,7 @@ if(MICROGA_MPI)
   microga_script_test(batch_mpi batch_mpi.sh)
   set_tests_properties(batch_mpi PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# names with line breaks, quotes and backquotes reach gnuplot (batch's
+# convergence.png, scripts/plot-convergence) as data, never as commands
+microga_script_test(gnuplot_names gnuplot_names.sh)
+set_tests_properties(gnuplot_names PROPERTIES SKIP_RETURN_CODE 77)

@@ -29,6 +29,8 @@
 #define MG_BATCH_TIME_MODE_S 0.1  /* times are binned to 0.1 s for the mode */
 #define MG_BATCH_ERROR_MODE_MM 1.0 /* goal errors to 1 mm */
 
+static int isControl(unsigned char c) { return c < 0x20 || c == 0x7f; }
+
 /* batch.csv's columns; the first KEYS identify a run */
 static const char *const kColumns[] = {
     "algorithm", "world", "seed", "restart", "stop_at_goal", "jobs", "generations", "evaluations",
@@ -52,31 +54,97 @@ static void freeRow(Row *row) {
   memset(row, 0, sizeof *row);
 }
 
+/* four hex digits at p, or -1 */
+static long hex4(const char *p) {
+  long v = 0;
+  for (int k = 0; k < 4; k++) {
+    int c = (unsigned char)p[k], d = c >= '0' && c <= '9'   ? c - '0'
+                                   : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                   : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                                          : -1;
+    if (d < 0) return -1;
+    v = v * 16 + d;
+  }
+  return v;
+}
+
+/* code point cp as UTF-8 into out[*n..], if it fits in size (with a NUL) */
+static void putUtf8(long cp, char *out, size_t *n, size_t size) {
+  unsigned char b[4];
+  int len = cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4;
+  static const unsigned char lead[] = {0, 0, 0xc0, 0xe0, 0xf0};
+  for (int k = len - 1; k > 0; k--, cp >>= 6) b[k] = (unsigned char)(0x80 | (cp & 0x3f));
+  b[0] = (unsigned char)(len == 1 ? cp : lead[len] | cp);
+  if (*n + (size_t)len >= size) return;
+  memcpy(out + *n, b, (size_t)len);
+  *n += (size_t)len;
+}
+
+/* the JSON string at p (after its opening quote), decoded (\uXXXX as
+ * UTF-8, surrogate pairs joined), into out */
+static void jsonString(const char *p, char *out, size_t size) {
+  size_t n = 0;
+  for (; *p && *p != '"' && n + 1 < size; p++) {
+    if (*p != '\\' || !p[1]) {
+      out[n++] = *p;
+      continue;
+    }
+    char c = *++p;
+    long cp = c == 'n' ? '\n' : c == 't' ? '\t' : c == 'r' ? '\r' : c == 'b' ? '\b'
+              : c == 'f' ? '\f' : c;
+    if (c == 'u' && (cp = hex4(p + 1)) >= 0) {
+      p += 4;
+      long lo;
+      if (cp >= 0xd800 && cp < 0xdc00 && p[1] == '\\' && p[2] == 'u' &&
+          (lo = hex4(p + 3)) >= 0xdc00 && lo < 0xe000) {
+        cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
+        p += 6;
+      } else if (cp >= 0xd800 && cp < 0xe000) {
+        cp = 0xfffd; /* a lone surrogate */
+      }
+    } else if (c == 'u') {
+      cp = 0xfffd;
+    }
+    if (cp == 0) cp = 0xfffd; /* would end the C string */
+    putUtf8(cp, out, &n, size);
+  }
+  out[n] = '\0';
+}
+
 /* the raw JSON value of "key" in a summary.json as rundir.c writes it
- * (one key per line, two-space indent); strings lose their quotes */
+ * (one key per line, two-space indent); strings are decoded */
 static int jsonValue(const char *doc, const char *key, char *out, size_t size) {
   char pat[128];
   snprintf(pat, sizeof pat, "\n  \"%s\": ", key);
   const char *p = strstr(doc, pat);
   if (!p) return -1;
   p += strlen(pat);
-  size_t n = 0;
   if (*p == '"') {
-    for (p++; *p && *p != '"' && n + 1 < size; p++) {
-      if (*p == '\\' && p[1]) p++;
-      out[n++] = *p;
-    }
-  } else {
-    int depth = 0;
-    for (; *p && n + 1 < size; p++) {
-      if (*p == '[' || *p == '{') depth++;
-      if (*p == ']' || *p == '}') depth--;
-      if (depth < 0 || (depth == 0 && (*p == ',' || *p == '\n'))) break;
-      out[n++] = *p;
-    }
+    jsonString(p + 1, out, size);
+    return 0;
+  }
+  size_t n = 0;
+  int depth = 0;
+  for (; *p && n + 1 < size; p++) {
+    if (*p == '[' || *p == '{') depth++;
+    if (*p == ']' || *p == '}') depth--;
+    if (depth < 0 || (depth == 0 && (*p == ',' || *p == '\n'))) break;
+    out[n++] = *p;
   }
   out[n] = '\0';
   return 0;
+}
+
+/* a text cell that a spreadsheet would run as a formula (=, +, -, @, or a
+ * tab or CR first) gets a leading ', the usual defusing; the cell is then
+ * the row's value, so --expect compares what batch.csv holds */
+static void csvDefuse(char *v, size_t size) {
+  size_t len = strlen(v);
+  if (!len || !strchr("=+-@\t\r", v[0])) return;
+  if (len + 2 > size) len = size - 2;
+  memmove(v + 1, v, len);
+  v[0] = '\'';
+  v[len + 1] = '\0';
 }
 
 /* run i's row, from its directory's files */
@@ -134,6 +202,9 @@ static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], m
     if (fgets(v[C_HOST], MG_BATCH_VALUE_MAX, fp)) v[C_HOST][strcspn(v[C_HOST], "\n")] = '\0';
     fclose(fp);
   }
+  static const int text[] = {C_ALGORITHM, C_WORLD, C_HOST, C_VERSION};
+  for (size_t k = 0; k < sizeof text / sizeof text[0]; k++)
+    csvDefuse(v[text[k]], MG_BATCH_VALUE_MAX);
   return 0;
 }
 
@@ -166,7 +237,7 @@ int mgBatch_readBest(const mgBatch *b, int i, double *distance_m, int *reached) 
 /* ------------------------------------------------------------- CSV */
 
 static void csvField(FILE *fp, const char *s) {
-  if (!strpbrk(s, ",\"\n")) {
+  if (!strpbrk(s, ",\"\n\r")) {
     fputs(s, fp);
     return;
   }
@@ -262,6 +333,21 @@ static Stats stats(double *v, int n, double bin) {
   return s;
 }
 
+/* s as the text of a Markdown table cell: a control byte becomes \xNN
+ * (a line break would end the row) and the punctuation that would split
+ * the cell (|) or start markup or HTML is backslash-escaped */
+static void mdCell(FILE *fp, const char *s) {
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (isControl(c))
+      fprintf(fp, "\\x%02x", c);
+    else if (strchr("\\|`*_[]<>&#!", c))
+      fprintf(fp, "\\%c", c);
+    else
+      fputc(c, fp);
+  }
+}
+
 /* 95% Wilson score interval of k successes in n */
 static void wilson(int k, int n, double *lo, double *hi) {
   double z = MG_BATCH_Z95, p = (double)k / n, z2n = z * z / n;
@@ -320,13 +406,16 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
       if (ne) snprintf(med_evals, sizeof med_evals, "%.0f", sv.median);
       char med_spread[32] = "-";
       if (ns) snprintf(med_spread, sizeof med_spread, "%.3f", stats(spread, ns, 0.001).median);
-      fprintf(fp,
-              "| %s | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f | %s |\n",
-              o->worlds[w].name, o->algorithms[a], n, reached, n, lo, hi, sd.median, sd.min, sd.max,
-              sd.sd, med_evals, sw.median, sw.sum, med_spread);
-      fprintf(t5, "| %s | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.1f |\n",
-              o->worlds[w].name, o->algorithms[a], sw.max, sw.min, sw.mode, sw.median, sw.sd, se.max,
-              se.min, se.mode, se.median, se.sd);
+      fputs("| ", fp);
+      mdCell(fp, o->worlds[w].name);
+      fprintf(fp, " | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f | %s |\n",
+              o->algorithms[a], n, reached, n, lo, hi, sd.median, sd.min, sd.max, sd.sd, med_evals,
+              sw.median, sw.sum, med_spread);
+      fputs("| ", t5);
+      mdCell(t5, o->worlds[w].name);
+      fprintf(t5, " | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.1f |\n",
+              o->algorithms[a], sw.max, sw.min, sw.mode, sw.median, sw.sd, se.max, se.min, se.mode,
+              se.median, se.sd);
     }
   fputs("\n## Time and goal error (the paper's Table 5)\n\nTime: a run's wall time (s), mode "
         "binned to 0.1 s; goal error: its best distance to the goal (mm), mode binned to 1 mm.\n\n"
@@ -358,14 +447,24 @@ static int havePath(const char *prog) {
   return found;
 }
 
-/* a gnuplot single-quoted string: quotes doubled */
+/* a gnuplot double-quoted string that stands for s byte for byte: every
+ * byte but letters, digits and " ./_-,:+=" is an octal escape. Not a
+ * single-quoted one: those have no escape for a line break (and gnuplot
+ * reading a script goes on after an error, so a newline in a name would
+ * start a command of its own: '!cmd' runs a shell), and gnuplot 5.4 ends
+ * one at the second of two doubled quotes. An escaped backquote is not a
+ * command substitution, which a raw one is even inside double quotes */
 static void gpString(FILE *fp, const char *s) {
-  fputc('\'', fp);
+  fputc('"', fp);
   for (; *s; s++) {
-    if (*s == '\'') fputc('\'', fp);
-    fputc(*s, fp);
+    unsigned char c = (unsigned char)*s;
+    if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+        strchr(" ./_-,:+=", c))
+      fputc(c, fp);
+    else
+      fprintf(fp, "\\%03o", c);
   }
-  fputc('\'', fp);
+  fputc('"', fp);
 }
 
 /* OUT/convergence.png: one panel per world, best distance against
@@ -383,7 +482,9 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
   fflush(NULL);
   FILE *gp = popen("gnuplot", "w");
   if (!gp) return mgError_set(err, MG_EXIT_RUNTIME, "cannot start gnuplot: %s", strerror(errno));
-  fprintf(gp, "set terminal pngcairo size %d,%d\nset output ", 640 * cols, 440 * rows);
+  /* noenhanced: a name's ^ _ @ { } are its own characters, not markup */
+  fprintf(gp, "set terminal pngcairo size %d,%d noenhanced\nset output ", 640 * cols,
+          440 * rows);
   gpString(gp, tmp);
   fprintf(gp, "\nset datafile separator ','\nset logscale y\nset xlabel 'evaluations'\n"
               "set ylabel 'best distance (m)'\nset xrange [0:*]\nset key top right\n"
@@ -496,9 +597,15 @@ static int checkExpected(const mgBatch *b, Row *rows, char *doc) {
     if (!differ++)
       printf("| algorithm | world | seed | old distance (m) | new distance (m) | old reached "
              "| new reached | differs in |\n|---|---|--:|--:|--:|---|---|---|\n");
-    printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r->v[C_ALGORITHM], r->v[C_WORLD],
-           r->v[C_SEED], e ? e[col[C_BEST_DISTANCE]] : "-", r->v[C_BEST_DISTANCE],
-           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED], what);
+    const char *cells[] = {r->v[C_ALGORITHM], r->v[C_WORLD], r->v[C_SEED],
+                           e ? e[col[C_BEST_DISTANCE]] : "-", r->v[C_BEST_DISTANCE],
+                           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED], what};
+    for (size_t k = 0; k < sizeof cells / sizeof cells[0]; k++) {
+      fputs("| ", stdout);
+      mdCell(stdout, cells[k]);
+      fputs(" ", stdout);
+    }
+    fputs("|\n", stdout);
   }
   free(ex);
   free(doc);
