@@ -11,3 +11,5 @@ endif()
 # convergence.png, scripts/plot-convergence) as data, never as commands
 microga_script_test(gnuplot_names gnuplot_names.sh)
 set_tests_properties(gnuplot_names PROPERTIES SKIP_RETURN_CODE 77)
+# batch.csv's world column and batch.md's tables with hostile world names
+microga_script_test(batch_names batch_names.sh)
