@@ -43,7 +43,18 @@ if(NOT MICROGA_MPI)
 endif()
 add_library(microga_core STATIC ${MICROGA_SOURCES})
 target_include_directories(microga_core PUBLIC ${CMAKE_SOURCE_DIR}/include
-                                        PRIVATE ${CMAKE_SOURCE_DIR}/src)
+                                        PRIVATE ${CMAKE_SOURCE_DIR}/src
+                                                ${CMAKE_BINARY_DIR}/generated)
+# generated/build_id.h: MICROGA_BUILD_ID, recomputed at every build
+# (cmake/build_id.cmake); `microga batch` keeps a run only under the same id
+add_custom_target(microga_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/build_id.h
+          "-DTOOLCHAIN=${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ode ${ODE_VERSION} ccd ${CCD_VERSION}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/build_id.h
+  COMMENT "build id")
+add_dependencies(microga_core microga_build_id)
 target_compile_definitions(microga_core PRIVATE
   MICROGA_VERSION="${PROJECT_VERSION}"
   MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"

@@ -13,3 +13,5 @@ microga_script_test(gnuplot_names gnuplot_names.sh)
 set_tests_properties(gnuplot_names PROPERTIES SKIP_RETURN_CODE 77)
 # batch.csv's world column and batch.md's tables with hostile world names
 microga_script_test(batch_names batch_names.sh)
+# what a batch keeps: the build id, every file a world loads, resolved defaults
+microga_script_test(batch_keep batch_keep.sh)

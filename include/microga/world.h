@@ -12,6 +12,8 @@
 #ifndef MICROGA_WORLD_H
 #define MICROGA_WORLD_H
 
+#include <stdint.h>
+
 #include "microga/common.h"
 #include "microga/geom.h"
 
@@ -97,6 +99,12 @@ typedef struct mgPhysics {
   double contact_max_correcting_mps;/* <ode><constraints><contact_max_correcting_vel> */
 } mgPhysics;
 
+/* a file a world's load read: what a result depends on besides the options */
+typedef struct mgWorldFile {
+  char *path;    /* as opened */
+  uint64_t hash; /* FNV-1a 64 of the bytes read (hash.h) */
+} mgWorldFile;
+
 typedef struct mgWorld {
   char name[MG_NAME_MAX];
   char path[4096];        /* the world file as opened */
@@ -114,6 +122,9 @@ typedef struct mgWorld {
   char goal_at[4200];     /* "file:line" of the goal model */
   int nlights;            /* <light>s of the world and of light-only models (model://sun) */
   char (*lights)[MG_NAME_MAX]; /* their names: recorded, never simulated (no geometry) */
+  int nfiles;             /* mgWorld_load: the world file, then each include's model.config
+                           * and SDF file, each once, in the order first read */
+  mgWorldFile *files;     /* (none for mgWorld_loadString) */
 } mgWorld;
 
 /* loads and validates a world file; on error returns -1 with err set to

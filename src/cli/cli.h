@@ -29,6 +29,9 @@ typedef struct mgCliOption {
   int *set;           /* a switch (value NULL): set to 1 when given */
 } mgCliOption;
 #define MG_CLI_OPTIONS_MAX 32
+/* --robust K of --algorithm microga when not given (--algorithm paper: 0);
+ * here because batch.run records it resolved */
+#define MG_CLI_ROBUST_DEFAULT 16
 #define MG_CLI_NOPTS(opts) ((int)(sizeof(opts) / sizeof((opts)[0])))
 
 /* Parses argv[1..] with getopt_long against opts[0..n) and --help/-h. Every

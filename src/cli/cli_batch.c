@@ -41,6 +41,7 @@
 #include "cli_batch.h"
 #include "microga/checkpoint.h"
 #include "microga/world.h"
+#include "build_id.h"
 
 #define MG_BATCH_POLL_NS 20000000L        /* 20 ms between looks at the children */
 #define MG_BATCH_ERR_TAIL_BYTES 2000      /* of a failed run's stderr, printed */
@@ -398,38 +399,73 @@ static int buildRuns(mgBatch *b, mgError *err) {
   return 0;
 }
 
-/* each world loaded once: it must load, and its hashes define its runs */
+/* s on one line of batch.run: bytes outside printable ASCII, and the
+ * backslash, as \xNN */
+static void lineText(FILE *fp, const char *s) {
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c < 0x20 || c > 0x7e || c == '\\') fprintf(fp, "\\x%02x", c);
+    else fputc(c, fp);
+  }
+}
+
+/* each world loaded once: it must load, and the hashes of every file its
+ * load read (the world, each include's model.config and SDF file) define
+ * its runs, so an edited included model redoes them */
 static int hashWorlds(mgBatch *b) {
   for (int w = 0; w < b->opt.nworlds; w++) {
     mgBatchWorld *bw = &b->opt.worlds[w];
     mgWorld *world = NULL;
     int status = mgCli_loadWorld(bw->arg, &world);
     if (status != 0) return status;
-    mgError err = {0};
-    if (mgCheckpoint_hashFile(world->path, &bw->world_hash, &err) != 0 ||
-        mgCheckpoint_hashFile(world->robot.path, &bw->model_hash, &err) != 0) {
-      mgWorld_free(world);
-      return mgCli_fail(&err);
+    size_t len;
+    FILE *fp = open_memstream(&bw->files, &len);
+    for (int f = 0; fp && f < world->nfiles; f++) {
+      fprintf(fp, "file %016llx ", (unsigned long long)world->files[f].hash);
+      lineText(fp, world->files[f].path);
+      fputc('\n', fp);
     }
     mgWorld_free(world);
+    if (!fp || fclose(fp) != 0) {
+      fprintf(stderr, "microga: batch: out of memory\n");
+      return MG_EXIT_RUNTIME;
+    }
   }
   return 0;
 }
 
-/* run i's batch.run text */
-static void settingsText(const mgBatch *b, int i, char *buf, size_t size) {
+/* 1 when the run options passed to every run include word */
+static int passes(const mgBatchOptions *o, const char *word) {
+  for (int k = 0; k < o->npass; k++)
+    if (strcmp(o->pass_buf[k], word) == 0) return 1;
+  return 0;
+}
+
+/* run i's batch.run text (malloc'd, NULL when out of memory): the build,
+ * the world's files and their hashes, the seed, the algorithm, the
+ * defaults the run will resolve, and the options passed */
+static char *settingsText(const mgBatch *b, int i) {
   const mgBatchRun *r = &b->runs[i];
   const mgBatchWorld *w = &b->opt.worlds[r->world];
-  int n = snprintf(buf, size,
-                   "# microga batch: the run's definition; a finished run is kept while it matches\n"
-                   "version %s\nworld %s\nworld_hash %016llx\nmodel_hash %016llx\nseed %llu\n"
-                   "algorithm %s\noptions",
-                   MICROGA_VERSION, w->arg, (unsigned long long)w->world_hash,
-                   (unsigned long long)w->model_hash, (unsigned long long)r->seed,
-                   b->opt.algorithms[r->algorithm]);
-  for (int k = 0; k < b->opt.npass && n > 0 && (size_t)n < size; k++)
-    n += snprintf(buf + n, size - (size_t)n, " %s", b->opt.pass_buf[k]);
-  if (n > 0 && (size_t)n < size) snprintf(buf + n, size - (size_t)n, "\n");
+  const char *alg = b->opt.algorithms[r->algorithm];
+  char *text = NULL;
+  size_t len;
+  FILE *fp = open_memstream(&text, &len);
+  if (!fp) return NULL;
+  fprintf(fp, "# microga batch: the run's definition; a finished run is kept while it matches\n"
+              "version %s\nbuild %s\nworld ", MICROGA_VERSION, MICROGA_BUILD_ID);
+  lineText(fp, w->arg);
+  fprintf(fp, "\n%sseed %llu\nalgorithm %s\n", w->files, (unsigned long long)r->seed, alg);
+  if (!passes(&b->opt, "--robust"))
+    fprintf(fp, "robust %d (default)\n", strcmp(alg, "microga") == 0 ? MG_CLI_ROBUST_DEFAULT : 0);
+  fputs("options", fp);
+  for (int k = 0; k < b->opt.npass; k++) fprintf(fp, " %s", b->opt.pass_buf[k]);
+  fputc('\n', fp);
+  if (fclose(fp) != 0) {
+    free(text);
+    return NULL;
+  }
+  return text;
 }
 
 static int fileExists(const char *dir, const char *name) {
@@ -441,14 +477,17 @@ static int fileExists(const char *dir, const char *name) {
 
 mgBatchAction mgBatch_decide(const mgBatch *b, int i) {
   const mgBatchRun *r = &b->runs[i];
-  char want[8192], path[4400], *have = NULL;
+  char path[4400], *have = NULL, *want = settingsText(b, i);
   size_t len;
-  settingsText(b, i, want, sizeof want);
   snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
   mgError err = {0};
-  if (mgFile_read(path, sizeof want, &have, &len, &err) != 0) return MG_BATCH_FRESH;
+  if (!want || mgFile_read(path, strlen(want) + 1, &have, &len, &err) != 0) {
+    free(want);
+    return MG_BATCH_FRESH;
+  }
   int same = strcmp(have, want) == 0;
   free(have);
+  free(want);
   if (!same) return MG_BATCH_FRESH;
   if (fileExists(r->dir, MG_CHECKPOINT_NAME)) return MG_BATCH_RESUME;
   /* a summary without a checkpoint, not interrupted: the run finished */
@@ -476,10 +515,12 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
                                       "best.plan", "best.log", MG_CHECKPOINT_NAME,
                                       MG_BATCH_HOST_NAME};
     for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) removeIn(r->dir, old[k]);
-    char text[8192], path[4400];
-    settingsText(b, i, text, sizeof text);
+    char path[4400], *text = settingsText(b, i);
+    if (!text) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
     snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
-    if (mgFile_writeAtomic(path, text, strlen(text), err) != 0) return -1;
+    int rc = mgFile_writeAtomic(path, text, strlen(text), err);
+    free(text);
+    if (rc != 0) return -1;
   }
   const char *argv[64];
   int n = 0;
@@ -773,6 +814,7 @@ int mgCli_batch(int argc, char **argv) {
     sigprocmask(SIG_SETMASK, &old, NULL);
   }
   free(b.runs);
+  for (int w = 0; w < b.opt.nworlds; w++) free(b.opt.worlds[w].files);
   free(b.opt.worlds);
   free(b.opt.seeds);
   return status;

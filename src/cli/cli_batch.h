@@ -24,8 +24,8 @@
 typedef struct mgBatchWorld {
   const char *arg;       /* as given in --worlds (what each run gets as --world) */
   char name[256];        /* file name without directory and extension */
-  uint64_t world_hash;   /* FNV-1a 64 of the world file (checkpoint.h) */
-  uint64_t model_hash;   /* FNV-1a 64 of its robot model file */
+  char *files;           /* "file HASH PATH\n" for every file its load read (world.h's
+                          * mgWorldFile: the world, includes, model.config); malloc'd */
 } mgBatchWorld;
 
 typedef struct mgBatchRun {

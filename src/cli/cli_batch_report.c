@@ -599,13 +599,13 @@ static int checkExpected(const mgBatch *b, Row *rows, char *doc) {
              "| new reached | differs in |\n|---|---|--:|--:|--:|---|---|---|\n");
     const char *cells[] = {r->v[C_ALGORITHM], r->v[C_WORLD], r->v[C_SEED],
                            e ? e[col[C_BEST_DISTANCE]] : "-", r->v[C_BEST_DISTANCE],
-                           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED], what};
+                           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED]};
     for (size_t k = 0; k < sizeof cells / sizeof cells[0]; k++) {
       fputs("| ", stdout);
       mdCell(stdout, cells[k]);
       fputs(" ", stdout);
     }
-    fputs("|\n", stdout);
+    printf("| %s |\n", what);
   }
   free(ex);
   free(doc);

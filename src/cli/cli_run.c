@@ -52,7 +52,7 @@
 #define MG_RUN_SPREAD_SAMPLES 200  /* validation of a robust run's best plan */
 /* --robust K: the first samples of the race, and the failures among them
  * that end it (measured on maze2 tuning seeds: docs/optimiser.md) */
-#define MG_RUN_ROBUST_DEFAULT 16 /* --robust K of --algorithm microga */
+#define MG_RUN_ROBUST_DEFAULT MG_CLI_ROBUST_DEFAULT /* --robust K of --algorithm microga */
 #define MG_RUN_ROBUST_RACE 4
 #define MG_RUN_ROBUST_RACE_FAIL 1
 /* a robust run's budget: twice the nominal generations, so that a seed that

@@ -9,6 +9,7 @@
  * happen. libxml2's own depth limit (256) bounds nesting. libxml2 reports
  * through a structured handler on the parser context, never to stderr. */
 #include "sdf.h"
+#include "microga/hash.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -82,6 +83,7 @@ int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mg
   if (strlen(name) >= sizeof doc->path)
     return mgError_set(err, MG_EXIT_INPUT, "%.200s...: path too long", name);
   snprintf(doc->path, sizeof doc->path, "%s", name);
+  doc->hash = mgFnv1a64(MG_FNV1A64_OFFSET, xml, len);
   if (len == 0) return mgError_set(err, MG_EXIT_INPUT, "%s:1: file is empty", name);
   if (len > MG_SDF_FILE_MAX || len > INT_MAX)
     return mgError_set(err, MG_EXIT_INPUT, "%s: too large (%zu bytes, limit %u)", name, len,
@@ -370,7 +372,8 @@ static int hasDotDot(const char *path) {
 }
 
 /* the SDF file of a model directory, from its model.config */
-static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
+static int modelDirSdf(const char *dir, char *path, size_t size, mgSdfDoc *read,
+                       mgError *err) {
   char config[4096], file[1024] = "model.sdf";
   if ((size_t)snprintf(config, sizeof config, "%s/model.config", dir) >= sizeof config)
     return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", dir);
@@ -390,6 +393,7 @@ static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
       rc = mgSdf_fail(&cfg, pick, err, "<sdf> must name a file inside the model directory");
     mgSdf_free(&cfg);
     if (rc != 0) return -1;
+    *read = cfg;
   }
   if ((size_t)snprintf(path, size, "%s/%s", dir, file) >= size)
     return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", dir);
@@ -432,8 +436,9 @@ static void noteLooked(char *looked, size_t size, const char *dir) {
 }
 
 int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, char *path,
-                    size_t path_size, mgError *err) {
+                    size_t path_size, mgSdfDoc *config, mgError *err) {
   char candidate[4096], looked[600] = "";
+  memset(config, 0, sizeof *config);
   if (strncmp(uri, "file://", 7) == 0) {
     const char *p = uri + 7;
     if (p[0] == '/')
@@ -443,7 +448,7 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
       int dirlen = slash ? (int)(slash - doc->path) : 1;
       snprintf(candidate, sizeof candidate, "%.*s/%s", dirlen, slash ? doc->path : ".", p);
     }
-    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, config, err);
     if (access(candidate, R_OK) == 0 && strlen(candidate) < path_size) {
       snprintf(path, path_size, "%s", candidate);
       return 0;
@@ -467,7 +472,7 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
       size_t dlen = strcspn(list, ":");
       if (dlen > 0 && dlen < 3000) {
         snprintf(candidate, sizeof candidate, "%.*s/%s", (int)dlen, list, name);
-        if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+        if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, config, err);
         char dir[3001];
         snprintf(dir, sizeof dir, "%.*s", (int)dlen, list);
         noteLooked(looked, sizeof looked, dir);
@@ -479,7 +484,7 @@ int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, c
   char bundled[3000];
   if (mgSdf_bundledDir(bundled, sizeof bundled) == 0) {
     snprintf(candidate, sizeof candidate, "%s/models/%s", bundled, name);
-    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, err);
+    if (isDir(candidate)) return modelDirSdf(candidate, path, path_size, config, err);
     snprintf(candidate, sizeof candidate, "%s/models", bundled);
     noteLooked(looked, sizeof looked, candidate);
   }

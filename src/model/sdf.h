@@ -11,6 +11,7 @@
 #define MICROGA_SDF_H
 
 #include <libxml/tree.h>
+#include <stdint.h>
 
 #include "microga/common.h"
 #include "microga/geom.h"
@@ -26,6 +27,7 @@ struct mgRobotModel; /* world.h */
 typedef struct mgSdfDoc {
   xmlDocPtr doc;
   char path[4096];
+  uint64_t hash; /* FNV-1a 64 of the bytes parsed (hash.h) */
 } mgSdfDoc;
 
 /* reads and parses a file (size-checked before reading); MG_EXIT_INPUT on error */
@@ -75,8 +77,11 @@ int mgSdf_geometry(const mgSdfDoc *doc, const xmlNode *owner, mgGeom *geom, mgEr
  * GAZEBO_MODEL_PATH dir, then the bundled worlds/models/; file://PATH is
  * a model directory (or SDF file) relative to doc's directory. A model
  * directory's model.config names the file (default model.sdf). */
+/* It writes the model.config it read into config (config->path "" when it
+ * read none; config->doc is always NULL), with the hash of its bytes, so a
+ * world's loader can list every file a load depends on. */
 int mgSdf_findModel(const mgSdfDoc *doc, const xmlNode *node, const char *uri, char *path,
-                    size_t path_size, mgError *err);
+                    size_t path_size, mgSdfDoc *config, mgError *err);
 
 /* the bundled worlds/ directory into buf: the source tree's, then the
  * installed one, then <dir of /proc/self/exe>/../share/microga/worlds;

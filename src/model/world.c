@@ -57,6 +57,7 @@ typedef struct Loader {
   char robot_at[4200];  /* "file:line" of the robot, for a duplicate's message */
   char goal_at[4200];
   unsigned collisions;  /* read so far, for MG_WORLD_POLL_EVERY */
+  int record;           /* list the files read in w->files (loaded from a file) */
 } Loader;
 
 static int addObstacle(Loader *L, const mgGeom *g, mgError *err) {
@@ -192,6 +193,20 @@ static int loadGoal(Loader *L, const mgSdfDoc *doc, const xmlNode *model, const 
   L->w->goal[0] = at.pos[0];
   L->w->goal[1] = at.pos[1];
   L->has_goal = 1;
+  return 0;
+}
+
+/* notes that the load read doc's file (once per path: a model included a
+ * thousand times is one file) */
+static int noteFile(mgWorld *w, const mgSdfDoc *doc, mgError *err) {
+  for (int i = 0; i < w->nfiles; i++)
+    if (strcmp(w->files[i].path, doc->path) == 0) return 0;
+  mgWorldFile *grown = realloc(w->files, sizeof *grown * (size_t)(w->nfiles + 1));
+  if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  w->files = grown;
+  if (!(w->files[w->nfiles].path = strdup(doc->path)))
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  w->files[w->nfiles++].hash = doc->hash;
   return 0;
 }
 
@@ -358,9 +373,15 @@ static int loadInclude(Loader *L, const mgSdfDoc *doc, const xmlNode *inc, const
     return mgSdf_fail(doc, inc, err, "includes nest deeper than %d (a model including itself?)",
                       MG_INCLUDE_DEPTH_MAX);
   char path[4096];
-  if (mgSdf_findModel(doc, u, uri, path, sizeof path, err) != 0) return -1;
+  mgSdfDoc config;
+  if (mgSdf_findModel(doc, u, uri, path, sizeof path, &config, err) != 0) return -1;
+  if (L->record && config.path[0] && noteFile(L->w, &config, err) != 0) return -1;
   mgSdfDoc sub;
   if (mgSdf_read(path, &sub, err) != 0) return -1;
+  if (L->record && noteFile(L->w, &sub, err) != 0) {
+    mgSdf_free(&sub);
+    return -1;
+  }
   xmlNode *root = xmlDocGetRootElement(sub.doc);
   xmlNode *model = strcmp((const char *)root->name, "sdf") == 0 ? mgSdf_child(root, "model")
                    : strcmp((const char *)root->name, "model") == 0 ? root
@@ -452,13 +473,13 @@ int mgWorld_check(const mgWorld *w, mgError *err) {
   return 0;
 }
 
-static int loadDoc(const mgSdfDoc *doc, mgWorld **out, mgError *err) {
+static int loadDoc(const mgSdfDoc *doc, int record, mgWorld **out, mgError *err) {
   mgWorld *w = calloc(1, sizeof *w);
   if (!w) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   snprintf(w->path, sizeof w->path, "%s", doc->path);
   w->start = mgPose_identity();
-  Loader L = {.w = w};
-  if (loadWorld(&L, doc, err) != 0) {
+  Loader L = {.w = w, .record = record};
+  if ((record && noteFile(w, doc, err) != 0) || loadWorld(&L, doc, err) != 0) {
     mgWorld_free(w);
     return -1;
   }
@@ -470,7 +491,7 @@ int mgWorld_load(const char *path, mgWorld **out, mgError *err) {
   mgSdfDoc doc;
   *out = NULL;
   if (mgSdf_read(path, &doc, err) != 0) return -1;
-  int rc = loadDoc(&doc, out, err);
+  int rc = loadDoc(&doc, 1, out, err);
   mgSdf_free(&doc);
   return rc;
 }
@@ -480,7 +501,7 @@ int mgWorld_loadString(const char *xml, size_t len, const char *name, mgWorld **
   mgSdfDoc doc;
   *out = NULL;
   if (mgSdf_parse(xml, len, name, &doc, err) != 0) return -1;
-  int rc = loadDoc(&doc, out, err);
+  int rc = loadDoc(&doc, 0, out, err);
   mgSdf_free(&doc);
   return rc;
 }
@@ -489,6 +510,8 @@ void mgWorld_free(mgWorld *world) {
   if (!world) return;
   free(world->obstacles);
   free(world->lights);
+  for (int i = 0; i < world->nfiles; i++) free(world->files[i].path);
+  free(world->files);
   mgRobot_free(&world->robot);
   free(world);
 }
