@@ -15,3 +15,5 @@ set_tests_properties(gnuplot_names PROPERTIES SKIP_RETURN_CODE 77)
 microga_script_test(batch_names batch_names.sh)
 # what a batch keeps: the build id, every file a world loads, resolved defaults
 microga_script_test(batch_keep batch_keep.sh)
+# --expect-reach at its limits, an unreadable --expect, a held OUT, BOMs
+microga_script_test(batch_checks batch_checks.sh)

@@ -62,5 +62,8 @@ int mgFile_read(const char *path, size_t max_bytes, char **out, size_t *len, mgE
  * valid UTF-8 sequence written as U+FFFD, so the output is always valid
  * UTF-8 JSON whatever s holds (a file name, an echoed input line) */
 void mgJson_string(FILE *fp, const char *s);
+/* the UTF-8 byte order mark some editors and spreadsheets start a text file
+ * with; the readers of plans, chromosomes and batch.csv skip it */
+#define MG_UTF8_BOM "\xef\xbb\xbf"
 
 #endif

@@ -112,6 +112,7 @@ void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan) {
 int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err) {
   int line = 1;
   c->nbits = 0;
+  if (strncmp(text, MG_UTF8_BOM, 3) == 0) text += 3;
   for (const char *p = text; *p; p++) {
     if (*p == '0' || *p == '1') {
       if (c->nbits >= MG_CHROM_MAX)
@@ -202,6 +203,7 @@ int mgPlan_parse(const char *text, const char *src, mgPlan *plan, mgError *err) 
   double advance_cm = 0, turn_deg = 0; /* totals so far */
   plan->n = 0;
   const char *p = text;
+  if (strncmp(p, MG_UTF8_BOM, 3) == 0) p += 3;
   while (*p) {
     /* one segment: up to newline, ';' or '#' */
     const char *s = p;

@@ -243,9 +243,10 @@ static int applyFlag(int c, const char *flag, char *v, mgBatchOptions *o, RunPas
   case OPT_EXPECT: o->expect = v; return 0;
   case OPT_EXPECT_REACH: {
     char *end;
+    errno = 0; /* a number beyond LONG_MAX is refused, not clamped */
     o->reach_n = strtol(v, &end, 10);
     if (end == v || *end != '/' || (o->reach_m = strtol(end + 1, &end, 10)) < 1 || *end ||
-        o->reach_n < 0 || o->reach_n > o->reach_m) {
+        errno == ERANGE || o->reach_n < 0 || o->reach_n > o->reach_m) {
       fprintf(stderr, "microga: batch: --expect-reach expects N/M with 0 <= N <= M, M >= 1, not '%s'\n",
               v);
       return -1;
@@ -731,7 +732,29 @@ static int byCost(const void *pa, const void *pb) {
   return a->run - b->run;
 }
 
+/* --expect's file, read now: an unreadable one fails before any run, not
+ * after the whole batch */
+static int readExpected(mgBatch *b) {
+  mgError err = {0};
+  size_t len;
+  if (b->opt.expect &&
+      mgFile_read(b->opt.expect, MG_BATCH_CSV_MAX_BYTES, &b->expected, &len, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
+}
+
+/* OUT created and locked before anything in it is touched: a second batch
+ * into the same OUT stops here, with the first's runs and batch.err intact */
+static int lockOut(const mgBatch *b) {
+  mgError err = {0};
+  if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
+}
+
 static int runBatch(mgBatch *b) {
+  int status = readExpected(b);
+  if (status != 0) return status;
   int *todo = malloc(sizeof *todo * (size_t)b->nruns);
   if (!todo) {
     fprintf(stderr, "microga: batch: out of memory\n");
@@ -749,7 +772,6 @@ static int runBatch(mgBatch *b) {
   qsort(order, (size_t)ntodo, sizeof *order, byCost);
   for (int k = 0; k < ntodo; k++) todo[k] = order[k].run;
   free(order);
-  int status;
 #ifdef MICROGA_MPI
   if (mgBatch_mpiLaunched()) {
     status = mgBatch_runMpi(b, todo, ntodo);
@@ -766,6 +788,10 @@ static int runBatch(mgBatch *b) {
     return MG_EXIT_USAGE;
   }
 #endif
+  if ((status = lockOut(b)) != 0) {
+    free(todo);
+    return status;
+  }
   {
     if (!b->opt.quiet && ntodo < b->nruns)
       fprintf(stderr, "batch: %d of %d runs kept (finished, same settings and world)\n",
@@ -814,6 +840,7 @@ int mgCli_batch(int argc, char **argv) {
     sigprocmask(SIG_SETMASK, &old, NULL);
   }
   free(b.runs);
+  free(b.expected);
   for (int w = 0; w < b.opt.nworlds; w++) free(b.opt.worlds[w].files);
   free(b.opt.worlds);
   free(b.opt.seeds);

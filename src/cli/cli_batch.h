@@ -17,6 +17,7 @@
 
 #define MG_BATCH_RUNS_MAX 1000000 /* runs in one batch */
 #define MG_BATCH_PASS_MAX 16      /* run option words passed to every run */
+#define MG_BATCH_CSV_MAX_BYTES (256L << 20) /* batch.csv, and an --expect file */
 #define MG_BATCH_SETTINGS_NAME "batch.run" /* in each run directory: what a kept run must match */
 #define MG_BATCH_ERR_NAME "batch.err"      /* in each run directory: the run's stderr */
 #define MG_BATCH_HOST_NAME "batch.host"    /* in each run directory: the host that ran it */
@@ -61,6 +62,8 @@ typedef struct mgBatch {
   mgBatchRun *runs;          /* canonical order */
   int nruns;
   char self[4096];           /* this binary, for the child runs */
+  char *expected;            /* --expect's text, read before any run (it may be
+                              * OUT/batch.csv, which the batch replaces); malloc'd */
   double start_s;            /* monotonic clock at the start */
 } mgBatch;
 

@@ -23,7 +23,6 @@
 #include "cli_batch.h"
 
 #define MG_BATCH_SUMMARY_MAX_BYTES (1 << 20)
-#define MG_BATCH_CSV_MAX_BYTES (256L << 20)
 #define MG_BATCH_Z95 1.959963984540054 /* two-sided 95% normal quantile */
 #define MG_BATCH_MM_PER_M 1000.0
 #define MG_BATCH_TIME_MODE_S 0.1  /* times are binned to 0.1 s for the mode */
@@ -534,6 +533,7 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
 static int checkExpected(const mgBatch *b, Row *rows, char *doc) {
   mgError err = {0};
   char *p = doc, *head[64];
+  if (strncmp(p, MG_UTF8_BOM, 3) == 0) p += 3; /* a spreadsheet's export may start with one */
   int nh = csvSplit(&p, head, 64);
   int col[C_COUNT];
   for (int c = 0; c < C_COUNT; c++) {
@@ -633,10 +633,10 @@ int mgBatch_report(const mgBatch *b) {
     else reached += strcmp(rows[i].v[C_REACHED], "true") == 0;
   }
   char *expected = NULL;
-  size_t len;
-  if (status == 0 && b->opt.expect &&
-      mgFile_read(b->opt.expect, MG_BATCH_CSV_MAX_BYTES, &expected, &len, &err) != 0)
-    status = mgCli_fail(&err);
+  if (status == 0 && b->expected && !(expected = strdup(b->expected))) {
+    fprintf(stderr, "microga: batch: out of memory\n");
+    status = MG_EXIT_RUNTIME;
+  }
   /* every run kept and the same batch.csv: the summaries need no redrawing */
   char *csv = NULL, *old = NULL, png[4400];
   size_t csv_len = 0, old_len = 0;
@@ -662,7 +662,8 @@ int mgBatch_report(const mgBatch *b) {
   if (status == 0 && expected) status = checkExpected(b, rows, expected);
   else free(expected);
   if (b->opt.has_reach && (status == 0 || status == MG_EXIT_REGRESSION) &&
-      (long)reached * b->opt.reach_m < b->opt.reach_n * (long)b->nruns) {
+      /* 128 bits: M and N may be up to LONG_MAX, and N x runs would overflow */
+      (__int128)reached * b->opt.reach_m < (__int128)b->opt.reach_n * b->nruns) {
     fprintf(stderr, "microga: batch: regression: %d of %d runs reached the goal, fewer than "
                     "--expect-reach %ld/%ld\n", reached, b->nruns, b->opt.reach_n, b->opt.reach_m);
     status = MG_EXIT_REGRESSION;
