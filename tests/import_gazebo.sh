@@ -120,6 +120,57 @@ status 3 broken.world -o x.out
 grep -qE "broken.world:[0-9]+: invalid XML" err.txt || fail "$(cat err.txt)"
 status 3 authors.world --robot-actor laberinto --trajectory -o x.out  # no waypoints
 status 3 authors.world --wall-links north,nosuch -o x.out
+# each hostile input: exit 3 with file:line (the line given), no traceback
+bad() { # LINE PATTERN FILE ARGS...: exit 3, "FILE:LINE: ...PATTERN..."
+  local line=$1 pattern=$2 file=$3
+  shift 3
+  status 3 "$file" "$@" -o x.out
+  grep -q "^import-gazebo: $file:$line: .*$pattern" err.txt || fail "$file: $(cat err.txt)"
+  grep -q Traceback err.txt && fail "$file: a traceback: $(cat err.txt)"
+  return 0
+}
+variant() { # NAME SED-EXPRESSION: authors.world edited
+  sed -e "$2" authors.world >"$1"
+}
+line_of() { grep -n -m1 -- "$1" "$2" | cut -d: -f1; }
+variant radius.world 's|<radius>0.15</radius>|<radius>wide</radius>|'
+bad "$(line_of wide radius.world)" "is not a positive number" radius.world
+variant nan.world 's|<radius>0.15</radius>|<radius>nan</radius>|'
+bad "$(line_of '>nan<' nan.world)" "is not a positive number" nan.world
+variant neg.world 's|<radius>0.15</radius>|<radius>-0.15</radius>|'
+bad "$(line_of '>-0.15<' neg.world)" "is not a positive number" neg.world
+variant noname.world 's|<link name="inner">|<link>|'
+bad "$(grep -n -m1 '<link><collision' noname.world | cut -d: -f1)" "a <link> of actor 'laberinto' has no name" noname.world
+for t in inf nan -inf 1e999; do
+  variant time.world "s|<time>0.75</time>|<time>$t</time>|"
+  bad "$(line_of "<time>$t<" time.world)" "is not a finite number" time.world --trajectory
+done
+variant nopose.world 's|<waypoint><time>0.75</time><pose>[^<]*</pose>|<waypoint><time>0.75</time>|'
+bad "$(line_of '<time>0.75</time></waypoint>' nopose.world)" "has no <pose>" nopose.world --trajectory
+# 5,000 levels of nesting: refused at level 257, as microga's loader does
+python3 - <<'PY'
+open("deep.world", "w").write('<sdf version="1.6"><world name="d">\n' + "<a>" * 5000 + "</a>" * 5000
+                              + "</world></sdf>\n")
+PY
+bad 2 "elements nest too deeply (limit 256 levels)" deep.world
+# an internal DTD with entities, expanded by Python's parser but refused by microga's
+printf '<?xml version="1.0"?>\n<!DOCTYPE sdf [<!ENTITY w "laberinto">]>\n<sdf version="1.6"><world name="e"/></sdf>\n' >dtd.world
+bad 2 "<!DOCTYPE> is not allowed" dtd.world
+# a FIFO: refused at once, never read (it would block)
+mkfifo fifo.world
+timeout 10 python3 "$imp" fifo.world -o x.out >/dev/null 2>err.txt
+[ $? -eq 3 ] && grep -q "fifo.world: not a regular file" err.txt || fail "FIFO: $(cat err.txt)"
+# more than microga's 16 MiB
+{ printf '<sdf version="1.6"><world name="big">'; head -c $((16 << 20)) /dev/zero | tr '\0' ' '; printf '</world></sdf>'; } >big.world
+status 3 big.world -o x.out
+grep -q "big.world: too large" err.txt || fail "a file over 16 MiB: $(cat err.txt)"
+# an actor named with "---": the converted world's comment holds no "--"
+actorworld 'a---b' meta inicio Tuktuk >dash.world
+python3 "$imp" dash.world --actor 'a---b' -o dash.out.world 2>err.txt || fail "a---b: $(cat err.txt)"
+python3 -c 'import re, sys; t = open(sys.argv[1]).read(); c = re.findall(r"<!--(.*?)-->", t, re.S)
+sys.exit(0 if c and all("--" not in x and not x.endswith("-") for x in c) else 1)' dash.out.world ||
+  fail "a '--' in the converted world's comment: $(head -5 dash.out.world)"
+"$bin" world --world dash.out.world >/dev/null 2>err.txt || fail "the a---b world: $(cat err.txt)"
 status 2 authors.world -o x.out -o y.out
 grep -q "given twice" err.txt || fail "$(cat err.txt)"
 status 2 authors.world -o ""
