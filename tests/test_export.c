@@ -83,7 +83,7 @@ static void testTextRoundTrip(void) {
            back.cmd[i].value == plan.cmd[i].value); /* -0.0 reads as -0 too */
   }
   char *text = exportString(MG_EXPORT_TEXT, &plan, &info, NULL);
-  ENSURE(strstr(text, "# world: evil?turn 999?advance 5\n"));
+  ENSURE(strstr(text, "# world: evil\\x0aturn 999\\x0dadvance 5\n"));
   ENSURE(strstr(text, "# seed: 18446744073709551615\n"));
   ENSURE(strstr(text, "# chromosome: 0101\n"));
   ENSURE(strstr(text, "x 1.9800 m, y -0.0200 m, yaw 3.50 deg; distance to goal 0.0280 m"));
@@ -129,7 +129,8 @@ static void testRobotPrograms(void) {
   mgExportInfo info = mgExport_defaultInfo();
   info.world = "maze */ int x; /* .world";
   char *c = exportString(MG_EXPORT_ARSDK, &plan, &info, &cal);
-  ENSURE(strstr(c, "world: maze * / int x; /* .world") != NULL); /* the comment stays shut */
+  /* the comment stays shut, and opens no other (-Wcomment) */
+  ENSURE(strstr(c, "world: maze *\\x2f int x; \\x2f* .world\n") != NULL);
   ENSURE(strstr(c, "{TURN, -3.490658503988659, 1}, /* command 1 of 3: turn -200 (deg)"));
   /* the radians written read back to the exact turn the plan asks for */
   const char *r = strstr(c, "{TURN, ");
