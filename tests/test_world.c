@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ensure.h"
+#include "microga/hash.h"
 #include "microga/world.h"
 
 #define PI 3.14159265358979323846
@@ -359,6 +360,7 @@ static void testModelPaths(const char *models) {
   ENSURE(mgWorld_loadString(rel, strlen(rel), name, &w, &err) == 0);
   ENSURE(w->nobstacles == 1 && strcmp(w->obstacles[0].model, "testcrate") == 0);
   ENSURE_NEAR(w->obstacles[0].pose.pos[2], 1.2, TOL);
+  ENSURE(w->nfiles == 0); /* from memory: no file list */
   mgWorld_free(w);
 }
 
@@ -446,6 +448,20 @@ static void testShippedWorlds(void) {
   w = loadShipped("obstacle1.world");
   ENSURE(w->nobstacles == 1);
   ensureWall(w, "obstacle_1", 0, 0.5, -0.375, 0.375);
+  /* every file the load read, first read first, with the hash of its bytes:
+   * what a batch must see change (ground_plane is built in, no file) */
+  ENSURE(w->nfiles == 3);
+  ENSURE(strcmp(w->files[0].path, w->path) == 0);
+  ENSURE(strstr(w->files[1].path, "models/tuktuk/model.config") != NULL);
+  ENSURE(strcmp(w->files[2].path, w->robot.path) == 0);
+  for (int i = 0; i < w->nfiles; i++) {
+    char *bytes;
+    size_t len;
+    mgError err = {0};
+    ENSURE(mgFile_read(w->files[i].path, 1 << 24, &bytes, &len, &err) == 0);
+    ENSURE(w->files[i].hash == mgFnv1a64(MG_FNV1A64_OFFSET, bytes, len));
+    free(bytes);
+  }
   mgWorld_free(w);
 
   w = loadShipped("obstacle2.world");
