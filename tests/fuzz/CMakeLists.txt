@@ -11,7 +11,9 @@ set(MICROGA_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=u
 
 add_library(microga_fuzzcore STATIC ${MICROGA_SOURCES})
 target_include_directories(microga_fuzzcore PUBLIC ${CMAKE_SOURCE_DIR}/include
-                                            PRIVATE ${CMAKE_SOURCE_DIR}/src)
+                                            PRIVATE ${CMAKE_SOURCE_DIR}/src
+                                                    ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(microga_fuzzcore microga_build_id) # generated/build_id.h
 target_compile_definitions(microga_fuzzcore PRIVATE
   MICROGA_VERSION="${PROJECT_VERSION}"
   MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"
