@@ -53,7 +53,7 @@ wall 1.5
 rc=0
 batch --out b --expect first.csv >/dev/null 2>err.txt || rc=$?
 ! grep -q "runs kept" err.txt || fail "runs kept after the included model.sdf changed: $(cat err.txt)"
-[[ $rc -eq 0 || $rc -eq 4 ]] || fail "rerun after the model.sdf edit: exit $rc: $(cat err.txt)"
+[[ $rc -eq 4 ]] || fail "--expect after the model.sdf edit: exit $rc, want 4 (a longer wall changes both results): $(cat err.txt)"
 # model.config alone (same model file named): redone too
 sed -i 's|<name>wall</name>|<name>wall</name><description>edited</description>|' models/wall/model.config
 batch --out b >/dev/null 2>err.txt || fail "rerun: $(cat err.txt)"
