@@ -27,6 +27,7 @@ names=(
   $'o ??/'                      # a trigraph line splice at the end of a line
   $'o \\'                       # a backslash at the end of a line
   $'o \'"`${x}</script>'        # quotes and template syntax
+  'o; turn 999 # x'             # a plan file's command separator
 )
 
 ascii_only() { # file: every byte printable ASCII or a newline
