@@ -11,3 +11,13 @@ endif()
 # (20 short nominal runs, about 40 CPU seconds)
 microga_script_test(docs_ci_recipe docs_ci_recipe.sh)
 set_tests_properties(docs_ci_recipe PROPERTIES TIMEOUT 900)
+# names with line breaks, quotes and backquotes reach gnuplot (batch's
+# convergence.png, scripts/plot-convergence) as data, never as commands
+microga_script_test(gnuplot_names gnuplot_names.sh)
+set_tests_properties(gnuplot_names PROPERTIES SKIP_RETURN_CODE 77)
+# batch.csv's world column and batch.md's tables with hostile world names
+microga_script_test(batch_names batch_names.sh)
+# what a batch keeps: the build id, every file a world loads, resolved defaults
+microga_script_test(batch_keep batch_keep.sh)
+# --expect-reach at its limits, an unreadable --expect, a held OUT, BOMs
+microga_script_test(batch_checks batch_checks.sh)

@@ -347,20 +347,27 @@ static int buildRuns(mgBatch *b, mgError *err) {
   return 0;
 }
 
-/* each world loaded once: it must load, and its hashes define its runs */
+/* each world loaded once: it must load, and the hashes of every file its
+ * load read (the world, each include's model.config and SDF file) define
+ * its runs, so an edited included model redoes them */
 static int hashWorlds(mgBatch *b) {
   for (int w = 0; w < b->opt.nworlds; w++) {
     mgBatchWorld *bw = &b->opt.worlds[w];
     mgWorld *world = NULL;
     int status = mgCli_loadWorld(bw->arg, &world);
     if (status != 0) return status;
-    mgError err = {0};
-    if (mgCheckpoint_hashFile(world->path, &bw->world_hash, &err) != 0 ||
-        mgCheckpoint_hashFile(world->robot.path, &bw->model_hash, &err) != 0) {
-      mgWorld_free(world);
-      return mgCli_fail(&err);
+    size_t len;
+    FILE *fp = open_memstream(&bw->files, &len);
+    for (int f = 0; fp && f < world->nfiles; f++) {
+      fprintf(fp, "file %016llx ", (unsigned long long)world->files[f].hash);
+      mgBatch_lineText(fp, world->files[f].path);
+      fputc('\n', fp);
     }
     mgWorld_free(world);
+    if (!fp || fclose(fp) != 0) {
+      fprintf(stderr, "microga: batch: out of memory\n");
+      return MG_EXIT_RUNTIME;
+    }
   }
   return 0;
 }
@@ -378,7 +385,29 @@ static int byCost(const void *pa, const void *pb) {
   return a->run - b->run;
 }
 
+/* --expect's file, read now: an unreadable one fails before any run, not
+ * after the whole batch */
+static int readExpected(mgBatch *b) {
+  mgError err = {0};
+  size_t len;
+  if (b->opt.expect &&
+      mgFile_read(b->opt.expect, MG_BATCH_CSV_MAX_BYTES, &b->expected, &len, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
+}
+
+/* OUT created and locked before anything in it is touched: a second batch
+ * into the same OUT stops here, with the first's runs and batch.err intact */
+static int lockOut(const mgBatch *b) {
+  mgError err = {0};
+  if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
+}
+
 static int runBatch(mgBatch *b) {
+  int status = readExpected(b);
+  if (status != 0) return status;
   int *todo = malloc(sizeof *todo * (size_t)b->nruns);
   if (!todo) {
     fprintf(stderr, "microga: batch: out of memory\n");
@@ -396,7 +425,6 @@ static int runBatch(mgBatch *b) {
   qsort(order, (size_t)ntodo, sizeof *order, byCost);
   for (int k = 0; k < ntodo; k++) todo[k] = order[k].run;
   free(order);
-  int status;
 #ifdef MICROGA_MPI
   if (mgBatch_mpiLaunched()) {
     status = mgBatch_runMpi(b, todo, ntodo);
@@ -413,6 +441,10 @@ static int runBatch(mgBatch *b) {
     return MG_EXIT_USAGE;
   }
 #endif
+  if ((status = lockOut(b)) != 0) {
+    free(todo);
+    return status;
+  }
   status = mgBatch_runSerial(b, todo, ntodo);
   free(todo);
   return status;
@@ -435,6 +467,8 @@ int mgCli_batch(int argc, char **argv) {
     mgStop_restore(&old);
   }
   free(b.runs);
+  free(b.expected);
+  for (int w = 0; w < b.opt.nworlds; w++) free(b.opt.worlds[w].files);
   free(b.opt.worlds);
   free(b.opt.seeds);
   return status;

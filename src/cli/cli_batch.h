@@ -14,6 +14,7 @@
 #define MICROGA_CLI_BATCH_H
 
 #include <stdint.h>
+#include <stdio.h>
 #include <sys/types.h>
 
 #include "microga/common.h"
@@ -21,6 +22,7 @@
 
 #define MG_BATCH_RUNS_MAX 1000000 /* runs in one batch */
 #define MG_BATCH_PASS_MAX 16      /* run option words passed to every run */
+#define MG_BATCH_CSV_MAX_BYTES (256L << 20) /* batch.csv, and an --expect file */
 #define MG_BATCH_SETTINGS_NAME "batch.run" /* in each run directory: what a kept run must match */
 #define MG_BATCH_ERR_NAME "batch.err"      /* in each run directory: the run's stderr */
 #define MG_BATCH_HOST_NAME "batch.host"    /* in each run directory: the host that ran it */
@@ -28,8 +30,8 @@
 typedef struct mgBatchWorld {
   const char *arg;       /* as given in --worlds (what each run gets as --world) */
   char name[256];        /* file name without directory and extension */
-  uint64_t world_hash;   /* FNV-1a 64 of the world file (checkpoint.h) */
-  uint64_t model_hash;   /* FNV-1a 64 of its robot model file */
+  char *files;           /* "file HASH PATH\n" for every file its load read (world.h's
+                          * mgWorldFile: the world, includes, model.config); malloc'd */
 } mgBatchWorld;
 
 typedef struct mgBatchRun {
@@ -65,6 +67,8 @@ typedef struct mgBatch {
   mgBatchOptions opt;
   mgBatchRun *runs;          /* canonical order */
   int nruns;
+  char *expected;            /* --expect's text, read before any run (it may be
+                              * OUT/batch.csv, which the batch replaces); malloc'd */
   double start_s;            /* monotonic clock at the start */
 } mgBatch;
 
@@ -85,6 +89,9 @@ mgBatchAction mgBatch_decide(const mgBatch *b, int i);
  * algorithm, each default resolved as the run resolves it */
 mgRunOptions mgBatch_runOptions(const mgBatch *b, const mgBatchRun *r);
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err);
+/* s on one line of batch.run: bytes outside printable ASCII, and the
+ * backslash, as \xNN */
+void mgBatch_lineText(FILE *fp, const char *s);
 /* the child's wait status as a batch status: 0, 128 + signal for a run
  * that was interrupted or killed, else its exit status */
 int mgBatch_childStatus(int wstatus);

@@ -25,11 +25,12 @@
 #include "cli_batch.h"
 
 #define MG_BATCH_SUMMARY_MAX_BYTES (1 << 20)
-#define MG_BATCH_CSV_MAX_BYTES (256L << 20)
 #define MG_BATCH_Z95 1.959963984540054 /* two-sided 95% normal quantile */
 #define MG_BATCH_MM_PER_M 1000.0
 #define MG_BATCH_TIME_MODE_S 0.1  /* times are binned to 0.1 s for the mode */
 #define MG_BATCH_ERROR_MODE_MM 1.0 /* goal errors to 1 mm */
+
+static int isControl(unsigned char c) { return c < 0x20 || c == 0x7f; }
 
 /* batch.csv's columns; the first KEYS identify a run */
 static const char *const kColumns[] = {
@@ -92,6 +93,18 @@ static int jsonText(const cJSON *item, char *out, size_t size) {
   return 0;
 }
 
+/* a text cell that a spreadsheet would run as a formula (=, +, -, @, or a
+ * tab or CR first) gets a leading ', the usual defusing; the cell is then
+ * the row's value, so --expect compares what batch.csv holds */
+static void csvDefuse(char *v, size_t size) {
+  size_t len = strlen(v);
+  if (!len || !strchr("=+-@\t\r", v[0])) return;
+  if (len + 2 > size) len = size - 2;
+  memmove(v + 1, v, len);
+  v[0] = '\'';
+  v[len + 1] = '\0';
+}
+
 /* run i's row, from its directory's files */
 static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], mgError *err) {
   const mgBatchRun *r = &b->runs[i];
@@ -148,6 +161,9 @@ static int readRowText(const mgBatch *b, int i, char (*v)[MG_BATCH_VALUE_MAX], m
     if (fgets(v[C_HOST], MG_BATCH_VALUE_MAX, fp)) v[C_HOST][strcspn(v[C_HOST], "\n")] = '\0';
     fclose(fp);
   }
+  static const int text[] = {C_ALGORITHM, C_WORLD, C_HOST, C_VERSION};
+  for (size_t k = 0; k < sizeof text / sizeof text[0]; k++)
+    csvDefuse(v[text[k]], MG_BATCH_VALUE_MAX);
   return 0;
 }
 
@@ -180,7 +196,7 @@ int mgBatch_readBest(const mgBatch *b, int i, double *distance_m, int *reached) 
 /* ------------------------------------------------------------- CSV */
 
 static void csvField(FILE *fp, const char *s) {
-  if (!strpbrk(s, ",\"\n")) {
+  if (!strpbrk(s, ",\"\n\r")) {
     fputs(s, fp);
     return;
   }
@@ -276,6 +292,21 @@ static Stats stats(double *v, int n, double bin) {
   return s;
 }
 
+/* s as the text of a Markdown table cell: a control byte becomes \xNN
+ * (a line break would end the row) and the punctuation that would split
+ * the cell (|) or start markup or HTML is backslash-escaped */
+static void mdCell(FILE *fp, const char *s) {
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (isControl(c))
+      fprintf(fp, "\\x%02x", c);
+    else if (strchr("\\|`*_[]<>&#!", c))
+      fprintf(fp, "\\%c", c);
+    else
+      fputc(c, fp);
+  }
+}
+
 /* 95% Wilson score interval of k successes in n */
 static void wilson(int k, int n, double *lo, double *hi) {
   double z = MG_BATCH_Z95, p = (double)k / n, z2n = z * z / n;
@@ -334,13 +365,16 @@ static int writeMarkdown(const mgBatch *b, const char *path, Row *rows, mgError 
       if (ne) snprintf(med_evals, sizeof med_evals, "%.0f", sv.median);
       char med_spread[32] = "-";
       if (ns) snprintf(med_spread, sizeof med_spread, "%.3f", stats(spread, ns, 0.001).median);
-      fprintf(fp,
-              "| %s | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f | %s |\n",
-              o->worlds[w].name, o->algorithms[a], n, reached, n, lo, hi, sd.median, sd.min, sd.max,
-              sd.sd, med_evals, sw.median, sw.sum, med_spread);
-      fprintf(t5, "| %s | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.1f |\n",
-              o->worlds[w].name, o->algorithms[a], sw.max, sw.min, sw.mode, sw.median, sw.sd, se.max,
-              se.min, se.mode, se.median, se.sd);
+      fputs("| ", fp);
+      mdCell(fp, o->worlds[w].name);
+      fprintf(fp, " | %s | %d | %d/%d | %.2f-%.2f | %.4f | %.4f | %.4f | %.4f | %s | %.1f | %.1f | %s |\n",
+              o->algorithms[a], n, reached, n, lo, hi, sd.median, sd.min, sd.max, sd.sd, med_evals,
+              sw.median, sw.sum, med_spread);
+      fputs("| ", t5);
+      mdCell(t5, o->worlds[w].name);
+      fprintf(t5, " | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.0f | %.0f | %.0f | %.0f | %.1f |\n",
+              o->algorithms[a], sw.max, sw.min, sw.mode, sw.median, sw.sd, se.max, se.min, se.mode,
+              se.median, se.sd);
     }
   fputs("\n## Time and goal error (the paper's Table 5)\n\nTime: a run's wall time (s), mode "
         "binned to 0.1 s; goal error: its best distance to the goal (mm), mode binned to 1 mm.\n\n"
@@ -372,14 +406,24 @@ static int havePath(const char *prog) {
   return found;
 }
 
-/* a gnuplot single-quoted string: quotes doubled */
+/* a gnuplot double-quoted string that stands for s byte for byte: every
+ * byte but letters, digits and " ./_-,:+=" is an octal escape. Not a
+ * single-quoted one: those have no escape for a line break (and gnuplot
+ * reading a script goes on after an error, so a newline in a name would
+ * start a command of its own: '!cmd' runs a shell), and gnuplot 5.4 ends
+ * one at the second of two doubled quotes. An escaped backquote is not a
+ * command substitution, which a raw one is even inside double quotes */
 static void gpString(FILE *fp, const char *s) {
-  fputc('\'', fp);
+  fputc('"', fp);
   for (; *s; s++) {
-    if (*s == '\'') fputc('\'', fp);
-    fputc(*s, fp);
+    unsigned char c = (unsigned char)*s;
+    if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+        strchr(" ./_-,:+=", c))
+      fputc(c, fp);
+    else
+      fprintf(fp, "\\%03o", c);
   }
-  fputc('\'', fp);
+  fputc('"', fp);
 }
 
 /* OUT/convergence.png: one panel per world, best distance against
@@ -397,7 +441,9 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
   fflush(NULL);
   FILE *gp = popen("gnuplot", "w");
   if (!gp) return mgError_set(err, MG_EXIT_RUNTIME, "cannot start gnuplot: %s", strerror(errno));
-  fprintf(gp, "set terminal pngcairo size %d,%d\nset output ", 640 * cols, 440 * rows);
+  /* noenhanced: a name's ^ _ @ { } are its own characters, not markup */
+  fprintf(gp, "set terminal pngcairo size %d,%d noenhanced\nset output ", 640 * cols,
+          440 * rows);
   gpString(gp, tmp);
   fprintf(gp, "\nset datafile separator ','\nset logscale y\nset xlabel 'evaluations'\n"
               "set ylabel 'best distance (m)'\nset xrange [0:*]\nset key top right\n"
@@ -447,6 +493,7 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
 static int checkExpected(const mgBatch *b, Row *rows, char *doc) {
   mgError err = {0};
   char *p = doc, *head[64];
+  if (strncmp(p, MG_UTF8_BOM, 3) == 0) p += 3; /* a spreadsheet's export may start with one */
   int nh = csvSplit(&p, head, 64);
   int col[C_COUNT];
   for (int c = 0; c < C_COUNT; c++) {
@@ -510,9 +557,15 @@ static int checkExpected(const mgBatch *b, Row *rows, char *doc) {
     if (!differ++)
       printf("| algorithm | world | seed | old distance (m) | new distance (m) | old reached "
              "| new reached | differs in |\n|---|---|--:|--:|--:|---|---|---|\n");
-    printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r->v[C_ALGORITHM], r->v[C_WORLD],
-           r->v[C_SEED], e ? e[col[C_BEST_DISTANCE]] : "-", r->v[C_BEST_DISTANCE],
-           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED], what);
+    const char *cells[] = {r->v[C_ALGORITHM], r->v[C_WORLD], r->v[C_SEED],
+                           e ? e[col[C_BEST_DISTANCE]] : "-", r->v[C_BEST_DISTANCE],
+                           e ? e[col[C_REACHED]] : "-", r->v[C_REACHED]};
+    for (size_t k = 0; k < sizeof cells / sizeof cells[0]; k++) {
+      fputs("| ", stdout);
+      mdCell(stdout, cells[k]);
+      fputs(" ", stdout);
+    }
+    printf("| %s |\n", what);
   }
   free(ex);
   free(doc);
@@ -540,10 +593,10 @@ int mgBatch_report(const mgBatch *b) {
     else reached += strcmp(rows[i].v[C_REACHED], "true") == 0;
   }
   char *expected = NULL;
-  size_t len;
-  if (status == 0 && b->opt.expect &&
-      mgFile_read(b->opt.expect, MG_BATCH_CSV_MAX_BYTES, &expected, &len, &err) != 0)
-    status = mgCli_fail(&err);
+  if (status == 0 && b->expected && !(expected = strdup(b->expected))) {
+    fprintf(stderr, "microga: batch: out of memory\n");
+    status = MG_EXIT_RUNTIME;
+  }
   /* every run kept and the same batch.csv: the summaries need no redrawing */
   char *csv = NULL, *old = NULL, png[4400];
   size_t csv_len = 0, old_len = 0;
@@ -569,7 +622,8 @@ int mgBatch_report(const mgBatch *b) {
   if (status == 0 && expected) status = checkExpected(b, rows, expected);
   else free(expected);
   if (b->opt.has_reach && (status == 0 || status == MG_EXIT_REGRESSION) &&
-      (long)reached * b->opt.reach_m < b->opt.reach_n * (long)b->nruns) {
+      /* 128 bits: M and N may be up to LONG_MAX, and N x runs would overflow */
+      (__int128)reached * b->opt.reach_m < (__int128)b->opt.reach_n * b->nruns) {
     fprintf(stderr, "microga: batch: regression: %d of %d runs reached the goal, fewer than "
                     "--expect-reach %ld/%ld\n", reached, b->nruns, b->opt.reach_n, b->opt.reach_m);
     status = MG_EXIT_REGRESSION;

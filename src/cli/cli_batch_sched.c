@@ -24,6 +24,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "build_id.h"
 #include "cli.h"
 #include "cli_batch.h"
 #include "microga/algorithms.h"
@@ -33,20 +34,48 @@
 #define MG_BATCH_POLL_NS 20000000L   /* 20 ms between looks at the children */
 #define MG_BATCH_ERR_TAIL_BYTES 2000 /* of a failed run's stderr, printed */
 
-/* run i's batch.run text */
-static void settingsText(const mgBatch *b, int i, char *buf, size_t size) {
+/* s on one line of batch.run: bytes outside printable ASCII, and the
+ * backslash, as \xNN */
+void mgBatch_lineText(FILE *fp, const char *s) {
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c < 0x20 || c > 0x7e || c == '\\') fprintf(fp, "\\x%02x", c);
+    else fputc(c, fp);
+  }
+}
+
+/* 1 when the run options passed to every run include word */
+static int passes(const mgBatchOptions *o, const char *word) {
+  for (int k = 0; k < o->npass; k++)
+    if (strcmp(o->pass_buf[k], word) == 0) return 1;
+  return 0;
+}
+
+/* run i's batch.run text (malloc'd, NULL when out of memory): the build,
+ * the world's files and their hashes, the seed, the algorithm, the
+ * defaults the run will resolve, and the options passed */
+static char *settingsText(const mgBatch *b, int i) {
   const mgBatchRun *r = &b->runs[i];
   const mgBatchWorld *w = &b->opt.worlds[r->world];
-  int n = snprintf(buf, size,
-                   "# microga batch: the run's definition; a finished run is kept while it matches\n"
-                   "version %s\nworld %s\nworld_hash %016llx\nmodel_hash %016llx\nseed %llu\n"
-                   "algorithm %s\noptions",
-                   MICROGA_VERSION, w->arg, (unsigned long long)w->world_hash,
-                   (unsigned long long)w->model_hash, (unsigned long long)r->seed,
-                   b->opt.algorithms[r->algorithm]);
-  for (int k = 0; k < b->opt.npass && n > 0 && (size_t)n < size; k++)
-    n += snprintf(buf + n, size - (size_t)n, " %s", b->opt.pass_buf[k]);
-  if (n > 0 && (size_t)n < size) snprintf(buf + n, size - (size_t)n, "\n");
+  const char *alg = b->opt.algorithms[r->algorithm];
+  char *text = NULL;
+  size_t len;
+  FILE *fp = open_memstream(&text, &len);
+  if (!fp) return NULL;
+  fprintf(fp, "# microga batch: the run's definition; a finished run is kept while it matches\n"
+              "version %s\nbuild %s\nworld ", MICROGA_VERSION, MICROGA_BUILD_ID);
+  mgBatch_lineText(fp, w->arg);
+  fprintf(fp, "\n%sseed %llu\nalgorithm %s\n", w->files, (unsigned long long)r->seed, alg);
+  if (!passes(&b->opt, "--robust"))
+    fprintf(fp, "robust %ld (default)\n", mgRun_defaultRobust(mgAlgorithms_find(alg)));
+  fputs("options", fp);
+  for (int k = 0; k < b->opt.npass; k++) fprintf(fp, " %s", b->opt.pass_buf[k]);
+  fputc('\n', fp);
+  if (fclose(fp) != 0) {
+    free(text);
+    return NULL;
+  }
+  return text;
 }
 
 static int fileExists(const char *dir, const char *name) {
@@ -58,14 +87,17 @@ static int fileExists(const char *dir, const char *name) {
 
 mgBatchAction mgBatch_decide(const mgBatch *b, int i) {
   const mgBatchRun *r = &b->runs[i];
-  char want[8192], path[4400], *have = NULL;
+  char path[4400], *have = NULL, *want = settingsText(b, i);
   size_t len;
-  settingsText(b, i, want, sizeof want);
   snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
   mgError err = {0};
-  if (mgFile_read(path, sizeof want, &have, &len, &err) != 0) return MG_BATCH_FRESH;
+  if (!want || mgFile_read(path, strlen(want) + 1, &have, &len, &err) != 0) {
+    free(want);
+    return MG_BATCH_FRESH;
+  }
   int same = strcmp(have, want) == 0;
   free(have);
+  free(want);
   if (!same) return MG_BATCH_FRESH;
   if (fileExists(r->dir, MG_CHECKPOINT_NAME)) return MG_BATCH_RESUME;
   /* a summary without a checkpoint, not interrupted: the run finished */
@@ -101,10 +133,12 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
                                       "best.plan", "best.log", MG_CHECKPOINT_NAME,
                                       MG_BATCH_HOST_NAME};
     for (size_t k = 0; k < sizeof old / sizeof old[0]; k++) removeIn(r->dir, old[k]);
-    char text[8192], path[4400];
-    settingsText(b, i, text, sizeof text);
+    char path[4400], *text = settingsText(b, i);
+    if (!text) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
     snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_SETTINGS_NAME);
-    if (mgFile_writeAtomic(path, text, strlen(text), err) != 0) return -1;
+    int rc = mgFile_writeAtomic(path, text, strlen(text), err);
+    free(text);
+    if (rc != 0) return -1;
   }
   mgRunOptions ro;
   if (action == MG_BATCH_RESUME) {
