@@ -96,15 +96,17 @@ static void testMaze2(void) {
   mgCodec_decode(&codec, &c, &plan);
   for (int i = 2 * moves; i < plan.n; i++) ENSURE(fabs(plan.cmd[i].value) < 0.05);
 
-  /* 3 moves, fewer than the trace's chords: the fewest moves instead
-   * (maze2 needs 4, as gen-maze counts them), of which the chromosome
-   * holds the first three, up to 1.5 m nearer */
+  /* 3 moves, fewer than the trace's chords: the fewest moves instead,
+   * of which the chromosome holds the first three, up to 1.5 m nearer.
+   * maze2's way round the inflated walls is 2.10 m (the field's distance
+   * at the start): 4 moves of at most 50 cm would have to follow it within
+   * a few cm to end 15 cm from the goal; the search's moves take 5 */
   mgCodec three = codec;
   three.moves = 3;
   mgChromosome t;
   int fewest = route(&m, &three, &t);
   printf("maze2 with 3 moves: the way takes %d\n", fewest);
-  ENSURE(fewest == 4);
+  ENSURE(fewest == 5);
   ENSURE(t.nbits == mgCodec_bits(&three));
   ENSURE(drive(&m, &three, &t, end) == 0);
   const double *s = m.world->start_xyzrpy;
@@ -112,6 +114,23 @@ static void testMaze2(void) {
                 mgDistfield_distance(m.field, end[0], end[1]);
   printf("3 moves of the route: %.3f m nearer\n", gain);
   ENSURE(gain > 1.0 && gain <= 1.5 + 0.02);
+
+  /* as many moves as the route says it takes get there: every move's
+   * length is within the longest advance (a move snapped to a cell centre
+   * after its ray was checked could be 2.8 cm longer, and the decoded
+   * plan, clamped to 50 cm, fell short) and clear between its ends */
+  for (int n = 4; n <= 5; n++) {
+    mgCodec k = codec;
+    k.moves = n;
+    mgChromosome r;
+    int need = route(&m, &k, &r);
+    if (need > n) continue;
+    ENSURE(drive(&m, &k, &r, end) == 0);
+    miss = hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]);
+    printf("maze2 with %d moves: the route takes %d and ends %.3f m from the goal\n", n, need,
+           miss);
+    ENSURE(miss <= 1.5 * 0.5 * m.world->goal_tolerance_m + 0.005);
+  }
   freeMaze(&m);
 }
 

@@ -30,7 +30,12 @@
  * same world and goal, inflated MG_ROUTE_MARGIN_M more), until stop_m from
  * the goal, into out (mgCodec_bits(codec) bits). Returns the moves the way
  * needs (which may pass codec->moves: out then holds its first
- * codec->moves), or 0 when the trace gets no nearer (out untouched) */
+ * codec->moves), or 0 when the trace gets no nearer (out untouched).
+ * When the chords need more moves than the codec has, a breadth-first
+ * search for the fewest moves runs over the trace's box, clipped to the
+ * plan's reach around the start (a far goal's trace spans hundreds of
+ * metres). A pending stop signal (cancel.h) ends the trace and the search
+ * early; the caller's next mgCancel_check reports it. */
 int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *field, double start_x,
                        double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
                        mgChromosome *out);

@@ -1,6 +1,8 @@
 /* The distance field's shortest way as a chromosome (include/microga/route.h). */
 #include "microga/route.h"
 
+#include "microga/cancel.h"
+
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -15,6 +17,9 @@
 #define ROUTE_BFS_RAYS 96       /* directions a move is tried in */
 #define ROUTE_BFS_GOAL 1.5      /* it ends within this many stop_m of the goal */
 #define ROUTE_START_FREE_M 0.06 /* a chord from a start inside the inflation may leave it */
+#define ROUTE_BFS_MAX_CELLS 4000000L /* the fewest-moves search's memory bound (24 bytes a cell) */
+#define ROUTE_REACH_MARGIN_M 1.0 /* the search's box: the plan's reach around the start plus this */
+#define ROUTE_POLL_CELLS 256 /* cells of the search between polls for a stop signal */
 
 /* 1 when the chord a -> b crosses no blocked cell (the part within
  * ROUTE_START_FREE_M of a is skipped when a itself is blocked) */
@@ -54,6 +59,7 @@ static int trace(const mgDistfield *margin, const mgDistfield *check, double x, 
   double d = mgDistfield_distance(check, x, y), d0 = d;
   pts[2 * n] = x, pts[2 * n + 1] = y, n++;
   while (d > stop_m && n < ROUTE_MAX_POINTS) {
+    if (n % ROUTE_POLL_CELLS == 0 && mgCancel_pending() != 0) break;
     double best[3] = {d, d, d}, bx[3] = {x, x, x}, by[3] = {y, y, y};
     for (int k = 0; k < ROUTE_DIRECTIONS; k++) {
       double a = 2.0 * MG_PI * k / ROUTE_DIRECTIONS;
@@ -151,46 +157,58 @@ static int traceChords(const mgDistfield *check, const double *pts, int n, doubl
 
 /* the fewest moves of at most reach_m clear of f's blocked cells from
  * (x, y) to within stop_m of the goal (by check's distance), breadth first
- * over ROUTE_BFS_CELL_M cells of the box [x0, x1] x [y0, y1] (the start is a
- * cell centre), a move walking one of ROUTE_BFS_RAYS rays in half-cell
- * steps to its first blocked one: the vertices into v (cell centres after
- * the start), at most max_moves + 1 of them; 0 when none is within
- * max_moves (or out of memory) */
+ * over ROUTE_BFS_CELL_M cells of the box [x0, x1] x [y0, y1], a move
+ * walking one of ROUTE_BFS_RAYS rays from the vertex the last move ended
+ * at, checked every ROUTE_CHECK_M to its first blocked point: it may end
+ * at each point where the ray enters a cell not visited yet, and that
+ * point (not the cell's centre, which the ray did not check) is the
+ * cell's vertex. The vertices into v (the start first), at most
+ * max_moves + 1 of them; 0 when none is within max_moves, the box has more
+ * than ROUTE_BFS_MAX_CELLS cells, memory runs out or a stop signal is
+ * pending (cancel.h) */
 static int fewestMoves(const mgDistfield *f, const mgDistfield *check, double x, double y,
                        double stop_m, double reach_m, const double box[4], int max_moves,
                        double *v) {
-  const double g = ROUTE_BFS_CELL_M;
+  const double g = ROUTE_BFS_CELL_M, ds = ROUTE_CHECK_M;
   int i0 = (int)floor((box[0] - x) / g), j0 = (int)floor((box[2] - y) / g);
   int nx = (int)ceil((box[1] - x) / g) - i0 + 1, ny = (int)ceil((box[3] - y) / g) - j0 + 1;
   long cells = (long)nx * ny;
+  if (cells > ROUTE_BFS_MAX_CELLS) return 0;
   int *pred = malloc(sizeof *pred * (size_t)cells), *layer = malloc(sizeof *layer * (size_t)cells);
-  if (!pred || !layer) {
-    free(pred), free(layer);
+  double *at = malloc(sizeof *at * 2 * (size_t)cells); /* each visited cell's vertex (m) */
+  if (!pred || !layer || !at) {
+    free(pred), free(layer), free(at);
     return 0;
   }
   for (long k = 0; k < cells; k++) pred[k] = -2; /* unvisited */
-  int start = (0 - i0) * ny + (0 - j0), nl = 0, found = -1;
+  int start = (0 - i0) * ny + (0 - j0), nl = 0, found = -1, stopped = 0;
   pred[start] = -1;
+  at[2 * start] = x, at[2 * start + 1] = y;
   layer[nl++] = start;
-  int steps = (int)(reach_m / g * 2.0);
-  for (int moves = 1; moves <= max_moves && found < 0 && nl > 0; moves++) {
+  int steps = (int)floor(reach_m / ds + 1e-9);
+  for (int moves = 1; moves <= max_moves && found < 0 && nl > 0 && !stopped; moves++) {
     int head = 0, tail = nl; /* this layer is layer[head..tail); the next is appended */
     double best = DBL_MAX;
     for (int q = head; q < tail; q++) {
+      if (q % ROUTE_POLL_CELLS == 0 && mgCancel_pending() != 0) {
+        stopped = 1;
+        break;
+      }
       int c = layer[q];
-      double cx = x + (c / ny + i0) * g, cy = y + (c % ny + j0) * g;
+      double cx = at[2 * c], cy = at[2 * c + 1];
       for (int r = 0; r < ROUTE_BFS_RAYS; r++) {
         double a = 2.0 * MG_PI * r / ROUTE_BFS_RAYS, ca = cos(a), sa = sin(a);
         for (int s = 1; s <= steps; s++) {
-          double px = cx + ca * s * g / 2, py = cy + sa * s * g / 2;
+          double px = cx + ca * s * ds, py = cy + sa * s * ds;
           if (mgDistfield_blocked(f, px, py)) break;
           int ci = (int)lround((px - x) / g) - i0, cj = (int)lround((py - y) / g) - j0;
           if (ci < 0 || ci >= nx || cj < 0 || cj >= ny) break;
           int k = ci * ny + cj;
           if (pred[k] != -2) continue;
           pred[k] = c;
+          at[2 * k] = px, at[2 * k + 1] = py;
           layer[nl++] = k;
-          double d = mgDistfield_distance(check, x + (ci + i0) * g, y + (cj + j0) * g);
+          double d = mgDistfield_distance(check, px, py);
           if (d <= ROUTE_BFS_GOAL * stop_m && d < best) best = d, found = k;
         }
       }
@@ -199,16 +217,15 @@ static int fewestMoves(const mgDistfield *f, const mgDistfield *check, double x,
     nl -= tail;
   }
   int nv = 0;
-  if (found >= 0) {
+  if (found >= 0 && !stopped) {
     for (int k = found; k >= 0; k = pred[k]) nv++;
-    int at = nv;
+    int i = nv;
     for (int k = found; k >= 0; k = pred[k]) {
-      at--;
-      v[2 * at] = k == start ? x : x + (k / ny + i0) * g;
-      v[2 * at + 1] = k == start ? y : y + (k % ny + j0) * g;
+      i--;
+      v[2 * i] = at[2 * k], v[2 * i + 1] = at[2 * k + 1];
     }
   }
-  free(pred), free(layer);
+  free(pred), free(layer), free(at);
   return nv;
 }
 
@@ -233,6 +250,11 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *check, doub
       box[0] = fmin(box[0], pts[2 * i] - 1.0), box[1] = fmax(box[1], pts[2 * i] + 1.0);
       box[2] = fmin(box[2], pts[2 * i + 1] - 1.0), box[3] = fmax(box[3], pts[2 * i + 1] + 1.0);
     }
+    /* no farther than the plan reaches: a far goal's trace may span
+     * hundreds of metres, and the search's work grows with the box's cells */
+    double far_m = codec->moves * reach_m + ROUTE_REACH_MARGIN_M;
+    box[0] = fmax(box[0], start_x - far_m), box[1] = fmin(box[1], start_x + far_m);
+    box[2] = fmax(box[2], start_y - far_m), box[3] = fmin(box[3], start_y + far_m);
     double *w = malloc(sizeof *w * 2 * (size_t)nv);
     for (int k = 0; w && k < 2; k++) {
       int nw = fewestMoves(k ? check : margin, check, start_x, start_y, stop_m, reach_m, box,
