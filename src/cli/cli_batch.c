@@ -690,6 +690,23 @@ static int byCost(const void *pa, const void *pb) {
   return a->run - b->run;
 }
 
+#ifndef MICROGA_MPI
+/* the name of the variable that says this process is one of several a
+ * parallel launcher started (mpirun of Open MPI or MPICH, srun), or NULL:
+ * a size above 1 or a rank above 0 (a job script's own step has rank 0
+ * and size 1) */
+static const char *parallelLaunch(void) {
+  static const struct { const char *name; int rank; } vars[] = {
+      {"OMPI_COMM_WORLD_SIZE", 0}, {"OMPI_COMM_WORLD_RANK", 1}, {"PMI_SIZE", 0},
+      {"PMI_RANK", 1}, {"PMIX_RANK", 1}, {"SLURM_PROCID", 1}, {"SLURM_STEP_NUM_TASKS", 0}};
+  for (size_t k = 0; k < sizeof vars / sizeof vars[0]; k++) {
+    const char *v = getenv(vars[k].name);
+    if (v && atol(v) > (vars[k].rank ? 0 : 1)) return vars[k].name;
+  }
+  return NULL;
+}
+#endif
+
 static int runBatch(mgBatch *b) {
   int *todo = malloc(sizeof *todo * (size_t)b->nruns);
   if (!todo) {
@@ -717,10 +734,10 @@ static int runBatch(mgBatch *b) {
   }
 #else
   /* R copies of a serial batch would redo and overwrite each other's runs */
-  const char *ranks = getenv("OMPI_COMM_WORLD_SIZE");
-  if (ranks && atoi(ranks) > 1) {
-    fprintf(stderr, "microga: batch: started on %s MPI ranks, but this microga was built without "
-                    "MPI (configure with -DMICROGA_MPI=ON)\n", ranks);
+  const char *launcher = parallelLaunch();
+  if (launcher) {
+    fprintf(stderr, "microga: batch: started as one of several ranks (%s), but this microga was "
+                    "built without MPI (configure with -DMICROGA_MPI=ON)\n", launcher);
     free(todo);
     return MG_EXIT_USAGE;
   }
@@ -746,6 +763,7 @@ static int runBatch(mgBatch *b) {
   free(todo);
   return status;
 }
+
 
 int mgCli_batch(int argc, char **argv) {
   mgBatch b;
