@@ -24,7 +24,10 @@
  * deadline (then it is killed with SIGKILL) or leaves a broken log costs
  * that simulation only: it is reaped and a new worker takes the next plan.
  * When the batch is done, its failed plans run once more, in input order;
- * only a failure that repeats is the result. Simulations are numbered 1,
+ * only a failure that repeats is the result. A worker that cannot write
+ * its log (the scratch directory full, a file size limit) is not a failed
+ * plan: every other would fail the same way, so the batch stops with an
+ * error that says why. Simulations are numbered 1,
  * 2, ... in launch order over the pool's whole life: a batch's plans in
  * input order, then its retries in input order.
  *
@@ -50,7 +53,8 @@
  *
  * Interrupts: SIGINT, SIGTERM and SIGHUP are blocked while a batch runs,
  * in the workers too (a terminal's ^C reaches the whole process group);
- * the loop checks for them at least every 50 ms, kills and reaps every
+ * the loop checks for them at least every 50 ms and once more after the
+ * last reply, kills and reaps every
  * worker, removes their logs and returns "interrupted by signal N", so the
  * caller can remove the scratch directory and exit. A signal that arrives
  * between batches acts as usual (the scratch directory is then empty, and
@@ -118,6 +122,7 @@ struct mgPool {
   FaultAt faults[MG_POOL_FAULTS_MAX];
   double fault_limit_s; /* > 0: limit:S from the fault spec (faulted simulations only) */
   int stop_signal;      /* the stop signal a batch ended on; 0 = none */
+  int write_failed;     /* a worker could not write its log: the batch stops */
   mgPrefixCache *prefix; /* NULL: reuse off */
   Worker *workers;       /* def.jobs slots, kept across batches; pid 0 = none */
 };
@@ -317,6 +322,7 @@ typedef struct Request {
 #define MG_REPLY_OK 'o'
 #define MG_REPLY_SIM 's' /* mgSim_run or the log write failed */
 #define MG_REPLY_NAN 'n' /* the simulation produced a non-finite pose */
+#define MG_REPLY_WRITE 'w' /* the log could not be written (scratch full or gone) */
 
 static void dieOf(int sig) {
   signal(sig, SIG_DFL); /* past any sanitizer handler: a plain signal death */
@@ -358,13 +364,13 @@ static char workerSimulate(const mgPool *pool, const mgPlan *plan, const char *l
   if (fault == F_NAN) res.final_pos[0] = NAN;
   if (!mgFitness_resultFinite(&res)) return MG_REPLY_NAN;
   FILE *fp = fopen(log_path, "w");
-  if (!fp) return MG_REPLY_SIM;
+  if (!fp) return MG_REPLY_WRITE;
   static mgLogHeader h; /* large (12 kB); static is safe in a single-threaded worker */
   mgSim_logHeader(pool->world, plan, &pool->def.sim, &h);
   mgStatelogWriter w;
   memset(&w, 0, sizeof w);
   int bad = mgStatelog_begin(&w, fp, &h, &err) != 0 || mgStatelog_end(&w, &res, &err) != 0;
-  if (fclose(fp) != 0 || bad) return MG_REPLY_SIM;
+  if (fclose(fp) != 0 || bad) return MG_REPLY_WRITE;
   if (fault == F_TRUNCATE) {
     struct stat st;
     if (stat(log_path, &st) == 0 && truncate(log_path, st.st_size / 2) != 0) return MG_REPLY_SIM;
@@ -603,6 +609,7 @@ static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const
         int synced = mgPrefixWire_receive(w->fd, pool->prefix, &ps->plans[w->index],
                                           reply == MG_REPLY_OK, &pool->stats.simulated_steps,
                                           &pool->stats.reused_steps) == 0;
+        if (reply == MG_REPLY_WRITE) pool->write_failed = 1;
         finish(pool, w->log, reply == MG_REPLY_OK    ? MG_EVAL_OK
                              : reply == MG_REPLY_NAN ? MG_EVAL_NAN
                                                      : MG_EVAL_EXIT,
@@ -622,6 +629,29 @@ static int collect(mgPool *pool, const Pass *ps, const struct pollfd *fds, const
     }
   }
   return done;
+}
+
+/* the error of a batch whose worker could not write its log: every later
+ * simulation would fail the same way, so the batch stops and says why
+ * (the worker's errno is its own: a probe write in the scratch directory
+ * finds it again) */
+static int scratchError(mgPool *pool, mgError *err) {
+  pool->write_failed = 0;
+  char probe[4200];
+  snprintf(probe, sizeof probe, "%s/probe", pool->scratch);
+  const char *why = "a simulation's log could not be written";
+  FILE *fp = fopen(probe, "w");
+  int e = fp ? 0 : errno;
+  if (fp) {
+    static const char block[4096];
+    if (fwrite(block, 1, sizeof block, fp) != sizeof block || fflush(fp) != 0) e = errno;
+    if (fclose(fp) != 0 && e == 0) e = errno;
+  }
+  unlink(probe);
+  if (e != 0) why = strerror(e);
+  return mgError_set(err, MG_EXIT_RUNTIME,
+                     "%s: cannot write the simulations' logs: %s (TMPDIR sets where they go)",
+                     pool->scratch, why);
 }
 
 /* runs the plans of one pass on the pool's workers; they stay for the next
@@ -664,7 +694,12 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
       break;
     }
     busy -= collect(pool, ps, fds, slot_of, nfds, ready);
+    if (pool->write_failed) rc = scratchError(pool, err);
   }
+  /* a signal that came after the last round's check (the last reply
+   * ended the loop) would otherwise fire when the caller's mask returns,
+   * before anything is cleaned up */
+  if (rc == 0 && (pool->stop_signal = interrupted(err)) != 0) rc = -1;
   /* on an error (an interrupt, or the pool cannot go on) every worker is
    * killed and nothing is left behind; a later batch forks new ones */
   for (int i = 0; rc != 0 && i < pool->def.jobs; i++) {
