@@ -296,6 +296,15 @@ static void testCache(void) {
   /* the newest chain survived */
   plan3(&p, 399 % 7, 399, 1);
   ENSURE(mgPrefix_lookup(c, &p, 3, &snap, &size) == 3);
+  /* a snapshot larger than the whole cache is refused, and nothing is
+   * evicted for it */
+  long entries = st->entries, evicted = st->evicted;
+  static char huge[80 * 1024];
+  plan3(&p, 1000, 1000, 1000);
+  ENSURE(mgPrefix_store(c, &p, 1, huge, sizeof huge) == 0);
+  ENSURE(st->entries == entries && st->evicted == evicted);
+  plan3(&p, 399 % 7, 399, 1);
+  ENSURE(mgPrefix_lookup(c, &p, 3, &snap, &size) == 3);
   mgPrefix_free(c);
 }
 

@@ -32,6 +32,7 @@ struct mgPrefixCache {
   Entry *newest, *oldest;
   uint64_t next_id;
   mgPrefixStats stats;
+  size_t entry_bytes; /* the part of stats.bytes that eviction could free */
 };
 
 static uint64_t valueBits(double v) {
@@ -186,6 +187,15 @@ int mgPrefix_store(mgPrefixCache *c, const mgPlan *plan, int ncmds, const void *
   e->size = size;
   memcpy(e->snap, snap, size);
   size_t need = entryBytes(e);
+  /* what stays when every other entry is evicted: the table and the path.
+   * A snapshot that does not fit even then is refused before anything is
+   * evicted for it */
+  size_t kept = c->stats.bytes - c->entry_bytes;
+  for (int i = 0; i < k; i++) kept += entryBytes(path[i]);
+  if (kept + need > c->max_bytes) {
+    free(e);
+    return 0;
+  }
   /* the path becomes the newest, so the entries evicted for room are other leaves */
   touchPath(c, path, k);
   while (c->oldest && c->stats.bytes + need > c->max_bytes) {
@@ -196,6 +206,7 @@ int mgPrefix_store(mgPrefixCache *c, const mgPlan *plan, int ncmds, const void *
     lruUnlink(c, old);
     unhash(c, old);
     c->stats.bytes -= entryBytes(old);
+    c->entry_bytes -= entryBytes(old);
     c->stats.entries--;
     c->stats.evicted++;
     free(old);
@@ -210,6 +221,7 @@ int mgPrefix_store(mgPrefixCache *c, const mgPlan *plan, int ncmds, const void *
   lruPushNewest(c, e);
   touchPath(c, path, k); /* the new leaf's ancestors stay newer than it */
   c->stats.bytes += need;
+  c->entry_bytes += need;
   c->stats.entries++;
   c->stats.stored++;
   if ((size_t)c->stats.entries > c->nbuckets) rehash(c);
