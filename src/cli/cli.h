@@ -44,6 +44,11 @@ int mgCli_value(int argc, char **argv, int *i, const char **value);
 /* 1 when both names exist and are the same file (device and inode), so an
  * output would overwrite that input */
 int mgCli_sameFile(const char *a, const char *b);
+/* 0, or -1 after "microga: COMMAND: FLAG OUT is the INPUT input; refusing
+ * to overwrite it" on stderr when out (given as flag) is the same file as
+ * one of inputs[0..n) ({flag, name}; a NULL name is not given) */
+int mgCli_checkNotInput(const char *command, const char *flag, const char *out,
+                        const char *const inputs[][2], size_t n);
 /* prints err as "microga: <msg>" and returns its status (MG_EXIT_RUNTIME if unset) */
 int mgCli_fail(const mgError *err);
 /* resolves and loads --world; prints the error and returns its status, 0 on success */

@@ -194,6 +194,18 @@ int mgCli_sameFile(const char *a, const char *b) {
          sa.st_ino == sb.st_ino;
 }
 
+int mgCli_checkNotInput(const char *command, const char *flag, const char *out,
+                        const char *const inputs[][2], size_t n) {
+  if (!out) return 0;
+  for (size_t i = 0; i < n; i++)
+    if (inputs[i][1] && inputs[i][1] != out && mgCli_sameFile(out, inputs[i][1])) {
+      fprintf(stderr, "microga: %s: %s %s is the %s input; refusing to overwrite it\n", command,
+              flag, out, inputs[i][0]);
+      return -1;
+    }
+  return 0;
+}
+
 int mgCli_fail(const mgError *err) {
   fprintf(stderr, "microga: %s\n", err->msg[0] ? err->msg : "unknown error");
   return err->status ? err->status : MG_EXIT_RUNTIME;

@@ -150,6 +150,10 @@ int mgCli_export(int argc, char **argv) {
     info.seed = (uint64_t)s;
   }
 
+  const char *const inputs[][2] = {
+      {"--chromosome", a.chromosome}, {"--plan", a.plan}, {"--calibration", a.calibration}};
+  if (a.out && strcmp(a.out, "-") != 0 && mgCli_checkNotInput("export", "-o", a.out, inputs, 3) != 0)
+    return MG_EXIT_USAGE;
   /* both are large; keep them off the stack */
   mgPlan *plan = malloc(sizeof *plan);
   char *chrom_text = malloc(MG_CHROM_MAX + 1);

@@ -69,6 +69,12 @@ int mgCli_render(int argc, char **argv) {
   mgWorld *world = NULL;
   int status = mgCli_loadWorld(world_name, &world);
   if (status != 0) return status;
+  /* the world's own path (found on MICROGA_WORLD_PATH) and the log */
+  const char *const inputs[][2] = {{"--world", world->path}, {"--log", log_name}};
+  if (mgCli_checkNotInput("render", "-o", out, inputs, 2) != 0) {
+    mgWorld_free(world);
+    return MG_EXIT_USAGE;
+  }
   if (have_goal) memcpy(world->goal, goal, sizeof goal);
   if (tolerance_m > 0) world->goal_tolerance_m = tolerance_m;
   mgError err = {0};

@@ -148,19 +148,12 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
  * writing it would replace what this replay reads */
 static int checkNotInput(const char *flag, const char *out, const mgReplayArgs *a,
                          const mgWorld *world) {
-  if (!out) return 0;
-  const char *inputs[][2] = {{"--world", world->path},
-                             {"--chromosome", a->chromosome},
-                             {"--plan", a->plan},
-                             {"--calibration", a->calibration},
-                             {"--log", a->log}};
-  for (size_t i = 0; i < sizeof inputs / sizeof inputs[0]; i++)
-    if (inputs[i][1] && inputs[i][1] != out && mgCli_sameFile(out, inputs[i][1])) {
-      fprintf(stderr, "microga: replay: %s %s is the %s input; refusing to overwrite it\n", flag,
-              out, inputs[i][0]);
-      return -1;
-    }
-  return 0;
+  const char *const inputs[][2] = {{"--world", world->path},
+                                   {"--chromosome", a->chromosome},
+                                   {"--plan", a->plan},
+                                   {"--calibration", a->calibration},
+                                   {"--log", a->log}};
+  return mgCli_checkNotInput("replay", flag, out, inputs, sizeof inputs / sizeof inputs[0]);
 }
 
 static int isBitText(const char *s) {
