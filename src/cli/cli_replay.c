@@ -23,7 +23,8 @@
  * adds the spread_* keys to the object. With --png the picture shows every
  * sample's trajectory (replayed in process, on past any contact, like the
  * nominal one) faint under the nominal path, with each sample's first
- * contact and its end point (white: reached untouched, black: not).
+ * contact and its end point (white: reached untouched, black: not), for
+ * at most MG_REPLAY_PNG_SAMPLES_MAX samples.
  * A --log or --png naming one of the inputs (the same file, also through a
  * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
@@ -32,9 +33,11 @@
  * its bits hold (a `--moves 12` run's 288 bits are 12 moves).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
  * chromosome / calibration (with file:line), 128 + N when signal N
- * interrupted the spread's executions (their scratch files removed). */
+ * interrupted the spread's executions or the picture's replays (their
+ * scratch files removed). */
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,6 +46,7 @@
 
 #include "cli.h"
 #include "microga/calibration.h"
+#include "microga/cancel.h"
 #include "microga/clearance.h"
 #include "microga/plan.h"
 #include "microga/render.h"
@@ -58,6 +62,10 @@
 /* the spread picture's samples: a record every this many steps is a smooth
  * line at a tenth of the cost of memory */
 #define MG_REPLAY_SAMPLE_RECORD_PERIOD 10
+/* --png draws at most this many samples: each trajectory is held until the
+ * picture is drawn (about 0.28 MB a sample), and 500 faint lines already
+ * cover every way the plan fans out */
+#define MG_REPLAY_PNG_SAMPLES_MAX 500
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
@@ -123,6 +131,12 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
   if (a->spread_text) {
     if (mgCli_parseLong("--spread", a->spread_text, 1, MG_ROBUST_SAMPLES_MAX, &a->spread) != 0)
       return MG_EXIT_USAGE;
+  }
+  if (a->spread > MG_REPLAY_PNG_SAMPLES_MAX && a->png) {
+    fprintf(stderr, "microga: replay: --png draws at most %d samples, not --spread %ld (the "
+                    "figures alone take any N up to %d)\n",
+            MG_REPLAY_PNG_SAMPLES_MAX, a->spread, MG_ROBUST_SAMPLES_MAX);
+    return MG_EXIT_USAGE;
   }
   if (a->seed_text && mgCli_parseLong("--spread-seed", a->seed_text, 0, LONG_MAX, &a->seed) != 0)
     return MG_EXIT_USAGE;
@@ -224,9 +238,18 @@ static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *
 
 /* --spread with --png: replays every sample in process (on past any contact,
  * a record every MG_REPLAY_SAMPLE_RECORD_PERIOD steps) through the scratch
- * log at tmp_path, and renders them under the nominal log at log_path */
+ * log at tmp_path, and renders them under the nominal log at log_path.
+ * The stop signals are held while it draws and polled between samples: a
+ * stop ends it with 128 + signal (the signal taken), so the caller still
+ * removes the scratch log */
 static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgReplaySpread *sp,
                           const char *log_path, const char *tmp_path, const char *png_path) {
+  sigset_t stop, old;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGHUP);
+  sigprocmask(SIG_BLOCK, &stop, &old);
   mgError err = {0};
   long n = sp->st.n;
   mgLog nominal;
@@ -244,6 +267,7 @@ static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgRepl
   def.stop_at_contact = 0;
   def.record_period = MG_REPLAY_SAMPLE_RECORD_PERIOD;
   for (; done < n; done++) {
+    if (mgCancel_check(&err) != 0) goto out;
     mgPlan p;
     mgSimResult res;
     mgSpread_perturb(&sp->cal.spread, plan, sp->stream, done, &p);
@@ -260,13 +284,26 @@ static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgRepl
     if (sim_rc != 0 || mgStatelog_read(tmp_path, &logs[done], &err) != 0) goto out;
     reached[done] = sp->each[done].reached;
   }
-  rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, NULL, png_path, &err);
+  if (mgCancel_check(&err) == 0)
+    rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, NULL, png_path, &err);
 out:
   for (long k = 0; k < done; k++) mgLog_free(&logs[k]);
   free(logs);
   free(reached);
   mgLog_free(&nominal);
-  return rc == 0 ? MG_EXIT_OK : mgCli_fail(&err);
+  int status = rc == 0 ? MG_EXIT_OK : mgCli_fail(&err);
+  /* a stop signal is taken, so restoring the mask does not kill us before
+   * the caller's clean-up; one that came after the picture is taken too */
+  struct timespec zero = {0, 0};
+  int sig = sigtimedwait(&stop, NULL, &zero);
+  if (sig > 0 && status == MG_EXIT_OK) {
+    unlink(png_path);
+    mgError_set(&err, 128 + sig, "interrupted by %s",
+                sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP");
+    status = mgCli_fail(&err);
+  }
+  sigprocmask(SIG_SETMASK, &old, NULL);
+  return status;
 }
 
 static void printJson(const mgSimResult *r, double distance_m, const mgReplaySpread *sp) {
