@@ -125,10 +125,10 @@ expect 2 "" -- "$bin" replay "${w[@]}" --plan clear.plan --spread 3 --spread-see
 expect 2 "" -- "$bin" replay "${w[@]}" --plan clear.plan --spread 3 --jobs 0
 
 # an interrupt ends the executions with 128 + signal, nothing on stdout and
-# no scratch file left
+# no scratch file left (--png takes at most 500: replay_spread_stop.sh)
 mkdir intr
 rc=0
-TMPDIR=$tmp/intr "$bin" replay "${w[@]}" --plan clear.plan --spread 100000 --jobs 2 --png i.png \
+TMPDIR=$tmp/intr "$bin" replay "${w[@]}" --plan clear.plan --spread 100000 --jobs 2 \
   >intr.out 2>intr.err &
 pid=$!
 sleep 2
