@@ -590,6 +590,18 @@ typedef struct Slot {
   double start_s;
 } Slot;
 
+/* ^Z (SIGTSTP, held by the batch): the runs are in process groups of their
+ * own, which the terminal's signal does not reach, so each run's group is
+ * stopped, then the batch; when it is continued (fg, bg, SIGCONT) so are
+ * the runs */
+static void suspend(const Slot *slots, int jobs) {
+  for (int s = 0; s < jobs; s++)
+    if (slots[s].pid) kill(-slots[s].pid, SIGSTOP);
+  raise(SIGSTOP);
+  for (int s = 0; s < jobs; s++)
+    if (slots[s].pid) kill(-slots[s].pid, SIGCONT);
+}
+
 int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out) {
   int jobs = b->opt.jobs, running = 0, exhausted = 0, failure = 0, stop = 0;
   Slot *slots = calloc((size_t)jobs, sizeof *slots);
@@ -603,6 +615,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
   sigaddset(&wait_for, SIGTERM);
   sigaddset(&wait_for, SIGHUP);
   sigaddset(&wait_for, SIGCHLD);
+  sigaddset(&wait_for, SIGTSTP);
   for (;;) {
     int no_more = stop || failure || exhausted || (src->stopping && src->stopping(src->ctx));
     for (int s = 0; s < jobs && !no_more; s++) {
@@ -627,6 +640,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
     if (running == 0 && no_more) break;
     struct timespec tick = {0, MG_BATCH_POLL_NS};
     int sig = sigtimedwait(&wait_for, NULL, &tick);
+    if (sig == SIGTSTP) suspend(slots, jobs);
     if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP) && !stop) {
       stop = sig;
       for (int s = 0; s < jobs; s++)
@@ -786,6 +800,7 @@ int mgCli_batch(int argc, char **argv) {
     sigaddset(&stop, SIGTERM);
     sigaddset(&stop, SIGHUP);
     sigaddset(&stop, SIGCHLD);
+    sigaddset(&stop, SIGTSTP);
     sigprocmask(SIG_BLOCK, &stop, &old);
     status = runBatch(&b);
     sigprocmask(SIG_SETMASK, &old, NULL);
