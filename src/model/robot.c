@@ -44,13 +44,12 @@ double mgDrive_param(const mgDrive *drive, const char *key, double fallback) {
 /* a plugin is a differential drive when its library says so:
  * libgazebo_ros_diff_drive.so, libDiffDrivePlugin.so, ... */
 static int isDrivePlugin(const xmlNode *plugin) {
-  xmlChar *file = xmlGetProp(plugin, (const xmlChar *)"filename");
-  char flat[256];
+  char file[256], flat[256];
+  mgSdf_prop(plugin, "filename", file, sizeof file);
   size_t n = 0;
-  for (const char *s = file ? (const char *)file : ""; *s && n + 1 < sizeof flat; s++)
+  for (const char *s = file; *s && n + 1 < sizeof flat; s++)
     if (*s != '_' && *s != '-') flat[n++] = (char)tolower((unsigned char)*s);
   flat[n] = '\0';
-  xmlFree(file);
   return strstr(flat, "diffdrive") != NULL;
 }
 
@@ -214,15 +213,14 @@ static int parseJoint(const mgSdfDoc *doc, const xmlNode *j, mgRobotModel *r, mg
 
 /* the element's whole text as one finite number, or 0 */
 static int plainNumber(const xmlNode *node, double *out) {
-  xmlChar *content = xmlNodeGetContent(node);
-  const char *s = content ? (const char *)content : "";
+  char s[MG_SDF_TEXT_MAX];
+  if (mgSdf_content(node, s, sizeof s) != 0) return 0;
   char *end;
   errno = 0;
   double v = strtod(s, &end);
   int ok = end != s && errno != ERANGE && isfinite(v);
   while (ok && isspace((unsigned char)*end)) end++;
   ok = ok && *end == '\0';
-  xmlFree(content);
   if (ok) *out = v;
   return ok;
 }

@@ -28,6 +28,7 @@
 typedef struct ParseState {
   int failed;
   int line;
+  int out_of_memory; /* libxml2 could not allocate: the machine's failure, not the file's */
   char msg[512];
 } ParseState;
 
@@ -46,6 +47,7 @@ static void setParseError(ParseState *st, int line, const char *msg) {
 static void onXmlError(void *ctx, xmlErrorPtr e) {
   xmlParserCtxtPtr ctxt = ctx;
   if (!ctxt || !e || e->level == XML_ERR_WARNING) return;
+  if (e->code == XML_ERR_NO_MEMORY) ((ParseState *)ctxt->_private)->out_of_memory = 1;
   const char *msg = e->message ? e->message : "XML error";
   /* libxml2's advice (XML_PARSE_HUGE) is not the user's to take */
   if (strncmp(msg, "Excessive depth", 15) == 0) msg = "elements nest too deeply (limit 256 levels)";
@@ -86,8 +88,14 @@ int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mg
   if (len > MG_SDF_FILE_MAX || len > INT_MAX)
     return mgError_set(err, MG_EXIT_INPUT, "%s: too large (%zu bytes, limit %u)", name, len,
                        MG_SDF_FILE_MAX);
+  xmlGenericErrorFunc saved_handler = xmlGenericError;
+  void *saved_handler_ctx = xmlGenericErrorContext;
+  xmlSetGenericErrorFunc(NULL, quietXml);
   xmlParserCtxtPtr ctxt = xmlCreateMemoryParserCtxt(xml, (int)len);
-  if (!ctxt) return mgError_set(err, MG_EXIT_RUNTIME, "%s: cannot create an XML parser", name);
+  if (!ctxt) {
+    xmlSetGenericErrorFunc(saved_handler_ctx, saved_handler);
+    return mgError_set(err, MG_EXIT_RUNTIME, "%s: out of memory (an XML parser)", name);
+  }
   ParseState st = {0};
   ctxt->_private = &st;
   ctxt->sax->serror = onXmlError;
@@ -96,9 +104,6 @@ int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mg
   ctxt->sax->entityDecl = onEntityDecl;
   /* no XML_PARSE_NOENT, no XML_PARSE_DTDLOAD, no XML_PARSE_HUGE: on purpose */
   xmlCtxtUseOptions(ctxt, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
-  xmlGenericErrorFunc saved_handler = xmlGenericError;
-  void *saved_handler_ctx = xmlGenericErrorContext;
-  xmlSetGenericErrorFunc(NULL, quietXml);
   xmlParseDocument(ctxt);
   xmlSetGenericErrorFunc(saved_handler_ctx, saved_handler);
   xmlDocPtr parsed = ctxt->myDoc;
@@ -107,6 +112,7 @@ int mgSdf_parse(const char *xml, size_t len, const char *name, mgSdfDoc *doc, mg
   xmlFreeParserCtxt(ctxt);
   if (!ok) {
     if (parsed) xmlFreeDoc(parsed);
+    if (st.out_of_memory) return mgError_set(err, MG_EXIT_RUNTIME, "%s: out of memory (XML)", name);
     return mgError_set(err, MG_EXIT_INPUT, "%s:%d: invalid XML: %s", name,
                        st.line > 0 ? st.line : 1, st.msg);
   }
@@ -164,9 +170,47 @@ int mgSdf_fail(const mgSdfDoc *doc, const xmlNode *node, mgError *err, const cha
   return mgError_set(err, MG_EXIT_INPUT, "%s:%d: %s", doc->path, mgSdf_line(node), msg);
 }
 
+/* appends the text of the nodes from first on (and of their elements'
+ * children, as xmlNodeGetContent reads them) to buf[*n..size); 1 when it
+ * did not all fit. libxml2's own copy would be an allocation that can fail
+ * and look like no text */
+static int appendText(const xmlNode *first, char *buf, size_t size, size_t *n) {
+  int over = 0;
+  for (const xmlNode *c = first; c; c = c->next) {
+    if (c->type == XML_ELEMENT_NODE) {
+      over |= appendText(c->children, buf, size, n);
+    } else if ((c->type == XML_TEXT_NODE || c->type == XML_CDATA_SECTION_NODE) && c->content) {
+      size_t len = strlen((const char *)c->content);
+      size_t room = size - 1 - *n, take = len < room ? len : room;
+      memcpy(buf + *n, c->content, take);
+      *n += take;
+      over |= take < len;
+    }
+  }
+  buf[*n] = '\0';
+  return over;
+}
+
+int mgSdf_content(const xmlNode *node, char *buf, size_t size) {
+  size_t n = 0;
+  buf[0] = '\0';
+  return node && appendText(node->children, buf, size, &n) ? -1 : 0;
+}
+
+int mgSdf_prop(const xmlNode *node, const char *name, char *buf, size_t size) {
+  buf[0] = '\0';
+  const xmlAttr *a = xmlHasProp(node, (const xmlChar *)name);
+  if (!a || a->type != XML_ATTRIBUTE_NODE) return 0;
+  size_t n = 0;
+  return appendText(a->children, buf, size, &n) ? -1 : 1;
+}
+
 int mgSdf_text(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t size, mgError *err) {
-  xmlChar *content = xmlNodeGetContent(node);
-  const char *s = content ? (const char *)content : "";
+  char content[MG_SDF_TEXT_MAX];
+  if (mgSdf_content(node, content, sizeof content) != 0)
+    return mgSdf_fail(doc, node, err, "<%s> text is too long (limit %zu characters)",
+                      (const char *)node->name, sizeof content - 1);
+  const char *s = content;
   while (isspace((unsigned char)*s)) s++;
   size_t n = strlen(s);
   while (n > 0 && isspace((unsigned char)s[n - 1])) n--;
@@ -178,28 +222,24 @@ int mgSdf_text(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t size,
     memcpy(buf, s, n);
     buf[n] = '\0';
   }
-  xmlFree(content);
   return rc;
 }
 
 int mgSdf_attr(const mgSdfDoc *doc, const xmlNode *node, const char *name, char *buf,
                size_t size, mgError *err) {
-  xmlChar *v = xmlGetProp(node, (const xmlChar *)name);
-  int rc = 0;
+  if (mgSdf_prop(node, name, buf, size) >= 0) return 0;
   buf[0] = '\0';
-  if (v && strlen((const char *)v) >= size)
-    rc = mgSdf_fail(doc, node, err, "<%s %s=...> is too long (limit %zu characters)",
+  return mgSdf_fail(doc, node, err, "<%s %s=...> is too long (limit %zu characters)",
                     (const char *)node->name, name, size - 1);
-  else if (v)
-    snprintf(buf, size, "%s", (const char *)v);
-  xmlFree(v);
-  return rc;
 }
 
 int mgSdf_numbers(const mgSdfDoc *doc, const xmlNode *node, int n, double *out, mgError *err) {
-  xmlChar *content = xmlNodeGetContent(node);
-  const char *s = content ? (const char *)content : "";
+  char content[MG_SDF_TEXT_MAX];
   const char *elem = (const char *)node->name;
+  if (mgSdf_content(node, content, sizeof content) != 0)
+    return mgSdf_fail(doc, node, err, "<%s> text is too long (limit %zu characters)", elem,
+                      sizeof content - 1);
+  const char *s = content;
   int count = 0, rc = 0;
   while (rc == 0) {
     while (isspace((unsigned char)*s)) s++;
@@ -235,7 +275,6 @@ int mgSdf_numbers(const mgSdfDoc *doc, const xmlNode *node, int n, double *out, 
   if (rc == 0 && count != n)
     rc = mgSdf_fail(doc, node, err, "<%s> needs %d value%s, found %d", elem, n, n == 1 ? "" : "s",
                     count);
-  xmlFree(content);
   return rc;
 }
 
@@ -379,9 +418,8 @@ static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
     if (mgSdf_read(config, &cfg, err) != 0) return -1;
     xmlNode *root = xmlDocGetRootElement(cfg.doc), *pick = NULL;
     for (xmlNode *s = mgSdf_child(root, "sdf"); s; s = mgSdf_next(s, "sdf")) {
-      xmlChar *v = xmlGetProp(s, (const xmlChar *)"version");
-      int is16 = v && strcmp((const char *)v, "1.6") == 0;
-      xmlFree(v);
+      char v[8];
+      int is16 = mgSdf_prop(s, "version", v, sizeof v) == 1 && strcmp(v, "1.6") == 0;
       if (!pick || is16) pick = s;
       if (is16) break;
     }

@@ -21,6 +21,7 @@ struct mgRobotModel; /* world.h */
 #define MG_SDF_FILE_MAX (16u << 20) /* bytes */
 /* any coordinate, size or angle beyond this is a typo, not a maze */
 #define MG_SDF_VALUE_LIMIT 1.0e6
+#define MG_SDF_TEXT_MAX 8192 /* bytes of an element's text the readers take, whitespace too */
 
 /* a parsed document and the name its messages use */
 typedef struct mgSdfDoc {
@@ -43,6 +44,12 @@ int mgSdf_line(const xmlNode *node);
 int mgSdf_fail(const mgSdfDoc *doc, const xmlNode *node, mgError *err, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
+/* node's text (xmlNodeGetContent's, without its allocation) into buf;
+ * -1 when it does not fit (buf then holds what did) */
+int mgSdf_content(const xmlNode *node, char *buf, size_t size);
+/* attribute name's value into buf: 1, 0 when node has none (buf ""), -1
+ * when it does not fit */
+int mgSdf_prop(const xmlNode *node, const char *name, char *buf, size_t size);
 /* an element's text, trimmed, into buf; error when longer than size - 1 */
 int mgSdf_text(const mgSdfDoc *doc, const xmlNode *node, char *buf, size_t size, mgError *err);
 /* an attribute's value into buf ("" when absent); error when too long */
