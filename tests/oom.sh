@@ -15,4 +15,7 @@ rc=0
   echo "FAIL: no checkpoint left (status $rc: $(cat "$tmp/err"))"
   exit 1
 }
+# full stacks, so that lsan.supp's entry for libxml2's own leak on a failed
+# allocation matches (the fast unwinder stops inside libxml2)
+export ASAN_OPTIONS="${ASAN_OPTIONS:-}:fast_unwind_on_malloc=0"
 "$test_oom" "$tmp/run/checkpoint"
