@@ -155,6 +155,34 @@ int main(void) {
   noChildren();
   alarm(0);
 
+  /* a batch of MG_POOL_ALL_FAILED_MIN plans that all fail the same way,
+   * retries included, is the machine's failure: an error, every worker
+   * reaped; one plan fewer, or all_failed_min 0 (eval), is a result */
+  {
+    static char spec[512];
+    int at = 0;
+    for (int s = 1; s <= 2 * MG_POOL_ALL_FAILED_MIN; s++)
+      at += snprintf(spec + at, sizeof spec - (size_t)at, "%sexit:%d", s > 1 ? "," : "", s);
+    for (int k = 0; k < 3; k++) {
+      mgPoolDef fd = mgPool_defaultDef();
+      fd.jobs = 2;
+      fd.faults = spec;
+      if (k == 2) fd.all_failed_min = 0;
+      int n = k == 1 ? MG_POOL_ALL_FAILED_MIN - 1 : MG_POOL_ALL_FAILED_MIN;
+      ENSURE(mgPool_create(world, &fit, &fd, &pool, &err) == 0);
+      int rc = mgPool_evaluate(pool, plans, n, bad, &err);
+      if (k == 0) {
+        ENSURE(rc == -1 && err.status == MG_EXIT_RUNTIME && strstr(err.msg, "(exit)"));
+        noChildren();
+      } else {
+        ENSURE(rc == 0);
+        for (int i = 0; i < n; i++) ENSURE(bad[i].failure == MG_EVAL_EXIT);
+      }
+      mgPool_free(pool);
+    }
+    noChildren();
+  }
+
   /* a malformed fault spec is refused */
   def.faults = "explode:1";
   ENSURE(mgPool_create(world, &fit, &def, &pool, &err) == -1 && err.status == MG_EXIT_USAGE);

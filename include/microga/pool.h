@@ -42,7 +42,13 @@ typedef struct mgPoolDef {
   const char *scratch_parent; /* where the scratch directory is made; NULL = $TMPDIR or /tmp */
   const char *faults;         /* test-only fault spec (see src/pool.c), NULL in normal use */
   size_t prefix_cache_bytes;  /* prefix reuse (include/microga/prefix.h): the cache's bound; 0 = off */
+  int all_failed_min;         /* MG_POOL_ALL_FAILED_MIN: a batch of at least this many plans that
+                               * all fail the same way, retry included, is an error; 0 = never */
 } mgPoolDef;
+
+/* a batch this large whose every plan fails the same way twice is the
+ * machine's failure (no simulation can run), not the plans' */
+#define MG_POOL_ALL_FAILED_MIN 8
 
 /* jobs 0 (online CPUs), optimiser-mode simulation, limit from the plan,
  * prefix reuse with MG_PREFIX_DEFAULT_BYTES (off when the environment has
@@ -72,7 +78,9 @@ int mgPool_create(const mgWorld *world, const mgFitnessDef *fit, const mgPoolDef
 void mgPool_free(mgPool *pool);
 /* simulates plans[0..n-1] and scores them into out[0..n-1] (input order).
  * Failed simulations are results, not errors; -1 only when the pool itself
- * cannot work (fork, socket or scratch I/O failing), with every worker reaped */
+ * cannot work (fork, socket or scratch I/O failing, a worker unable to
+ * write its log, every plan of a batch of def.all_failed_min or more
+ * failing the same way) or a stop signal came, with every worker reaped */
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err);
 const mgPoolStats *mgPool_stats(const mgPool *pool);
 int mgPool_jobs(const mgPool *pool);

@@ -314,6 +314,7 @@ int mgCli_eval(int argc, char **argv) {
   mgPoolDef pdef = mgPool_defaultDef();
   pdef.jobs = jobs;
   pdef.faults = getenv("MICROGA_TEST_FAULT");
+  pdef.all_failed_min = 0; /* each plan's failure is its own line of the output */
   mgError err = {0};
   mgPool *pool = NULL;
   mgPlan *plans = malloc(sizeof *plans * MG_EVAL_BATCH);

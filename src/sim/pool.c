@@ -27,7 +27,8 @@
  * only a failure that repeats is the result. A worker that cannot write
  * its log (the scratch directory full, a file size limit) is not a failed
  * plan: every other would fail the same way, so the batch stops with an
- * error that says why. Simulations are numbered 1,
+ * error that says why; so is a batch of mgPoolDef.all_failed_min plans or
+ * more that all fail the same way, retries included. Simulations are numbered 1,
  * 2, ... in launch order over the pool's whole life: a batch's plans in
  * input order, then its retries in input order.
  *
@@ -144,6 +145,7 @@ mgPoolDef mgPool_defaultDef(void) {
   d.faults = NULL;
   const char *reuse = getenv("MICROGA_PREFIX_REUSE");
   d.prefix_cache_bytes = reuse && strcmp(reuse, "0") == 0 ? 0 : MG_PREFIX_DEFAULT_BYTES;
+  d.all_failed_min = MG_POOL_ALL_FAILED_MIN;
   return d;
 }
 
@@ -536,6 +538,18 @@ typedef struct Pass {
 
 static int runPass(mgPool *pool, const Pass *ps, mgError *err);
 
+/* kills and reaps every worker, removing the log of any busy one */
+static void killWorkers(mgPool *pool) {
+  for (int i = 0; i < pool->def.jobs; i++) {
+    Worker *w = &pool->workers[i];
+    if (w->pid <= 0) continue;
+    int status;
+    int was_busy = w->busy;
+    reap(w, 1, &status);
+    if (was_busy) unlink(w->log);
+  }
+}
+
 int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out, mgError *err) {
   if (n <= 0) return 0;
   int *index = malloc(sizeof *index * (size_t)n);
@@ -567,6 +581,15 @@ int mgPool_evaluate(mgPool *pool, const mgPlan *plans, int n, mgEvaluation *out,
         pool->stats.failed[out[index[k]].failure]++;
         pool->stats.failed_total++;
       }
+  }
+  if (rc == 0 && pool->def.all_failed_min > 0 && n >= pool->def.all_failed_min) {
+    int same = out[0].failure != MG_EVAL_OK;
+    for (int i = 1; same && i < n; i++) same = out[i].failure == out[0].failure;
+    if (same)
+      rc = mgError_set(err, MG_EXIT_RUNTIME,
+                       "all %d simulations of a batch failed (%s), each twice: no simulation can "
+                       "run here", n, mgEvalFailure_name(out[0].failure));
+    if (same) killWorkers(pool);
   }
   sigprocmask(SIG_SETMASK, &old, NULL);
   free(index);
@@ -702,13 +725,6 @@ static int runPass(mgPool *pool, const Pass *ps, mgError *err) {
   if (rc == 0 && (pool->stop_signal = interrupted(err)) != 0) rc = -1;
   /* on an error (an interrupt, or the pool cannot go on) every worker is
    * killed and nothing is left behind; a later batch forks new ones */
-  for (int i = 0; rc != 0 && i < pool->def.jobs; i++) {
-    Worker *w = &pool->workers[i];
-    if (w->pid <= 0) continue;
-    int status;
-    int was_busy = w->busy;
-    reap(w, 1, &status);
-    if (was_busy) unlink(w->log);
-  }
+  if (rc != 0) killWorkers(pool);
   return rc;
 }
