@@ -62,10 +62,10 @@ int main(int argc, char **argv) {
   /* what went to stdout (--help, --version, a last line) must have got
    * there: /dev/full or a closed pipe is a failure, not a silent exit 0 */
   errno = 0;
-  if (fflush(stdout) != 0 || ferror(stdout)) {
+  if ((fflush(stdout) != 0 || ferror(stdout)) && status == MG_EXIT_OK) {
     fprintf(stderr, "microga: cannot write to standard output: %s\n",
             errno ? strerror(errno) : "write error");
-    if (status == MG_EXIT_OK) status = MG_EXIT_RUNTIME;
+    status = MG_EXIT_RUNTIME;
   }
   exit(status);
 }
