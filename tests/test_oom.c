@@ -111,8 +111,10 @@ int main(int argc, char **argv) {
   failAlloc_setup();
   const char *src = getenv("MICROGA_SOURCE_DIR");
   ENSURE(src != NULL);
-  char world[4096], dir[] = "/tmp/microga-oom-XXXXXX", plan[4200], chrom[4200];
+  const char *tmp = getenv("TMPDIR");
+  char world[4096], dir[4096], plan[4200], chrom[4200];
   snprintf(world, sizeof world, "%s/worlds/maze2.world", src);
+  snprintf(dir, sizeof dir, "%s/microga-oom-XXXXXX", tmp && *tmp ? tmp : "/tmp");
   ENSURE(mkdtemp(dir) != NULL);
   snprintf(plan, sizeof plan, "%s/p.plan", dir);
   snprintf(chrom, sizeof chrom, "%s/c.chromosome", dir);
