@@ -1,7 +1,9 @@
 # Hostile and careless use of the command line: planted symlinks at the
 # atomic writers' names, FIFOs and devices as input files, signals while
 # eval waits, two runs into one directory, invalid UTF-8 into eval's JSON,
-# plans whose total motion would run for hours.
+# plans whose total motion would run for hours, a goal 900 m away, closed
+# or full standard streams, a full TMPDIR and ulimit -f, outputs naming
+# their own inputs.
 microga_script_test(atomic_cli atomic_cli.sh)
 microga_script_test(input_types input_types.sh)
 microga_script_test(eval_signals eval_signals.sh)
