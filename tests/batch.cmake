@@ -21,3 +21,4 @@ microga_script_test(batch_names batch_names.sh)
 microga_script_test(batch_keep batch_keep.sh)
 # --expect-reach at its limits, an unreadable --expect, a held OUT, BOMs
 microga_script_test(batch_checks batch_checks.sh)
+microga_script_test(batch_suspend batch_suspend.sh)

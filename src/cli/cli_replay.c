@@ -23,7 +23,8 @@
  * adds the spread_* keys to the object. With --png the picture shows every
  * sample's trajectory (replayed in process, on past any contact, like the
  * nominal one) faint under the nominal path, with each sample's first
- * contact and its end point (white: reached untouched, black: not).
+ * contact and its end point (white: reached untouched, black: not), for
+ * at most MG_REPLAY_PNG_SAMPLES_MAX samples.
  * A --log or --png naming one of the inputs (the same file, also through a
  * link) is a usage error, found before anything is written.
  * A --chromosome value made only of 0, 1, commas and spaces is the bits;
@@ -32,9 +33,11 @@
  * its bits hold (a `--moves 12` run's 288 bits are 12 moves).
  * Exit status: 0 done, 1 runtime failure, 2 usage, 3 bad world / plan /
  * chromosome / calibration (with file:line), 128 + N when signal N
- * interrupted the spread's executions (their scratch files removed). */
+ * interrupted the spread's executions or the picture's replays (their
+ * scratch files removed). */
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +52,7 @@
 #include "microga/render.h"
 #include "microga/robust.h"
 #include "microga/sim.h"
+#include "microga/stop.h"
 
 /* replay logs every step: a trajectory to look at, not a fitness */
 #define MG_REPLAY_RECORD_PERIOD 1
@@ -57,6 +61,10 @@
 /* the spread picture's samples: a record every this many steps is a smooth
  * line at a tenth of the cost of memory */
 #define MG_REPLAY_SAMPLE_RECORD_PERIOD 10
+/* --png draws at most this many samples: each trajectory is held until the
+ * picture is drawn (about 0.28 MB a sample), and 500 faint lines already
+ * cover every way the plan fans out */
+#define MG_REPLAY_PNG_SAMPLES_MAX 500
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
@@ -137,6 +145,12 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
     if (mgCli_parseLong("--spread", a->spread_text, 1, MG_ROBUST_SAMPLES_MAX, &a->spread) != 0)
       return MG_EXIT_USAGE;
   }
+  if (a->spread > MG_REPLAY_PNG_SAMPLES_MAX && a->png) {
+    fprintf(stderr, "microga: replay: --png draws at most %d samples, not --spread %ld (the "
+                    "figures alone take any N up to %d)\n",
+            MG_REPLAY_PNG_SAMPLES_MAX, a->spread, MG_ROBUST_SAMPLES_MAX);
+    return MG_EXIT_USAGE;
+  }
   if (a->seed_text && mgCli_parseLong("--spread-seed", a->seed_text, 0, LONG_MAX, &a->seed) != 0)
     return MG_EXIT_USAGE;
   if (a->jobs_text) {
@@ -161,19 +175,12 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
  * writing it would replace what this replay reads */
 static int checkNotInput(const char *flag, const char *out, const mgReplayArgs *a,
                          const mgWorld *world) {
-  if (!out) return 0;
-  const char *inputs[][2] = {{"--world", world->path},
-                             {"--chromosome", a->chromosome},
-                             {"--plan", a->plan},
-                             {"--calibration", a->calibration},
-                             {"--log", a->log}};
-  for (size_t i = 0; i < sizeof inputs / sizeof inputs[0]; i++)
-    if (inputs[i][1] && inputs[i][1] != out && mgCli_sameFile(out, inputs[i][1])) {
-      fprintf(stderr, "microga: replay: %s %s is the %s input; refusing to overwrite it\n", flag,
-              out, inputs[i][0]);
-      return -1;
-    }
-  return 0;
+  const char *const inputs[][2] = {{"--world", world->path},
+                                   {"--chromosome", a->chromosome},
+                                   {"--plan", a->plan},
+                                   {"--calibration", a->calibration},
+                                   {"--log", a->log}};
+  return mgCli_checkNotInput("replay", flag, out, inputs, sizeof inputs / sizeof inputs[0]);
 }
 
 static int isBitText(const char *s) {
@@ -245,10 +252,15 @@ static int runSpread(const mgReplayArgs *a, const mgWorld *world, const mgPlan *
 
 /* --spread with --png: replays every sample in process (on past any contact,
  * a record every MG_REPLAY_SAMPLE_RECORD_PERIOD steps) through the scratch
- * log at tmp_path, and renders them under the nominal log at log_path */
+ * log at tmp_path, and renders them under the nominal log at log_path.
+ * The stop signals are held while it draws and polled between samples: a
+ * stop ends it with 128 + signal (the signal taken), so the caller still
+ * removes the scratch log */
 static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgReplaySpread *sp,
                           const char *log_path, const char *tmp_path, const mgRenderDef *rdef,
                           const char *png_path) {
+  sigset_t old;
+  mgStop_block(&old);
   mgError err = {0};
   long n = sp->st.n;
   mgLog nominal;
@@ -266,6 +278,7 @@ static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgRepl
   def.stop_at_contact = 0;
   def.record_period = MG_REPLAY_SAMPLE_RECORD_PERIOD;
   for (; done < n; done++) {
+    if (mgStop_check(&err) != 0) goto out;
     mgPlan p;
     mgSimResult res;
     mgSpread_perturb(&sp->cal.spread, plan, sp->stream, done, &p);
@@ -282,13 +295,25 @@ static int writeSpreadPng(const mgWorld *world, const mgPlan *plan, const mgRepl
     if (sim_rc != 0 || mgStatelog_read(tmp_path, &logs[done], &err) != 0) goto out;
     reached[done] = sp->each[done].reached;
   }
-  rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, rdef, png_path, &err);
+  if (mgStop_check(&err) == 0)
+    rc = mgRender_spreadPng(world, &nominal, logs, reached, (int)n, rdef, png_path, &err);
 out:
   for (long k = 0; k < done; k++) mgLog_free(&logs[k]);
   free(logs);
   free(reached);
   mgLog_free(&nominal);
-  return rc == 0 ? MG_EXIT_OK : mgCli_fail(&err);
+  int status = rc == 0 ? MG_EXIT_OK : mgCli_fail(&err);
+  /* a stop signal is taken, so restoring the mask does not kill us before
+   * the caller's clean-up; one that came after the picture is taken too */
+  int sig = mgStop_take();
+  if (sig > 0 && status == MG_EXIT_OK) {
+    unlink(png_path);
+    mgStop_fail(&err, sig);
+    status = mgCli_fail(&err);
+  }
+  mgStop_takeAll();
+  mgStop_restore(&old);
+  return status;
 }
 
 static void printJson(const mgSimResult *r, double distance_m, const mgReplaySpread *sp) {
