@@ -4,7 +4,7 @@
 # top-level `microga --help` and of the man page's SYNOPSIS (batch's run
 # options may stand as "[run options]"); --algorithms is optional in each;
 # both the top-level help and the man page state the default budget with the
-# numbers the run uses (src/cli/cli_run.c); `--help` after other options
+# numbers the run uses (include/microga/run.h, robust_policy.h); `--help` after other options
 # prints the usage; batch --help describes its options and exit statuses;
 # every key eval prints is documented.
 set -euo pipefail
@@ -98,10 +98,11 @@ for where, text in [("microga --help", top_blocks.get("batch", "")),
         errors.append(f"{where}: --algorithms is not shown as optional")
 
 # the default budget, as the run defines it
-run_c = open(f"{src}/src/cli/cli_run.c").read()
-gens = int(re.search(r"#define MG_RUN_ROBUST_GENERATIONS (\d+)", run_c).group(1))
-sims = int(re.search(r"#define MG_RUN_ROBUST_SIMULATIONS (\d+)L?", run_c).group(1))
-k = int(re.search(r"#define MG_RUN_ROBUST_DEFAULT (\d+)", run_c).group(1))
+run_h = open(f"{src}/include/microga/run.h").read()
+policy_h = open(f"{src}/include/microga/robust_policy.h").read()
+gens = int(re.search(r"#define MG_RUN_ROBUST_GENERATIONS (\d+)", run_h).group(1))
+sims = int(re.search(r"#define MG_POLICY_SIMULATIONS (\d+)L?", policy_h).group(1))
+k = int(re.search(r"#define MG_RUN_ROBUST_DEFAULT (\d+)", run_h).group(1))
 flat_page = " ".join(page.split())
 for where, text in [("microga --help", " ".join(top.split())), ("the man page", flat_page)]:
     if where == "the man page" and not page:

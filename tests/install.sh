@@ -19,7 +19,7 @@ trap 'rm -rf -- "$tmp"' EXIT
 copy=$tmp/src build=$tmp/build prefix=$tmp/prefix stage=$tmp/stage
 
 mkdir -p "$copy/bench" "$tmp/empty"
-for item in CMakeLists.txt src include worlds docs cmake; do
+for item in CMakeLists.txt src include worlds docs scripts; do
   [[ -e "$src/$item" ]] && cp -R "$src/$item" "$copy/"
 done
 cp "$src/bench/CMakeLists.txt" "$src"/bench/*.c "$copy/bench/"
