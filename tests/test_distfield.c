@@ -70,13 +70,20 @@ static void testWall(void) {
   ensureGeodesic(mgDistfield_distance(f, 1.0, y), hypot(1.0, y));
 
   /* blocked: inside the wall and within r of it; still finite and ranked
-   * by how far the point is from the free space on the goal's side */
+   * by how far the point is from the free space on its own side */
   ENSURE(mgDistfield_blocked(f, 1.0, 0.0));
   ENSURE(mgDistfield_blocked(f, 0.93, 0.0));
   ENSURE(!mgDistfield_blocked(f, 0.85, 0.0));
-  double in_wall = mgDistfield_distance(f, 1.0, 0.0), near = mgDistfield_distance(f, 0.93, 0.0);
-  ENSURE(isfinite(in_wall) && in_wall >= 1.0 && in_wall < 1.2);
+  double in_wall = mgDistfield_distance(f, 0.98, 0.0), near = mgDistfield_distance(f, 0.93, 0.0);
+  ENSURE(isfinite(in_wall) && in_wall >= 0.98 && in_wall < 1.05);
   ENSURE(near >= 0.92 && near < in_wall);
+  /* on the start's side of the wall, the way on from that side: the
+   * goal's side, 2 cm away through the wall, does not count */
+  ENSURE(mgDistfield_blocked(f, 1.08, 0.0));
+  double edge = mgDistfield_distance(f, 1.13, 0.0); /* free, round the top: ~2.7 m */
+  double back = mgDistfield_distance(f, 1.08, 0.0), deeper = mgDistfield_distance(f, 1.03, 0.0);
+  ENSURE(!mgDistfield_blocked(f, 1.13, 0.0) && edge > 2.6);
+  ENSURE(back > edge + 0.03 && back < edge + 0.07 && deeper > back + 0.04);
 
   /* off the grid: the straight line to the border is added */
   ensureGeodesic(mgDistfield_distance(f, 0.0, 10.0), 10.0);
@@ -95,6 +102,15 @@ static void testWall(void) {
   ev.reached = 0, ev.collided = 1;
   ev.sim.contact_pos[0] = 0.93;
   ENSURE_NEAR(mgDistfield_fitness(f, &ev, 0.3), near + 0.3, 1e-12); /* contact + penalty */
+  /* a crash into the thin wall from the start's side, its centre 7 cm from
+   * the wall at first contact, scores worse than stopping 20 cm short of
+   * it on the same side: the goal's side is not credited to the crash */
+  ev.sim.contact_pos[0] = 1.08, ev.distance_m = 1.08;
+  double crash = mgDistfield_fitness(f, &ev, 0.3);
+  ev.collided = 0, ev.sim.final_pos[0] = 1.21, ev.distance_m = 1.21;
+  double short_of_it = mgDistfield_fitness(f, &ev, 0.3);
+  ENSURE(short_of_it > edge && short_of_it < edge + 0.02);
+  ENSURE(crash > short_of_it + 0.3);
   mgFitness_failed(MG_EVAL_CRASH, &ev);
   ENSURE(mgDistfield_fitness(f, &ev, 0.3) == MG_FITNESS_FAILED);
   mgDistfield_free(f);

@@ -8,9 +8,10 @@
  * cells are where the robot's centre can be. Distances are found once, in
  * the parent before any fork, by Dijkstra from the goal over 16 neighbours
  * (the 8 of a king plus knight moves, whose direction error is under 3%),
- * first through free cells only, then on into blocked or unreachable cells
- * from the free cells around them, so every query is finite and a contact
- * position inside the inflation still ranks by how far it got.
+ * first through free cells only, then on into blocked or unreachable cells,
+ * each taking the distance of its nearest reached cell plus the way in, so
+ * every query is finite and a contact position inside the inflation ranks
+ * by the way on from the side the robot is on, never from across a thin wall.
  *
  *   mgDistfieldDef d = mgDistfield_defaultDef();  d.inflate_m = radius;
  *   mgDistfield *f;  mgDistfield_build(world, goal, &d, &f, &err);
@@ -95,7 +96,8 @@ int mgDistfield_checkStart(const mgDistfield *field, const mgWorld *world, char 
 /* the improved algorithm's guide fitness (m, minimised) of one evaluation:
  *   failed:   MG_FITNESS_FAILED
  *   reached:  the plain distance (so fitness <= tolerance means the goal)
- *   contact:  geodesic distance at first contact + penalty_m
+ *   contact:  geodesic distance at first contact (from the robot's side
+ *             of the wall it touched) + penalty_m
  *   else:     max(geodesic distance of the final position, plain distance)
  * The plain fitness (ev->fitness) stays what summaries report. */
 double mgDistfield_fitness(const mgDistfield *field, const mgEvaluation *ev, double penalty_m);

@@ -14,10 +14,14 @@
  * per-cell predicate as always, so the blocked set is exactly the one a
  * test of every cell against every obstacle gives.
  *
- * Dijkstra runs twice over one binary heap of (distance, cell): from the
- * goal through free cells, then from every cell reached on into the rest,
- * so an unreachable or blocked cell is "as far as the nearest free cell
- * plus the way in". Moves: 8 king moves and 8 knight moves; a diagonal or
+ * Dijkstra runs twice over one binary heap: from the goal through free
+ * cells, keyed by distance; then from every cell reached on into the rest,
+ * keyed by the way in alone, so an unreachable or blocked cell is "as far
+ * as the NEAREST reached cell plus the way in". Keyed by the sum instead, a
+ * cell in a thin wall's band would take the far side's distance whenever
+ * that side is nearer the goal, and a robot that hits the wall (its centre
+ * always lies in the band on its own side) would be scored as if it had
+ * got through. Moves: 8 king moves and 8 knight moves; a diagonal or
  * knight move needs the cells it sweeps to be open too, so no path cuts a
  * corner of a one-cell wall.
  *
@@ -192,10 +196,8 @@ static int moveOpen(const mgDistfield *f, int i, int j, int di, int dj) {
   return openCell(f, i, j + sj) && openCell(f, i + si, j + sj);
 }
 
-/* Dijkstra from the heap's contents. free_only: relax into open cells
- * through open moves only; otherwise relax only cells not REACHED.
- * Returns -1 with err on a stop signal or for memory */
-static int propagate(mgDistfield *f, Heap *hp, int free_only, mgError *err) {
+/* Dijkstra from the heap's contents through open moves into open cells */
+static int propagate(mgDistfield *f, Heap *hp, mgError *err) {
   double len[MG_DF_MOVES];
   for (int m = 0; m < MG_DF_MOVES; m++) len[m] = f->h * hypot(kMove[m][0], kMove[m][1]);
   long settled = 0;
@@ -205,16 +207,42 @@ static int propagate(mgDistfield *f, Heap *hp, int free_only, mgError *err) {
     if (it.d > f->dist[it.cell]) continue; /* stale entry */
     int i = (int)(it.cell % f->nx), j = (int)(it.cell / f->nx);
     for (int m = 0; m < MG_DF_MOVES; m++) {
-      int a = i + kMove[m][0], b = j + kMove[m][1];
-      if (a < 0 || b < 0 || a >= f->nx || b >= f->ny) continue;
-      long c = (long)b * f->nx + a;
-      if (free_only ? !moveOpen(f, i, j, kMove[m][0], kMove[m][1])
-                    : (f->flags[c] & MG_DF_REACHED))
-        continue;
+      if (!moveOpen(f, i, j, kMove[m][0], kMove[m][1])) continue;
+      long c = (long)(j + kMove[m][1]) * f->nx + (i + kMove[m][0]);
       double d = it.d + len[m];
       if (d < f->dist[c]) {
         f->dist[c] = d;
         if (heapPush(hp, d, c) != 0)
+          return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
+      }
+    }
+  }
+  return 0;
+}
+
+/* Dijkstra on into the cells not REACHED, the heap keyed by way[] (m from
+ * the nearest reached cell, 0 there): a cell takes the distance of its
+ * nearest reached cell plus the way in, the smaller distance on a tie.
+ * Returns -1 with err on a stop signal or for memory */
+static int propagateIn(mgDistfield *f, Heap *hp, double *way, mgError *err) {
+  double len[MG_DF_MOVES];
+  for (int m = 0; m < MG_DF_MOVES; m++) len[m] = f->h * hypot(kMove[m][0], kMove[m][1]);
+  long settled = 0;
+  while (hp->n > 0) {
+    if (++settled % MG_DF_POLL_CELLS == 0 && mgCancel_check(err) != 0) return -1;
+    HeapItem it = heapPop(hp);
+    if (it.d > way[it.cell]) continue; /* stale entry */
+    int i = (int)(it.cell % f->nx), j = (int)(it.cell / f->nx);
+    for (int m = 0; m < MG_DF_MOVES; m++) {
+      int a = i + kMove[m][0], b = j + kMove[m][1];
+      if (a < 0 || b < 0 || a >= f->nx || b >= f->ny) continue;
+      long c = (long)b * f->nx + a;
+      if (f->flags[c] & MG_DF_REACHED) continue;
+      double w = it.d + len[m], d = f->dist[it.cell] + len[m];
+      if (w < way[c] || (w == way[c] && d < f->dist[c])) {
+        way[c] = w;
+        f->dist[c] = d;
+        if (heapPush(hp, w, c) != 0)
           return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
       }
     }
@@ -383,6 +411,7 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
   f->dist = malloc(sizeof *f->dist * (size_t)n);
   f->flags = calloc((size_t)n, 1);
   Heap hp = {0};
+  double *way = NULL; /* the second pass's key: m from the nearest reached cell */
   if (!f->dist || !f->flags) goto oom;
   for (long c = 0; c < n; c++) f->dist[c] = DBL_MAX;
   if (rasterise(f, world, def->inflate_m, err) != 0) goto fail;
@@ -396,23 +425,29 @@ int mgDistfield_build(const mgWorld *world, const double goal[2], const mgDistfi
       f->dist[c] = hypot(f->x0 + (i + 0.5) * h - goal[0], f->y0 + (j + 0.5) * h - goal[1]);
       if (heapPush(&hp, f->dist[c], c) != 0) goto oom;
     }
-  if (propagate(f, &hp, 1, err) != 0) goto fail;
-  for (long c = 0; c < n; c++)
+  if (propagate(f, &hp, err) != 0) goto fail;
+  way = malloc(sizeof *way * (size_t)n);
+  if (!way) goto oom;
+  for (long c = 0; c < n; c++) {
+    way[c] = f->dist[c] < DBL_MAX ? 0.0 : DBL_MAX;
     if (f->dist[c] < DBL_MAX) f->flags[c] |= MG_DF_REACHED;
+  }
   /* the second pass starts from the reached cells next to an unreached
    * one: the others have nothing to relax (the result is the same, and
    * an open world no longer pays a second pass over all its cells) */
   for (long c = 0; c < n; c++)
     if ((f->flags[c] & MG_DF_REACHED) && touchesUnreached(f, c) &&
-        heapPush(&hp, f->dist[c], c) != 0)
+        heapPush(&hp, 0.0, c) != 0)
       goto oom;
-  if (propagate(f, &hp, 0, err) != 0) goto fail;
+  if (propagateIn(f, &hp, way, err) != 0) goto fail;
+  free(way);
   free(hp.a);
   *out = f;
   return 0;
 oom:
   mgError_set(err, MG_EXIT_RUNTIME, "out of memory (distance field)");
 fail:
+  free(way);
   free(hp.a);
   mgDistfield_free(f);
   return -1;
