@@ -4,7 +4,7 @@
 # the default budget and --stop-at-goal, reaches the goal through the
 # S-passage: 15 (the first
 # generation: its first population holds the distance field's route) and,
-# with --tolerance 0.004, 105 (the operators refine the route for nine more
+# with --tolerance 0.004, 75 (the operators refine the route for six more
 # generations); and checks that
 # the summary reports the plain straight-line distance (which a replay of the
 # best chromosome confirms) and names the algorithm that ran. Why: the
@@ -22,7 +22,7 @@ set -euo pipefail
 bin=$1
 seed=11
 want_evaluations=15
-want_fine=105
+want_fine=75
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export TMPDIR=$tmp

@@ -165,19 +165,20 @@ static mgWorld *loadShipped(const char *name) {
 
 /* the shipped worlds' fields, as the optimiser builds them (the default
  * plan's reach, 6 x 50 cm) and over the whole world, are bit for bit the
- * ones the cells x obstacles rasteriser gave (the hashes were recorded with
- * it), so the improved algorithm's pinned results stay what they were */
+ * recorded ones (the rasteriser of every cell against every obstacle, and
+ * the second pass keyed by the way in from the nearest reached cell), so
+ * the improved algorithm's pinned results stay what they were */
 static void testShippedPinned(void) {
   static const struct {
     const char *world;
     int nx, ny;
     uint64_t hash;
   } pins[] = {
-      {"obstacle1", 270, 145, 0x01b23574841868d4ULL},
-      {"obstacle2", 270, 220, 0x7302f34e228e994bULL},
-      {"maze2", 371, 221, 0x9e7c7e5aabb9a2c0ULL},
-      {"paper-maze", 371, 221, 0xe3ae1aed67a4b7ffULL},
-      {"maze10x10", 1071, 1071, 0x7c9221e2c6ae4bbaULL},
+      {"obstacle1", 270, 145, 0xc8b9d5ce3ae34095ULL},
+      {"obstacle2", 270, 220, 0x17af598977e0c207ULL},
+      {"maze2", 371, 221, 0x68c5701e0afce45eULL},
+      {"paper-maze", 371, 221, 0x9b7a9b6482d4475cULL},
+      {"maze10x10", 1071, 1071, 0x76d0b9158748a8ecULL},
   };
   for (size_t k = 0; k < sizeof pins / sizeof pins[0]; k++) {
     mgWorld *w = loadShipped(pins[k].world);
