@@ -623,17 +623,19 @@ static int routeSetup(Run *run, mgError *err) {
 }
 
 /* --robust starts from a way well clear of the walls: the legs (route.h)
- * in the field inflated the most, of MG_RUN_LEGS_MARGIN_CM down to 5 cm
- * beyond the fitness's, that still reach the goal's centre within the
- * plan's moves; none (a hard stage's way may need every move at full
- * length): the nominal search's route */
+ * in the field inflated the most, of MG_RUN_LEGS_MARGIN_CM down to 0 beyond
+ * the fitness's (1 cm steps, 5 mm below 5 cm: a hard stage's way may need
+ * every move at full length and leave a centimetre or two), that still
+ * reach the goal's centre within the plan's moves; none: the nominal
+ * search's route */
 static int legsSetup(Run *run, mgError *err) {
   const mgWorld *world = run->world;
-  for (int margin_cm = MG_RUN_LEGS_MARGIN_CM; margin_cm >= 5; margin_cm--) {
+  for (int margin_mm = MG_RUN_LEGS_MARGIN_CM * 10; margin_mm >= 0;
+       margin_mm -= margin_mm > 50 ? 10 : 5) {
     mgDistfield *field[2] = {NULL, NULL};
     for (int k = 0; k < 2; k++) {
       mgDistfieldDef fdef = mgDistfield_planDef(world, &run->def.codec);
-      fdef.inflate_m += margin_cm / 100.0 + k * MG_RUN_LEGS_CUT_M;
+      fdef.inflate_m += margin_mm / 1000.0 + k * MG_RUN_LEGS_CUT_M;
       if (mgDistfield_build(world, run->goal, &fdef, &field[k], err) != 0) {
         mgDistfield_free(field[0]);
         return -1;
