@@ -70,13 +70,20 @@ static void testWall(void) {
   ensureGeodesic(mgDistfield_distance(f, 1.0, y), hypot(1.0, y));
 
   /* blocked: inside the wall and within r of it; still finite and ranked
-   * by how far the point is from the free space on the goal's side */
+   * by how far the point is from the free space on its own side */
   ENSURE(mgDistfield_blocked(f, 1.0, 0.0));
   ENSURE(mgDistfield_blocked(f, 0.93, 0.0));
   ENSURE(!mgDistfield_blocked(f, 0.85, 0.0));
-  double in_wall = mgDistfield_distance(f, 1.0, 0.0), near = mgDistfield_distance(f, 0.93, 0.0);
-  ENSURE(isfinite(in_wall) && in_wall >= 1.0 && in_wall < 1.2);
+  double in_wall = mgDistfield_distance(f, 0.98, 0.0), near = mgDistfield_distance(f, 0.93, 0.0);
+  ENSURE(isfinite(in_wall) && in_wall >= 0.98 && in_wall < 1.05);
   ENSURE(near >= 0.92 && near < in_wall);
+  /* on the start's side of the wall, the way on from that side: the
+   * goal's side, 2 cm away through the wall, does not count */
+  ENSURE(mgDistfield_blocked(f, 1.08, 0.0));
+  double edge = mgDistfield_distance(f, 1.13, 0.0); /* free, round the top: ~2.7 m */
+  double back = mgDistfield_distance(f, 1.08, 0.0), deeper = mgDistfield_distance(f, 1.03, 0.0);
+  ENSURE(!mgDistfield_blocked(f, 1.13, 0.0) && edge > 2.6);
+  ENSURE(back > edge + 0.03 && back < edge + 0.07 && deeper > back + 0.04);
 
   /* off the grid: the straight line to the border is added */
   ensureGeodesic(mgDistfield_distance(f, 0.0, 10.0), 10.0);
@@ -95,6 +102,15 @@ static void testWall(void) {
   ev.reached = 0, ev.collided = 1;
   ev.sim.contact_pos[0] = 0.93;
   ENSURE_NEAR(mgDistfield_fitness(f, &ev, 0.3), near + 0.3, 1e-12); /* contact + penalty */
+  /* a crash into the thin wall from the start's side, its centre 7 cm from
+   * the wall at first contact, scores worse than stopping 20 cm short of
+   * it on the same side: the goal's side is not credited to the crash */
+  ev.sim.contact_pos[0] = 1.08, ev.distance_m = 1.08;
+  double crash = mgDistfield_fitness(f, &ev, 0.3);
+  ev.collided = 0, ev.sim.final_pos[0] = 1.21, ev.distance_m = 1.21;
+  double short_of_it = mgDistfield_fitness(f, &ev, 0.3);
+  ENSURE(short_of_it > edge && short_of_it < edge + 0.02);
+  ENSURE(crash > short_of_it + 0.3);
   mgFitness_failed(MG_EVAL_CRASH, &ev);
   ENSURE(mgDistfield_fitness(f, &ev, 0.3) == MG_FITNESS_FAILED);
   mgDistfield_free(f);
@@ -149,19 +165,20 @@ static mgWorld *loadShipped(const char *name) {
 
 /* the shipped worlds' fields, as the optimiser builds them (the default
  * plan's reach, 6 x 50 cm) and over the whole world, are bit for bit the
- * ones the cells x obstacles rasteriser gave (the hashes were recorded with
- * it), so the improved algorithm's pinned results stay what they were */
+ * recorded ones (the rasteriser of every cell against every obstacle, and
+ * the second pass keyed by the way in from the nearest reached cell), so
+ * the improved algorithm's pinned results stay what they were */
 static void testShippedPinned(void) {
   static const struct {
     const char *world;
     int nx, ny;
     uint64_t hash;
   } pins[] = {
-      {"obstacle1", 270, 145, 0x01b23574841868d4ULL},
-      {"obstacle2", 270, 220, 0x7302f34e228e994bULL},
-      {"maze2", 371, 221, 0x9e7c7e5aabb9a2c0ULL},
-      {"paper-maze", 371, 221, 0xe3ae1aed67a4b7ffULL},
-      {"maze10x10", 1071, 1071, 0x7c9221e2c6ae4bbaULL},
+      {"obstacle1", 270, 145, 0xc8b9d5ce3ae34095ULL},
+      {"obstacle2", 270, 220, 0x17af598977e0c207ULL},
+      {"maze2", 371, 221, 0x68c5701e0afce45eULL},
+      {"paper-maze", 371, 221, 0x9b7a9b6482d4475cULL},
+      {"maze10x10", 1071, 1071, 0x76d0b9158748a8ecULL},
   };
   for (size_t k = 0; k < sizeof pins / sizeof pins[0]; k++) {
     mgWorld *w = loadShipped(pins[k].world);

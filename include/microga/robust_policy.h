@@ -4,9 +4,11 @@
  * sampler (robust.h), so a test drives it with a fake sampler.
  *
  *   start      the legs (route.h) in the widest field, of
- *              MG_POLICY_LEGS_MARGIN_CM down to 5 cm beyond the fitness's,
- *              that reach the goal's centre within the plan's moves; else
- *              the nominal search's route
+ *              MG_POLICY_LEGS_MARGIN_CM down to 0 beyond the fitness's
+ *              (1 cm steps, 5 mm at and below 5 cm: a hard stage's way may
+ *              need every move at full length and leave a centimetre or
+ *              two), that reach the goal's centre within the plan's moves;
+ *              else the nominal search's route
  *   confirm    a best plan that passed all K scored samples is tried on
  *              `confirm` fresh ones (samples K.. of the optimise stream);
  *              the count goes into its cache entry, so a checkpoint keeps it
@@ -44,7 +46,7 @@
 /* the legs' clearance beyond the robot's radius, at most: more lengthens the
  * way, and each metre of it spreads the end (docs/optimiser.md) */
 #define MG_POLICY_LEGS_MARGIN_CM 15
-#define MG_POLICY_LEGS_MARGIN_MIN_CM 5
+#define MG_POLICY_LEGS_FINE_MM 50 /* below this margin, 5 mm steps instead of 10 */
 
 typedef struct mgPolicy {
   const mgRobustDef *def;    /* K, the race; def->samples 0: not a robust run */

@@ -11,8 +11,9 @@
 /* the distance fields the legs' margins need, built once each: margin m's
  * wide field is margin m + 4 cm's own where the two inflations are the
  * same double (reused only then, so every field is the one built before),
- * so a stage that tries every margin builds 15 or 16 fields, not 22 */
-#define LEGS_FIELDS_MAX 2 * (MG_POLICY_LEGS_MARGIN_CM - MG_POLICY_LEGS_MARGIN_MIN_CM + 1)
+ * so a stage that tries every margin builds fewer than two a margin */
+#define LEGS_MARGINS (MG_POLICY_LEGS_MARGIN_CM - MG_POLICY_LEGS_FINE_MM / 10 + 1 + MG_POLICY_LEGS_FINE_MM / 5)
+#define LEGS_FIELDS_MAX (2 * LEGS_MARGINS)
 
 typedef struct LegFields {
   int n;
@@ -56,10 +57,11 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
   LegFields lf = {0};
   int found = 0;
   const double *s = world->start_xyzrpy;
-  for (int cm = MG_POLICY_LEGS_MARGIN_CM; cm >= MG_POLICY_LEGS_MARGIN_MIN_CM && !found; cm--) {
-    const mgDistfield *narrow = legField(&lf, world, goal, codec, cm / 100.0, err);
+  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0 && !found;
+       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+    const mgDistfield *narrow = legField(&lf, world, goal, codec, mm / 1000.0, err);
     const mgDistfield *wide =
-        narrow ? legField(&lf, world, goal, codec, cm / 100.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
+        narrow ? legField(&lf, world, goal, codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
     if (!wide) {
       found = -1;
       break;
