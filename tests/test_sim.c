@@ -235,10 +235,10 @@ static void testBadModels(mgWorld *w) {
   w->robot.drive = saved;
 
   for (int i = 0; i < w->robot.drive.nparams; i++)
-    if (strcmp(w->robot.drive.params[i].key, "maxSpeed") == 0) w->robot.drive.params[i].key[0] = 'X';
+    if (strcmp(w->robot.drive.params[i].key, "yawGain") == 0) w->robot.drive.params[i].key[0] = 'X';
   err.status = 0;
   ENSURE(mgSim_run(w, &plan, NULL, NULL, &r, &err) == -1);
-  ENSURE(err.status == MG_EXIT_INPUT && strstr(err.msg, "maxSpeed is missing"));
+  ENSURE(err.status == MG_EXIT_INPUT && strstr(err.msg, "yawGain is missing"));
   w->robot.drive = saved;
 
   double mass = w->robot.links[0].mass_kg;

@@ -135,7 +135,7 @@ static const Case cases[] = {
     {HEAD INLINE_ROBOT("<joint name=\"j1\" type=\"revolute\"><parent>a</parent><child>z</child>"
                        "</joint>", DRIVE) GOAL TAIL, 3, "no link named 'z'"},
     {HEAD INLINE_ROBOT("<joint name=\"j1\" type=\"prismatic\"><parent>a</parent><child>b</child>"
-                       "</joint>", DRIVE) GOAL TAIL, 3, "revolute only"},
+                       "</joint>", DRIVE) GOAL TAIL, 3, "'prismatic' is not supported"},
     {HEAD INLINE_ROBOT("<joint name=\"j1\" type=\"revolute\"><child>b</child></joint>", DRIVE)
          GOAL TAIL, 3, "needs <parent>"},
     {HEAD INLINE_ROBOT(JOINTS "<joint name=\"j1\" type=\"revolute\"><parent>a</parent>"

@@ -29,8 +29,13 @@ typedef struct mgLink {
 /* a positive finite mass and a positive definite inertia tensor, as ODE needs */
 int mgLink_massPhysical(const mgLink *link);
 
+/* the joints the simulation builds; fixed joints never get here (the
+ * loader welds the child link to its parent) */
+typedef enum mgJointType { MG_JOINT_REVOLUTE, MG_JOINT_BALL } mgJointType;
+
 typedef struct mgJoint {
   char name[MG_NAME_MAX];
+  mgJointType type;         /* revolute (also SDF's continuous) or ball (a caster) */
   char parent[MG_NAME_MAX]; /* link name */
   char child[MG_NAME_MAX];  /* link name */
   mgPose pose;              /* joint frame in the child link frame */
@@ -46,15 +51,34 @@ typedef struct mgDriveParam {
   double value;
 } mgDriveParam;
 
+/* one plugin spelling of the two drive joints, as written: leftJoint /
+ * rightJoint (gazebo_ros_diff_drive for ROS 1, microga's Tuk-Tuk), or
+ * left_joint / right_joint (gazebo_ros_diff_drive for ROS 2,
+ * libDiffDrivePlugin, gz-sim-diff-drive-system) */
 typedef struct mgDrive {
   char left_joint[MG_NAME_MAX];
   char right_joint[MG_NAME_MAX];
+  char plugin[MG_NAME_MAX]; /* the plugin's filename, for messages */
+  int line;                 /* the <plugin> element's line in the robot's file */
   int nparams;
   mgDriveParam params[MG_DRIVE_PARAMS_MAX];
 } mgDrive;
 
 /* value of a drive parameter, or fallback when the model does not set it */
 double mgDrive_param(const mgDrive *drive, const char *key, double fallback);
+
+/* a <sensor> of a robot link, or a robot <plugin> other than the drive:
+ * recorded for `microga world`, never simulated */
+typedef struct mgSensor {
+  char name[MG_NAME_MAX];
+  char type[MG_NAME_MAX];   /* <sensor type=...>; "plugin" for a model plugin */
+  char link[MG_NAME_MAX];   /* the link it is on ("" for a model plugin) */
+  char plugin[MG_NAME_MAX]; /* its (first) plugin's filename, or "" */
+} mgSensor;
+
+/* a warning about a model that loads (e.g. a link weighing SDF's default 1 kg) */
+#define MG_WARNING_MAX 640
+typedef char mgWarning[MG_WARNING_MAX];
 
 typedef struct mgRobotModel {
   char name[MG_NAME_MAX];
@@ -68,6 +92,11 @@ typedef struct mgRobotModel {
                                 collision geometry that can touch obstacles (its
                                 collide_bitmask meets the drive's obstacleBitmask,
                                 default 0xffff); the collision penalty's unit */
+  int nwelded;               /* links welded to their parents by fixed joints */
+  int nsensors;
+  mgSensor *sensors;         /* sensors and other plugins: recorded, not simulated */
+  int nwarnings;
+  mgWarning *warnings;       /* "file:line: ..." lines, printed when the world loads */
 } mgRobotModel;
 
 typedef enum mgSolver { MG_SOLVER_WORLD, MG_SOLVER_QUICK } mgSolver;
@@ -143,5 +172,15 @@ int mgWorld_check(const mgWorld *world, mgError *err);
 
 /* human-readable dump used by `microga world` */
 void mgWorld_print(const mgWorld *world, FILE *fp);
+/* the robot model's warnings, one "microga: warning: ..." line each */
+void mgWorld_printWarnings(const mgWorld *world, FILE *fp);
+
+/* loads the robot of a model URI (model://NAME or file://PATH, resolved as
+ * an <include> in the world's file would be) and puts it in place of the
+ * world's robot, at the world's start pose. The goal, its tolerance and the
+ * obstacles stay the world's; bounding_radius_m (the distance field's,
+ * route's and collision rule's unit) becomes the new robot's. On error
+ * (MG_EXIT_INPUT, "file:line: ...") the world is unchanged. */
+int mgWorld_replaceRobot(mgWorld *world, const char *uri, mgError *err);
 
 #endif

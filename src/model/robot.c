@@ -21,10 +21,31 @@
  *   </model>
  *
  * SDF defaults apply to what is missing: identity poses, mass 1 kg, unit
- * inertia, axis 0 0 1, collide_bitmask 0xffff. */
+ * inertia, axis 0 0 1, collide_bitmask 0xffff. A link without <inertial>
+ * (common in Gazebo models: base_footprint, imu_link) gets those defaults
+ * and a warning when 1 kg is not negligible beside the robot.
+ *
+ * Joints: revolute (and continuous) are hinges, ball joints (casters) are
+ * ball-and-socket joints; a fixed joint welds its child link to its parent
+ * here, at load time: the child's mass and inertia are added to the
+ * parent's about their common centre of mass, its collisions move to the
+ * parent link's frame, and joints naming it name the parent instead, so the
+ * simulation never sees it. In an SDF 1.4 file an axis is written in the
+ * model frame (sdformat's 1.4 -> 1.5 conversion adds
+ * use_parent_model_frame); from 1.5 on in the joint frame.
+ *
+ * <sensor>s and plugins other than the drive are recorded, not simulated;
+ * visuals are never read (a mesh visual is fine), a mesh collision is an
+ * error: microga collides only boxes, cylinders and spheres.
+ *
+ * The drive plugin's joints are <leftJoint>/<rightJoint> (gazebo_ros_diff_drive
+ * for ROS 1) or <left_joint>/<right_joint> (gazebo_ros_diff_drive for ROS 2,
+ * libDiffDrivePlugin, gz-sim-diff-drive-system); drive.c reads the numeric
+ * parameters under each plugin's names. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -64,6 +85,8 @@ void mgRobot_free(mgRobotModel *robot) {
   for (int i = 0; robot->links && i < robot->nlinks; i++) free(robot->links[i].geoms);
   free(robot->links);
   free(robot->joints);
+  free(robot->sensors);
+  free(robot->warnings);
   memset(robot, 0, sizeof *robot);
 }
 
@@ -83,13 +106,16 @@ static int childName(const mgSdfDoc *doc, const xmlNode *parent, const char *nam
   return 0;
 }
 
-static int parseInertial(const mgSdfDoc *doc, const xmlNode *link, mgLink *l, mgError *err) {
+/* *stated: 2 with <inertial><inertia>, 1 with <inertial> only, 0 without */
+static int parseInertial(const mgSdfDoc *doc, const xmlNode *link, mgLink *l, int *stated,
+                         mgError *err) {
   static const char *const keys[6] = {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"};
   const double unit[6] = {1, 0, 0, 1, 0, 1}; /* SDF's default inertia */
   xmlNode *in = mgSdf_child(link, "inertial");
   l->mass_kg = 1.0;
   l->inertial_pose = mgPose_identity();
   memcpy(l->inertia, unit, sizeof unit);
+  *stated = in ? (mgSdf_child(in, "inertia") ? 2 : 1) : 0;
   if (!in) return 0;
   if (mgSdf_pose(doc, in, &l->inertial_pose, NULL, NULL, err) != 0 ||
       mgSdf_childPositive(doc, in, "mass", 1.0, &l->mass_kg, err) != 0)
@@ -118,6 +144,12 @@ static int parseCollision(const mgSdfDoc *doc, const xmlNode *c, const char *mod
   if (nameAttr(doc, c, g->name, err) != 0) return -1;
   snprintf(g->model, sizeof g->model, "%s", model);
   g->line = mgSdf_line(c);
+  xmlNode *shape = mgSdf_child(mgSdf_child(c, "geometry"), NULL);
+  if (shape && strcmp((const char *)shape->name, "mesh") == 0)
+    return mgSdf_fail(doc, shape, err,
+                      "collision '%s': a <mesh> collision cannot be simulated (microga collides "
+                      "boxes, cylinders and spheres); give the robot primitive collision shapes "
+                      "(mesh visuals are fine)", g->name);
   if (mgSdf_pose(doc, c, &g->pose, NULL, NULL, err) != 0 || mgSdf_geometry(doc, c, g, err) != 0)
     return -1;
   if (g->type == MG_SHAPE_PLANE)
@@ -146,17 +178,64 @@ static int countChildren(const xmlNode *parent, const char *name) {
   return n;
 }
 
-static int parseLink(const mgSdfDoc *doc, const xmlNode *link, const char *model, mgLink *l,
-                     mgError *err) {
+/* appends a "file:line: ..." warning to r */
+static int addWarning(mgRobotModel *r, const mgSdfDoc *doc, const xmlNode *at, mgError *err,
+                      const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+static int addWarning(mgRobotModel *r, const mgSdfDoc *doc, const xmlNode *at, mgError *err,
+                      const char *fmt, ...) {
+  mgWarning *grown = realloc(r->warnings, (size_t)(r->nwarnings + 1) * sizeof *grown);
+  if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  r->warnings = grown;
+  char msg[MG_WARNING_MAX];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  snprintf(r->warnings[r->nwarnings++], MG_WARNING_MAX, "%.200s:%d: %.400s", doc->path,
+           mgSdf_line(at), msg);
+  return 0;
+}
+
+/* records a sensor or plugin (names cut to fit: they are for reading only) */
+static int addSensor(mgRobotModel *r, const char *name, const char *type, const char *link,
+                     const xmlNode *plugin, mgError *err) {
+  mgSensor *grown = realloc(r->sensors, (size_t)(r->nsensors + 1) * sizeof *grown);
+  if (!grown) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  r->sensors = grown;
+  mgSensor *s = &r->sensors[r->nsensors++];
+  memset(s, 0, sizeof *s);
+  snprintf(s->name, sizeof s->name, "%s", name);
+  snprintf(s->type, sizeof s->type, "%s", type);
+  snprintf(s->link, sizeof s->link, "%s", link);
+  xmlChar *file = plugin ? xmlGetProp(plugin, (const xmlChar *)"filename") : NULL;
+  if (file) snprintf(s->plugin, sizeof s->plugin, "%s", (const char *)file);
+  xmlFree(file);
+  return 0;
+}
+
+static int parseSensors(const mgSdfDoc *doc, const xmlNode *link, mgRobotModel *r, const mgLink *l,
+                        mgError *err) {
+  for (xmlNode *s = mgSdf_child(link, "sensor"); s; s = mgSdf_next(s, "sensor")) {
+    char name[MG_NAME_MAX], type[MG_NAME_MAX];
+    if (mgSdf_attr(doc, s, "name", name, sizeof name, err) != 0 ||
+        mgSdf_attr(doc, s, "type", type, sizeof type, err) != 0 ||
+        addSensor(r, name, type, l->name, mgSdf_child(s, "plugin"), err) != 0)
+      return -1;
+  }
+  return 0;
+}
+
+static int parseLink(const mgSdfDoc *doc, const xmlNode *link, mgRobotModel *r, mgLink *l,
+                     int *stated, mgError *err) {
   if (nameAttr(doc, link, l->name, err) != 0 ||
       mgSdf_pose(doc, link, &l->pose, NULL, NULL, err) != 0 ||
-      parseInertial(doc, link, l, err) != 0)
+      parseInertial(doc, link, l, stated, err) != 0 || parseSensors(doc, link, r, l, err) != 0)
     return -1;
   int n = countChildren(link, "collision");
   l->geoms = n ? calloc((size_t)n, sizeof *l->geoms) : NULL;
   if (n && !l->geoms) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   for (xmlNode *c = mgSdf_child(link, "collision"); c; c = mgSdf_next(c, "collision")) {
-    if (parseCollision(doc, c, model, &l->geoms[l->ngeoms], err) != 0) return -1;
+    if (parseCollision(doc, c, r->name, &l->geoms[l->ngeoms], err) != 0) return -1;
     l->ngeoms++;
   }
   return 0;
@@ -168,16 +247,31 @@ static int findLink(const mgRobotModel *r, const char *name) {
   return -1;
 }
 
+/* the <sdf version> of doc is below 1.5: axes are in the model frame there */
+static int isSdf14(const mgSdfDoc *doc) {
+  xmlNode *root = xmlDocGetRootElement(doc->doc);
+  xmlChar *v = root ? xmlGetProp(root, (const xmlChar *)"version") : NULL;
+  int old = v && strtod((const char *)v, NULL) < 1.5;
+  xmlFree(v);
+  return old;
+}
+
+/* one <joint>; *fixed is set for a fixed joint (welded by weldFixed) */
 static int parseJoint(const mgSdfDoc *doc, const xmlNode *j, mgRobotModel *r, mgJoint *out,
-                      mgError *err) {
+                      int *fixed, mgError *err) {
   char type[32];
   if (nameAttr(doc, j, out->name, err) != 0 ||
       mgSdf_attr(doc, j, "type", type, sizeof type, err) != 0)
     return -1;
-  /* mgJoint has no type: a hinge is the only joint the drive needs */
-  if (strcmp(type, "revolute") != 0)
-    return mgSdf_fail(doc, j, err, "joint '%s': type '%s' is not supported (revolute only)",
-                      out->name, type);
+  *fixed = strcmp(type, "fixed") == 0;
+  if (strcmp(type, "revolute") == 0 || strcmp(type, "continuous") == 0)
+    out->type = MG_JOINT_REVOLUTE;
+  else if (strcmp(type, "ball") == 0)
+    out->type = MG_JOINT_BALL;
+  else if (!*fixed)
+    return mgSdf_fail(doc, j, err,
+                      "joint '%s': type '%s' is not supported (revolute, continuous, ball and "
+                      "fixed are)", out->name, type);
   if (childName(doc, j, "parent", out->parent, err) != 0 ||
       childName(doc, j, "child", out->child, err) != 0)
     return -1;
@@ -194,11 +288,12 @@ static int parseJoint(const mgSdfDoc *doc, const xmlNode *j, mgRobotModel *r, mg
   if (mgSdf_pose(doc, j, &out->pose, NULL, NULL, err) != 0) return -1;
   double a[3] = {0, 0, 1};
   xmlNode *axis = mgSdf_child(j, "axis"), *xyz = mgSdf_child(axis, "xyz");
+  if (out->type != MG_JOINT_REVOLUTE || *fixed) return 0; /* no axis to read */
   if (xyz && mgSdf_numbers(doc, xyz, 3, a, err) != 0) return -1;
   double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
   if (!(len > 1e-9)) return mgSdf_fail(doc, xyz, err, "joint '%s': <axis><xyz> is zero", out->name);
   for (int i = 0; i < 3; i++) a[i] /= len;
-  int parent_frame = 0;
+  int parent_frame = isSdf14(doc);
   xmlNode *upmf = mgSdf_child(axis, "use_parent_model_frame");
   if (upmf && mgSdf_bool(doc, upmf, &parent_frame, err) != 0) return -1;
   if (parent_frame) {
@@ -208,6 +303,127 @@ static int parseJoint(const mgSdfDoc *doc, const xmlNode *j, mgRobotModel *r, mg
       out->axis[i] = jm.rot[i] * a[0] + jm.rot[3 + i] * a[1] + jm.rot[6 + i] * a[2];
   } else {
     memcpy(out->axis, a, sizeof a);
+  }
+  return 0;
+}
+
+/* ---- welding fixed joints ---- */
+
+/* R I R^T for a symmetric tensor I (ixx ixy ixz iyy iyz izz) and rotation R (row-major) */
+static void rotateInertia(const double R[9], const double I[6], double out[6]) {
+  const double M[9] = {I[0], I[1], I[2], I[1], I[3], I[4], I[2], I[4], I[5]};
+  double RM[9], F[9];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      RM[3 * i + j] = R[3 * i] * M[j] + R[3 * i + 1] * M[3 + j] + R[3 * i + 2] * M[6 + j];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      F[3 * i + j] = RM[3 * i] * R[3 * j] + RM[3 * i + 1] * R[3 * j + 1] + RM[3 * i + 2] * R[3 * j + 2];
+  const double o[6] = {F[0], F[1], F[2], F[4], F[5], F[8]};
+  memcpy(out, o, sizeof o);
+}
+
+/* adds mass m with centre c (and tensor I about c) to the point-mass tensor about origin o */
+static void addParallelAxis(double sum[6], const double I[6], double m, const double c[3],
+                            const double o[3]) {
+  double d[3] = {c[0] - o[0], c[1] - o[1], c[2] - o[2]};
+  double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  sum[0] += I[0] + m * (dd - d[0] * d[0]);
+  sum[1] += I[1] - m * d[0] * d[1];
+  sum[2] += I[2] - m * d[0] * d[2];
+  sum[3] += I[3] + m * (dd - d[1] * d[1]);
+  sum[4] += I[4] - m * d[1] * d[2];
+  sum[5] += I[5] + m * (dd - d[2] * d[2]);
+}
+
+/* welds link c into link p: one rigid body with both masses about their
+ * common centre of mass (frame axes: p's link frame), c's collisions in p's
+ * frame; c is removed from r->links */
+static int weldLink(mgRobotModel *r, int p, int c, mgError *err) {
+  mgLink *P = &r->links[p], *C = &r->links[c];
+  mgPose p_inv = mgPose_inverse(&P->pose);
+  mgPose c_in_p = mgPose_compose(&p_inv, &C->pose);
+  mgPose pc = P->inertial_pose, cc = mgPose_compose(&c_in_p, &C->inertial_pose);
+  double m = P->mass_kg + C->mass_kg, com[3], Ip[6], Ic[6], sum[6] = {0};
+  for (int i = 0; i < 3; i++) com[i] = (P->mass_kg * pc.pos[i] + C->mass_kg * cc.pos[i]) / m;
+  rotateInertia(pc.rot, P->inertia, Ip);
+  rotateInertia(cc.rot, C->inertia, Ic);
+  addParallelAxis(sum, Ip, P->mass_kg, pc.pos, com);
+  addParallelAxis(sum, Ic, C->mass_kg, cc.pos, com);
+  mgGeom *geoms = realloc(P->geoms, (size_t)(P->ngeoms + C->ngeoms + 1) * sizeof *geoms);
+  if (!geoms) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+  P->geoms = geoms;
+  for (int k = 0; k < C->ngeoms; k++) {
+    mgGeom g = C->geoms[k];
+    g.pose = mgPose_compose(&c_in_p, &C->geoms[k].pose);
+    P->geoms[P->ngeoms++] = g;
+  }
+  P->mass_kg = m;
+  P->inertial_pose = mgPose_identity();
+  memcpy(P->inertial_pose.pos, com, sizeof com);
+  memcpy(P->inertia, sum, sizeof sum);
+  free(C->geoms);
+  memmove(&r->links[c], &r->links[c + 1], (size_t)(r->nlinks - c - 1) * sizeof *r->links);
+  r->nlinks--;
+  r->nwelded++;
+  return 0;
+}
+
+/* welds every fixed joint's child to its parent, in file order, and drops
+ * those joints; joints naming a welded link name its parent instead */
+static int weldFixed(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r, int *fixed,
+                     mgError *err) {
+  const xmlNode *jn = mgSdf_child(model, "joint");
+  for (int j = 0; j < r->njoints; j++, jn = mgSdf_next(jn, "joint")) {
+    if (!fixed[j]) continue;
+    char gone[MG_NAME_MAX], into[MG_NAME_MAX];
+    snprintf(gone, sizeof gone, "%s", r->joints[j].child);
+    snprintf(into, sizeof into, "%s", r->joints[j].parent);
+    if (strcmp(gone, into) == 0)
+      return mgSdf_fail(doc, jn, err, "joint '%s': fixed joints close a loop at link '%s'",
+                        r->joints[j].name, gone);
+    if (weldLink(r, findLink(r, into), findLink(r, gone), err) != 0) return -1;
+    for (int k = 0; k < r->njoints; k++) {
+      if (strcmp(r->joints[k].parent, gone) == 0) snprintf(r->joints[k].parent, MG_NAME_MAX, "%s", into);
+      if (strcmp(r->joints[k].child, gone) == 0) snprintf(r->joints[k].child, MG_NAME_MAX, "%s", into);
+    }
+  }
+  int kept = 0;
+  for (int j = 0; j < r->njoints; j++) {
+    if (fixed[j]) continue;
+    if (strcmp(r->joints[j].parent, r->joints[j].child) == 0)
+      return mgError_set(err, MG_EXIT_INPUT, "%s: joint '%s' joins link '%s' to a link welded "
+                         "to it by fixed joints", doc->path, r->joints[j].name, r->joints[j].child);
+    r->joints[kept++] = r->joints[j];
+  }
+  r->njoints = kept;
+  return 0;
+}
+
+/* warns about links that weigh SDF's defaults (1 kg, 1 kg m^2) beside a
+ * robot whose other links state far less: a base_footprint or imu_link
+ * without <inertial> can triple a small robot's mass */
+#define MG_DEFAULT_MASS_WARN 0.05 /* warn when 1 kg is more than this share of the stated mass */
+static int warnDefaults(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r,
+                        const int *stated, mgError *err) {
+  double known = 0.0;
+  for (int i = 0; i < r->nlinks; i++)
+    if (stated[i]) known += r->links[i].mass_kg;
+  const xmlNode *ln = mgSdf_child(model, "link");
+  for (int i = 0; i < r->nlinks; i++, ln = mgSdf_next(ln, "link")) {
+    if (stated[i] == 0 && 1.0 > MG_DEFAULT_MASS_WARN * known) {
+      if (addWarning(r, doc, ln, err,
+                     "link '%s' has no <inertial>: SDF's default mass 1 kg and inertia 1 kg m^2 "
+                     "apply, beside %.3g kg for the links that state theirs", r->links[i].name,
+                     known) != 0)
+        return -1;
+    } else if (stated[i] == 1 && r->links[i].mass_kg < 10.0) {
+      if (addWarning(r, doc, ln, err,
+                     "link '%s' has a <mass> of %g kg and no <inertia>: SDF's default 1 kg m^2 "
+                     "applies (it resists turning like a much larger body)", r->links[i].name,
+                     r->links[i].mass_kg) != 0)
+        return -1;
+    }
   }
   return 0;
 }
@@ -227,12 +443,25 @@ static int plainNumber(const xmlNode *node, double *out) {
   return ok;
 }
 
+/* the drive joint element names: ROS 1's, then everyone else's */
+static int isJointKey(const char *key, int *right) {
+  *right = strcmp(key, "rightJoint") == 0 || strcmp(key, "right_joint") == 0;
+  return *right || strcmp(key, "leftJoint") == 0 || strcmp(key, "left_joint") == 0;
+}
+
 static int parseDrive(const mgSdfDoc *doc, const xmlNode *plugin, mgRobotModel *r, mgError *err) {
   mgDrive *d = &r->drive;
+  xmlChar *file = xmlGetProp(plugin, (const xmlChar *)"filename");
+  snprintf(d->plugin, sizeof d->plugin, "%s", file ? (const char *)file : "");
+  xmlFree(file);
+  d->line = mgSdf_line(plugin);
   for (xmlNode *c = mgSdf_child(plugin, NULL); c; c = mgSdf_next(c, NULL)) {
     const char *key = (const char *)c->name;
-    if (strcmp(key, "leftJoint") == 0 || strcmp(key, "rightJoint") == 0) {
-      char *dst = key[0] == 'l' ? d->left_joint : d->right_joint;
+    int right;
+    if (isJointKey(key, &right)) {
+      char *dst = right ? d->right_joint : d->left_joint;
+      /* gz-sim lists every wheel of a side; the first one drives */
+      if (dst[0]) continue;
       if (mgSdf_text(doc, c, dst, MG_NAME_MAX, err) != 0) return -1;
       int found = 0;
       for (int i = 0; i < r->njoints; i++) found |= strcmp(r->joints[i].name, dst) == 0;
@@ -254,9 +483,25 @@ static int parseDrive(const mgSdfDoc *doc, const xmlNode *plugin, mgRobotModel *
     d->params[slot].value = v;
   }
   if (!d->left_joint[0] || !d->right_joint[0])
-    return mgSdf_fail(doc, plugin, err, "drive plugin needs <leftJoint> and <rightJoint>");
+    return mgSdf_fail(doc, plugin, err,
+                      "drive plugin needs <leftJoint> and <rightJoint> (or <left_joint> and "
+                      "<right_joint>)");
   if (strcmp(d->left_joint, d->right_joint) == 0)
     return mgSdf_fail(doc, plugin, err, "<leftJoint> and <rightJoint> are the same joint");
+  return 0;
+}
+
+/* the drive joints must be hinges: a wheel on a fixed or ball joint cannot be driven */
+static int checkDriveJoints(const mgSdfDoc *doc, const xmlNode *plugin, const mgRobotModel *r,
+                            const int *fixed, mgError *err) {
+  for (int i = 0; i < r->njoints; i++) {
+    const mgJoint *j = &r->joints[i];
+    if (strcmp(j->name, r->drive.left_joint) != 0 && strcmp(j->name, r->drive.right_joint) != 0)
+      continue;
+    if (fixed[i] || j->type != MG_JOINT_REVOLUTE)
+      return mgSdf_fail(doc, plugin, err, "drive joint '%s' is a %s joint; a wheel needs a "
+                        "revolute one", j->name, fixed[i] ? "fixed" : "ball");
+  }
   return 0;
 }
 
@@ -287,20 +532,15 @@ static double horizontalReach(const mgPose *link, const mgGeom *g) {
   return best;
 }
 
-static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r, mgError *err) {
-  if (nameAttr(doc, model, r->name, err) != 0) return -1;
-  if ((size_t)snprintf(r->path, sizeof r->path, "%s", doc->path) >= sizeof r->path)
-    return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", doc->path);
-  if (mgSdf_child(model, "model") || mgSdf_child(model, "include"))
-    return mgSdf_fail(doc, model, err, "robot '%s': nested models are not supported", r->name);
-  int nl = countChildren(model, "link"), nj = countChildren(model, "joint");
-  if (nl == 0) return mgSdf_fail(doc, model, err, "robot '%s' has no <link>", r->name);
-  r->links = calloc((size_t)nl, sizeof *r->links);
-  r->joints = nj ? calloc((size_t)nj, sizeof *r->joints) : NULL;
-  if (!r->links || (nj && !r->joints)) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
+/* links, joints, the drive plugin and the other plugins, then the welds;
+ * stated[nlinks] and fixed[njoints] are scratch */
+static int parseParts(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r, int *stated,
+                      int *fixed, mgError *err) {
+  if (!r->links || (mgSdf_child(model, "joint") && !r->joints) || !stated || !fixed)
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   for (xmlNode *l = mgSdf_child(model, "link"); l; l = mgSdf_next(l, "link")) {
     mgLink *link = &r->links[r->nlinks];
-    if (parseLink(doc, l, r->name, link, err) != 0) {
+    if (parseLink(doc, l, r, link, &stated[r->nlinks], err) != 0) {
       r->nlinks++; /* so its geoms are freed */
       return -1;
     }
@@ -311,7 +551,7 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
   }
   for (xmlNode *j = mgSdf_child(model, "joint"); j; j = mgSdf_next(j, "joint")) {
     mgJoint *joint = &r->joints[r->njoints];
-    if (parseJoint(doc, j, r, joint, err) != 0) return -1;
+    if (parseJoint(doc, j, r, joint, &fixed[r->njoints], err) != 0) return -1;
     for (int i = 0; i < r->njoints; i++)
       if (strcmp(r->joints[i].name, joint->name) == 0)
         return mgSdf_fail(doc, j, err, "robot '%s': two joints named '%s'", r->name,
@@ -320,13 +560,42 @@ static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r
   }
   const xmlNode *plugin = NULL;
   for (xmlNode *p = mgSdf_child(model, "plugin"); p; p = mgSdf_next(p, "plugin")) {
-    if (!isDrivePlugin(p)) continue;
+    if (!isDrivePlugin(p)) {
+      char name[MG_NAME_MAX];
+      if (mgSdf_attr(doc, p, "name", name, sizeof name, err) != 0 ||
+          addSensor(r, name, "plugin", "", p, err) != 0)
+        return -1;
+      continue;
+    }
     if (plugin) return mgSdf_fail(doc, p, err, "robot '%s' has two drive plugins", r->name);
     plugin = p;
   }
   if (!plugin)
     return mgSdf_fail(doc, model, err, "robot '%s' has no differential-drive <plugin>", r->name);
-  if (parseDrive(doc, plugin, r, err) != 0) return -1;
+  if (parseDrive(doc, plugin, r, err) != 0 || checkDriveJoints(doc, plugin, r, fixed, err) != 0 ||
+      warnDefaults(doc, model, r, stated, err) != 0 || weldFixed(doc, model, r, fixed, err) != 0)
+    return -1;
+  return 0;
+}
+
+static int parseRobot(const mgSdfDoc *doc, const xmlNode *model, mgRobotModel *r, mgError *err) {
+  if (nameAttr(doc, model, r->name, err) != 0) return -1;
+  if ((size_t)snprintf(r->path, sizeof r->path, "%s", doc->path) >= sizeof r->path)
+    return mgError_set(err, MG_EXIT_INPUT, "%s: path too long", doc->path);
+  if (mgSdf_child(model, "model") || mgSdf_child(model, "include"))
+    return mgSdf_fail(doc, model, err, "robot '%s': nested models are not supported", r->name);
+  int nl = countChildren(model, "link"), nj = countChildren(model, "joint");
+  if (nl == 0) return mgSdf_fail(doc, model, err, "robot '%s' has no <link>", r->name);
+  r->links = calloc((size_t)nl, sizeof *r->links);
+  r->joints = nj ? calloc((size_t)nj, sizeof *r->joints) : NULL;
+  int *stated = calloc((size_t)nl, sizeof *stated), *fixed = calloc((size_t)nj + 1, sizeof *fixed);
+  int rc = parseParts(doc, model, r, stated, fixed, err);
+  free(stated);
+  free(fixed);
+  if (rc != 0) return -1;
+  const xmlNode *plugin = NULL;
+  for (xmlNode *p = mgSdf_child(model, "plugin"); p && !plugin; p = mgSdf_next(p, "plugin"))
+    if (isDrivePlugin(p)) plugin = p;
   /* only geometry that can touch an obstacle counts: ground-only layers
    * (e.g. wheel spheres wider than the real tyre) never meet a wall */
   double layer = mgDrive_param(&r->drive, "obstacleBitmask", MG_COLLIDE_BITMASK_ALL);

@@ -378,12 +378,14 @@ static int modelDirSdf(const char *dir, char *path, size_t size, mgError *err) {
     mgSdfDoc cfg;
     if (mgSdf_read(config, &cfg, err) != 0) return -1;
     xmlNode *root = xmlDocGetRootElement(cfg.doc), *pick = NULL;
+    /* as Gazebo does: the newest version microga reads (1.6), else the first */
+    double best = 0;
     for (xmlNode *s = mgSdf_child(root, "sdf"); s; s = mgSdf_next(s, "sdf")) {
       xmlChar *v = xmlGetProp(s, (const xmlChar *)"version");
-      int is16 = v && strcmp((const char *)v, "1.6") == 0;
+      double version = v ? strtod((const char *)v, NULL) : 0;
       xmlFree(v);
-      if (!pick || is16) pick = s;
-      if (is16) break;
+      if (!pick) pick = s;
+      if (version <= MG_SDF_VERSION_MAX && version > best) best = version, pick = s;
     }
     int rc = pick ? mgSdf_text(&cfg, pick, file, sizeof file, err) : 0;
     if (rc == 0 && pick && (!file[0] || file[0] == '/' || hasDotDot(file)))

@@ -21,6 +21,8 @@ struct mgRobotModel; /* world.h */
 #define MG_SDF_FILE_MAX (16u << 20) /* bytes */
 /* any coordinate, size or angle beyond this is a typo, not a maze */
 #define MG_SDF_VALUE_LIMIT 1.0e6
+/* the newest SDF version microga reads (model.config may offer several) */
+#define MG_SDF_VERSION_MAX 1.6
 
 /* a parsed document and the name its messages use */
 typedef struct mgSdfDoc {

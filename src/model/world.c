@@ -493,6 +493,52 @@ void mgWorld_free(mgWorld *world) {
   free(world);
 }
 
+/* ---- another robot ---- */
+
+/* the robot <model> of a parsed model file (the <sdf>'s first model, or the root) */
+static xmlNode *modelOf(const mgSdfDoc *doc) {
+  xmlNode *root = xmlDocGetRootElement(doc->doc);
+  if (strcmp((const char *)root->name, "model") == 0) return root;
+  return strcmp((const char *)root->name, "sdf") == 0 ? mgSdf_child(root, "model") : NULL;
+}
+
+int mgWorld_replaceRobot(mgWorld *w, const char *uri, mgError *err) {
+  /* the URI is resolved as an <include> on the command line would be:
+   * model:// on the model paths, file:// from the current directory */
+  char xml[1200];
+  const char *name = "--robot";
+  if (strlen(uri) > 1000 || strpbrk(uri, "<>&\"'"))
+    return mgError_set(err, MG_EXIT_INPUT, "%s: not a model URI (model://NAME or file://PATH)", name);
+  int len = snprintf(xml, sizeof xml, "<include><uri>%s</uri></include>", uri);
+  mgSdfDoc cmd, doc;
+  if (mgSdf_parse(xml, (size_t)len, name, &cmd, err) != 0) return -1;
+  char path[4096];
+  xmlNode *inc = xmlDocGetRootElement(cmd.doc);
+  int rc = mgSdf_findModel(&cmd, mgSdf_child(inc, "uri"), uri, path, sizeof path, err);
+  mgSdf_free(&cmd);
+  if (rc != 0 || mgSdf_read(path, &doc, err) != 0) return -1;
+  xmlNode *model = modelOf(&doc);
+  mgRobotModel robot;
+  int is_static = 0;
+  xmlNode *st = mgSdf_child(model, "static");
+  if (!model)
+    rc = mgSdf_fail(&doc, xmlDocGetRootElement(doc.doc), err, "no <model> in this file");
+  else if (st && mgSdf_bool(&doc, st, &is_static, err) != 0)
+    rc = -1;
+  else if (is_static || !mgRobot_hasDrive(model))
+    rc = mgSdf_fail(&doc, model, err, "model is not a robot: it needs a differential-drive "
+                    "<plugin> and must not be <static>");
+  else
+    rc = mgRobot_parse(&doc, model, &robot, err);
+  if (rc == 0) {
+    mgRobot_free(&w->robot);
+    w->robot = robot;
+    where(&doc, model, w->robot_at, sizeof w->robot_at);
+  }
+  mgSdf_free(&doc);
+  return rc;
+}
+
 /* ---- finding world files ---- */
 
 const char *mgWorld_bundledDir(void) {
@@ -626,11 +672,31 @@ void mgWorld_print(const mgWorld *w, FILE *fp) {
   }
   for (int i = 0; i < r->njoints; i++) {
     const mgJoint *j = &r->joints[i];
-    fprintf(fp, "robot joint %s %s -> %s axis %g %g %g\n", j->name, j->parent, j->child,
-            clean(j->axis[0]), clean(j->axis[1]), clean(j->axis[2]));
+    if (j->type == MG_JOINT_BALL)
+      fprintf(fp, "robot joint %s %s -> %s ball\n", j->name, j->parent, j->child);
+    else
+      fprintf(fp, "robot joint %s %s -> %s axis %g %g %g\n", j->name, j->parent, j->child,
+              clean(j->axis[0]), clean(j->axis[1]), clean(j->axis[2]));
   }
+  if (r->nwelded)
+    fprintf(fp, "robot welded %d link%s to %s parent%s (fixed joints)\n", r->nwelded,
+            r->nwelded == 1 ? "" : "s", r->nwelded == 1 ? "its" : "their", r->nwelded == 1 ? "" : "s");
+  for (int i = 0; i < r->nsensors; i++) {
+    const mgSensor *s = &r->sensors[i];
+    if (strcmp(s->type, "plugin") == 0)
+      fprintf(fp, "robot plugin %s (%s): recorded, not simulated\n", s->name, s->plugin);
+    else
+      fprintf(fp, "robot sensor %s type %s on link %s%s%s%s: recorded, not simulated\n", s->name,
+              s->type, s->link, s->plugin[0] ? " (plugin " : "", s->plugin, s->plugin[0] ? ")" : "");
+  }
+  for (int i = 0; i < r->nwarnings; i++) fprintf(fp, "warning %s\n", r->warnings[i]);
   fprintf(fp, "robot drive left %s right %s, %d parameters\n", r->drive.left_joint,
           r->drive.right_joint, r->drive.nparams);
   for (int i = 0; i < r->drive.nparams; i++)
     fprintf(fp, "robot drive %s %g\n", r->drive.params[i].key, r->drive.params[i].value);
+}
+
+void mgWorld_printWarnings(const mgWorld *w, FILE *fp) {
+  for (int i = 0; i < w->robot.nwarnings; i++)
+    fprintf(fp, "microga: warning: %s\n", w->robot.warnings[i]);
 }

@@ -11,7 +11,9 @@
 #include "microga/world.h"
 
 /* every number comes from the model file (worlds/models/tuktuk/model.sdf
- * documents each element); none has a default in C */
+ * documents each element) under any of the common plugin spellings; only a
+ * Gazebo model without microga's controller parameters gets defaults for
+ * them (drive.c lists where each number comes from) */
 typedef struct mgDriveDef {
   double wheel_radius_m;       /* wheelDiameter / 2 */
   double separation_m;         /* wheelSeparation */

@@ -9,6 +9,8 @@
  *                              bodies: one per link, body frame = COM frame
  *                              hinges: one per revolute joint; the drive's
  *                                      two have velocity motors
+ *                              balls: one per ball joint (casters); fixed
+ *                                      joints were welded by the loader
  *
  *   per step: sense (axle midpoint, heading) -> drive primitive -> hinge
  *   speeds -> robot-vs-static collision (dSpaceCollide2, or the static
@@ -49,6 +51,7 @@ typedef struct mgGeomTag {
   mgPartKind kind;
   unsigned mask; /* collide_bitmask */
   double mu;     /* the surface's Coulomb friction */
+  int skip;      /* robot geoms: 0, or the static kind it never touches (wheel tyres) */
 } mgGeomTag;
 
 /* The static geoms in the order dSpaceCollide2 visits them, and a uniform
@@ -117,7 +120,37 @@ static mgGeomTag *newTag(mgSimData *sd, mgPartKind kind, const mgGeom *g) {
   t->kind = kind;
   t->mask = g->collide_bitmask;
   t->mu = g->mu;
+  t->skip = 0;
   return t;
+}
+
+/* A drive wheel's cylinder that touches the ground meets it as a sphere of
+ * its radius, and only walls as the cylinder: a rigid cylinder stands on
+ * the two ends of its tread, and turning in place makes one of them slip
+ * against the ground's friction (a Gazebo model's mu of 100 locks the
+ * pivot). The sphere's single contact is where a tyre's patch would be.
+ * The Tuk-Tuk model does this itself with collide_bitmasks, so its rims
+ * never touch the ground and get no sphere. */
+static int isRollingTyre(const mgSimData *sd, const mgGeom *g, int wheel_link) {
+  return wheel_link && g->type == MG_SHAPE_CYLINDER && (g->collide_bitmask & sd->drive->ground_layer);
+}
+
+/* how many tyre spheres buildRobot adds */
+static int tyreCount(const mgWorld *w, const mgDriveDef *drive) {
+  const mgRobotModel *r = &w->robot;
+  int n = 0;
+  for (int k = 0; k < r->njoints; k++) {
+    if (strcmp(r->joints[k].name, r->drive.left_joint) != 0 &&
+        strcmp(r->joints[k].name, r->drive.right_joint) != 0)
+      continue;
+    for (int i = 0; i < r->nlinks; i++) {
+      if (strcmp(r->links[i].name, r->joints[k].child) != 0) continue;
+      for (int g = 0; g < r->links[i].ngeoms; g++)
+        n += r->links[i].geoms[g].type == MG_SHAPE_CYLINDER &&
+             (r->links[i].geoms[g].collide_bitmask & drive->ground_layer);
+    }
+  }
+  return n;
 }
 
 /* an ODE geom for g in space (not placed yet); NULL for a plane, made by the caller */
@@ -173,8 +206,11 @@ static int buildRobot(mgSimData *sd, mgError *err) {
       return mgError_set(err, MG_EXIT_INPUT, "%s: drive plugin joint '%s' is not a joint of the model",
                          r->path, k ? r->drive.right_joint : r->drive.left_joint);
 
+  int wheel_link[2] = {linkIndex(r, r->joints[drive_joint[0]].child),
+                       linkIndex(r, r->joints[drive_joint[1]].child)};
   for (int i = 0; i < r->nlinks; i++) {
     const mgLink *l = &r->links[i];
+    int on_wheel = i == wheel_link[0] || i == wheel_link[1];
     dMass m;
     /* checked here, because ODE complains on stderr about what it rejects */
     if (!mgLink_massPhysical(l))
@@ -208,7 +244,17 @@ static int buildRobot(mgSimData *sd, mgError *err) {
       dGeomSetOffsetPosition(gid, off.pos[0], off.pos[1], off.pos[2]);
       toOde(off.rot, R);
       dGeomSetOffsetRotation(gid, R);
-      dGeomSetData(gid, newTag(sd, MG_PART_ROBOT, geom));
+      mgGeomTag *tag = newTag(sd, MG_PART_ROBOT, geom);
+      dGeomSetData(gid, tag);
+      if (isRollingTyre(sd, geom, on_wheel)) {
+        tag->skip = MG_PART_GROUND;
+        dGeomID tyre = dCreateSphere(sd->robot_space, geom->radius);
+        dGeomSetBody(tyre, b);
+        dGeomSetOffsetPosition(tyre, off.pos[0], off.pos[1], off.pos[2]);
+        mgGeomTag *t = newTag(sd, MG_PART_ROBOT, geom);
+        t->skip = MG_PART_OBSTACLE;
+        dGeomSetData(tyre, t);
+      }
     }
   }
 
@@ -220,6 +266,12 @@ static int buildRobot(mgSimData *sd, mgError *err) {
                          r->path, jt->name);
     mgPose child_w = mgPose_compose(start, &r->links[child].pose);
     mgPose frame_w = mgPose_compose(&child_w, &jt->pose);
+    if (jt->type == MG_JOINT_BALL) { /* a caster: free to turn every way about its anchor */
+      dJointID b = dJointCreateBall(sd->world, 0);
+      dJointAttach(b, sd->bodies[child], sd->bodies[parent]);
+      dJointSetBallAnchor(b, frame_w.pos[0], frame_w.pos[1], frame_w.pos[2]);
+      continue;
+    }
     double axis[3];
     mgPose_rotate(&frame_w, jt->axis, axis);
     dJointID h = dJointCreateHinge(sd->world, 0);
@@ -384,7 +436,7 @@ static int buildSim(mgSimData *sd, const mgWorld *w, const mgDriveDef *drive, mg
   memset(sd, 0, sizeof *sd);
   sd->model = w;
   sd->drive = drive;
-  int ngeoms = w->nobstacles + 1;
+  int ngeoms = w->nobstacles + 1 + tyreCount(w, drive);
   for (int i = 0; i < w->robot.nlinks; i++) ngeoms += w->robot.links[i].ngeoms;
   sd->bodies = calloc((size_t)(w->robot.nlinks > 0 ? w->robot.nlinks : 1), sizeof *sd->bodies);
   sd->tags = calloc((size_t)ngeoms, sizeof *sd->tags);
@@ -428,6 +480,7 @@ static void nearCallback(void *data, dGeomID a, dGeomID b) {
     a = b, ta = tb, b = g, tb = t;
   }
   if (ta->kind != MG_PART_ROBOT || tb->kind == MG_PART_ROBOT) return;
+  if (ta->skip && (int)tb->kind == ta->skip) return;
   unsigned layer = tb->kind == MG_PART_GROUND ? sd->drive->ground_layer : sd->drive->obstacle_layer;
   if (!(ta->mask & tb->mask & layer)) return;
   dContactGeom cg[MG_SIM_CONTACTS_PER_PAIR];
