@@ -9,3 +9,7 @@ microga_script_test(world_check world_check.sh)
 microga_script_test(world_many world_many.sh)
 microga_unit_test(test_world_cancel test_world_cancel.c)
 microga_script_test(setup_signals setup_signals.sh)
+# Gazebo diff-drive robots: welded fixed joints, ball casters, sensors, the
+# drive plugin spellings, the shipped burger_class / pioneer_class, --robot
+microga_unit_test(test_robots test_robots.c)
+target_compile_definitions(test_robots PRIVATE MICROGA_WORLDS="${CMAKE_SOURCE_DIR}/worlds")
