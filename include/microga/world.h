@@ -183,4 +183,11 @@ void mgWorld_printWarnings(const mgWorld *world, FILE *fp);
  * (MG_EXIT_INPUT, "file:line: ...") the world is unchanged. */
 int mgWorld_replaceRobot(mgWorld *world, const char *uri, mgError *err);
 
+/* a calibration's measured top speed (m/s) and turn rate (rad/s) for the
+ * robot's drive: they replace the plugin's (or microga's default) limits.
+ * Kept as the drive parameters MG_DRIVE_CAL_SPEED / MG_DRIVE_CAL_YAW_RATE. */
+#define MG_DRIVE_CAL_SPEED "calibrationSpeed"
+#define MG_DRIVE_CAL_YAW_RATE "calibrationYawRate"
+int mgWorld_calibrateDrive(mgWorld *world, double speed_mps, double yaw_rate_radps, mgError *err);
+
 #endif

@@ -48,6 +48,13 @@ int mgCli_sameFile(const char *a, const char *b);
 int mgCli_fail(const mgError *err);
 /* resolves and loads --world; prints the error and returns its status, 0 on success */
 int mgCli_loadWorld(const char *name, mgWorld **world);
+/* mgCli_loadWorld, then --robot URI (NULL: the world's own robot) in place
+ * of the world's robot (cli_robot.c) */
+int mgCli_loadWorldRobot(const char *name, const char *robot, mgWorld **world);
+/* --calibration FILE: its speeds into world's drive, its spread into *spread;
+ * prints the error and returns its status, 0 on success (cli_robot.c) */
+struct mgSpread;
+int mgCli_applyCalibration(mgWorld *world, const char *path, struct mgSpread *spread);
 /* usage text for --help */
 void mgCli_usage(FILE *fp);
 

@@ -165,7 +165,7 @@ static int addPass(mgBatchOptions *o, const char *word) {
 enum {
   OPT_WORLDS = 256, OPT_SEEDS, OPT_ALGORITHMS, OPT_OUT, OPT_JOBS, OPT_EXPECT, OPT_EXPECT_REACH,
   OPT_QUIET, OPT_GENERATIONS, OPT_CYCLE, OPT_MOVES, OPT_GOAL, OPT_TOLERANCE, OPT_STOP_AT_GOAL,
-  OPT_RESTART, OPT_ROBUST, OPT_END
+  OPT_RESTART, OPT_ROBUST, OPT_ROBOT, OPT_END
 };
 
 /* the run options a batch passes on to every run */
@@ -180,7 +180,7 @@ static void batchUsage(FILE *fp) {
   fputs("usage: microga batch --worlds W1,W2,... --seeds A-B[,C...] [--algorithms microga,paper]\n"
         "         [--generations N] [--cycle N] [--moves N] [--goal X,Y] [--tolerance R]\n"
         "         [--stop-at-goal] [--restart diversity|none] [--robust K] --out DIR [--jobs N]\n"
-        "         [--quiet]\n"
+        "         [--quiet] [--robot model://NAME]\n"
         "         [--expect EXPECTED.csv] [--expect-reach N/M]\n", fp);
 }
 
@@ -210,6 +210,7 @@ static int passRunOptions(mgBatchOptions *o, const RunPass *rp) {
     rc |= addPass(o, "--tolerance") | addPass(o, word);
   }
   if (rp->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
+  if (o->robot) rc |= addPass(o, "--robot") | addPass(o, o->robot);
   if (rp->restart) rc |= addPass(o, "--restart") | addPass(o, rp->restart);
   if (rp->robust >= 0) {
     snprintf(word, sizeof word, "%ld", rp->robust);
@@ -274,6 +275,7 @@ static int applyFlag(int c, const char *flag, char *v, mgBatchOptions *o, RunPas
     if (mgCli_parseLong(flag, v, 0, 256, &rp->robust) != 0) return -1;
     return 0;
   case OPT_STOP_AT_GOAL: rp->stop_at_goal = 1; return 0;
+  case OPT_ROBOT: o->robot = v; return 0;
   case OPT_RESTART:
     if (strcmp(v, "diversity") != 0 && strcmp(v, "none") != 0) {
       fprintf(stderr, "microga: batch: --restart expects diversity or none, not '%s'\n", v);
@@ -304,6 +306,7 @@ static int parseOptions(int argc, char **argv, mgBatchOptions *o) {
       {"stop-at-goal", no_argument, NULL, OPT_STOP_AT_GOAL},
       {"restart", required_argument, NULL, OPT_RESTART},
       {"robust", required_argument, NULL, OPT_ROBUST},
+      {"robot", required_argument, NULL, OPT_ROBOT},
       {"help", no_argument, NULL, 'h'},
       {NULL, 0, NULL, 0}};
   int seen[OPT_END] = {0};
@@ -403,7 +406,7 @@ static int hashWorlds(mgBatch *b) {
   for (int w = 0; w < b->opt.nworlds; w++) {
     mgBatchWorld *bw = &b->opt.worlds[w];
     mgWorld *world = NULL;
-    int status = mgCli_loadWorld(bw->arg, &world);
+    int status = mgCli_loadWorldRobot(bw->arg, b->opt.robot, &world);
     if (status != 0) return status;
     mgError err = {0};
     if (mgCheckpoint_hashFile(world->path, &bw->world_hash, &err) != 0 ||

@@ -51,6 +51,7 @@ typedef struct mgBatchOptions {
   int quiet;
   long generations;          /* 0 = each algorithm's default budget */
   long cycle;
+  const char *robot;         /* --robot URI for every run, or NULL */
   /* canonical run options, as words, passed to every fresh run */
   char pass_buf[MG_BATCH_PASS_MAX][64];
   int npass;

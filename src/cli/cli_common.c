@@ -205,6 +205,7 @@ int mgCli_loadWorld(const char *name, mgWorld **world) {
   *world = NULL;
   if (mgWorld_resolve(name, path, sizeof path, &err) != 0 || mgWorld_load(path, world, &err) != 0)
     return mgCli_fail(&err);
+  mgWorld_printWarnings(*world, stderr);
   return 0;
 }
 
@@ -215,6 +216,7 @@ void mgCli_usage(FILE *fp) {
       "          [--cycle N] [--moves N] [--goal X,Y] [--tolerance R] [--stop-at-goal]\n"
       "          [--algorithm microga|paper] [--restart diversity] [--export FORMAT]\n"
       "          [--robust K] [--spread-samples N] [--png] [--quiet]\n"
+      "          [--robot model://NAME] [--calibration FILE]\n"
       "          (default: microga, the improved micro-GA, 450 generations = at most\n"
       "          4,500 evaluations; paper: the paper's, 30 cycles x 10 generations)\n"
       "  microga --resume RUN_DIR [--jobs N] [--quiet] [--png] [--export FORMAT]\n"

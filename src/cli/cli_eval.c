@@ -198,21 +198,26 @@ static void printError(FILE *out, const char *msg) {
 }
 
 static void usage(FILE *fp) {
-  fputs("usage: microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
+  fputs("usage: microga eval --world FILE [--robot model://NAME] [--jobs N]\n"
+        "                    [--format chromosome|plan]\n"
         "Reads one candidate a line from stdin (a 144-bit chromosome, or with\n"
         "--format plan commands separated by ';') and writes one JSON object a line.\n"
+        "--robot model://NAME puts that robot at the world's start in place of its own.\n"
         "Exit status: 0 at end of input, 1 runtime failure, 2 usage error, 3 bad world file.\n",
         fp);
 }
 
 /* -1 to go on, or the exit status (after --help or a usage error) */
-static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *plan_format) {
+static int parseArgs(int argc, char **argv, const char **world, const char **robot, int *jobs,
+                     int *plan_format) {
   const char *jobs_text = NULL, *format = NULL;
   *world = NULL;
+  *robot = NULL;
   *jobs = 0;
   *plan_format = 0;
   const mgCliOption opts[] = {
-      {"world", 0, world, NULL}, {"jobs", 0, &jobs_text, NULL}, {"format", 0, &format, NULL}};
+      {"world", 0, world, NULL}, {"jobs", 0, &jobs_text, NULL}, {"format", 0, &format, NULL},
+      {"robot", 0, robot, NULL}};
   int rc = mgCli_parseArgs("eval", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
   long n;
@@ -300,12 +305,12 @@ static int takeInput(const char *text, int too_long, int has_nul, const mgCodec 
 }
 
 int mgCli_eval(int argc, char **argv) {
-  const char *world_name;
+  const char *world_name, *robot;
   int jobs, plan_format;
-  int rc = parseArgs(argc, argv, &world_name, &jobs, &plan_format);
+  int rc = parseArgs(argc, argv, &world_name, &robot, &jobs, &plan_format);
   if (rc >= 0) return rc;
   mgWorld *world = NULL;
-  int status = mgCli_loadWorld(world_name, &world);
+  int status = mgCli_loadWorldRobot(world_name, robot, &world);
   if (status != 0) return status;
 
   mgCodec codec = mgCodec_default();

@@ -61,6 +61,7 @@
 
 typedef struct mgReplayArgs {
   const char *world, *chromosome, *plan, *log, *png;
+  const char *robot; /* --robot URI, or NULL */
   const char *spread_text, *seed_text, *calibration, *jobs_text, *moves_text;
   int json;
   int short_turns; /* --short-turns: decode as a --robust run does */
@@ -71,7 +72,7 @@ typedef struct mgReplayArgs {
 } mgReplayArgs;
 
 static void usage(FILE *fp) {
-  fputs("usage: microga replay --world FILE\n"
+  fputs("usage: microga replay --world FILE [--robot model://NAME]\n"
         "                      (--chromosome FILE|BITS [--moves N] [--short-turns] | --plan FILE)\n"
         "                      [--log FILE] [--png FILE] [--json]\n"
         "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
@@ -81,6 +82,7 @@ static void usage(FILE *fp) {
         "bits hold, 24 a move); --short-turns decodes each turn the short way\n"
         "round, as a --robust run does (its best.chromosome).\n"
         "--log FILE writes the state log (a record every step).\n"
+        "--robot model://NAME puts that robot at the world's start in place of its own.\n"
         "--spread N executes the plan N times under the robot's spread (the\n"
         "calibration's spread lines; --calibration FILE, default the shipped one)\n"
         "and prints the success rate with its 95% interval, collisions and\n"
@@ -101,6 +103,7 @@ static int parseArgs(int argc, char **argv, mgReplayArgs *a) {
       {"spread", 0, &a->spread_text, NULL}, {"spread-seed", 0, &a->seed_text, NULL},
       {"calibration", 0, &a->calibration, NULL}, {"jobs", 0, &a->jobs_text, NULL},
       {"moves", 0, &a->moves_text, NULL},   {"short-turns", 0, NULL, &a->short_turns},
+      {"robot", 0, &a->robot, NULL},
   };
   int rc = mgCli_parseArgs("replay", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
@@ -359,7 +362,7 @@ int mgCli_replay(int argc, char **argv) {
     if (crc != 0) return mgCli_fail(&err);
   }
   mgWorld *world;
-  status = mgCli_loadWorld(a.world, &world);
+  status = mgCli_loadWorldRobot(a.world, a.robot, &world);
   if (status != 0) return status;
   if (checkNotInput("--log", a.log, &a, world) != 0 ||
       checkNotInput("--png", a.png, &a, world) != 0) {

@@ -94,6 +94,9 @@ typedef struct RunOptions {
   long robust;            /* --robust K: perturbed executions per candidate; 0 = nominal
                            * (default MG_RUN_ROBUST_DEFAULT with microga, 0 with paper) */
   long spread_samples;    /* --spread-samples N: validation of the best; -1 = the default */
+  const char *robot;      /* --robot URI: in place of the world's robot, or NULL */
+  const char *calibration;/* --calibration FILE: its spread and speeds, or NULL */
+  mgSpread spread;        /* the robot's spread: the calibration's, else mgSpread_default() */
 } RunOptions;
 
 typedef struct RunEval {
@@ -152,7 +155,7 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 typedef enum RunFlag {
   F_WORLD = 1, F_SEED, F_JOBS, F_OUT, F_GENERATIONS, F_CYCLE, F_MOVES, F_GOAL, F_TOLERANCE,
   F_STOP_AT_GOAL, F_ALGORITHM, F_RESTART, F_EXPORT, F_PNG, F_QUIET, F_RESUME,
-  F_ROBUST, F_SPREAD_SAMPLES, F_COUNT
+  F_ROBUST, F_SPREAD_SAMPLES, F_ROBOT, F_CALIBRATION, F_COUNT
 } RunFlag;
 
 static const struct option kRunFlags[] = {
@@ -174,6 +177,8 @@ static const struct option kRunFlags[] = {
     {"resume", required_argument, NULL, F_RESUME},
     {"robust", required_argument, NULL, F_ROBUST},
     {"spread-samples", required_argument, NULL, F_SPREAD_SAMPLES},
+    {"robot", required_argument, NULL, F_ROBOT},
+    {"calibration", required_argument, NULL, F_CALIBRATION},
     {NULL, 0, NULL, 0},
 };
 
@@ -230,6 +235,8 @@ static int applyFlag(int flag, const char *v, RunOptions *o) {
     case F_WORLD: return parseName(name, v, "world file", &o->world);
     case F_OUT: return parseName(name, v, "directory name", &o->out);
     case F_RESUME: return parseName(name, v, "run directory", &o->resume);
+    case F_ROBOT: return parseName(name, v, "model URI", &o->robot);
+    case F_CALIBRATION: return parseName(name, v, "calibration file", &o->calibration);
     case F_ROBUST: return mgCli_parseLong(name, v, 0, MG_ROBUST_K_MAX, &o->robust);
     case F_SPREAD_SAMPLES:
       return mgCli_parseLong(name, v, 0, MG_ROBUST_SAMPLES_MAX, &o->spread_samples);
@@ -327,6 +334,7 @@ static int parseOptions(int argc, char **argv, RunOptions *o) {
   o->moves = mgCodec_default().moves;
   o->spread_samples = -1;
   o->robust = -1; /* not given */
+  o->spread = mgSpread_default();
   int seen[F_COUNT] = {0}, defining = 0, rc;
   optind = 1;
   opterr = 0; /* one message of ours instead of getopt's */
@@ -681,7 +689,7 @@ static int runSetup(Run *run, mgError *err) {
   if (!re->plans || !re->evs || !re->slot) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   if (setupField(run, err) != 0) return -1;
   if (opt->robust > 0) {
-    re->robust.spread = mgSpread_default();
+    re->robust.spread = opt->spread;
     re->robust.samples = (int)opt->robust;
     re->robust.race = opt->robust < MG_RUN_ROBUST_RACE ? (int)opt->robust : MG_RUN_ROBUST_RACE;
     re->robust.race_fail = MG_RUN_ROBUST_RACE_FAIL;
@@ -802,7 +810,7 @@ static int finalRetest(Run *run, mgError *err) {
     has_start |= memcmp(f.c[i].bit, run->def.route->bit, (size_t)f.c[i].nbits) == 0;
   if (start && start->reached && !has_start) f.c[f.n] = *run->def.route, f.ev[f.n++] = start;
   mgRobustScore best = {0, 0, 0.0};
-  mgSpread spread = mgSpread_default();
+  mgSpread spread = run->opt->spread;
   for (int i = 0; i < f.n; i++) {
     mgRobustScore sc = {f.ev[i]->robust_samples, f.ev[i]->robust_successes, 0.0};
     mgCodec_decode(re->codec, &f.c[i], &re->plans[0]);
@@ -833,7 +841,7 @@ static int validateBest(Run *run, mgError *err) {
   runBest(run, &best);
   mgPlan *plan = &run->re.plans[0];
   mgCodec_decode(&run->def.codec, &best, plan);
-  mgSpread spread = mgSpread_default();
+  mgSpread spread = run->opt->spread;
   uint64_t stream = mgSpread_stream(run->seed, MG_SPREAD_STREAM_VALIDATE);
   if (mgRobust_run(run->re.pool, &spread, plan, stream, n, &run->spread, NULL, err) == 0) return 0;
   run->stopped = mgPool_stopSignal(run->re.pool);
@@ -866,7 +874,7 @@ static int confirmBest(Run *run, mgError *err) {
   if (!found || found->robust_samples > run->re.robust.samples) return 0;
   mgEvaluation ev = *found;
   mgRobustScore sc = {ev.robust_samples, ev.robust_successes, 0.0};
-  mgSpread spread = mgSpread_default();
+  mgSpread spread = run->opt->spread;
   mgCodec_decode(run->re.codec, &best, &run->re.plans[0]);
   /* numbered after the scored ones: samples K.. of the optimise stream */
   if (mgRobust_confirm(run->re.pool, &run->re.robust, &spread, &run->re.plans[0],
@@ -1172,8 +1180,11 @@ int mgCli_run(int argc, char **argv) {
       seed = opt.seed;
     }
   } else {
-    status = mgCli_loadWorld(opt.world, &world);
+    status = mgCli_loadWorldRobot(opt.world, opt.robot, &world);
     mgError cerr = {0};
+    if (status == 0 && opt.calibration &&
+        (status = mgCli_applyCalibration(world, opt.calibration, &opt.spread)) != 0)
+      mgWorld_free(world);
     if (status == 0 && mgWorld_check(world, &cerr) != 0) {
       mgWorld_free(world);
       status = mgCli_fail(&cerr);

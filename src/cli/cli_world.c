@@ -12,10 +12,13 @@
 #include "microga/rundir.h"
 
 static void usage(FILE *fp) {
-  fputs("usage: microga world --world FILE [--json]\n"
+  fputs("usage: microga world --world FILE [--robot model://NAME] [--json]\n"
         "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
         "and prints its obstacles, start, goal, physics and robot; --json prints one\n"
         "JSON object: models, their links and collision shapes, lights, start, goal.\n"
+        "--robot model://NAME puts that robot at the world's start in place of its own.\n"
+        "The robot's sensors and other plugins are listed: microga records them and\n"
+        "simulates none.\n"
         "Warns on stderr when the robot looks closed in (no way to the goal keeps its\n"
         "bounding radius clear of the obstacles).\n"
         "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
@@ -123,9 +126,10 @@ static int warnClosedIn(const mgWorld *w, mgError *err) {
 }
 
 int mgCli_world(int argc, char **argv) {
-  const char *name = NULL;
+  const char *name = NULL, *robot = NULL;
   int json = 0;
-  const mgCliOption opts[] = {{"world", 0, &name, NULL}, {"json", 0, NULL, &json}};
+  const mgCliOption opts[] = {
+      {"world", 0, &name, NULL}, {"json", 0, NULL, &json}, {"robot", 0, &robot, NULL}};
   int rc = mgCli_parseArgs("world", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
   if (!name) {
@@ -134,7 +138,7 @@ int mgCli_world(int argc, char **argv) {
     return MG_EXIT_USAGE;
   }
   mgWorld *world;
-  int status = mgCli_loadWorld(name, &world);
+  int status = mgCli_loadWorldRobot(name, robot, &world);
   if (status != 0) return status;
   mgError err = {0};
   if (mgWorld_check(world, &err) != 0 || warnClosedIn(world, &err) != 0) {

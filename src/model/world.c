@@ -539,6 +539,28 @@ int mgWorld_replaceRobot(mgWorld *w, const char *uri, mgError *err) {
   return rc;
 }
 
+static int setDriveParam(mgDrive *d, const char *key, double v, mgError *err) {
+  int slot = 0;
+  while (slot < d->nparams && strcmp(d->params[slot].key, key) != 0) slot++;
+  if (slot == MG_DRIVE_PARAMS_MAX)
+    return mgError_set(err, MG_EXIT_INPUT, "more than %d numeric drive parameters",
+                       MG_DRIVE_PARAMS_MAX);
+  if (slot == d->nparams) d->nparams++;
+  snprintf(d->params[slot].key, MG_NAME_MAX, "%s", key);
+  d->params[slot].value = v;
+  return 0;
+}
+
+int mgWorld_calibrateDrive(mgWorld *w, double speed_mps, double yaw_rate_radps, mgError *err) {
+  if (!(speed_mps > 0) || !(yaw_rate_radps > 0) || !isfinite(speed_mps) || !isfinite(yaw_rate_radps))
+    return mgError_set(err, MG_EXIT_INPUT, "the calibration's speed %g m/s and turn rate %g rad/s "
+                       "must be positive", speed_mps, yaw_rate_radps);
+  if (setDriveParam(&w->robot.drive, MG_DRIVE_CAL_SPEED, speed_mps, err) != 0 ||
+      setDriveParam(&w->robot.drive, MG_DRIVE_CAL_YAW_RATE, yaw_rate_radps, err) != 0)
+    return -1;
+  return 0;
+}
+
 /* ---- finding world files ---- */
 
 const char *mgWorld_bundledDir(void) {
@@ -689,7 +711,6 @@ void mgWorld_print(const mgWorld *w, FILE *fp) {
       fprintf(fp, "robot sensor %s type %s on link %s%s%s%s: recorded, not simulated\n", s->name,
               s->type, s->link, s->plugin[0] ? " (plugin " : "", s->plugin, s->plugin[0] ? ")" : "");
   }
-  for (int i = 0; i < r->nwarnings; i++) fprintf(fp, "warning %s\n", r->warnings[i]);
   fprintf(fp, "robot drive left %s right %s, %d parameters\n", r->drive.left_joint,
           r->drive.right_joint, r->drive.nparams);
   for (int i = 0; i < r->drive.nparams; i++)

@@ -226,6 +226,11 @@ int mgDriveDef_fromModel(const mgRobotModel *robot, mgDriveDef *def, mgError *er
       memcpy((char *)def + mgDriveSpecs[i].offset, &v, sizeof v); /* a double field at that offset */
     }
   }
+  /* a calibration's measured speeds win over the plugin's limits */
+  double cal_speed = mgDrive_param(&robot->drive, MG_DRIVE_CAL_SPEED, NAN);
+  double cal_yaw = mgDrive_param(&robot->drive, MG_DRIVE_CAL_YAW_RATE, NAN);
+  if (cal_speed > 0) def->max_speed_mps = cal_speed;
+  if (cal_yaw > 0) def->max_yaw_rate_radps = cal_yaw;
   if (readLayer(robot, "groundBitmask", &def->ground_layer, err) != 0 ||
       readLayer(robot, "obstacleBitmask", &def->obstacle_layer, err) != 0)
     return -1;
