@@ -13,3 +13,4 @@ microga_script_test(setup_signals setup_signals.sh)
 # drive plugin spellings, the shipped burger_class / pioneer_class, --robot
 microga_unit_test(test_robots test_robots.c)
 target_compile_definitions(test_robots PRIVATE MICROGA_WORLDS="${CMAKE_SOURCE_DIR}/worlds")
+microga_script_test(robots_cli robots_cli.sh)
