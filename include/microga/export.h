@@ -8,6 +8,7 @@
  *   json       .json      commands with units and calibrated durations, provenance
  *   arsdk      .c         a C program for Parrot's libARController (Jumping Sumo API)
  *   node-sumo  .js        a node.js program for the npm package node-sumo
+ *   ros2       .py        a Python rclpy node publishing geometry_msgs/Twist (cmd_vel)
  *
  * The robot programs are open loop: each command is timed from the
  * calibration (microga/calibration.h), then the robot stops and settles. */
@@ -25,7 +26,8 @@ typedef enum mgExportFormat {
   MG_EXPORT_TEXT,
   MG_EXPORT_JSON,
   MG_EXPORT_ARSDK,
-  MG_EXPORT_NODE_SUMO
+  MG_EXPORT_NODE_SUMO,
+  MG_EXPORT_ROS2
 } mgExportFormat;
 
 /* where a plan came from; every field is optional (NULL / flag 0 = unknown,
@@ -49,7 +51,7 @@ typedef struct mgExportInfo {
 /* an all-unknown info (version NULL = this build's) */
 mgExportInfo mgExport_defaultInfo(void);
 
-/* "text", "json", "arsdk", "node-sumo" -> fmt; MG_EXIT_USAGE naming the
+/* "text", "json", "arsdk", "node-sumo", "ros2" -> fmt; MG_EXIT_USAGE naming the
  * known formats otherwise */
 int mgExport_parseFormat(const char *name, mgExportFormat *fmt, mgError *err);
 /* the format's name as mgExport_parseFormat takes it */

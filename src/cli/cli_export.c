@@ -27,7 +27,8 @@ static void exportUsage(FILE *fp) {
         "         [-o FILE] (-o FILE is also --output FILE; -o - is stdout)\n"
         "--short-turns decodes a chromosome's turns the short way round, as a --robust\n"
         "run does (its best.chromosome).\n"
-        "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js)\n",
+        "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js),\n"
+        "         ros2 (a Python rclpy node on geometry_msgs/Twist, .py)\n",
         fp);
 }
 
@@ -78,7 +79,7 @@ static int parseArgs(int argc, char **argv, ExportArgs *a) {
     return MG_EXIT_USAGE;
   }
   if (!a->format) {
-    fprintf(stderr, "microga: export needs --format (text, json, arsdk or node-sumo)\n");
+    fprintf(stderr, "microga: export needs --format (text, json, arsdk, node-sumo or ros2)\n");
     return MG_EXIT_USAGE;
   }
   if (a->advance_percent && a->advance_speed_cm_s > 0) {

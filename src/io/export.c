@@ -28,6 +28,7 @@
  * U+FFFD. Text that goes into comments of the generated programs has control
  * characters and comment terminators defused. */
 #include "microga/export.h"
+#include "export_ros2.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -48,6 +49,7 @@ static const mgFormatName formats[] = {
     [MG_EXPORT_JSON] = {"json", "json"},
     [MG_EXPORT_ARSDK] = {"arsdk", "c"},
     [MG_EXPORT_NODE_SUMO] = {"node-sumo", "js"},
+    [MG_EXPORT_ROS2] = {"ros2", "py"},
 };
 #define MG_NFORMATS ((int)(sizeof formats / sizeof formats[0]))
 
@@ -64,7 +66,7 @@ int mgExport_parseFormat(const char *name, mgExportFormat *fmt, mgError *err) {
       return 0;
     }
   return mgError_set(err, MG_EXIT_USAGE,
-                     "unknown export format '%.100s' (expected text, json, arsdk or node-sumo)",
+                     "unknown export format '%.100s' (expected text, json, arsdk, node-sumo or ros2)",
                      name);
 }
 
@@ -600,6 +602,7 @@ int mgExport_write(mgExportFormat fmt, const mgPlan *plan, const mgExportInfo *i
     case MG_EXPORT_JSON: writeJson(plan, info, cal, fp); break;
     case MG_EXPORT_ARSDK: writeArsdk(plan, info, cal, fp); break;
     case MG_EXPORT_NODE_SUMO: writeNodeSumo(plan, info, cal, fp); break;
+    case MG_EXPORT_ROS2: mgExport_writeRos2(plan, info, cal, fp); break;
   }
   if (fflush(fp) != 0 || ferror(fp))
     return mgError_set(err, MG_EXIT_RUNTIME, "writing the %s export failed", mgExport_name(fmt));
