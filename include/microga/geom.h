@@ -40,7 +40,7 @@ typedef struct mgGeom {
   double mu;                 /* surface/friction/ode/mu (Coulomb), default MG_DEFAULT_MU */
   char model[MG_NAME_MAX];   /* owning model's name */
   char name[MG_NAME_MAX];    /* collision element's name */
-  char link[MG_NAME_MAX];    /* obstacles: owning link's name */
+  char link[MG_NAME_MAX];    /* owning link's name as written (a robot's welded links keep theirs) */
   int line;                  /* line of the <collision> element in its file */
 } mgGeom;
 

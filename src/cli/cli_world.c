@@ -75,6 +75,17 @@ static void jsonStatic(const mgGeom *g, int n, const char *kind, int *first, FIL
   }
 }
 
+/* the link a robot collision was written in (welds keep it) */
+static const char *geomLink(const mgLink *l, int k) {
+  return l->geoms[k].link[0] ? l->geoms[k].link : l->name;
+}
+
+static void openLink(const char *name, int *n, FILE *fp) {
+  fputs((*n)++ ? ",{\"name\":" : "{\"name\":", fp);
+  mgJson_string(fp, name);
+  fputs(",\"collisions\":[", fp);
+}
+
 static void printJson(const mgWorld *w, FILE *fp) {
   fputs("{\"world\":", fp);
   mgJson_string(fp, w->name);
@@ -88,13 +99,20 @@ static void printJson(const mgWorld *w, FILE *fp) {
   fputs("{\"name\":", fp);
   mgJson_string(fp, r->name);
   fputs(",\"kind\":\"robot\",\"links\":[", fp);
+  /* links as the file writes them: a link welded to its parent by a fixed
+   * joint is one body for the simulation, but keeps its collisions' names */
+  int nlinks = 0;
   for (int i = 0; i < r->nlinks; i++) {
-    fputs(i ? ",{\"name\":" : "{\"name\":", fp);
-    mgJson_string(fp, r->links[i].name);
-    fputs(",\"collisions\":[", fp);
-    for (int k = 0; k < r->links[i].ngeoms; k++) {
-      if (k) fputc(',', fp);
-      jsonShape(&r->links[i].geoms[k], fp);
+    const mgLink *l = &r->links[i];
+    if (l->ngeoms == 0) openLink(l->name, &nlinks, fp);
+    for (int k = 0; k < l->ngeoms; k++) {
+      if (k == 0 || strcmp(geomLink(l, k), geomLink(l, k - 1)) != 0) {
+        if (k) fputs("]}", fp);
+        openLink(geomLink(l, k), &nlinks, fp);
+      } else {
+        fputc(',', fp);
+      }
+      jsonShape(&l->geoms[k], fp);
     }
     fputs("]}", fp);
   }

@@ -236,6 +236,8 @@ static int parseLink(const mgSdfDoc *doc, const xmlNode *link, mgRobotModel *r, 
   if (n && !l->geoms) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   for (xmlNode *c = mgSdf_child(link, "collision"); c; c = mgSdf_next(c, "collision")) {
     if (parseCollision(doc, c, r->name, &l->geoms[l->ngeoms], err) != 0) return -1;
+    /* the link as written: it stays the collision's after a weld */
+    snprintf(l->geoms[l->ngeoms].link, MG_NAME_MAX, "%s", l->name);
     l->ngeoms++;
   }
   return 0;
