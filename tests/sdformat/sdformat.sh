@@ -80,4 +80,12 @@ compare sun.world sun
 "$bin" world --world empty.world --json >empty.json 2>err.txt || fail "empty.world: $(cat err.txt)"
 lines tuktuk <empty.json >tuktuk.microga
 compare "$src/worlds/models/tuktuk/model.sdf" tuktuk
+
+# the Pioneer-sized model of our own (SDF 1.4, welds, a ball caster) in obstacle1
+sed 's#model://tuktuk#model://pioneer_class#' "$src/worlds/obstacle1.world" >pioneer.world
+"$bin" world --world pioneer.world --json >pioneer.json 2>err.txt || fail "pioneer.world: $(cat err.txt)"
+lines <pioneer.json >pioneer.microga
+grep -q "^collision pioneer_class/sonar_ring/sonar_collision box" pioneer.microga ||
+  fail "pioneer.world: the welded sonar ring lost its link"
+compare pioneer.world pioneer
 echo ok
