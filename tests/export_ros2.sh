@@ -75,4 +75,10 @@ set -e
 tail -3 calls.txt | tr '\n' '|' | grep -qx 'publish cmd_vel 0.0 0.0|destroy_node|shutdown|' ||
   { echo "FAIL: Ctrl-C did not stop the robot: $(tail -3 calls.txt)" >&2; exit 1; }
 grep -q "interrupted: stopping" err.txt
+# a short run for the TurtleBot-sized robot exports the program beside its plan
+"$microga" --world obstacle1-burger.world --seed 3 --generations 2 --robust 0 --jobs 2 --quiet \
+  --export ros2 --out run >/dev/null
+"$py" -m py_compile run/best.py
+PYTHONPATH=$stub:$PYTHONPATH "$py" "$stub/fake_clock.py" run/best.py >calls.txt
+check run/best.plan calls.txt 1.805 "$("$py" -c 'import math; print(repr(math.radians(200)))')" 0.5 cmd_vel
 echo "export_ros2: all checks passed"
