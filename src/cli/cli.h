@@ -55,6 +55,10 @@ int mgCli_loadWorldRobot(const char *name, const char *robot, mgWorld **world);
  * prints the error and returns its status, 0 on success (cli_robot.c) */
 struct mgSpread;
 int mgCli_applyCalibration(mgWorld *world, const char *path, struct mgSpread *spread);
+/* export --format gazebo: the world with the plan as the robot's actor
+ * trajectory, to out ("-" or NULL: stdout) (cli_export_gazebo.c) */
+struct mgPlan;
+int mgCli_exportGazebo(const char *world_name, const struct mgPlan *plan, const char *out);
 /* usage text for --help */
 void mgCli_usage(FILE *fp);
 

@@ -227,7 +227,7 @@ void mgCli_usage(FILE *fp) {
       "  microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
       "          [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
       "          [--turn-percent P] [--moves N] [--world NAME] [--seed N] [-o FILE]\n"
-      "          FORMAT: text, json, arsdk, node-sumo, ros2\n"
+      "          FORMAT: text, json, arsdk, node-sumo, ros2, gazebo (with --world)\n"
       "  microga render --world FILE [--log FILE] -o FILE.png [--view top|perspective]\n"
       "          [--size WxH] [--goal X,Y] [--tolerance R]\n"
       "  microga batch --worlds W1,W2,... --seeds A-B[,C...] --algorithms microga,paper\n"

@@ -28,7 +28,8 @@ static void exportUsage(FILE *fp) {
         "--short-turns decodes a chromosome's turns the short way round, as a --robust\n"
         "run does (its best.chromosome).\n"
         "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js),\n"
-        "         ros2 (a Python rclpy node on geometry_msgs/Twist, .py)\n",
+        "         ros2 (a Python rclpy node on geometry_msgs/Twist, .py),\n"
+        "         gazebo (with --world: a copy of the world, the plan as the robot's actor)\n",
         fp);
 }
 
@@ -134,8 +135,10 @@ int mgCli_export(int argc, char **argv) {
   if (rc >= 0) return rc;
 
   mgError err = {0};
-  mgExportFormat fmt;
-  if (mgExport_parseFormat(a.format, &fmt, &err) != 0) return mgCli_fail(&err);
+  mgExportFormat fmt = MG_EXPORT_TEXT;
+  /* gazebo is a world, not a program: it needs the world and a simulation */
+  int gazebo = strcmp(a.format, "gazebo") == 0;
+  if (!gazebo && mgExport_parseFormat(a.format, &fmt, &err) != 0) return mgCli_fail(&err);
 
   mgExportInfo info = mgExport_defaultInfo();
   info.world = a.world;
@@ -159,6 +162,9 @@ int mgCli_export(int argc, char **argv) {
   if (!plan || !chrom_text || !cal) {
     mgError_set(&err, MG_EXIT_RUNTIME, "out of memory");
     status = mgCli_fail(&err);
+  } else if (gazebo) {
+    status = loadPlan(&a, plan, chrom_text, &err) != 0 ? mgCli_fail(&err)
+                                                      : mgCli_exportGazebo(a.world, plan, a.out);
   } else if (loadPlan(&a, plan, chrom_text, &err) != 0 ||
              (fmt != MG_EXPORT_TEXT && loadCalibration(&a, cal, &err) != 0)) {
     status = mgCli_fail(&err);

@@ -88,4 +88,30 @@ lines <pioneer.json >pioneer.microga
 grep -q "^collision pioneer_class/sonar_ring/sonar_collision box" pioneer.microga ||
   fail "pioneer.world: the welded sonar ring lost its link"
 compare pioneer.world pioneer
+
+# export --format gazebo: the world with the plan as the robot's actor
+# trajectory loads in libsdformat with 0 errors, the robot is an actor (not
+# a model) ending where replay ends, and the file is ASCII
+printf 'turn 60\nadvance 40\nturn -60\nadvance 30\nturn -45\nadvance 20\n' >g.plan
+"$bin" export --plan g.plan --format gazebo --world obstacle1-burger.world -o g.world 2>err.txt ||
+  fail "export gazebo: $(cat err.txt)"
+"$check" g.world "${models[@]}" >g.sdformat 2>g.err || fail "g.world: SDFormat: $(cat g.err)"
+[ -s g.err ] && fail "g.world: SDFormat wrote: $(cat g.err)"
+grep -q "burger_class" g.sdformat && fail "g.world: the robot is still a model"
+LC_ALL=C grep -q '[^ -~]' <(tr -d '\n\t' <g.world) && fail "g.world is not printable ASCII"
+"$bin" replay --world obstacle1-burger.world --plan g.plan --json >g.json || fail "replay g.plan"
+python3 - g.world g.json <<'PY' || fail "g.world: the actor's trajectory is not the replay's"
+import json, sys, xml.etree.ElementTree as ET
+world = ET.parse(sys.argv[1]).getroot().find('world')
+actors = world.findall('actor')
+assert len(actors) == 1 and actors[0].get('name') == 'burger_class_plan', actors
+assert [l.get('name') for l in actors[0].findall('link')][:2] == ['base_footprint', 'base_link']
+wps = actors[0].find('script/trajectory').findall('waypoint')
+times = [float(w.find('time').text) for w in wps]
+assert len(wps) > 100 and times == sorted(times) and times[0] == 0, (len(wps), times[:3])
+end = [float(v) for v in wps[-1].find('pose').text.split()]
+r = json.load(open(sys.argv[2]))
+assert abs(end[0] - r['final_x']) < 1e-5 and abs(end[1] - r['final_y']) < 1e-5, (end, r)
+assert abs(times[-1] - r['sim_seconds']) < 1e-5, (times[-1], r['sim_seconds'])
+PY
 echo ok
