@@ -1057,6 +1057,14 @@ static int checkpointDef(const RunOptions *o, const mgWorld *world, uint64_t see
   if (mgCheckpoint_hashFile(world->path, &d->world_hash, err) != 0 ||
       mgCheckpoint_hashFile(world->robot.path, &d->model_hash, err) != 0)
     return -1;
+  /* the checkpoint does not record --calibration: its hash in the model's
+   * makes a resume (which loads neither) refuse instead of going on under
+   * the default spread and speeds */
+  uint64_t cal_hash;
+  if (o->calibration) {
+    if (mgCheckpoint_hashFile(o->calibration, &cal_hash, err) != 0) return -1;
+    d->model_hash ^= cal_hash;
+  }
   d->seed = seed;
   d->algorithm = o->algorithm;
   d->restart = o->restart;
