@@ -95,4 +95,10 @@ double mgCalibration_turnSeconds(const mgCalibration *cal, double turn_deg);
 double mgCalibration_advanceMotionSeconds(const mgCalibration *cal, double advance_cm);
 double mgCalibration_turnMotionSeconds(const mgCalibration *cal, double turn_deg);
 
+/* --calibration FILE of a run: the robot's measured speeds at the file's
+ * advance_percent / turn_percent become world's drive limits, and *spread
+ * the file's spread, which the run optimises and validates under */
+struct mgWorld;
+int mgCalibration_apply(const char *path, struct mgWorld *world, mgSpread *spread, mgError *err);
+
 #endif

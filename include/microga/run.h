@@ -75,6 +75,8 @@ typedef struct mgRunOptions {
   const char *resume;      /* --resume RUN_DIR: the definition comes from its checkpoint */
   long robust;             /* --robust K; -1 = the algorithm's default (mgRun_resolve) */
   long spread_samples;     /* validation of the best; -1 = the default */
+  const char *robot;       /* --robot URI in place of the world's robot, or NULL */
+  const char *calibration; /* --calibration FILE: its speeds and spread, or NULL */
 } mgRunOptions;
 
 void mgRun_defaultOptions(mgRunOptions *o);

@@ -44,9 +44,10 @@ int mgCli_parseSeed(const char *flag, const char *text, uint64_t *seed);
  * before anything is made */
 typedef struct mgCliRunArgs {
   const char *generations, *cycle, *moves, *goal, *tolerance, *restart, *robust; /* NULL: not given */
+  const char *robot, *calibration;
   int stop_at_goal;
 } mgCliRunArgs;
-#define MG_CLI_RUN_ARGS 8 /* the options mgCli_runArgOptions writes */
+#define MG_CLI_RUN_ARGS 10 /* the options mgCli_runArgOptions writes */
 /* the mgCliOption entries of a's flags into opts; returns how many */
 int mgCli_runArgOptions(mgCliRunArgs *a, mgCliOption *opts);
 /* the values given in a into o (mgRun_defaultOptions first); -1 after
@@ -77,6 +78,13 @@ int mgCli_checkNotInput(const char *command, const char *flag, const char *out,
 int mgCli_fail(const mgError *err);
 /* resolves and loads --world; prints the error and returns its status, 0 on success */
 int mgCli_loadWorld(const char *name, mgWorld **world);
+/* mgCli_loadWorld, then --robot URI (NULL: the world's own robot) in place
+ * of the world's robot (cli_robot.c) */
+int mgCli_loadWorldRobot(const char *name, const char *robot, mgWorld **world);
+/* export --format gazebo: the world with the plan as the robot's actor
+ * trajectory, to out ("-" or NULL: stdout) (cli_export_gazebo.c) */
+struct mgPlan;
+int mgCli_exportGazebo(const char *world_name, const struct mgPlan *plan, const char *out);
 /* usage text for --help */
 void mgCli_usage(FILE *fp);
 

@@ -234,6 +234,8 @@ static int passRunOptions(mgBatchOptions *o, const mgCliRunArgs *a) {
   }
   if (a->stop_at_goal) rc |= addPass(o, "--stop-at-goal");
   if (a->restart) rc |= addPass(o, "--restart") | addPass(o, a->restart);
+  if (a->robot) rc |= addPass(o, "--robot") | addPass(o, a->robot);
+  if (a->calibration) rc |= addPass(o, "--calibration") | addPass(o, a->calibration);
   if (a->robust) {
     snprintf(word, sizeof word, "%ld", r->robust);
     rc |= addPass(o, "--robust") | addPass(o, word);
@@ -354,7 +356,7 @@ static int hashWorlds(mgBatch *b) {
   for (int w = 0; w < b->opt.nworlds; w++) {
     mgBatchWorld *bw = &b->opt.worlds[w];
     mgWorld *world = NULL;
-    int status = mgCli_loadWorld(bw->arg, &world);
+    int status = mgCli_loadWorldRobot(bw->arg, b->opt.run.robot, &world);
     if (status != 0) return status;
     size_t len;
     FILE *fp = open_memstream(&bw->files, &len);

@@ -84,7 +84,8 @@ int mgCli_runArgOptions(mgCliRunArgs *a, mgCliOption *opts) {
       {"generations", 0, &a->generations, NULL}, {"cycle", 0, &a->cycle, NULL},
       {"moves", 0, &a->moves, NULL},             {"goal", 0, &a->goal, NULL},
       {"tolerance", 0, &a->tolerance, NULL},     {"stop-at-goal", 0, NULL, &a->stop_at_goal},
-      {"restart", 0, &a->restart, NULL},         {"robust", 0, &a->robust, NULL}};
+      {"restart", 0, &a->restart, NULL},         {"robust", 0, &a->robust, NULL},
+      {"robot", 0, &a->robot, NULL},             {"calibration", 0, &a->calibration, NULL}};
   memcpy(opts, list, sizeof list);
   return MG_CLI_NOPTS(list);
 }
@@ -100,6 +101,8 @@ int mgCli_runArgs(const mgCliRunArgs *a, mgRunOptions *o) {
     return -1;
   o->has_goal = a->goal != NULL;
   o->stop_at_goal = a->stop_at_goal;
+  o->robot = a->robot;
+  o->calibration = a->calibration;
   if (a->tolerance) {
     if (mgCli_parseDouble("--tolerance", a->tolerance, 0.0, MG_RUN_TOLERANCE_MAX_M,
                           &o->tolerance_m) != 0)
@@ -285,6 +288,7 @@ int mgCli_loadWorld(const char *name, mgWorld **world) {
   *world = NULL;
   if (mgWorld_resolve(name, path, sizeof path, &err) != 0 || mgWorld_load(path, world, &err) != 0)
     return mgCli_fail(&err);
+  mgWorld_printWarnings(*world, stderr);
   return 0;
 }
 
@@ -295,6 +299,7 @@ void mgCli_usage(FILE *fp) {
       "          [--cycle N] [--moves N] [--goal X,Y] [--tolerance R] [--stop-at-goal]\n"
       "          [--algorithm microga|paper] [--restart diversity] [--export FORMAT]\n"
       "          [--robust K] [--spread-samples N] [--png] [--quiet]\n"
+      "          [--robot model://NAME] [--calibration FILE]\n"
       "          (default: microga, the improved micro-GA, robust to the robot's spread\n"
       "          (--robust 16): at most 900 generations or 12,000 simulations;\n"
       "          --robust 0: 450 generations, at most 4,500 evaluations;\n"
@@ -302,16 +307,18 @@ void mgCli_usage(FILE *fp) {
       "          --quiet: no progress on stderr and no summary on stdout\n"
       "  microga --resume RUN_DIR [--jobs N] [--quiet] [--png] [--export FORMAT]\n"
       "          [--spread-samples N]\n"
-      "  microga world --world FILE [--json]\n"
+      "  microga world --world FILE [--robot model://NAME] [--json]\n"
       "  microga replay --world FILE (--chromosome FILE|BITS [--moves N] [--short-turns]\n"
       "          | --plan FILE) [--log FILE] [--png FILE [--size WxH]] [--json]\n"
       "          [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
-      "  microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
+      "          [--robot model://NAME]\n"
+      "  microga eval --world FILE [--robot model://NAME] [--jobs N]\n"
+      "          [--format chromosome|plan]\n"
       "  microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
       "          [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
       "          [--turn-percent P] [--moves N] [--short-turns] [--world NAME]\n"
       "          [--seed N] [-o FILE]\n"
-      "          FORMAT: text, json, arsdk, node-sumo\n"
+      "          FORMAT: text, json, arsdk, node-sumo, ros2, gazebo (with --world)\n"
       "  microga render --world FILE [--log FILE] -o FILE.png [--view top|perspective]\n"
       "          [--size WxH] [--goal X,Y] [--tolerance R]\n"
       "  microga batch --worlds W1,W2,... --seeds A-B[,C...] [--algorithms microga,paper]\n"

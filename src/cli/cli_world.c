@@ -15,12 +15,15 @@
 #include "microga/rundir.h"
 
 static void usage(FILE *fp) {
-  fputs("usage: microga world --world FILE [--json]\n"
+  fputs("usage: microga world --world FILE [--robot model://NAME] [--json]\n"
         "Loads FILE (as written, then in MICROGA_WORLD_PATH, then the bundled worlds/)\n"
         "and prints its obstacles, start, goal, physics and robot; --json prints one\n"
         "JSON object: models, their links and collision shapes, each with its world\n"
         "pose [x, y, z, roll, pitch, yaw] (m, rad; the robot's at its start), lights,\n"
         "start, goal.\n"
+        "--robot model://NAME puts that robot at the world's start in place of its own.\n"
+        "The robot's sensors and other plugins are listed: microga records them and\n"
+        "simulates none.\n"
         "Warns on stderr when the robot looks closed in (no way to the goal keeps its\n"
         "bounding radius clear of the obstacles).\n"
         "Exit status: 0 loaded, 2 usage error, 3 bad world file.\n",
@@ -83,6 +86,17 @@ static void jsonStatic(const mgGeom *g, int n, const char *kind, int *first, FIL
   }
 }
 
+/* the link a robot collision was written in (welds keep it) */
+static const char *geomLink(const mgLink *l, int k) {
+  return l->geoms[k].link[0] ? l->geoms[k].link : l->name;
+}
+
+static void openLink(const char *name, int *n, FILE *fp) {
+  fputs((*n)++ ? ",{\"name\":" : "{\"name\":", fp);
+  mgJson_string(fp, name);
+  fputs(",\"collisions\":[", fp);
+}
+
 static void printJson(const mgWorld *w, FILE *fp) {
   fputs("{\"world\":", fp);
   mgJson_string(fp, w->name);
@@ -96,17 +110,24 @@ static void printJson(const mgWorld *w, FILE *fp) {
   fputs("{\"name\":", fp);
   mgJson_string(fp, r->name);
   fputs(",\"kind\":\"robot\",\"links\":[", fp);
-  /* the robot's collisions where it starts: start * link * collision */
+  /* links as the file writes them: a link welded to its parent by a fixed
+   * joint is one body for the simulation, but keeps its collisions' names;
+   * each collision where the robot starts: start * link * collision */
   mgPose start = mgPose_fromXyzRpy(w->start_xyzrpy);
+  int nlinks = 0;
   for (int i = 0; i < r->nlinks; i++) {
-    mgPose link = mgPose_compose(&start, &r->links[i].pose);
-    fputs(i ? ",{\"name\":" : "{\"name\":", fp);
-    mgJson_string(fp, r->links[i].name);
-    fputs(",\"collisions\":[", fp);
-    for (int k = 0; k < r->links[i].ngeoms; k++) {
-      if (k) fputc(',', fp);
-      mgPose at = mgPose_compose(&link, &r->links[i].geoms[k].pose);
-      jsonShape(&r->links[i].geoms[k], &at, fp);
+    const mgLink *l = &r->links[i];
+    mgPose link = mgPose_compose(&start, &l->pose);
+    if (l->ngeoms == 0) openLink(l->name, &nlinks, fp);
+    for (int k = 0; k < l->ngeoms; k++) {
+      if (k == 0 || strcmp(geomLink(l, k), geomLink(l, k - 1)) != 0) {
+        if (k) fputs("]}", fp);
+        openLink(geomLink(l, k), &nlinks, fp);
+      } else {
+        fputc(',', fp);
+      }
+      mgPose at = mgPose_compose(&link, &l->geoms[k].pose);
+      jsonShape(&l->geoms[k], &at, fp);
     }
     fputs("]}", fp);
   }
@@ -138,9 +159,10 @@ static int warnClosedIn(const mgWorld *w, mgError *err) {
 }
 
 int mgCli_world(int argc, char **argv) {
-  const char *name = NULL;
+  const char *name = NULL, *robot = NULL;
   int json = 0;
-  const mgCliOption opts[] = {{"world", 0, &name, NULL}, {"json", 0, NULL, &json}};
+  const mgCliOption opts[] = {
+      {"world", 0, &name, NULL}, {"json", 0, NULL, &json}, {"robot", 0, &robot, NULL}};
   int rc = mgCli_parseArgs("world", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
   if (!name) {
@@ -149,7 +171,7 @@ int mgCli_world(int argc, char **argv) {
     return MG_EXIT_USAGE;
   }
   mgWorld *world;
-  int status = mgCli_loadWorld(name, &world);
+  int status = mgCli_loadWorldRobot(name, robot, &world);
   if (status != 0) return status;
   mgError err = {0};
   if (mgWorld_check(world, &err) != 0 || warnClosedIn(world, &err) != 0) {

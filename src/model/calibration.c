@@ -447,3 +447,15 @@ int mgCalibration_default(mgCalibration *cal, mgError *err) {
   mgCalibration_builtin(cal);
   return 0;
 }
+
+int mgCalibration_apply(const char *path, mgWorld *world, mgSpread *spread, mgError *err) {
+  mgCalibration cal;
+  double cm_s, deg_s;
+  if (mgCalibration_load(path, &cal, err) != 0 ||
+      mgCalibration_speedCmS(&cal, cal.advance_percent, &cm_s, err) != 0 ||
+      mgCalibration_turnDegS(&cal, cal.turn_percent, &deg_s, err) != 0 ||
+      mgWorld_calibrateDrive(world, cm_s / 100.0, deg_s * MG_RAD_PER_DEG, err) != 0)
+    return -1;
+  *spread = cal.spread;
+  return 0;
+}

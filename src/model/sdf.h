@@ -23,6 +23,8 @@ struct mgRobotModel; /* world.h */
 /* any coordinate, size or angle beyond this is a typo, not a maze */
 #define MG_SDF_VALUE_LIMIT 1.0e6
 #define MG_SDF_TEXT_MAX 8192 /* bytes of an element's text the readers take, whitespace too */
+/* the newest SDF version microga reads (model.config may offer several) */
+#define MG_SDF_VERSION_MAX 1.6
 
 /* a parsed document and the name its messages use */
 typedef struct mgSdfDoc {

@@ -191,7 +191,7 @@ static int runSetup(Run *run, mgError *err) {
   run->pdef.faults = getenv("MICROGA_TEST_FAULT");
   RunEval *re = &run->re;
   re->codec = &def->codec;
-  re->robust.spread = mgSpread_default();
+  re->robust.spread = run->robot_spread;
   re->plans = malloc(sizeof *re->plans * MG_RUN_BATCH_MAX);
   re->evs = malloc(sizeof *re->evs * MG_RUN_BATCH_MAX);
   re->slot = malloc(sizeof *re->slot * MG_RUN_BATCH_MAX);

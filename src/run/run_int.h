@@ -39,6 +39,7 @@ typedef struct Run {
   const mgRunOptions *opt;
   const mgRunHooks *hooks;
   const mgWorld *world;
+  mgSpread robot_spread;  /* the spread every sample uses: --calibration's, else the default */
   const char *dir;
   uint64_t seed;
   double start_s;

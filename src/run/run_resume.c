@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "microga/calibration.h"
 #include "microga/stop.h"
 #include "microga/world.h"
 #include "run/run_int.h"
@@ -21,6 +22,14 @@ static int checkpointDef(const mgRunOptions *o, const mgWorld *world, uint64_t s
   if (mgCheckpoint_hashFile(world->path, &d->world_hash, err) != 0 ||
       mgCheckpoint_hashFile(world->robot.path, &d->model_hash, err) != 0)
     return -1;
+  /* the checkpoint does not record --calibration: its hash in the model's
+   * makes a resume (which loads neither) refuse instead of going on under
+   * the default spread and speeds */
+  uint64_t cal_hash;
+  if (o->calibration) {
+    if (mgCheckpoint_hashFile(o->calibration, &cal_hash, err) != 0) return -1;
+    d->model_hash ^= cal_hash;
+  }
   d->seed = seed;
   d->algorithm = o->algorithm;
   d->restart = o->restart;
@@ -126,8 +135,14 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
   /* loading polls for those signals (mgWorld_load): one that stops it ends
    * the run here with 128 + signal and its message, before the run
    * directory exists (a resumed run's directory is left as it was) */
+  mgSpread spread = mgSpread_default();
   int failed = o->resume ? resumeRun(o, &ck, &world, err) != 0
-                         : loadWorld(o->world, &world, err) != 0 || mgWorld_check(world, err) != 0;
+                         : loadWorld(o->world, &world, err) != 0 ||
+                               (o->robot && mgWorld_replaceRobot(world, o->robot, err) != 0) ||
+                               (o->calibration &&
+                                mgCalibration_apply(o->calibration, world, &spread, err) != 0) ||
+                               mgWorld_check(world, err) != 0;
+  if (!failed && o->robot && !o->quiet) mgWorld_printWarnings(world, stderr);
   if (failed) {
     int status = statusOf(err);
     mgCheckpoint_free(ck.resume);
@@ -148,6 +163,7 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
   run.opt = o;
   run.hooks = hooks;
   run.world = world;
+  run.robot_spread = spread;
   run.dir = dir;
   run.seed = o->seed;
   run.start_s = start_s;
