@@ -32,7 +32,7 @@
  * U+FFFD. Text that goes into comments of the generated programs and plan
  * files is printable ASCII with everything else escaped (commentPut). */
 #include "microga/export.h"
-#include "export_ros2.h"
+#include "export_int.h"
 
 #include <math.h>
 #include <stdlib.h>

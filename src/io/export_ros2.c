@@ -13,7 +13,7 @@
  * The end of the plan, Ctrl-C and SIGTERM all publish a zero twist before
  * the node shuts down. Names from the export info reach only '#' comments,
  * as printable ASCII; the plan is numbers. */
-#include "export_ros2.h"
+#include "export_int.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -1,7 +1,7 @@
-/* Internal: the ROS 2 program of `microga export --format ros2`
+/* Internal to export: the ROS 2 program of `microga export --format ros2`
  * (export_ros2.c), called by mgExport_write. */
-#ifndef MICROGA_EXPORT_ROS2_H
-#define MICROGA_EXPORT_ROS2_H
+#ifndef MICROGA_EXPORT_INT_H
+#define MICROGA_EXPORT_INT_H
 
 #include <stdio.h>
 
