@@ -22,3 +22,6 @@ microga_script_test(batch_keep batch_keep.sh)
 # --expect-reach at its limits, an unreadable --expect, a held OUT, BOMs
 microga_script_test(batch_checks batch_checks.sh)
 microga_script_test(batch_suspend batch_suspend.sh)
+# convergence.png draws runs that stopped in their first generation
+microga_script_test(batch_png batch_png.sh)
+set_tests_properties(batch_png PROPERTIES SKIP_RETURN_CODE 77)

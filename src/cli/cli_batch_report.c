@@ -426,8 +426,22 @@ static void gpString(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-/* OUT/convergence.png: one panel per world, best distance against
- * evaluations, one line per run, a colour per algorithm */
+/* the data rows of a convergence.csv (its lines after the header), 0 when
+ * it cannot be read */
+static long convergenceRows(const char *csv) {
+  FILE *fp = fopen(csv, "r");
+  if (!fp) return 0;
+  long lines = 0;
+  for (int c; (c = getc(fp)) != EOF;)
+    if (c == '\n') lines++;
+  fclose(fp);
+  return lines > 0 ? lines - 1 : 0;
+}
+
+/* OUT/convergence.png: one panel per world, the best fitness (convergence.csv's
+ * best_distance_m: a robust run's robust score, else the distance) against
+ * evaluations, one line per run and a marker where it stopped (so a run
+ * that stopped in its first generation shows), a colour per algorithm */
 static int writeConvergencePng(const mgBatch *b, mgError *err) {
   const mgBatchOptions *o = &b->opt;
   if (!havePath("gnuplot")) {
@@ -446,7 +460,8 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
           440 * rows);
   gpString(gp, tmp);
   fprintf(gp, "\nset datafile separator ','\nset logscale y\nset xlabel 'evaluations'\n"
-              "set ylabel 'best distance (m)'\nset xrange [0:*]\nset key top right\n"
+              "set ylabel 'best fitness (m): robust score or distance'\n"
+              "set xrange [0:*]\nset key top right\n"
               "set multiplot layout %d,%d\n", rows, cols);
   for (int w = 0; w < o->nworlds; w++) {
     fputs("set title ", gp);
@@ -470,6 +485,13 @@ static int writeConvergencePng(const mgBatch *b, mgError *err) {
         } else {
           fputs("title ", gp);
           gpString(gp, o->algorithms[a]);
+        }
+        long last = convergenceRows(csv) - 1;
+        if (last >= 0) {
+          fputs(", ", gp);
+          gpString(gp, csv);
+          fprintf(gp, " skip 1 every ::%ld::%ld using 5:($3 > 1e-6 ? $3 : 1e-6) with points "
+                      "pt 7 ps 1.2 lc %d notitle", last, last, a + 1);
         }
         titled = 1;
         first = 0;
