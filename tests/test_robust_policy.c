@@ -264,8 +264,8 @@ static void testStart(void) {
   mgDistfield *field;
   ENSURE(mgDistfield_build(w, w->goal, &fdef, &field, &err) == 0);
   mgChromosome legs, route;
-  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 1, &legs, &err) == 1);
-  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 0, &route, &err) == 1);
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 1, &legs, &err) > 0);
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 0, &route, &err) > 0);
   ENSURE(legs.nbits == mgCodec_bits(&codec) && route.nbits == legs.nbits);
   ENSURE(memcmp(legs.bit, route.bit, (size_t)legs.nbits) != 0);
   mgDistfield_free(field);

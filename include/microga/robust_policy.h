@@ -65,8 +65,10 @@ mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *ca
 
 /* START. The nominal search's route (route.h: the shortest way round the
  * walls, its trace MG_ROUTE_MARGIN_M wider than field's inflation), and for
- * a robust run (robust 1) the legs above, into *route; 1 when there is one,
- * 0 when none, -1 when a distance field fails (a stop signal: 128 + signal).
+ * a robust run (robust 1) the legs above, into *route; the moves the way
+ * needs when there is one (more than codec->moves: route holds its first
+ * codec->moves, the plan cannot get there), 0 when none, -1 when a
+ * distance field fails (a stop signal: 128 + signal).
  * field is the fitness's distance field (the guide) */
 int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield *field,
                    const mgCodec *codec, double tolerance_m, int robust, mgChromosome *route,

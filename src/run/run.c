@@ -203,6 +203,7 @@ static int runSetup(Run *run, mgError *err) {
                                opt->robust > 0, &run->route, err);
     if (found < 0) return -1;
     if (found) def->route = &run->route;
+    run->route_moves = found;
   }
   if (mgGa_validate(def, err) != 0 ||
       mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
@@ -451,6 +452,10 @@ static int runFinish(Run *run, mgError *err) {
       memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !run->opt->quiet)
     fprintf(stderr, "microga: warning: best.log's final pose differs from the evaluation's\n");
 
+  /* a plan too short for the way: the likely reason it missed */
+  if (!ev.reached && run->route_moves > run->def.codec.moves && !run->opt->quiet)
+    fprintf(stderr, "microga: the way needs at least %d moves; the plan has %d (--moves)\n",
+            run->route_moves, run->def.codec.moves);
   mgRunSummary s = runSummary(run, &best, plan, &ev);
   if (mgRundir_writeConvergence(run->dir, &run->conv, err) != 0 ||
       mgRundir_writeBest(run->dir, &s, err) != 0 || mgRundir_writeSummary(run->dir, &s, err) != 0)

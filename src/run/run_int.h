@@ -59,6 +59,7 @@ typedef struct Run {
   int stopped;            /* the stop signal that interrupted the run, else 0 */
   mgRobustStats spread;   /* the best plan under the run's spread (spread.n 0: not run) */
   mgChromosome route;     /* the first population's way to the goal (def.route) */
+  int route_moves;        /* the moves that way needs (0: no way found) */
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
 } Run;

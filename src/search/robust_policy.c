@@ -46,7 +46,7 @@ static int nominalRoute(const mgWorld *world, const double goal[2], const mgDist
   const double *s = world->start_xyzrpy;
   int moves = mgRoute_chromosome(margin, field, s[0], s[1], s[5], 0.5 * tolerance_m, codec, route);
   mgDistfield_free(margin);
-  return moves > 0;
+  return moves;
 }
 
 int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield *field,
@@ -64,7 +64,7 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
       found = -1;
       break;
     }
-    found = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, codec, route) > 0;
+    found = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, codec, route);
   }
   for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
   if (found != 0) return found;

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# A plan too short for the way says so: on a generated grid maze that needs
+# 12 moves, a 6-move run that misses the goal ends with "the way needs at
+# least 12 moves; the plan has 6 (--moves)" on stderr (the start route's
+# count); a 12-move run does not. Skipped where python3 is missing.
+set -euo pipefail
+bin=$1
+src=$2
+command -v python3 >/dev/null || { echo "skipped: no python3"; exit 77; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export TMPDIR=$tmp
+cd "$tmp"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+python3 "$src/scripts/gen-maze" --kind grid --size 4 --moves 12 -o g12.world
+grep -q "reached in 12 moves" g12.world || fail "gen-maze: $(sed -n 3p g12.world)"
+args=(--world g12.world --seed 1 --generations 1 --spread-samples 0)
+"$bin" "${args[@]}" --out six >six.out 2>six.err
+grep -q "(goal not reached)" six.out || fail "the 6-move plan reached the goal: $(head -1 six.out)"
+grep -qxF "microga: the way needs at least 12 moves; the plan has 6 (--moves)" six.err ||
+  fail "no hint: $(cat six.err)"
+"$bin" "${args[@]}" --moves 12 --out twelve >twelve.out 2>twelve.err
+! grep -q "the way needs" twelve.err || fail "a 12-move plan was told: $(cat twelve.err)"
+echo "moves hint: ok"
