@@ -60,7 +60,7 @@ assert keys == [(a, w, s) for a in ('microga', 'paper') for w in ('o1.world', 'm
 for r in rows:
     d = 'b/%s/%s-%s' % (r['algorithm'], r['world'].split('.')[0], r['seed'])
     s = json.load(open(d + '/summary.json'))
-    assert open(d + '/best.chromosome').read().strip() == r['best_chromosome'], d
+    assert open(d + '/best.chromosome').read().splitlines()[-1] == r['best_chromosome'], d
     assert float(r['best_distance_m']) == s['best_distance_m'], d
     assert int(r['evaluations']) == s['evaluations'] and s['jobs'] == 1, d
     assert r['reached_goal'] == ('true' if s['reached_goal'] else 'false'), d

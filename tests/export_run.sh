@@ -19,7 +19,7 @@ import json, sys
 d = sys.argv[1]
 e = json.load(open(d + '/best.json'))
 s = json.load(open(d + '/summary.json'))
-bits = open(d + '/best.chromosome').read().strip()
+bits = open(d + '/best.chromosome').read().splitlines()[-1]  # after its header line
 pv = e['provenance']
 assert pv['chromosome'] == bits == s['best_chromosome'], (pv['chromosome'], bits)
 assert pv['seed'] == s['seed'] == 3

@@ -22,7 +22,7 @@ cd "$tmp"
 args=(--world w.world --seed 5 --generations 16 --moves 12 --robust 0)
 
 "$bin" "${args[@]}" --jobs 2 --quiet --export json --out full
-bits=$(tr -d '\n' <full/best.chromosome)
+bits=$(grep -v '^#' full/best.chromosome | tr -d '\n')
 [ ${#bits} -eq 288 ] || fail "best.chromosome has ${#bits} bits, want 288"
 [ "$(grep -c '^turn ' full/best.plan)" -eq 12 ] || fail "best.plan lacks 12 turns"
 

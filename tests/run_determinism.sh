@@ -26,7 +26,7 @@ tmp = sys.argv[1]
 want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
         "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
-        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "spread_samples",
+        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "moves", "spread_samples",
         "spread_success_rate", "spread_wilson", "spread_collisions", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())
@@ -48,7 +48,7 @@ assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"
 assert a["interrupted"] is False
 assert len(a["best_chromosome"]) == 144 and set(a["best_chromosome"]) <= {"0", "1"}
 assert len(a["best_plan"]) == 6 and all(set(m) == {"turn_deg", "advance_cm"} for m in a["best_plan"])
-assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().strip()
+assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().splitlines()[-1]
 rows = {k: list(csv.reader(open(f"{tmp}/{k}/convergence.csv"))) for k in "abc"}
 assert rows["a"][0] == ["generation", "cycle", "best_distance_m", "mean_distance_m", "evaluations", "elapsed_s"]
 assert len(rows["a"]) == 5

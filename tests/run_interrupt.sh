@@ -57,7 +57,7 @@ rows = list(csv.reader(open(f"{d}/convergence.csv")))
 assert rows[0][0] == "generation" and len(rows) == g + 1, (len(rows), g)
 assert [int(r[0]) for r in rows[1:]] == list(range(1, g + 1))
 assert float(rows[-1][2]) >= s["best_distance_m"]
-bits = open(f"{d}/best.chromosome").read().strip()
+bits = open(f"{d}/best.chromosome").read().splitlines()[-1]
 assert bits == s["best_chromosome"] and len(bits) == 144
 plan = [l for l in open(f"{d}/best.plan") if l.strip() and not l.startswith("#")]
 assert len(plan) == 12

@@ -10,7 +10,12 @@
  *   advance_cm = adv_min  + v * (adv_max  - adv_min)  / (2^adv_bits  - 1)
  *
  * Chromosome file: the bits as '0'/'1' characters; commas and white space
- * are ignored, so the paper's "0, 1, 1, ..." form reads too.
+ * are ignored, so the paper's "0, 1, 1, ..." form reads too. A line whose
+ * first non-blank character is '#' is a comment; a run writes one header
+ * comment that says how to decode the bits,
+ *   # microga chromosome: moves 6, turns short
+ * ("turns long": every turn as coded, -360..360 deg; "short": the same
+ * heading the short way round), so every reader decodes them as written.
  * Plan file: one command a line, "turn <degrees>" or "advance <centimetres>";
  * '#' starts a comment; blank lines are ignored. Positive turn = +yaw (CCW).
  * Limits the reader enforces, each refused at the line that breaks it:
@@ -103,11 +108,36 @@ uint32_t mgChromosome_gene(const mgChromosome *c, int first, int nbits);
 /* writes the low nbits bits of v from bit first on (first = LSB) */
 void mgChromosome_setGene(mgChromosome *c, int first, int nbits, uint32_t v);
 
-/* parses the text forms above; src names the input in messages ("file:line:") */
+/* what a chromosome file's header comment says of its codec */
+typedef struct mgChromosomeHeader {
+  int known;        /* 0: no header (raw bits: the readers' flags decide) */
+  int moves;
+  int short_turns;
+} mgChromosomeHeader;
+
+/* parses the text forms above; src names the input in messages ("file:line:").
+ * The header, when h is not NULL, goes into h (a malformed one is an error) */
 int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err);
+int mgChromosome_parseHeader(const char *text, const char *src, mgChromosome *c,
+                             mgChromosomeHeader *h, mgError *err);
 int mgChromosome_read(const char *path, mgChromosome *c, mgError *err);
+int mgChromosome_readHeader(const char *path, mgChromosome *c, mgChromosomeHeader *h,
+                            mgError *err);
 /* writes the bits as one line of '0'/'1' and a newline */
 void mgChromosome_write(const mgChromosome *c, FILE *fp);
+/* writes the header line of codec's moves and turn mapping, then the bits */
+void mgChromosome_writeCodec(const mgChromosome *c, const mgCodec *codec, FILE *fp);
+/* codec (gene widths and ranges set) for chromosome c from src: the
+ * header's moves and turn mapping when h->known, else --moves (moves > 0)
+ * or as many moves as the bits hold, and --short-turns. A flag that
+ * contradicts the header is MG_EXIT_USAGE; a length that does not fit,
+ * MG_EXIT_INPUT (see mgCodec_fitChromosome) */
+int mgCodec_forChromosome(mgCodec *codec, const mgChromosomeHeader *h, int moves, int short_turns,
+                          const mgChromosome *c, const char *src, mgError *err);
+/* the header h's moves and turn mapping into codec, when the flags (moves
+ * > 0: --moves, short_turns: --short-turns) agree with it; else MG_EXIT_USAGE */
+int mgCodec_applyHeader(mgCodec *codec, const mgChromosomeHeader *h, int moves, int short_turns,
+                        const char *src, mgError *err);
 /* the bits as a NUL-terminated string; buf needs nbits + 1 bytes */
 void mgChromosome_format(const mgChromosome *c, char *buf);
 

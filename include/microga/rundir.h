@@ -70,6 +70,7 @@ typedef struct mgRunSummary {
   int interrupted;            /* a stop signal ended the run early: the best so far */
   long retried;               /* failed simulations run once more (a repeat is the result) */
   long robust;                /* --robust K (0: the nominal search) */
+  const mgCodec *codec;       /* how best_chromosome decodes (its moves, turn mapping) */
   const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
 } mgRunSummary;
 

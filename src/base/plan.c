@@ -150,35 +150,105 @@ void mgCodec_decode(const mgCodec *codec, const mgChromosome *c, mgPlan *plan) {
                                        mgCodec_command(codec, g, mgCodec_gene(codec, c, g))};
 }
 
-int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err) {
-  int line = 1;
+#define MG_CHROM_HEADER "# microga chromosome:"
+
+/* the header comment at p (its text after MG_CHROM_HEADER, up to the line's end) */
+static int parseHeader(const char *p, const char *src, int line, mgChromosomeHeader *h,
+                       mgError *err) {
+  int moves = 0, used = 0;
+  char turns[8] = "";
+  const char *e = strchr(p, '\n');
+  size_t len = e ? (size_t)(e - p) : strlen(p);
+  char buf[128];
+  if (len >= sizeof buf) len = sizeof buf - 1;
+  memcpy(buf, p, len);
+  buf[len] = '\0';
+  if (sscanf(buf, " moves %d, turns %7[a-z] %n", &moves, turns, &used) != 2 || buf[used] != '\0' ||
+      moves < 1 || moves > MG_PLAN_MAX / 2 ||
+      (strcmp(turns, "short") != 0 && strcmp(turns, "long") != 0))
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s:%d: a chromosome header reads \"" MG_CHROM_HEADER
+                       " moves N, turns short|long\"",
+                       src, line);
+  h->known = 1;
+  h->moves = moves;
+  h->short_turns = strcmp(turns, "short") == 0;
+  return 0;
+}
+
+int mgChromosome_parseHeader(const char *text, const char *src, mgChromosome *c,
+                             mgChromosomeHeader *h, mgError *err) {
+  int line = 1, line_start = 1;
   c->nbits = 0;
+  if (h) memset(h, 0, sizeof *h);
   if (strncmp(text, MG_UTF8_BOM, 3) == 0) text += 3;
   for (const char *p = text; *p; p++) {
-    if (*p == '0' || *p == '1') {
+    if (*p == '#' && line_start) { /* a comment line; the header says how to decode */
+      if (h && strncmp(p, MG_CHROM_HEADER, strlen(MG_CHROM_HEADER)) == 0 &&
+          parseHeader(p + strlen(MG_CHROM_HEADER), src, line, h, err) != 0)
+        return -1;
+      while (p[1] && p[1] != '\n') p++;
+    } else if (*p == '0' || *p == '1') {
       if (c->nbits >= MG_CHROM_MAX)
         return mgError_set(err, MG_EXIT_INPUT, "%s:%d: more than %d bits", src, line,
                            MG_CHROM_MAX);
       c->bit[c->nbits++] = (uint8_t)(*p - '0');
+      line_start = 0;
     } else if (*p == '\n') {
       line++;
+      line_start = 1;
     } else if (*p != ',' && !isspace((unsigned char)*p)) {
       return mgError_set(err, MG_EXIT_INPUT,
                          "%s:%d: unexpected character '%c' in a chromosome (only 0, 1, "
                          "commas and spaces)",
                          src, line, isprint((unsigned char)*p) ? *p : '?');
+    } else if (*p == ',') {
+      line_start = 0;
     }
   }
   if (c->nbits == 0) return mgError_set(err, MG_EXIT_INPUT, "%s:1: no chromosome bits", src);
   return 0;
 }
 
-int mgChromosome_read(const char *path, mgChromosome *c, mgError *err) {
+int mgChromosome_parse(const char *text, const char *src, mgChromosome *c, mgError *err) {
+  return mgChromosome_parseHeader(text, src, c, NULL, err);
+}
+
+int mgChromosome_readHeader(const char *path, mgChromosome *c, mgChromosomeHeader *h,
+                            mgError *err) {
   char *text;
   if (mgFile_read(path, MG_PLAN_FILE_MAX, &text, NULL, err) != 0) return -1;
-  int rc = mgChromosome_parse(text, path, c, err);
+  int rc = mgChromosome_parseHeader(text, path, c, h, err);
   free(text);
   return rc;
+}
+
+int mgChromosome_read(const char *path, mgChromosome *c, mgError *err) {
+  return mgChromosome_readHeader(path, c, NULL, err);
+}
+
+int mgCodec_applyHeader(mgCodec *codec, const mgChromosomeHeader *h, int moves, int short_turns,
+                        const char *src, mgError *err) {
+  if (moves > 0 && moves != h->moves)
+    return mgError_set(err, MG_EXIT_USAGE, "--moves %d contradicts %s's header (moves %d)", moves,
+                       src, h->moves);
+  if (short_turns && !h->short_turns)
+    return mgError_set(err, MG_EXIT_USAGE, "--short-turns contradicts %s's header (turns long)",
+                       src);
+  codec->moves = h->moves;
+  codec->short_turns = h->short_turns;
+  return 0;
+}
+
+int mgCodec_forChromosome(mgCodec *codec, const mgChromosomeHeader *h, int moves, int short_turns,
+                          const mgChromosome *c, const char *src, mgError *err) {
+  if (h && h->known) {
+    if (mgCodec_applyHeader(codec, h, moves, short_turns, src, err) != 0) return -1;
+    moves = h->moves;
+    short_turns = h->short_turns;
+  }
+  codec->short_turns = short_turns;
+  return mgCodec_fitChromosome(codec, moves, c, src, err);
 }
 
 void mgChromosome_format(const mgChromosome *c, char *buf) {
@@ -189,6 +259,12 @@ void mgChromosome_format(const mgChromosome *c, char *buf) {
 void mgChromosome_write(const mgChromosome *c, FILE *fp) {
   for (int i = 0; i < c->nbits; i++) fputc('0' + c->bit[i], fp);
   fputc('\n', fp);
+}
+
+void mgChromosome_writeCodec(const mgChromosome *c, const mgCodec *codec, FILE *fp) {
+  fprintf(fp, MG_CHROM_HEADER " moves %d, turns %s\n", codec->moves,
+          codec->short_turns ? "short" : "long");
+  mgChromosome_write(c, fp);
 }
 
 /* parses one command "turn 10" / "advance 5.5" held in [s, e) */

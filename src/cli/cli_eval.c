@@ -1,11 +1,15 @@
-/* `microga eval --world W [--jobs N] [--format chromosome|plan]`: scores
- * candidates read from stdin through the forked pool, for driving processes
- * (baselines, scripts).
+/* `microga eval --world W [--jobs N] [--format chromosome|plan] [--moves N]
+ * [--short-turns]`: scores candidates read from stdin through the forked
+ * pool, for driving processes (baselines, scripts).
  *
  * Input: one candidate a line: a chromosome ('0'/'1', commas and spaces
- * ignored; exactly the default codec's 144 bits) or, with --format plan, a
- * plan with its commands separated by ';' ("turn 30; advance 20").
- * Output: one JSON object a line, in input order, for every input line:
+ * ignored; exactly --moves N moves of 24 bits, default 6: 144 bits, its
+ * turns decoded the short way round with --short-turns) or, with --format
+ * plan, a plan with its commands separated by ';' ("turn 30; advance 20").
+ * A header line as a run's best.chromosome begins with ("# microga
+ * chromosome: moves 6, turns short") gives the codec of the lines after it.
+ * Output: one JSON object a line, in input order, for every input line but
+ * a header:
  *   {"fitness":..,"distance_m":..,"collided":true|false,"final_x":..,
  *    "final_y":..,"final_yaw_deg":..,"sim_seconds":..,"reached":true|false}
  * plus "failure":"crash|exit|timeout|log|nan" when the simulation failed
@@ -57,8 +61,16 @@ typedef struct LineReader {
 typedef struct EvalLine {
   long number;       /* 1-based input line */
   int ok;            /* parsed: has a plan slot */
+  int header;        /* a chromosome file's header line: no output */
   char error[1100];  /* when !ok */
 } EvalLine;
+
+/* how chromosome lines decode: the flags, then each header line's codec */
+typedef struct EvalCodec {
+  mgCodec codec;
+  int moves_flag;    /* --moves N, else 0 */
+  int short_flag;    /* --short-turns */
+} EvalCodec;
 
 /* the signals that end eval (see the top of this file): the stop signals
  * and SIGPIPE */
@@ -198,20 +210,30 @@ static void printError(FILE *out, const char *msg) {
 
 static void usage(FILE *fp) {
   fputs("usage: microga eval --world FILE [--jobs N] [--format chromosome|plan]\n"
-        "Reads one candidate a line from stdin (a 144-bit chromosome, or with\n"
-        "--format plan commands separated by ';') and writes one JSON object a line.\n"
+        "                    [--moves N] [--short-turns]\n"
+        "Reads one candidate a line from stdin (a chromosome of --moves N moves, 24\n"
+        "bits a move, default 6: 144 bits, its turns the short way round with\n"
+        "--short-turns; or with --format plan commands separated by ';') and writes\n"
+        "one JSON object a line. A chromosome file's header line gives the codec of\n"
+        "the lines after it (no output line), so eval < run/best.chromosome works.\n"
         "Exit status: 0 at end of input, 1 runtime failure, 2 usage error, 3 bad world file.\n",
         fp);
 }
 
 /* -1 to go on, or the exit status (after --help or a usage error) */
-static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *plan_format) {
-  const char *jobs_text = NULL, *format = NULL;
+static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *plan_format,
+                     EvalCodec *ec) {
+  mgCodec *codec = &ec->codec;
+  const char *jobs_text = NULL, *format = NULL, *moves = NULL;
+  int short_turns = 0;
   *world = NULL;
   *jobs = 0;
   *plan_format = 0;
-  const mgCliOption opts[] = {
-      {"world", 0, world, NULL}, {"jobs", 0, &jobs_text, NULL}, {"format", 0, &format, NULL}};
+  const mgCliOption opts[] = {{"world", 0, world, NULL},
+                              {"jobs", 0, &jobs_text, NULL},
+                              {"format", 0, &format, NULL},
+                              {"moves", 0, &moves, NULL},
+                              {"short-turns", 0, NULL, &short_turns}};
   int rc = mgCli_parseArgs("eval", argc, argv, opts, MG_CLI_NOPTS(opts), usage);
   if (rc >= 0) return rc;
   long n;
@@ -219,8 +241,19 @@ static int parseArgs(int argc, char **argv, const char **world, int *jobs, int *
     if (mgCli_parseLong("--jobs", jobs_text, 1, MG_POOL_JOBS_MAX, &n) != 0) return MG_EXIT_USAGE;
     *jobs = (int)n;
   }
+  if (moves) {
+    if (mgCli_parseLong("--moves", moves, 1, mgCodec_maxMoves(codec), &n) != 0)
+      return MG_EXIT_USAGE;
+    codec->moves = ec->moves_flag = (int)n;
+  }
+  codec->short_turns = ec->short_flag = short_turns;
   if (format && strcmp(format, "plan") == 0) {
     *plan_format = 1;
+    if (moves || short_turns) {
+      fprintf(stderr, "microga: eval: --%s decodes chromosomes, not --format plan\n",
+              moves ? "moves" : "short-turns");
+      return MG_EXIT_USAGE;
+    }
   } else if (format && strcmp(format, "chromosome") != 0) {
     fprintf(stderr, "microga: --format expects chromosome or plan, not '%s'\n", format);
     return MG_EXIT_USAGE;
@@ -273,16 +306,42 @@ static int writeBatch(const EvalLine *lines, int n, const mgEvaluation *evs, int
   for (int i = 0, k = 0; i < n; i++)
     if (lines[i].ok)
       printResult(out, &evs[k++]);
-    else
+    else if (!lines[i].header)
       printError(out, lines[i].error);
   int rc = fclose(out) == 0 ? writeOut(buf, len, sigfd, stopped) : -1;
   free(buf);
   return rc;
 }
 
+/* a line that is a chromosome file's header (as a run's best.chromosome
+ * begins): 1, and the codec of the lines after it, or an error line when
+ * it is malformed or a flag contradicts it; 0 for any other line */
+static int takeHeader(const char *text, EvalCodec *ec, EvalLine *line) {
+  if (text[strspn(text, " \t")] != '#') return 0;
+  static mgChromosome c; /* 2 kB; eval is single-threaded */
+  mgChromosomeHeader h;
+  mgError err = {0};
+  mgCodec codec = ec->codec;
+  if (mgChromosome_parseHeader(text, "stdin", &c, &h, &err) != 0 && !h.known &&
+      strstr(err.msg, "header") == NULL)
+    return 0; /* a plain comment: not a candidate, its error as before */
+  line->ok = 0;
+  if (h.known && mgCodec_applyHeader(&codec, &h, ec->moves_flag, ec->short_flag, "stdin", &err) == 0) {
+    ec->codec = codec;
+    line->header = 1;
+    return 1;
+  }
+  /* the messages name stdin or its line 1: renumbered to the input line */
+  const char *msg = strncmp(err.msg, "stdin:1: ", 9) == 0 ? err.msg + 9 : err.msg;
+  snprintf(line->error, sizeof line->error, "stdin:%ld: %s", line->number, msg);
+  return 1;
+}
+
 /* one input line into line (and plan when it parses); 1 when it is a plan to simulate */
-static int takeInput(const char *text, int too_long, int has_nul, const mgCodec *codec,
+static int takeInput(const char *text, int too_long, int has_nul, EvalCodec *ec,
                      int plan_format, EvalLine *line, mgPlan *plan) {
+  const mgCodec *codec = &ec->codec;
+  line->header = 0;
   if (too_long) {
     line->ok = 0;
     snprintf(line->error, sizeof line->error, "stdin:%ld: line longer than %d bytes",
@@ -294,6 +353,7 @@ static int takeInput(const char *text, int too_long, int has_nul, const mgCodec 
     snprintf(line->error, sizeof line->error, "stdin:%ld: a NUL byte in the line", line->number);
     return 0;
   }
+  if (!plan_format && takeHeader(text, ec, line)) return 0;
   parseLine(text, codec, plan_format, line, plan);
   return line->ok != 0;
 }
@@ -301,13 +361,13 @@ static int takeInput(const char *text, int too_long, int has_nul, const mgCodec 
 int mgCli_eval(int argc, char **argv) {
   const char *world_name;
   int jobs, plan_format;
-  int rc = parseArgs(argc, argv, &world_name, &jobs, &plan_format);
+  EvalCodec codec = {mgCodec_default(), 0, 0};
+  int rc = parseArgs(argc, argv, &world_name, &jobs, &plan_format, &codec);
   if (rc >= 0) return rc;
   mgWorld *world = NULL;
   int status = mgCli_loadWorld(world_name, &world);
   if (status != 0) return status;
 
-  mgCodec codec = mgCodec_default();
   mgFitnessDef fit = mgFitness_def(world->goal, world->goal_tolerance_m,
                                    MG_FITNESS_COLLISION_PENALTY_RADII, world->robot.bounding_radius_m);
   mgPoolDef pdef = mgPool_defaultDef();

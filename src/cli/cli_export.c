@@ -25,8 +25,9 @@ static void exportUsage(FILE *fp) {
         "         [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
         "         [--turn-percent P] [--moves N] [--short-turns] [--world NAME] [--seed N]\n"
         "         [-o FILE] (-o FILE is also --output FILE; -o - is stdout)\n"
-        "--short-turns decodes a chromosome's turns the short way round, as a --robust\n"
-        "run does (its best.chromosome).\n"
+        "A chromosome file's header line says how to decode it; for raw bits --moves N\n"
+        "gives the moves and --short-turns decodes the turns the short way round, as a\n"
+        "--robust run does (a flag contradicting a header is an error, exit 2).\n"
         "formats: text (.plan), json (.json), arsdk (ARSDK3 C, .c), node-sumo (JavaScript, .js)\n",
         fp);
 }
@@ -94,16 +95,17 @@ static int loadPlan(const ExportArgs *a, mgPlan *plan, char *chrom_text, mgError
   mgCodec codec = mgCodec_default();
   static const char inline_src[] = "--chromosome";
   mgChromosome c;
+  mgChromosomeHeader h = {0};
   int is_file = access(a->chromosome, R_OK) == 0;
   const char *src = is_file ? a->chromosome : inline_src;
-  if (is_file && mgChromosome_read(a->chromosome, &c, err) != 0) return -1;
+  if (is_file && mgChromosome_readHeader(a->chromosome, &c, &h, err) != 0) return -1;
   if (!is_file && mgChromosome_parse(a->chromosome, inline_src, &c, err) != 0)
     return mgError_set(err, MG_EXIT_INPUT,
                        "%s:1: '%.60s' is neither a readable file nor a string of 0/1 bits",
                        inline_src, a->chromosome);
-  /* --moves N, or as many moves as the bits hold */
-  codec.short_turns = a->short_turns;
-  if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
+  /* the file's header, else --moves N (or as many moves as the bits hold) */
+  if (mgCodec_forChromosome(&codec, &h, (int)a->moves, a->short_turns, &c, src, err) != 0)
+    return -1;
   mgCodec_decode(&codec, &c, plan);
   mgChromosome_format(&c, chrom_text);
   return 0;

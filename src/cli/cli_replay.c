@@ -85,9 +85,10 @@ static void usage(FILE *fp) {
         "                      [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
         "Simulates the whole plan (on past any contact) and prints the final pose,\n"
         "the distance to the goal and the first contact; --json prints one JSON object.\n"
-        "--moves N decodes the chromosome into N moves (default: as many as its\n"
-        "bits hold, 24 a move); --short-turns decodes each turn the short way\n"
-        "round, as a --robust run does (its best.chromosome).\n"
+        "A chromosome file's header line says how to decode it (moves, turns); for\n"
+        "raw bits --moves N decodes them into N moves (default: as many as the bits\n"
+        "hold, 24 a move) and --short-turns each turn the short way round, as a\n"
+        "--robust run does (a flag contradicting a header is an error, exit 2).\n"
         "--log FILE writes the state log (a record every step); --png FILE a top-view\n"
         "picture of the trajectory, --size WxH pixels (each 16..8192, default 1024x768).\n"
         "--spread N executes the plan N times under the robot's spread (the\n"
@@ -190,24 +191,25 @@ static int isBitText(const char *s) {
 }
 
 /* the plan to replay, from --plan or --chromosome (decoded with the paper's
- * gene widths into --moves moves, or as many as the bits hold; turns the
- * short way round with --short-turns) */
+ * gene widths as a file's header says, else into --moves moves, or as many
+ * as the bits hold, turns the short way round with --short-turns) */
 static int loadPlan(const mgReplayArgs *a, mgPlan *plan, mgError *err) {
   if (a->plan) return mgPlan_read(a->plan, plan, err);
   mgChromosome c;
+  mgChromosomeHeader h = {0};
   struct stat st;
   const char *src = a->chromosome;
   int from_file = (stat(src, &st) == 0 && S_ISREG(st.st_mode) && access(src, R_OK) == 0) ||
                   !isBitText(src);
   if (from_file) {
-    if (mgChromosome_read(src, &c, err) != 0) return -1;
+    if (mgChromosome_readHeader(src, &c, &h, err) != 0) return -1;
   } else {
     src = "--chromosome";
     if (mgChromosome_parse(a->chromosome, src, &c, err) != 0) return -1;
   }
   mgCodec codec = mgCodec_default();
-  codec.short_turns = a->short_turns;
-  if (mgCodec_fitChromosome(&codec, (int)a->moves, &c, src, err) != 0) return -1;
+  if (mgCodec_forChromosome(&codec, &h, (int)a->moves, a->short_turns, &c, src, err) != 0)
+    return -1;
   mgCodec_decode(&codec, &c, plan);
   return 0;
 }

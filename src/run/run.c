@@ -376,6 +376,7 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   return s;
 }
 
+  s.codec = &run->def.codec;
 /* EXTRA OUTPUTS, after the run directory's own files: --export FORMAT writes
  * best.<ext> through export.h, --png renders best.log over the world into
  * best.png. Further outputs of a finished run belong here. */

@@ -11,7 +11,7 @@
  *    "failed_evaluations": 0,
  *    "failed_by_kind": {"crash": 0, "exit": 0, "timeout": 0, "log": 0, "nan": 0,
  *                       "retried": 0},
- *    "robust": 0, "spread_samples": 200, "spread_success_rate": 0.97,
+ *    "robust": 0, "moves": 6, "spread_samples": 200, "spread_success_rate": 0.97,
  *    "spread_wilson": [0.936, 0.986], "spread_collisions": 2,
  *    "version": "0.1.0"}
  * The seed is a JSON integer up to 2^64 - 1 (exact in Python; JavaScript
@@ -23,7 +23,8 @@
  * best is the best found so far. plan_duration_s is the simulated time of the best plan in
  * optimiser mode: up to its first contact when it collided. failed_by_kind
  * counts the failures that repeated on their one retry, and "retried" the
- * failed simulations that were run again. robust is --robust K; the spread_
+ * failed simulations that were run again. robust is --robust K, moves the
+ * plan's turn/advance pairs (--moves); the spread_
  * keys validate the best plan under the robot's spread (include/microga/
  * spread.h) and are null when no validation ran. */
 #include "microga/rundir.h"
@@ -172,7 +173,8 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
   for (int k = 1; k < MG_EVAL_FAILURE_KINDS; k++)
     fprintf(fp, "%s\"%s\": %ld", k > 1 ? ", " : "", mgEvalFailure_name((mgEvalFailure)k),
             s->failed_by_kind[k]);
-  fprintf(fp, ", \"retried\": %ld},\n  \"robust\": %ld,\n", s->retried, s->robust);
+  fprintf(fp, ", \"retried\": %ld},\n  \"robust\": %ld,\n  \"moves\": %d,\n", s->retried, s->robust,
+          s->codec->moves);
   if (s->spread)
     fprintf(fp,
             "  \"spread_samples\": %ld,\n  \"spread_success_rate\": %.17g,\n"
@@ -209,7 +211,7 @@ int mgRundir_writeBest(const char *dir, const mgRunSummary *s, mgError *err) {
   if (mgRundir_path(dir, "best.chromosome", path, sizeof path, err) != 0 ||
       mgAtomicFile_open(&af, path, err) != 0)
     return -1;
-  mgChromosome_write(s->best_chromosome, af.fp);
+  mgChromosome_writeCodec(s->best_chromosome, s->codec, af.fp);
   if (mgAtomicFile_commit(&af, err) != 0) return -1;
 
   if (mgRundir_path(dir, "best.plan", path, sizeof path, err) != 0 ||
