@@ -229,7 +229,10 @@ static int runSetup(Run *run, mgError *err) {
   if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, &check, err) != 0)
     return -1;
   mgPool_restoreStats(re->pool, &stats);
-  if (conv->n > 0) run->prog_start_s = mgClock_seconds() - conv->rows[conv->n - 1].elapsed_s;
+  if (conv->n > 0) {
+    run->before_s = conv->rows[conv->n - 1].elapsed_s;
+    run->prog_start_s = mgClock_seconds() - run->before_s;
+  }
   return mgRundir_writeConvergence(run->dir, conv, err);
 }
 
@@ -365,18 +368,19 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.best_chromosome = best;
   s.best_plan = plan;
   s.best = ev;
-  s.wall_seconds = mgClock_seconds() - run->start_s;
+  /* a resumed run's total: the time before its checkpoint and this part */
+  s.wall_seconds = mgClock_seconds() - run->start_s + run->before_s;
   s.failed_total = run->pstats.failed_total;
   s.failed_by_kind = run->pstats.failed;
   s.version = MICROGA_VERSION;
   s.interrupted = run->stopped != 0;
   s.retried = run->pstats.retried;
   s.robust = run->opt->robust;
+  s.codec = &run->def.codec;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
   return s;
 }
 
-  s.codec = &run->def.codec;
 /* EXTRA OUTPUTS, after the run directory's own files: --export FORMAT writes
  * best.<ext> through export.h, --png renders best.log over the world into
  * best.png. Further outputs of a finished run belong here. */

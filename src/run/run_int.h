@@ -52,6 +52,7 @@ typedef struct Run {
   mgOptimiser *ga;
   mgConvergence conv;
   double prog_start_s;    /* elapsed time's origin (a resumed run's goes on) */
+  double before_s;        /* a resumed run's elapsed time at its checkpoint (s), else 0 */
   mgError prog_err;       /* a convergence row that could not be kept */
   int prog_failed;
   mgPoolStats pstats;     /* the pool's counters once it is gone */

@@ -152,12 +152,14 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
   run.seed = o->seed;
   run.start_s = start_s;
   run.ck = &ck;
-  int status = 0;
-  if (mgRundir_create(dir, err) != 0 || mgRundir_lock(dir, err) != 0 ||
+  int status = 0, locked = 0;
+  if (mgRundir_create(dir, err) != 0 || (locked = mgRundir_lock(dir, err) == 0) == 0 ||
       (!ck.resume && (checkpointDef(o, world, o->seed, &ck.def, err) != 0 ||
                       mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, err) != 0)) ||
       mgRun_optimise(&run, err) != 0)
     status = statusOf(err);
+  /* the lock file goes with the run that took it (never another's) */
+  if (locked) mgRundir_unlock(dir);
   /* as a shell reports a death by that signal, also when nothing could be
    * written (the message says why) */
   if (run.stopped) status = 128 + run.stopped;
