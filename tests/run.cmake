@@ -9,3 +9,5 @@ microga_script_test(run_outputs run_outputs.sh)
 microga_script_test(run_regression run_regression.sh)
 # the optimiser run's own flags: getopt_long rules, limits, stdout failures
 microga_script_test(run_options run_options.sh)
+# default run folders by definition, no .lock left, a resumed run's total wall time
+microga_script_test(run_folders run_folders.sh)

@@ -3,7 +3,8 @@
 # jobs aside), convergence.csv (elapsed_s aside), best.chromosome, best.plan
 # and best.log twice with --jobs 2 and once with --jobs 1; every documented
 # field is present; best.log's final record matches the summary; the default
-# run directory is runs/<world>-<seed>.
+# run directory is runs/<world>-<seed> and the options that differ from the
+# default run (here runs/maze2-<seed>-gen1-robust0).
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -76,7 +77,7 @@ grep -q "^best distance: " "$tmp/a.out"
 seed=$(sed -n 's/^microga: seed \([0-9]*\)$/\1/p' "$tmp/d.err")
 [ -n "$seed" ]
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['seed']==int(sys.argv[2])" \
-  "$tmp/runs/maze2-$seed/summary.json" "$seed"
+  "$tmp/runs/maze2-$seed-gen1-robust0/summary.json" "$seed"
 # nothing left in the scratch area
 [ -z "$(ls -A "$tmp" | grep -v -E '^(a|b|c|runs|[abd][.](out|err))$' || true)" ]
 echo "determinism: ok"

@@ -92,6 +92,14 @@ long mgRun_generations(const mgRunOptions *o);
  * extension ("worlds/maze2.world" -> "maze2") */
 void mgRun_worldName(const char *world, char *out, size_t size);
 
+/* the default run directory of o (o->robust resolved): runs/<world>-<seed>,
+ * and a part for each option that changes the result away from its
+ * default, in this order: the algorithm (-paper), -movesN, -genN, -cycleN,
+ * -robustK, -restart-diversity, -stop-at-goal, -goalX,Y, -tolR. So
+ * runs/maze2-7 is the default run, runs/maze2-7-paper-moves24 another,
+ * and a run replaces only a run of the same definition */
+void mgRun_defaultDir(const mgRunOptions *o, char *out, size_t size);
+
 /* a generation's progress, for the caller to show */
 typedef struct mgRunProgress {
   const mgGaReport *report;

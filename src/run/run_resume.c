@@ -2,11 +2,13 @@
  * --resume), the run directory made and locked, the stop signals held for
  * the whole run (see include/microga/run.h). */
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "microga/algorithms.h"
 #include "microga/stop.h"
 #include "microga/world.h"
 #include "run/run_int.h"
@@ -35,6 +37,43 @@ static int checkpointDef(const mgRunOptions *o, const mgWorld *world, uint64_t s
   d->stop_at_goal = o->stop_at_goal;
   d->robust = o->robust;
   return 0;
+}
+
+/* appends the printf-formatted part to out (of size, used len so far) */
+static size_t addPart(char *out, size_t size, size_t len, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static size_t addPart(char *out, size_t size, size_t len, const char *fmt, ...) {
+  if (len >= size) return len;
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(out + len, size - len, fmt, ap);
+  va_end(ap);
+  return n < 0 ? len : len + (size_t)n;
+}
+
+void mgRun_defaultDir(const mgRunOptions *o, char *out, size_t size) {
+  char name[256];
+  mgRun_worldName(o->world, name, sizeof name);
+  size_t len = addPart(out, size, 0, "runs/%s-%llu", name, (unsigned long long)o->seed);
+  /* d: o without --generations, whose budget is the default one for o's
+   * algorithm, --robust and --cycle (those are parts of their own) */
+  mgRunOptions d;
+  mgRun_defaultOptions(&d);
+  d.algorithm = o->algorithm;
+  d.robust = o->robust;
+  d.cycle = o->cycle;
+  if (o->algorithm != mgAlgorithms_find(MG_ALGORITHM_DEFAULT))
+    len = addPart(out, size, len, "-%s", o->algorithm->name);
+  if (o->moves != d.moves) len = addPart(out, size, len, "-moves%ld", o->moves);
+  if (o->generations > 0 && o->generations != mgRun_generations(&d))
+    len = addPart(out, size, len, "-gen%ld", o->generations);
+  if (o->cycle != MG_RUN_CYCLE_DEFAULT) len = addPart(out, size, len, "-cycle%ld", o->cycle);
+  if (o->robust != mgRun_defaultRobust(o->algorithm))
+    len = addPart(out, size, len, "-robust%ld", o->robust);
+  if (o->restart == MG_GA_RESTART_DIVERSITY) len = addPart(out, size, len, "-restart-diversity");
+  if (o->stop_at_goal) len = addPart(out, size, len, "-stop-at-goal");
+  if (o->has_goal) len = addPart(out, size, len, "-goal%g,%g", o->goal[0], o->goal[1]);
+  if (o->has_tolerance) addPart(out, size, len, "-tol%g", o->tolerance_m);
 }
 
 /* resolves and loads name; 0, or -1 with err */
@@ -136,13 +175,10 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
     return status;
   }
   char dir[4096];
-  if (o->out) {
+  if (o->out)
     snprintf(dir, sizeof dir, "%s", o->out);
-  } else {
-    char name[256];
-    mgRun_worldName(o->world, name, sizeof name);
-    snprintf(dir, sizeof dir, "runs/%s-%llu", name, (unsigned long long)o->seed);
-  }
+  else
+    mgRun_defaultDir(o, dir, sizeof dir);
   Run run;
   memset(&run, 0, sizeof run);
   run.opt = o;
