@@ -53,7 +53,7 @@ for d, _, files in os.walk('serial'):
         n += 1
     if 'summary.json' in files:
         assert open(os.path.join('mpi' + d[len('serial'):], 'batch.host')).read().strip(), d
-assert n == 12 * 8, n  # batch.run, batch.err, .lock, summary, convergence, chromosome, plan, log
+assert n == 12 * 7, n  # batch.run, batch.err, summary, convergence, chromosome, plan, log
 print('identical:', n, 'files and batch.csv')
 EOF2
 

@@ -61,4 +61,8 @@ s = json.load(open('part/summary.json'))
 assert not s['interrupted'] and 1000 <= s['wall_seconds'] < 1000 + 120, s['wall_seconds']
 print('resumed wall_seconds', s['wall_seconds'])
 "
+# a batch's folder and its runs' folders keep no .lock either
+"$bin" batch --worlds obstacle1.world --seeds 1 --algorithms paper --generations 1 --moves 3 \
+  --jobs 1 --quiet --out b >/dev/null
+[ -z "$(find b -name .lock)" ] || fail "the batch left $(find b -name .lock)"
 echo "run folders: ok"

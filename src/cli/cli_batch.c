@@ -464,6 +464,7 @@ static int runBatch(mgBatch *b) {
   }
   status = mgBatch_runSerial(b, todo, ntodo);
   free(todo);
+  mgRundir_unlock(b->opt.out); /* taken by lockOut above: a finished batch leaves no .lock */
   return status;
 }
 
