@@ -2,7 +2,7 @@
  *
  *   <dir>/summary.json      one JSON object (fields below)
  *   <dir>/convergence.csv   generation,cycle,best_distance_m,mean_distance_m,evaluations,elapsed_s
- *   <dir>/best.chromosome   the best bits, one line
+ *   <dir>/best.chromosome   the codec's header line (mgChromosome_writeCodec), then the best bits
  *   <dir>/best.plan         the best plan (plan file form, '#' header: world, seed, distance)
  *   <dir>/best.log          the best plan re-simulated in optimiser mode with every step recorded
  *   <dir>/checkpoint        the run's state for --resume (checkpoint.h); removed when the run finishes
