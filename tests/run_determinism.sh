@@ -3,7 +3,8 @@
 # jobs aside), convergence.csv (elapsed_s aside), best.chromosome, best.plan
 # and best.log twice with --jobs 2 and once with --jobs 1; every documented
 # field is present; best.log's final record matches the summary; the default
-# run directory is runs/<world>-<seed>.
+# run directory is runs/<world>-<seed> and the options that differ from the
+# default run (here runs/maze2-<seed>-gen1-robust0).
 set -euo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -26,7 +27,7 @@ tmp = sys.argv[1]
 want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
         "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
-        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "spread_samples",
+        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "moves", "spread_samples",
         "spread_success_rate", "spread_wilson", "spread_collisions", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())
@@ -48,7 +49,7 @@ assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"
 assert a["interrupted"] is False
 assert len(a["best_chromosome"]) == 144 and set(a["best_chromosome"]) <= {"0", "1"}
 assert len(a["best_plan"]) == 6 and all(set(m) == {"turn_deg", "advance_cm"} for m in a["best_plan"])
-assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().strip()
+assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().splitlines()[-1]
 rows = {k: list(csv.reader(open(f"{tmp}/{k}/convergence.csv"))) for k in "abc"}
 assert rows["a"][0] == ["generation", "cycle", "best_distance_m", "mean_distance_m", "evaluations", "elapsed_s"]
 assert len(rows["a"]) == 5
@@ -76,7 +77,7 @@ grep -q "^best distance: " "$tmp/a.out"
 seed=$(sed -n 's/^microga: seed \([0-9]*\)$/\1/p' "$tmp/d.err")
 [ -n "$seed" ]
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['seed']==int(sys.argv[2])" \
-  "$tmp/runs/maze2-$seed/summary.json" "$seed"
+  "$tmp/runs/maze2-$seed-gen1-robust0/summary.json" "$seed"
 # nothing left in the scratch area
 [ -z "$(ls -A "$tmp" | grep -v -E '^(a|b|c|runs|[abd][.](out|err))$' || true)" ]
 echo "determinism: ok"

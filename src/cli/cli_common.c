@@ -313,7 +313,7 @@ void mgCli_usage(FILE *fp) {
       "          [--spread N [--spread-seed S] [--calibration FILE] [--jobs N]]\n"
       "          [--robot model://NAME]\n"
       "  microga eval --world FILE [--robot model://NAME] [--jobs N]\n"
-      "          [--format chromosome|plan]\n"
+      "          [--format chromosome|plan] [--moves N] [--short-turns]\n"
       "  microga export (--chromosome FILE|BITS | --plan FILE) --format FORMAT\n"
       "          [--calibration FILE] [--advance-percent P | --advance-speed CM_S]\n"
       "          [--turn-percent P] [--moves N] [--short-turns] [--world NAME]\n"

@@ -203,6 +203,7 @@ static int runSetup(Run *run, mgError *err) {
                                opt->robust > 0, &run->route, err);
     if (found < 0) return -1;
     if (found) def->route = &run->route;
+    run->route_moves = found;
   }
   if (mgGa_validate(def, err) != 0 ||
       mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
@@ -228,7 +229,10 @@ static int runSetup(Run *run, mgError *err) {
   if (mgCheckpoint_restore(run->ck->resume, run->ga, re->cache, &stats, conv, &check, err) != 0)
     return -1;
   mgPool_restoreStats(re->pool, &stats);
-  if (conv->n > 0) run->prog_start_s = mgClock_seconds() - conv->rows[conv->n - 1].elapsed_s;
+  if (conv->n > 0) {
+    run->before_s = conv->rows[conv->n - 1].elapsed_s;
+    run->prog_start_s = mgClock_seconds() - run->before_s;
+  }
   return mgRundir_writeConvergence(run->dir, conv, err);
 }
 
@@ -364,13 +368,15 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.best_chromosome = best;
   s.best_plan = plan;
   s.best = ev;
-  s.wall_seconds = mgClock_seconds() - run->start_s;
+  /* a resumed run's total: the time before its checkpoint and this part */
+  s.wall_seconds = mgClock_seconds() - run->start_s + run->before_s;
   s.failed_total = run->pstats.failed_total;
   s.failed_by_kind = run->pstats.failed;
   s.version = MICROGA_VERSION;
   s.interrupted = run->stopped != 0;
   s.retried = run->pstats.retried;
   s.robust = run->opt->robust;
+  s.codec = &run->def.codec;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
   return s;
 }
@@ -451,6 +457,10 @@ static int runFinish(Run *run, mgError *err) {
       memcmp(again.final_pos, ev.sim.final_pos, sizeof again.final_pos) != 0 && !run->opt->quiet)
     fprintf(stderr, "microga: warning: best.log's final pose differs from the evaluation's\n");
 
+  /* a plan too short for the way: the likely reason it missed */
+  if (!ev.reached && run->route_moves > run->def.codec.moves && !run->opt->quiet)
+    fprintf(stderr, "microga: the way needs at least %d moves; the plan has %d (--moves)\n",
+            run->route_moves, run->def.codec.moves);
   mgRunSummary s = runSummary(run, &best, plan, &ev);
   if (mgRundir_writeConvergence(run->dir, &run->conv, err) != 0 ||
       mgRundir_writeBest(run->dir, &s, err) != 0 || mgRundir_writeSummary(run->dir, &s, err) != 0)

@@ -53,6 +53,7 @@ typedef struct Run {
   mgOptimiser *ga;
   mgConvergence conv;
   double prog_start_s;    /* elapsed time's origin (a resumed run's goes on) */
+  double before_s;        /* a resumed run's elapsed time at its checkpoint (s), else 0 */
   mgError prog_err;       /* a convergence row that could not be kept */
   int prog_failed;
   mgPoolStats pstats;     /* the pool's counters once it is gone */
@@ -60,6 +61,7 @@ typedef struct Run {
   int stopped;            /* the stop signal that interrupted the run, else 0 */
   mgRobustStats spread;   /* the best plan under the run's spread (spread.n 0: not run) */
   mgChromosome route;     /* the first population's way to the goal (def.route) */
+  int route_moves;        /* the moves that way needs (0: no way found) */
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
 } Run;

@@ -2,11 +2,13 @@
  * --resume), the run directory made and locked, the stop signals held for
  * the whole run (see include/microga/run.h). */
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "microga/algorithms.h"
 #include "microga/calibration.h"
 #include "microga/stop.h"
 #include "microga/world.h"
@@ -44,6 +46,53 @@ static int checkpointDef(const mgRunOptions *o, const mgWorld *world, uint64_t s
   d->stop_at_goal = o->stop_at_goal;
   d->robust = o->robust;
   return 0;
+}
+
+/* appends the printf-formatted part to out (of size, used len so far) */
+static size_t addPart(char *out, size_t size, size_t len, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static size_t addPart(char *out, size_t size, size_t len, const char *fmt, ...) {
+  if (len >= size) return len;
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(out + len, size - len, fmt, ap);
+  va_end(ap);
+  return n < 0 ? len : len + (size_t)n;
+}
+
+void mgRun_defaultDir(const mgRunOptions *o, char *out, size_t size) {
+  char name[256];
+  mgRun_worldName(o->world, name, sizeof name);
+  size_t len = addPart(out, size, 0, "runs/%s-%llu", name, (unsigned long long)o->seed);
+  /* d: o without --generations, whose budget is the default one for o's
+   * algorithm, --robust and --cycle (those are parts of their own) */
+  mgRunOptions d;
+  mgRun_defaultOptions(&d);
+  d.algorithm = o->algorithm;
+  d.robust = o->robust;
+  d.cycle = o->cycle;
+  if (o->algorithm != mgAlgorithms_find(MG_ALGORITHM_DEFAULT))
+    len = addPart(out, size, len, "-%s", o->algorithm->name);
+  if (o->moves != d.moves) len = addPart(out, size, len, "-moves%ld", o->moves);
+  if (o->generations > 0 && o->generations != mgRun_generations(&d))
+    len = addPart(out, size, len, "-gen%ld", o->generations);
+  if (o->cycle != MG_RUN_CYCLE_DEFAULT) len = addPart(out, size, len, "-cycle%ld", o->cycle);
+  if (o->robust != mgRun_defaultRobust(o->algorithm))
+    len = addPart(out, size, len, "-robust%ld", o->robust);
+  if (o->restart == MG_GA_RESTART_DIVERSITY) len = addPart(out, size, len, "-restart-diversity");
+  if (o->stop_at_goal) len = addPart(out, size, len, "-stop-at-goal");
+  if (o->has_goal) len = addPart(out, size, len, "-goal%g,%g", o->goal[0], o->goal[1]);
+  if (o->has_tolerance) len = addPart(out, size, len, "-tol%g", o->tolerance_m);
+  /* another robot or spread: the model's and the file's names */
+  char part[256];
+  if (o->robot) {
+    const char *slash = strrchr(o->robot, '/');
+    len = addPart(out, size, len, "-%s", slash && slash[1] ? slash + 1 : o->robot);
+  }
+  if (o->calibration) {
+    mgRun_worldName(o->calibration, part, sizeof part);
+    addPart(out, size, len, "-cal-%s", part);
+  }
 }
 
 /* resolves and loads name; 0, or -1 with err */
@@ -151,13 +200,10 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
     return status;
   }
   char dir[4096];
-  if (o->out) {
+  if (o->out)
     snprintf(dir, sizeof dir, "%s", o->out);
-  } else {
-    char name[256];
-    mgRun_worldName(o->world, name, sizeof name);
-    snprintf(dir, sizeof dir, "runs/%s-%llu", name, (unsigned long long)o->seed);
-  }
+  else
+    mgRun_defaultDir(o, dir, sizeof dir);
   Run run;
   memset(&run, 0, sizeof run);
   run.opt = o;
@@ -168,12 +214,14 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
   run.seed = o->seed;
   run.start_s = start_s;
   run.ck = &ck;
-  int status = 0;
-  if (mgRundir_create(dir, err) != 0 || mgRundir_lock(dir, err) != 0 ||
+  int status = 0, locked = 0;
+  if (mgRundir_create(dir, err) != 0 || (locked = mgRundir_lock(dir, err) == 0) == 0 ||
       (!ck.resume && (checkpointDef(o, world, o->seed, &ck.def, err) != 0 ||
                       mgRundir_path(dir, MG_CHECKPOINT_NAME, ck.path, sizeof ck.path, err) != 0)) ||
       mgRun_optimise(&run, err) != 0)
     status = statusOf(err);
+  /* the lock file goes with the run that took it (never another's) */
+  if (locked) mgRundir_unlock(dir);
   /* as a shell reports a death by that signal, also when nothing could be
    * written (the message says why) */
   if (run.stopped) status = 128 + run.stopped;
