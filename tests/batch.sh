@@ -88,14 +88,18 @@ cmp <(cut -d, -f1-5 hand/convergence.csv) <(cut -d, -f1-5 b/paper/m2-1/convergen
 
 # a rerun redoes nothing
 before=$(stat -c %Y.%i b/*/*/summary.json | md5sum)
-outputs=$(stat -c %Y.%i b/batch.* b/convergence.*)
+# convergence.png only where gnuplot drew it: an unmatched glob would make
+# stat fail and end the test on a machine without gnuplot
+drawn=(b/batch.*)
+[ -f b/convergence.png ] && drawn+=(b/convergence.png)
+outputs=$(stat -c %Y.%i "${drawn[@]}")
 start=$(date +%s.%N)
 "$bin" batch "${args[@]}" --jobs 2 --expect b/batch.csv > rerun.out 2> rerun.err ||
   fail "rerun against its own batch.csv: $(cat rerun.err)"
 end=$(date +%s.%N)
 grep -q "4 of 4 runs kept" rerun.err || fail "rerun did not keep the runs: $(cat rerun.err)"
 [ "$(stat -c %Y.%i b/*/*/summary.json | md5sum)" = "$before" ] || fail "rerun rewrote a summary"
-[ "$(stat -c %Y.%i b/batch.* b/convergence.*)" = "$outputs" ] || fail "rerun redrew the batch files"
+[ "$(stat -c %Y.%i "${drawn[@]}")" = "$outputs" ] || fail "rerun redrew the batch files"
 echo "rerun of 4 kept runs: $(python3 -c "print('%.2f' % ($end - $start))") s"
 
 # summaries are read as JSON, not by their layout: laid out anew (one line,
