@@ -63,8 +63,10 @@ target_compile_definitions(microga_core PRIVATE
   MICROGA_INSTALL_WORLDS="${CMAKE_INSTALL_FULL_DATADIR}/microga/worlds")
 # OSMesa is dlopen'd when a picture is rendered (src/io/render.c): only its headers here
 target_include_directories(microga_core PRIVATE ${OSMESA_INCLUDE_DIRS})
-target_link_libraries(microga_core PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2
-                                          PkgConfig::PNG PkgConfig::CJSON m ${CMAKE_DL_LIBS})
+# also the fuzzing build's instrumented copy of the core (tests/fuzz)
+set(MICROGA_CORE_LIBS PkgConfig::ODE PkgConfig::CCD PkgConfig::XML2 PkgConfig::PNG PkgConfig::CJSON
+                      m ${CMAKE_DL_LIBS})
+target_link_libraries(microga_core PUBLIC ${MICROGA_CORE_LIBS})
 if(MICROGA_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
   target_compile_definitions(microga_core PUBLIC MICROGA_MPI=1)

@@ -19,8 +19,7 @@ target_compile_definitions(microga_fuzzcore PRIVATE
   MICROGA_SOURCE_WORLDS="${CMAKE_SOURCE_DIR}/worlds"
   MICROGA_INSTALL_WORLDS="${CMAKE_INSTALL_FULL_DATADIR}/microga/worlds")
 target_compile_options(microga_fuzzcore PRIVATE -fsanitize=fuzzer-no-link ${MICROGA_FUZZ_SANITIZERS})
-target_link_libraries(microga_fuzzcore PUBLIC PkgConfig::ODE PkgConfig::CCD PkgConfig::OSMESA
-                                              PkgConfig::XML2 PkgConfig::PNG m)
+target_link_libraries(microga_fuzzcore PUBLIC ${MICROGA_CORE_LIBS} PkgConfig::OSMESA)
 
 foreach(target world chromosome plan calibration statelog eval checkpoint)
   add_executable(fuzz_${target} fuzz_${target}.c)
