@@ -5,7 +5,8 @@
 # ga.fit -5. As written, each fails the checksum ("checkpoint:LINE:
 # checksum mismatch"); re-signed, as a careful editor (or a buggy older
 # build) would leave it, each breaks an invariant a correct run keeps,
-# named at its line. The intact checkpoint still resumes.
+# named at its line. The intact checkpoint still resumes. An edited
+# included model is named as the file that changed.
 set -uo pipefail
 bin=$1
 tmp=$(mktemp -d)
@@ -71,5 +72,47 @@ try tolerance "cache entry does not score as its pose does" tolerance '"5"'
 cp good run/checkpoint
 "$bin" --resume run --quiet || { echo "FAIL: the intact checkpoint did not resume"; fail=1; }
 python3 -c "import json; s = json.load(open('run/summary.json')); assert s['generations'] == 12 and s['seed'] == 31, s" || fail=1
+# an included model edited after the checkpoint: the resume names that
+# file (the checkpoint records every file the world's load read), not the
+# seed or the cache its changed results would contradict
+mkdir -p models/wall
+cat > models/wall/model.config <<'XML'
+<?xml version="1.0"?>
+<model><name>wall</name><sdf version="1.6">model.sdf</sdf></model>
+XML
+wall() { # length of the wall (m)
+  cat > models/wall/model.sdf <<XML
+<?xml version="1.0"?>
+<sdf version="1.6"><model name="wall"><static>true</static><pose>0.5 0 0.1 0 0 0</pose>
+<link name="link"><collision name="collision"><geometry><box><size>0.01 $1 0.2</size></box></geometry></collision></link>
+</model></sdf>
+XML
+}
+wall 0.75
+sed -e '/<model name="obstacle_1">/,/<\/model>/c\    <include><uri>model://wall</uri></include>' \
+  w.world > inc.world
+export MICROGA_MODEL_PATH=$tmp/models
+"$bin" --world inc.world --algorithm paper --seed 31 --generations 12 --cycle 4 --moves 3 \
+  --quiet --out inc 2> /dev/null &
+pid=$!
+for _ in $(seq 1200); do
+  [ -e inc/checkpoint ] && break
+  sleep 0.05
+done
+kill -TERM $pid
+wait $pid
+grep -q "^file [0-9a-f]\{16\} .*models/wall/model.sdf$" inc/checkpoint ||
+  { echo "FAIL: the checkpoint does not record the wall's model.sdf: $(grep ^file inc/checkpoint)"; fail=1; }
+cp -a inc inc.kept
+wall 1.5
+"$bin" --resume inc --quiet > /dev/null 2> err
+rc=$?
+if [ $rc -ne 3 ] || ! grep -q "^microga: inc/checkpoint: .*models/wall/model.sdf changed since the checkpoint was written; refusing to resume$" err; then
+  echo "FAIL: an edited included model: status $rc: $(cat err)"; fail=1
+fi
+# the same bytes again: the run resumes
+wall 0.75
+rm -rf inc && mv inc.kept inc
+"$bin" --resume inc --quiet 2> err || { echo "FAIL: the unedited include did not resume: $(cat err)"; fail=1; }
 [ $fail -eq 0 ] && echo "resume edits: ok"
 exit $fail

@@ -29,6 +29,7 @@
 #include "microga/optimiser.h"
 #include "microga/pool.h"
 #include "microga/rundir.h"
+#include "microga/world.h"
 
 #define MG_CHECKPOINT_VERSION 1
 #define MG_CHECKPOINT_NAME "checkpoint"              /* in the run directory */
@@ -55,6 +56,8 @@ typedef struct mgCheckpointDef {
   double tolerance_m;
   int stop_at_goal;
   long robust;           /* --robust K */
+  int nfiles;            /* every file the world's load read (mgWorld.files), in its order: */
+  const mgWorldFile *files; /* the world's when written; the checkpoint's own when read */
 } mgCheckpointDef;
 
 /* FNV-1a 64 of a file's bytes (at most MG_CHECKPOINT_MAX_BYTES) */

@@ -10,6 +10,10 @@
  *   world_dir /home/me/microga            the working directory then (same escaping)
  *   world_fnv1a64 84c3f1e2a9b07d56        FNV-1a 64 of its bytes, 16 hex digits
  *   model_fnv1a64 0d6e...                 the same for the robot's model.sdf
+ *   file 84c3f1e2a9b07d56 worlds/maze2.world  each file the world's load read, in its
+ *   file ...                              order (mgWorld.files): FNV-1a 64, then the
+ *                                         path as opened (world's escaping); none in
+ *                                         a checkpoint of an older build
  *   seed 7
  *   algorithm paper                       paper | microga
  *   restart none                          none | diversity
@@ -68,6 +72,7 @@ struct mgCheckpoint {
   char path[4096];
   mgStateDoc doc;
   mgCheckpointDef def;
+  mgWorldFile *files; /* def.files */
 };
 
 /* ------------------------------------------------------------- the file */
@@ -140,9 +145,14 @@ static void writeBody(FILE *fp, const mgCheckpointDef *def, const mgOptimiser *o
   mgState_writeString(fp, "world", def->world);
   mgState_writeString(fp, "world_path", def->world_path);
   mgState_writeString(fp, "world_dir", def->world_dir);
-  fprintf(fp, "world_fnv1a64 %016llx\nmodel_fnv1a64 %016llx\nseed %llu\n",
-          (unsigned long long)def->world_hash, (unsigned long long)def->model_hash,
-          (unsigned long long)def->seed);
+  fprintf(fp, "world_fnv1a64 %016llx\nmodel_fnv1a64 %016llx\n",
+          (unsigned long long)def->world_hash, (unsigned long long)def->model_hash);
+  char key[32];
+  for (int k = 0; k < def->nfiles; k++) {
+    snprintf(key, sizeof key, "file %016llx", (unsigned long long)def->files[k].hash);
+    mgState_writeString(fp, key, def->files[k].path);
+  }
+  fprintf(fp, "seed %llu\n", (unsigned long long)def->seed);
   fprintf(fp, "algorithm %s\nrestart %s\n", def->algorithm->name,
           def->restart == MG_GA_RESTART_DIVERSITY ? "diversity" : "none");
   fprintf(fp, "generations %ld\ncycle %ld\nmoves %ld\n", def->generations, def->cycle, def->moves);
@@ -194,6 +204,33 @@ int mgCheckpoint_writeStart(const char *path, const mgCheckpointDef *def, mgErro
   memset(&none, 0, sizeof none);
   mgConvergence empty = {0, 0, NULL};
   return mgCheckpoint_write(path, def, NULL, NULL, &none, &empty, err);
+}
+
+/* the file lines, in their order, into ck->files (def.files) */
+static int parseFiles(mgCheckpoint *ck, mgError *err) {
+  mgStateDoc *doc = &ck->doc;
+  int n = 0;
+  for (int i = 0; i < doc->n; i++) n += strcmp(doc->lines[i].key, "file") == 0;
+  if (n == 0) return 0;
+  if (!(ck->files = calloc((size_t)n, sizeof *ck->files)))
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
+  char tok[MG_STATE_TOKEN_MAX];
+  for (int i = 0; i < doc->n; i++) {
+    mgStateLine *l = &doc->lines[i];
+    if (strcmp(l->key, "file") != 0) continue;
+    l->used = 1;
+    mgWorldFile *f = &ck->files[ck->def.nfiles];
+    const char *p = l->val;
+    size_t len = strlen(p) + 1;
+    if (!(f->path = malloc(len)))
+      return mgError_set(err, MG_EXIT_RUNTIME, "out of memory (checkpoint)");
+    ck->def.nfiles++;
+    if (mgState_nextToken(&p, tok, sizeof tok) <= 0 || mgState_parseHex64(tok, &f->hash) != 0 ||
+        *p++ != ' ' || !*p || mgState_readString(p, f->path, len) != 0 || !f->path[0])
+      return mgStateDoc_error(doc, l->lineno, err, "bad file '%s' (hash and path)", l->val);
+  }
+  ck->def.files = ck->files;
+  return 0;
 }
 
 static int parseDef(mgStateDoc *doc, mgCheckpointDef *d, mgError *err) {
@@ -278,7 +315,8 @@ int mgCheckpoint_read(const char *path, mgCheckpoint **out, mgError *err) {
   }
   if (mgStateDoc_parse(&ck->doc, ck->path, text, len, MG_CK_MAGIC, MG_CK_WHAT,
                        MG_CHECKPOINT_VERSION, err) != 0 ||
-      mgStateDoc_checkChecksum(&ck->doc, err) != 0 || parseDef(&ck->doc, &ck->def, err) != 0) {
+      mgStateDoc_checkChecksum(&ck->doc, err) != 0 || parseDef(&ck->doc, &ck->def, err) != 0 ||
+      parseFiles(ck, err) != 0) {
     mgCheckpoint_free(ck);
     return -1;
   }
@@ -451,6 +489,8 @@ int mgCheckpoint_restore(mgCheckpoint *ck, mgOptimiser *opt, mgCache *cache,
 
 void mgCheckpoint_free(mgCheckpoint *ck) {
   if (!ck) return;
+  for (int k = 0; k < ck->def.nfiles; k++) free(ck->files[k].path);
+  free(ck->files);
   mgStateDoc_free(&ck->doc);
   free(ck);
 }

@@ -43,7 +43,20 @@ static int checkpointDef(const mgRunOptions *o, const mgWorld *world, uint64_t s
   d->tolerance_m = o->tolerance_m;
   d->stop_at_goal = o->stop_at_goal;
   d->robust = o->robust;
+  d->nfiles = world->nfiles;
+  d->files = world->files;
   return 0;
+}
+
+/* the first file the world's load reads now that is not the one the
+ * checkpoint recorded at its place (other bytes, another file, or one more
+ * or fewer), or -1 when all are the same; a checkpoint of an older build
+ * records none */
+static int changedFile(const mgCheckpointDef *d, const mgWorld *world) {
+  if (d->nfiles == 0) return -1;
+  for (int k = 0; k < world->nfiles || k < d->nfiles; k++)
+    if (k >= world->nfiles || k >= d->nfiles || world->files[k].hash != d->files[k].hash) return k;
+  return -1;
 }
 
 /* resolves and loads name; 0, or -1 with err */
@@ -110,6 +123,16 @@ static int resumeRun(mgRunOptions *o, RunCheckpoint *ck, mgWorld **world, mgErro
                        "%s: the %s changed since the checkpoint was written (%s); refusing to resume",
                        ck->path, wh != d->world_hash ? "world file" : "robot model",
                        wh != d->world_hash ? (*world)->path : (*world)->robot.path);
+  /* an included model edited: named here, before its changed results
+   * would be blamed on the cache or the seed */
+  int k = changedFile(d, *world);
+  if (k >= 0)
+    return mgError_set(err, MG_EXIT_INPUT,
+                       "%s: %s %s the checkpoint was written; refusing to resume", ck->path,
+                       k < (*world)->nfiles ? (*world)->files[k].path : d->files[k].path,
+                       k >= (*world)->nfiles ? "is no longer read, as it was when"
+                       : k >= d->nfiles      ? "is read now, and was not when"
+                                             : "changed since");
   return 0;
 }
 
