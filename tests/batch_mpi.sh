@@ -60,4 +60,26 @@ EOF2
 mpirun --oversubscribe -n 3 "$bin" batch "${args[@]}" --out mpi --expect serial/batch.csv > /dev/null \
   2> again.err || fail "MPI rerun against the serial batch.csv: $(cat again.err)"
 grep -q "0 of 12 runs to do (12 kept)" again.err || fail "MPI rerun redid runs: $(cat again.err)"
+
+# OUT held by another process: rank 0 takes OUT/.lock as the serial batch
+# does, so every rank stops (exit 1) before a run is touched
+python3 -c '
+import fcntl, os, time
+fd = os.open("mpi/.lock", os.O_RDWR | os.O_CREAT)
+fcntl.lockf(fd, fcntl.LOCK_EX)
+open("held", "w").close()
+time.sleep(60)' &
+holder=$!
+trap 'kill $holder 2>/dev/null; rm -rf "$tmp"' EXIT
+for _ in $(seq 100); do [[ -e held ]] && break; sleep 0.1; done
+[[ -e held ]] || fail "the lock holder did not start"
+before=$(stat -c '%i %Y %s' mpi/*/*/summary.json mpi/*/*/batch.run | md5sum)
+rc=0
+mpirun --oversubscribe -n 3 "$bin" batch "${args[@]}" --generations 2 --out mpi > /dev/null \
+  2> held.err || rc=$?
+kill $holder
+[ $rc -ne 0 ] || fail "an MPI batch into a held OUT succeeded: $(cat held.err)"
+grep -q "in use by process $holder" held.err || fail "no lock message: $(cat held.err)"
+[ "$(stat -c '%i %Y %s' mpi/*/*/summary.json mpi/*/*/batch.run | md5sum)" = "$before" ] ||
+  fail "an MPI batch into a held OUT touched its runs"
 echo "ok"

@@ -44,4 +44,19 @@ for d, n in (('b', len(names)),):
 PY
 "$bin" batch --worlds "$list" --seeds 1 --generations 1 --moves 3 --robust 0 --jobs 2 --quiet \
   --out b --expect b/batch.csv >/dev/null 2>err.txt || fail "--expect against its own batch.csv: $(cat err.txt)"
+# the progress and failure lines reach a terminal: a name's escape
+# sequences (here: set the window title, then red) come out as \xNN
+esc=$'t\e]0;x\a\e[31m'
+cp -- "$src/worlds/obstacle1.world" "$esc.world"
+"$bin" batch --worlds "$esc.world" --seeds 1 --generations 1 --moves 3 --robust 0 --jobs 1 \
+  --out e >/dev/null 2>err.txt || fail "batch with an escape in a name: $(cat err.txt)"
+if grep -q $'\e' err.txt; then fail "an escape byte reached stderr: $(od -c err.txt | head)"; fi
+grep -qF 'batch: 1/1 microga t\x1b]0;x\x07\x1b[31m seed 1: ' err.txt ||
+  fail "no escaped progress line: $(od -c err.txt | head)"
+rc=0
+"$bin" batch --worlds "$esc.world,d/$esc.world" --seeds 1 --generations 1 --out e2 \
+  >/dev/null 2>err.txt || rc=$?
+[ $rc -eq 2 ] || fail "two worlds of one name: status $rc"
+if grep -q $'\e' err.txt; then fail "an escape byte reached stderr: $(od -c err.txt | head)"; fi
+grep -qF "both named 't\x1b]0;x\x07\x1b[31m'" err.txt || fail "duplicate names: $(cat err.txt)"
 echo "batch_names: all checks passed"

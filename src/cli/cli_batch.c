@@ -140,8 +140,9 @@ static int parseWorlds(char *text, mgBatchOptions *o) {
     mgRun_worldName(item, w->name, sizeof w->name);
     for (int k = 0; k < o->nworlds - 1; k++)
       if (strcmp(o->worlds[k].name, w->name) == 0) {
-        fprintf(stderr, "microga: batch: two worlds in --worlds are both named '%s' (their run "
-                        "directories would collide)\n", w->name);
+        fputs("microga: batch: two worlds in --worlds are both named '", stderr);
+        mgBatch_lineText(stderr, w->name);
+        fputs("' (their run directories would collide)\n", stderr);
         return -1;
       }
   }
@@ -400,7 +401,7 @@ static int readExpected(mgBatch *b) {
 
 /* OUT created and locked before anything in it is touched: a second batch
  * into the same OUT stops here, with the first's runs and batch.err intact */
-static int lockOut(const mgBatch *b) {
+int mgBatch_lockOut(const mgBatch *b) {
   mgError err = {0};
   if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
     return mgCli_fail(&err);
@@ -460,7 +461,7 @@ static int runBatch(mgBatch *b) {
     return MG_EXIT_USAGE;
   }
 #endif
-  if ((status = lockOut(b)) != 0) {
+  if ((status = mgBatch_lockOut(b)) != 0) {
     free(todo);
     return status;
   }

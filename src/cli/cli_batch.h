@@ -125,6 +125,9 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
  * the batch files are not written, else mgBatch_report. Returns the
  * batch's exit status (128 + signal, the failure, or the report's) */
 int mgBatch_finish(const mgBatch *b, int stop, int failure);
+/* OUT made and locked (OUT/.lock) for the batch's life: 0, or the exit
+ * status after the message (another batch or run holds it) */
+int mgBatch_lockOut(const mgBatch *b);
 /* the runs todo[0..ntodo) on this process (--jobs at once), then mgBatch_finish */
 int mgBatch_runSerial(const mgBatch *b, const int *todo, int ntodo);
 

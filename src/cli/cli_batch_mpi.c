@@ -175,7 +175,12 @@ int mgBatch_runMpi(mgBatch *b, const int *todo, int ntodo) {
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  int status = rank == 0 ? runRoot(b, todo, ntodo, size) : runWorker(b);
+  /* rank 0 holds OUT/.lock as the serial batch does, so a second batch
+   * into OUT stops before it touches a run; the other ranks learn whether
+   * it could and stop with its status when not */
+  int locked = rank == 0 ? mgBatch_lockOut(b) : 0;
+  MPI_Bcast(&locked, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int status = locked != 0 ? locked : rank == 0 ? runRoot(b, todo, ntodo, size) : runWorker(b);
   MPI_Finalize();
   return status;
 }

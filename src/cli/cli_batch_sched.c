@@ -187,12 +187,25 @@ int mgBatch_childStatus(int wstatus) {
   return MG_EXIT_RUNTIME;
 }
 
+/* n bytes of a run's stderr for the terminal: its lines as they are, other
+ * control bytes and everything outside ASCII as \xNN, so no escape sequence
+ * from a world's name or file reaches the terminal */
+static void terminalBytes(FILE *fp, const char *s, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    unsigned char c = (unsigned char)s[k];
+    if (c == '\n' || c == '\t' || (c >= 0x20 && c < 0x7f)) fputc(c, fp);
+    else fprintf(fp, "\\x%02x", c);
+  }
+}
+
 void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who) {
   const mgBatchRun *r = &b->runs[i];
-  fprintf(stderr, "microga: batch: %s%srun %s/%s-%llu failed (exit %d); its stderr, %s/%s:\n",
-          who ? who : "", who ? ": " : "", b->opt.algorithms[r->algorithm],
-          b->opt.worlds[r->world].name, (unsigned long long)r->seed, status, r->dir,
-          MG_BATCH_ERR_NAME);
+  fprintf(stderr, "microga: batch: %s%srun %s/", who ? who : "", who ? ": " : "",
+          b->opt.algorithms[r->algorithm]);
+  mgBatch_lineText(stderr, b->opt.worlds[r->world].name);
+  fprintf(stderr, "-%llu failed (exit %d); its stderr, ", (unsigned long long)r->seed, status);
+  mgBatch_lineText(stderr, r->dir);
+  fprintf(stderr, "/%s:\n", MG_BATCH_ERR_NAME);
   char path[4400];
   snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
   FILE *fp = fopen(path, "r");
@@ -203,7 +216,7 @@ void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who)
   else fseek(fp, 0, SEEK_SET);
   char buf[512];
   size_t got;
-  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, got, stderr);
+  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) terminalBytes(stderr, buf, got);
   fclose(fp);
 }
 
@@ -215,9 +228,10 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
   double dist = NAN;
   int reached = 0;
   mgBatch_readBest(b, run, &dist, &reached);
-  fprintf(stderr, "batch: %d/%d %s %s seed %llu: %.4f m%s, %.1f s; ETA %.0f s\n", finished, total,
-          b->opt.algorithms[r->algorithm], b->opt.worlds[r->world].name,
-          (unsigned long long)r->seed, dist, reached ? ", goal reached" : "", wall_s, eta);
+  fprintf(stderr, "batch: %d/%d %s ", finished, total, b->opt.algorithms[r->algorithm]);
+  mgBatch_lineText(stderr, b->opt.worlds[r->world].name);
+  fprintf(stderr, " seed %llu: %.4f m%s, %.1f s; ETA %.0f s\n", (unsigned long long)r->seed, dist,
+          reached ? ", goal reached" : "", wall_s, eta);
 }
 
 void mgBatch_writeHost(const mgBatch *b, int run) {
