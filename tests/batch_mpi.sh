@@ -53,7 +53,9 @@ for d, _, files in os.walk('serial'):
         n += 1
     if 'summary.json' in files:
         assert open(os.path.join('mpi' + d[len('serial'):], 'batch.host')).read().strip(), d
-assert n == 12 * 8, n  # batch.run, batch.err, .lock, summary, convergence, chromosome, plan, log
+# each run's batch.run, batch.err, .lock, summary, convergence, chromosome,
+# plan, log; and OUT/.lock, which rank 0 holds as the serial batch does
+assert n == 12 * 8 + 1, n
 print('identical:', n, 'files and batch.csv')
 EOF2
 
@@ -62,7 +64,8 @@ mpirun --oversubscribe -n 3 "$bin" batch "${args[@]}" --out mpi --expect serial/
 grep -q "0 of 12 runs to do (12 kept)" again.err || fail "MPI rerun redid runs: $(cat again.err)"
 
 # OUT held by another process: rank 0 takes OUT/.lock as the serial batch
-# does, so every rank stops (exit 1) before a run is touched
+# does, so every rank stops (exit 1) before a run is touched, though these
+# settings would redo runs
 python3 -c '
 import fcntl, os, time
 fd = os.open("mpi/.lock", os.O_RDWR | os.O_CREAT)
@@ -75,7 +78,8 @@ for _ in $(seq 100); do [[ -e held ]] && break; sleep 0.1; done
 [[ -e held ]] || fail "the lock holder did not start"
 before=$(stat -c '%i %Y %s' mpi/*/*/summary.json mpi/*/*/batch.run | md5sum)
 rc=0
-mpirun --oversubscribe -n 3 "$bin" batch "${args[@]}" --generations 2 --out mpi > /dev/null \
+mpirun --oversubscribe -n 3 "$bin" batch --worlds o1.world --seeds 1-3 --algorithms paper \
+  --generations 2 --moves 3 --jobs 1 --out mpi > /dev/null \
   2> held.err || rc=$?
 kill $holder
 [ $rc -ne 0 ] || fail "an MPI batch into a held OUT succeeded: $(cat held.err)"
