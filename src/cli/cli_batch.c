@@ -399,15 +399,6 @@ static int readExpected(mgBatch *b) {
   return 0;
 }
 
-/* OUT created and locked before anything in it is touched: a second batch
- * into the same OUT stops here, with the first's runs and batch.err intact */
-int mgBatch_lockOut(const mgBatch *b) {
-  mgError err = {0};
-  if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
-    return mgCli_fail(&err);
-  return 0;
-}
-
 #ifndef MICROGA_MPI
 /* the name of the variable that says this process is one of several a
  * parallel launcher started (mpirun of Open MPI or MPICH, srun), or NULL:

@@ -234,6 +234,15 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
           reached ? ", goal reached" : "", wall_s, eta);
 }
 
+/* OUT created and locked before anything in it is touched: a second batch
+ * into the same OUT stops here, with the first's runs and batch.err intact */
+int mgBatch_lockOut(const mgBatch *b) {
+  mgError err = {0};
+  if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
+}
+
 void mgBatch_writeHost(const mgBatch *b, int run) {
   char host[256] = "", path[4400];
   gethostname(host, sizeof host - 1);
