@@ -3,7 +3,8 @@
 # world's header comment gives the physics step its <max_step_size> has;
 # every shipped world is in docs/worlds.md's table and the man page's
 # --world list; worlds.md gives the inner-wall counts scripts/gen-maze draws;
-# the README's account of scripts/test names each stage that script runs.
+# the README's account of scripts/test names each stage that script runs;
+# the man page's ENVIRONMENT lists exactly the MICROGA_ variables src/ reads.
 set -euo pipefail
 src=$2
 python3 - "$src" <<'EOF'
@@ -39,6 +40,20 @@ stages = {"cppcheck": "cppcheck", "MICROGA_SANITIZE=ON": "AddressSanitizer",
 for command, word in stages.items():
     if command in script and word not in readme:
         errors.append(f"scripts/test runs {command}, the README does not say {word}")
+# the man page's ENVIRONMENT names every MICROGA_ variable the sources
+# read ("MICROGA_X" as a string: getenv's argument or a list of them), and
+# no variable that none reads
+env = re.search(r"^\.SH ENVIRONMENT\n(.*?)^\.SH ", page, re.M | re.S)
+listed = set(re.findall(r"^\.B[R]? (MICROGA_[A-Z_]+)", env.group(1), re.M)) if env else set()
+read = set()
+for path in glob.glob(f"{src}/src/**/*.c", recursive=True):
+    read |= set(re.findall(r'"(MICROGA_[A-Z_]+)"', open(path).read()))
+if not read:
+    errors.append("no MICROGA_ variable found in src/ (the search is broken)")
+for v in sorted(read - listed):
+    errors.append(f"src/ reads {v}, the man page's ENVIRONMENT does not list it")
+for v in sorted(listed - read):
+    errors.append(f"the man page's ENVIRONMENT lists {v}, nothing in src/ reads it")
 for e in errors:
     print("FAIL:", e)
 sys.exit(1 if errors else 0)
