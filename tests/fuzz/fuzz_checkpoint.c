@@ -2,7 +2,8 @@
  * checkpoint.c), through its public API and read-only. The input goes into
  * an anonymous in-memory file (memfd_create) read back through
  * /proc/self/fd/N. A refused checkpoint says where ("path:..."); an
- * accepted one has a definition within the limits a run can have. */
+ * accepted one has a definition within the limits a run can have, and a
+ * path for each file it records. */
 #define _GNU_SOURCE
 #include <sys/mman.h>
 #include <unistd.h>
@@ -30,6 +31,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   }
   FUZZ_CHECK(ck != NULL && mgCheckpoint_def(ck) != NULL);
+  /* the files the world's load read: each a path with its hash */
+  const mgCheckpointDef *d = mgCheckpoint_def(ck);
+  FUZZ_CHECK(d->nfiles >= 0 && (d->nfiles == 0 || d->files != NULL));
+  for (int k = 0; k < d->nfiles; k++) FUZZ_CHECK(d->files[k].path && d->files[k].path[0]);
   mgCheckpoint_free(ck);
   return 0;
 }
