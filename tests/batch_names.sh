@@ -53,6 +53,17 @@ cp -- "$src/worlds/obstacle1.world" "$esc.world"
 if grep -q $'\e' err.txt; then fail "an escape byte reached stderr: $(od -c err.txt | head)"; fi
 grep -qF 'batch: 1/1 microga t\x1b]0;x\x07\x1b[31m seed 1: ' err.txt ||
   fail "no escaped progress line: $(od -c err.txt | head)"
+# a run that fails (its directory is a file): the failure lines, and the
+# run's own message, which reaches the terminal when batch.err cannot be made
+mkdir -p f/microga
+: > "f/microga/$esc-1"
+rc=0
+"$bin" batch --worlds "$esc.world" --seeds 1 --generations 1 --moves 3 --robust 0 --jobs 1 \
+  --out f >/dev/null 2>err.txt || rc=$?
+[ $rc -eq 1 ] || fail "a failed run: status $rc: $(cat err.txt)"
+if grep -q $'\e' err.txt; then fail "an escape byte reached stderr: $(od -c err.txt | head)"; fi
+grep -qF 'run microga/t\x1b]0;x\x07\x1b[31m-1 failed (exit 1)' err.txt ||
+  fail "no escaped failure line: $(cat -v err.txt)"
 rc=0
 "$bin" batch --worlds "$esc.world,d/$esc.world" --seeds 1 --generations 1 --out e2 \
   >/dev/null 2>err.txt || rc=$?

@@ -123,6 +123,15 @@ mgRunOptions mgBatch_runOptions(const mgBatch *b, const mgBatchRun *r) {
   return ro;
 }
 
+/* "microga: MESSAGE" on stderr, the terminal when a run's batch.err could
+ * not be made: a message names the run's directory, and with it the world,
+ * so its bytes go out escaped (mgBatch_lineText) */
+static void printMessage(const mgError *err) {
+  fputs("microga: ", stderr);
+  mgBatch_lineText(stderr, err->msg[0] ? err->msg : "unknown error");
+  fputc('\n', stderr);
+}
+
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
   const mgBatchRun *r = &b->runs[i];
   mgBatchAction action = mgBatch_decide(b, i);
@@ -173,7 +182,7 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     /* the run, as `microga --world ... --jobs 1 --quiet` or `--resume DIR` would run it */
     mgError rerr = {0};
     int status = mgRun_main(&ro, mgClock_seconds(), NULL, &rerr);
-    if (status != 0 && rerr.msg[0]) fprintf(stderr, "microga: %s\n", rerr.msg);
+    if (status != 0 && rerr.msg[0]) printMessage(&rerr);
     fflush(NULL);
     _exit(status);
   }
@@ -296,7 +305,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
       mgError err = {0};
       pid_t pid = mgBatch_spawn(b, run, &err);
       if (pid < 0) {
-        mgCli_fail(&err);
+        printMessage(&err);
         failure = err.status ? err.status : MG_EXIT_RUNTIME;
         src->done(src->ctx, run, failure, 0, 0.0);
         no_more = 1;
