@@ -67,6 +67,8 @@ try convergence "conv: the last row's best is not the state's best" conv \
 try generations_in_limits "" generations '"9999999"'
 try generations "generations: beyond what the command line accepts" generations '"99999999"'
 try tolerance "cache entry does not score as its pose does" tolerance '"5"'
+try file_line "bad file 'zz' (hash and path)" file '"zz"'
+try file_nopath "bad file '0123456789abcdef' (hash and path)" file '"0123456789abcdef"'
 
 # the intact file resumes and finishes
 cp good run/checkpoint
