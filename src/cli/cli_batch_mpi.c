@@ -31,6 +31,7 @@
 
 #include "cli.h"
 #include "cli_batch.h"
+#include "microga/rundir.h"
 #include "microga/stop.h"
 
 #define TAG_REQ 1
@@ -175,7 +176,13 @@ int mgBatch_runMpi(mgBatch *b, const int *todo, int ntodo) {
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  int status = rank == 0 ? runRoot(b, todo, ntodo, size) : runWorker(b);
+  /* rank 0 holds OUT/.lock as the serial batch does, so a second batch
+   * into OUT stops before it touches a run; the other ranks learn whether
+   * it could and stop with its status when not */
+  int locked = rank == 0 ? mgBatch_lockOut(b) : 0;
+  MPI_Bcast(&locked, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int status = locked != 0 ? locked : rank == 0 ? runRoot(b, todo, ntodo, size) : runWorker(b);
+  if (rank == 0 && locked == 0) mgRundir_unlock(b->opt.out); /* as the serial batch leaves none */
   MPI_Finalize();
   return status;
 }

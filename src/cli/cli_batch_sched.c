@@ -123,6 +123,15 @@ mgRunOptions mgBatch_runOptions(const mgBatch *b, const mgBatchRun *r) {
   return ro;
 }
 
+/* "microga: MESSAGE" on stderr, the terminal when a run's batch.err could
+ * not be made: a message names the run's directory, and with it the world,
+ * so its bytes go out escaped (mgBatch_lineText) */
+static void printMessage(const mgError *err) {
+  fputs("microga: ", stderr);
+  mgBatch_lineText(stderr, err->msg[0] ? err->msg : "unknown error");
+  fputc('\n', stderr);
+}
+
 pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
   const mgBatchRun *r = &b->runs[i];
   mgBatchAction action = mgBatch_decide(b, i);
@@ -173,7 +182,7 @@ pid_t mgBatch_spawn(const mgBatch *b, int i, mgError *err) {
     /* the run, as `microga --world ... --jobs 1 --quiet` or `--resume DIR` would run it */
     mgError rerr = {0};
     int status = mgRun_main(&ro, mgClock_seconds(), NULL, &rerr);
-    if (status != 0 && rerr.msg[0]) fprintf(stderr, "microga: %s\n", rerr.msg);
+    if (status != 0 && rerr.msg[0]) printMessage(&rerr);
     fflush(NULL);
     _exit(status);
   }
@@ -187,12 +196,25 @@ int mgBatch_childStatus(int wstatus) {
   return MG_EXIT_RUNTIME;
 }
 
+/* n bytes of a run's stderr for the terminal: its lines as they are, other
+ * control bytes and everything outside ASCII as \xNN, so no escape sequence
+ * from a world's name or file reaches the terminal */
+static void terminalBytes(FILE *fp, const char *s, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    unsigned char c = (unsigned char)s[k];
+    if (c == '\n' || c == '\t' || (c >= 0x20 && c < 0x7f)) fputc(c, fp);
+    else fprintf(fp, "\\x%02x", c);
+  }
+}
+
 void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who) {
   const mgBatchRun *r = &b->runs[i];
-  fprintf(stderr, "microga: batch: %s%srun %s/%s-%llu failed (exit %d); its stderr, %s/%s:\n",
-          who ? who : "", who ? ": " : "", b->opt.algorithms[r->algorithm],
-          b->opt.worlds[r->world].name, (unsigned long long)r->seed, status, r->dir,
-          MG_BATCH_ERR_NAME);
+  fprintf(stderr, "microga: batch: %s%srun %s/", who ? who : "", who ? ": " : "",
+          b->opt.algorithms[r->algorithm]);
+  mgBatch_lineText(stderr, b->opt.worlds[r->world].name);
+  fprintf(stderr, "-%llu failed (exit %d); its stderr, ", (unsigned long long)r->seed, status);
+  mgBatch_lineText(stderr, r->dir);
+  fprintf(stderr, "/%s:\n", MG_BATCH_ERR_NAME);
   char path[4400];
   snprintf(path, sizeof path, "%s/%s", r->dir, MG_BATCH_ERR_NAME);
   FILE *fp = fopen(path, "r");
@@ -203,7 +225,7 @@ void mgBatch_reportFailure(const mgBatch *b, int i, int status, const char *who)
   else fseek(fp, 0, SEEK_SET);
   char buf[512];
   size_t got;
-  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, got, stderr);
+  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) terminalBytes(stderr, buf, got);
   fclose(fp);
 }
 
@@ -215,9 +237,19 @@ void mgBatch_progress(const mgBatch *b, int run, int finished, int total, double
   double dist = NAN;
   int reached = 0;
   mgBatch_readBest(b, run, &dist, &reached);
-  fprintf(stderr, "batch: %d/%d %s %s seed %llu: %.4f m%s, %.1f s; ETA %.0f s\n", finished, total,
-          b->opt.algorithms[r->algorithm], b->opt.worlds[r->world].name,
-          (unsigned long long)r->seed, dist, reached ? ", goal reached" : "", wall_s, eta);
+  fprintf(stderr, "batch: %d/%d %s ", finished, total, b->opt.algorithms[r->algorithm]);
+  mgBatch_lineText(stderr, b->opt.worlds[r->world].name);
+  fprintf(stderr, " seed %llu: %.4f m%s, %.1f s; ETA %.0f s\n", (unsigned long long)r->seed, dist,
+          reached ? ", goal reached" : "", wall_s, eta);
+}
+
+/* OUT created and locked before anything in it is touched: a second batch
+ * into the same OUT stops here, with the first's runs and batch.err intact */
+int mgBatch_lockOut(const mgBatch *b) {
+  mgError err = {0};
+  if (mgRundir_create(b->opt.out, &err) != 0 || mgRundir_lock(b->opt.out, &err) != 0)
+    return mgCli_fail(&err);
+  return 0;
 }
 
 void mgBatch_writeHost(const mgBatch *b, int run) {
@@ -273,7 +305,7 @@ int mgBatch_schedule(const mgBatch *b, const mgBatchSource *src, int *signal_out
       mgError err = {0};
       pid_t pid = mgBatch_spawn(b, run, &err);
       if (pid < 0) {
-        mgCli_fail(&err);
+        printMessage(&err);
         failure = err.status ? err.status : MG_EXIT_RUNTIME;
         src->done(src->ctx, run, failure, 0, 0.0);
         no_more = 1;
