@@ -73,7 +73,7 @@ fcntl.lockf(fd, fcntl.LOCK_EX)
 open("held", "w").close()
 time.sleep(60)' &
 holder=$!
-trap 'kill $holder 2>/dev/null; rm -rf "$tmp"' EXIT
+trap 'kill $holder 2>/dev/null || true; rm -rf "$tmp"' EXIT
 for _ in $(seq 100); do [[ -e held ]] && break; sleep 0.1; done
 [[ -e held ]] || fail "the lock holder did not start"
 before=$(stat -c '%i %Y %s' mpi/*/*/summary.json mpi/*/*/batch.run | md5sum)
