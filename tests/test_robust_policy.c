@@ -1,9 +1,9 @@
 /* The robust policy (robust_policy.h) and the scored race (robust.h)
  * driven by a fake sampler: no simulation, each candidate's samples fail
  * where the test says, and the fake records which samples were asked for.
- * Asserts the decisions: who is confirmed on which fresh samples, when the
- * stop rule stops, which finalists the re-test tries and what the run
- * answers. */
+ * Asserts the decisions: which plan's sequential test accepts, rejects or
+ * runs out on which fresh samples (each its own range), when the stop rule
+ * stops, which finalists the race tries and what the run answers. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,15 +13,17 @@
 #define NPLANS 6
 #define K 16
 
-/* candidate i fails sample k when fails(i, k) */
+/* candidate i fails sample k when fails(i, k); j is k's place in a
+ * confirmation's range of MG_STOPRULE_N_DEFAULT (ranges start at K) */
 static int fails(int i, long k) {
+  long j = k >= K ? (k - K) % MG_STOPRULE_N_DEFAULT : -1;
   switch (i) {
-    case 0: return 0;                      /* never */
-    case 1: return k == 20;                /* one fresh failure: still confirmed */
-    case 2: return k == 20 || k == 30;     /* two fresh failures: not confirmed */
-    case 3: return k >= K;                 /* flattered by its K: fails every fresh one */
-    case 4: return k < 4 ? k < 2 : 0;      /* two of the race's four: the race ends */
-    default: return k % 50 == 0 && k >= K; /* 1 in 50 fresh */
+    case 0: return 0;                    /* never: accepted after 95 */
+    case 1: return j == 4;               /* one fresh failure: accepted after 126 */
+    case 2: return j % 30 == 29;         /* 1 in 30: undecided until 800 */
+    case 3: return k >= K;               /* flattered by its K: rejected after 4 */
+    case 4: return k < 4 ? k < 2 : 0;    /* two of the race's four: the race ends */
+    default: return j >= 0 && j % 50 == 0; /* 1 in 50 fresh */
   }
 }
 
@@ -34,7 +36,7 @@ typedef struct Fake {
   mgCodec codec;
   mgPlan plans[NPLANS]; /* candidate i's plan, to know it again */
   int ncalls;
-  Call calls[64];
+  Call calls[512];
   int fail_at_call;     /* this call fails (-1: none) */
 } Fake;
 
@@ -51,7 +53,7 @@ static int fakeSample(void *ctx, const mgPlan *const *plans, int n, long first, 
     int i = planIndex(f, plans[j]);
     ENSURE(i >= 0);
     if (f->ncalls == f->fail_at_call) return mgError_set(err, MG_EXIT_RUNTIME, "interrupted");
-    ENSURE(f->ncalls < 64);
+    ENSURE(f->ncalls < 512);
     f->calls[f->ncalls++] = (Call){i, first, end};
     for (long k = first; k < end; k++) {
       mgEvaluation ev;
@@ -111,18 +113,18 @@ static const mgEvaluation *get(mgCache *cache, const mgCodec *codec, int i) {
   return mgCache_find(cache, &c);
 }
 
-/* the confirmation size, and no stop rule without K */
+/* the default test and race, and no stop rule without K */
 static void testMake(void) {
   Fake f;
   mgRobustDef def;
   mgCache *cache;
   setup(&f, &def, &cache);
   mgSampler s = {fakeSample, &f};
-  ENSURE(mgPolicy_make(&def, &f.codec, cache, s).confirm == MG_POLICY_CONFIRM);
-  def.samples = MG_ROBUST_K_MAX - 10;
-  ENSURE(mgPolicy_make(&def, &f.codec, cache, s).confirm == 10);
-  def.samples = 0;
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, s);
+  ENSURE(p.confirm == 1 && p.rule.p0 == 0.95 && p.rule.p1 == 0.98 &&
+         p.rule.n_max == MG_STOPRULE_N_DEFAULT && p.race.n_max == 400);
+  def.samples = 0;
+  p = mgPolicy_make(&def, &f.codec, cache, s);
   ENSURE(p.confirm == 0);
   put(cache, &f.codec, 0, 0, 0, 0.1);
   mgChromosome c0 = chromosome(&f.codec, 0);
@@ -132,8 +134,23 @@ static void testMake(void) {
   mgCache_free(cache);
 }
 
-/* a best that passed its K is tried once on samples K..K+47; the stop rule
- * holds for at most one failure among them */
+/* plan i's test: its calls cover [first, first + n) in order, and its
+ * entry holds K + n samples with `failures` of them failed */
+static void checkTest(const Fake *f, int from, mgCache *cache, int i, long first, int n,
+                      int failures) {
+  long at = first;
+  for (int c = from; c < f->ncalls; c++) {
+    ENSURE(f->calls[c].plan == i && f->calls[c].first == at);
+    ENSURE(f->calls[c].end - f->calls[c].first <= MG_POLICY_CONFIRM_BATCH);
+    at = f->calls[c].end;
+  }
+  ENSURE(at >= first + n && at < first + n + MG_POLICY_CONFIRM_BATCH);
+  const mgEvaluation *ev = get(cache, &f->codec, i);
+  ENSURE(ev->robust_samples == K + n && ev->robust_successes == K + n - failures);
+}
+
+/* each best that passed its K gets its own range K + c x 800; the stop
+ * rule holds once any tried plan was accepted, and the answer is it */
 static void testConfirmAndStop(void) {
   Fake f;
   mgRobustDef def;
@@ -143,38 +160,74 @@ static void testConfirmAndStop(void) {
   mgError err = {0};
   for (int i = 0; i < 4; i++) put(cache, &f.codec, i, K, K, 0.01 * (i + 1));
   put(cache, &f.codec, 5, K, K - 1, 0.02); /* missed one of its K: never up for confirmation */
-  int want_stop[4] = {1, 1, 0, 0};
-  for (int i = 0; i < 4; i++) {
+  const int order[4] = {3, 2, 1, 0}, n[4] = {4, 800, 126, 95}, failed[4] = {4, 26, 1, 0};
+  const mgStopDecision want[4] = {MG_STOP_REJECT, MG_STOP_TRUNCATED, MG_STOP_ACCEPT,
+                                  MG_STOP_ACCEPT};
+  mgChromosome c2 = chromosome(&f.codec, 2), c1 = chromosome(&f.codec, 1), answer;
+  /* no start: the uniform prior's 98 % of 6 moves x 1,000 */
+  ENSURE(mgPolicy_budget(&p) == 5880);
+  ENSURE(!mgPolicy_done(&p, &c2, 5879) && mgPolicy_done(&p, &c2, 5880));
+  for (int t = 0; t < 4; t++) {
+    int i = order[t];
     mgChromosome c = chromosome(&f.codec, i);
-    ENSURE(!mgPolicy_stopRule(&p, &c)); /* not tried yet */
+    ENSURE(mgPolicy_decision(&p, &c) == MG_STOP_UNDECIDED); /* not tried yet */
     int before = f.ncalls;
     ENSURE(mgPolicy_confirm(&p, &c, &err) == 0);
-    ENSURE(f.ncalls == before + 1);
-    const Call *call = &f.calls[before];
-    ENSURE(call->plan == i && call->first == K && call->end == K + MG_POLICY_CONFIRM);
-    const mgEvaluation *ev = get(cache, &f.codec, i);
-    ENSURE(ev->robust_samples == K + MG_POLICY_CONFIRM);
-    ENSURE(ev->robust_fitness == 0.01 * (i + 1)); /* the K samples' fitness stays */
-    ENSURE(mgPolicy_stopRule(&p, &c) == want_stop[i]);
+    checkTest(&f, before, cache, i, K + (long)t * MG_STOPRULE_N_DEFAULT, n[t], failed[t]);
+    ENSURE(mgPolicy_decision(&p, &c) == want[t]);
+    ENSURE(get(cache, &f.codec, i)->robust_fitness == 0.01 * (i + 1)); /* the K's fitness stays */
+    ENSURE(mgPolicy_stopRule(&p, &c2) == (t >= 2)); /* any accepted plan stops the run */
     /* tried once: a second look samples nothing */
-    ENSURE(mgPolicy_confirm(&p, &c, &err) == 0 && f.ncalls == before + 1);
+    before = f.ncalls;
+    ENSURE(mgPolicy_confirm(&p, &c, &err) == 0 && f.ncalls == before);
+    if (t == 2) { /* the accepted plan answers for the unaccepted best */
+      mgPolicy_answer(&p, &c2, &answer);
+      ENSURE(memcmp(answer.bit, c1.bit, (size_t)answer.nbits) == 0);
+    }
   }
-  ENSURE(get(cache, &f.codec, 1)->robust_successes == K + MG_POLICY_CONFIRM - 1);
-  ENSURE(get(cache, &f.codec, 3)->robust_successes == K);
+  /* two accepted: the larger share, 0's 111 of 111 */
+  mgPolicy_answer(&p, &c2, &answer);
+  ENSURE(memcmp(answer.bit, chromosome(&f.codec, 0).bit, (size_t)answer.nbits) == 0);
   mgChromosome c5 = chromosome(&f.codec, 5);
   int before = f.ncalls;
   ENSURE(mgPolicy_confirm(&p, &c5, &err) == 0 && f.ncalls == before);
-  ENSURE(!mgPolicy_stopRule(&p, &c5));
-  /* the budget: the stop rule or the simulations */
-  mgChromosome c2 = chromosome(&f.codec, 2), c0 = chromosome(&f.codec, 0);
-  ENSURE(!mgPolicy_done(&p, &c2, MG_POLICY_SIMULATIONS - 1));
-  ENSURE(mgPolicy_done(&p, &c2, MG_POLICY_SIMULATIONS));
-  ENSURE(mgPolicy_done(&p, &c0, 0));
+  ENSURE(mgPolicy_decision(&p, &c5) == MG_STOP_UNDECIDED);
+  /* the budget follows the start's samples: 3, rejected (16 of 20),
+   * leaves all of it; 0, accepted on 111 of 111, the least */
+  mgChromosome start = chromosome(&f.codec, 3);
+  p.start = &start;
+  ENSURE(mgPolicy_budget(&p) == 6000);
+  start = chromosome(&f.codec, 0);
+  ENSURE(mgPolicy_budget(&p) == MG_POLICY_SIMULATIONS_MIN);
   mgCache_free(cache);
 }
 
-/* no stop: the three best tried plans and the start on 200 fresh samples
- * after the confirmation's; the answer has the largest share of all */
+/* the start is tested too, after the first generation, whatever the best */
+static void testConfirmStart(void) {
+  Fake f;
+  mgRobustDef def;
+  mgCache *cache;
+  setup(&f, &def, &cache);
+  mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  mgError err = {0};
+  put(cache, &f.codec, 1, K, K, 0.01);
+  put(cache, &f.codec, 0, K, K, 0.02);
+  mgChromosome best = chromosome(&f.codec, 1), start = chromosome(&f.codec, 0);
+  p.start = &start;
+  ENSURE(mgPolicy_confirm(&p, &best, &err) == 0);
+  ENSURE(get(cache, &f.codec, 1)->robust_samples == K + 126);
+  ENSURE(get(cache, &f.codec, 0)->robust_samples == K + 95);
+  ENSURE(f.calls[f.ncalls - 1].plan == 0 &&
+         f.calls[f.ncalls - 1].end == K + MG_STOPRULE_N_DEFAULT + 95);
+  /* the budget: 6 moves x 1,000 x P(rate < 98 % | 111 of 111), clamped */
+  mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
+                       f.codec.moves, K + 95, K + 95, 0.98};
+  ENSURE(mgPolicy_budget(&p) == mgStopRule_budget(&b));
+  mgCache_free(cache);
+}
+
+/* no stop: the three best tried plans and the start race on their own
+ * ranges after every confirmation's; the answer is the race's leader */
 static void testRetestAndAnswer(void) {
   Fake f;
   mgRobustDef def;
@@ -182,34 +235,39 @@ static void testRetestAndAnswer(void) {
   setup(&f, &def, &cache);
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
   mgError err = {0};
-  const int T = K + MG_POLICY_CONFIRM;
-  /* as confirmations left them: 3 and 2 tried plans of the best share */
-  put(cache, &f.codec, 3, T, T, 0.001);     /* 64/64 on record, fails every later one */
-  put(cache, &f.codec, 2, T, T - 2, 0.002); /* 62/64 */
-  put(cache, &f.codec, 1, T, T - 1, 0.003); /* 63/64 */
-  put(cache, &f.codec, 5, T, T - 3, 0.004); /* 61/64: the fourth, not a finalist */
-  put(cache, &f.codec, 0, K, K, 0.005);     /* the start, never confirmed */
-  put(cache, &f.codec, 4, K, K, 0.0001);    /* not tried: never an answer */
+  /* as tests that did not accept left them */
+  put(cache, &f.codec, 3, K + 4, K, 0.001);          /* rejected */
+  put(cache, &f.codec, 2, K + 800, K + 800 - 26, 0.002); /* ran out */
+  put(cache, &f.codec, 1, K + 60, K + 57, 0.003);   /* 73/76 */
+  put(cache, &f.codec, 5, K + 100, K + 94, 0.004);  /* 110/116 */
+  put(cache, &f.codec, 0, K, K, 0.005);             /* the start, never confirmed */
+  put(cache, &f.codec, 4, K, K, 0.0001);            /* not tried: never an answer */
   mgChromosome best = chromosome(&f.codec, 4), start = chromosome(&f.codec, 0), answer;
-  /* before the re-test: the best share on record, 3 */
-  mgPolicy_answer(&p, &best, &answer);
-  ENSURE(memcmp(answer.bit, chromosome(&f.codec, 3).bit, (size_t)answer.nbits) == 0);
+  ENSURE(!mgPolicy_stopRule(&p, &best));
   p.start = &start;
   ENSURE(mgPolicy_retest(&p, &err) == 0);
-  ENSURE(f.ncalls == 4);
-  int order[4] = {3, 1, 2, 0}; /* finalists by share, then the start */
-  for (int c = 0; c < 4; c++)
-    ENSURE(f.calls[c].plan == order[c] && f.calls[c].first == T && f.calls[c].end == T + MG_POLICY_FINAL);
-  /* 3: 64/264; 1: 263/264; 2: 262/264; start 0: 216/216 */
+  /* arms 2, 1, 5 by share, then the start, on ranges after 4 tested plans */
+  const int arm_plan[4] = {2, 1, 5, 0};
+  const long race0 = K + 4L * MG_STOPRULE_N_DEFAULT;
+  long at[4] = {0, 0, 0, 0};
+  for (int c = 0; c < f.ncalls; c++) {
+    int a = 0;
+    while (a < 4 && arm_plan[a] != f.calls[c].plan) a++;
+    ENSURE(a < 4);
+    ENSURE(f.calls[c].first == race0 + 400L * a + at[a]); /* in order, in its own range */
+    at[a] += f.calls[c].end - f.calls[c].first;
+    ENSURE(at[a] <= 400);
+  }
+  for (int a = 0; a < 4; a++) ENSURE(at[a] >= 32); /* every arm its n_min */
   ENSURE(p.answered);
   mgPolicy_answer(&p, &best, &answer);
-  ENSURE(memcmp(answer.bit, start.bit, (size_t)answer.nbits) == 0);
+  ENSURE(memcmp(answer.bit, start.bit, (size_t)answer.nbits) == 0); /* the one that never fails */
   /* a sampler that fails (a stop signal): no answer chosen */
   f.ncalls = 0;
   f.fail_at_call = 2;
   ENSURE(mgPolicy_retest(&p, &err) == -1 && !p.answered);
   mgPolicy_answer(&p, &best, &answer);
-  ENSURE(memcmp(answer.bit, chromosome(&f.codec, 3).bit, (size_t)answer.nbits) == 0);
+  ENSURE(memcmp(answer.bit, best.bit, (size_t)answer.nbits) == 0); /* 16 of 16 on record */
   /* a best that missed the goal answers for itself */
   mgEvaluation miss;
   memset(&miss, 0, sizeof miss);
@@ -275,6 +333,7 @@ static void testStart(void) {
 int main(void) {
   testMake();
   testConfirmAndStop();
+  testConfirmStart();
   testRetestAndAnswer();
   testScoreRace();
   testStart();

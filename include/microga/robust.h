@@ -99,14 +99,14 @@ typedef struct mgRobustScore {
 int mgRobust_score(const mgSampler *sampler, const mgRobustDef *def, const mgPlan *plans,
                    const mgEvaluation *nominal, int n, mgRobustScore *score, double *fitness,
                    mgError *err);
-/* CONFIRMATION (the stop rule of a robust run, and the final re-test). A
+/* CONFIRMATION (the stop rule of a robust run, and the final race). A
  * plan is tried on samples first..first+n-1 of the sampler's stream
- * (first >= K: samples no candidate was selected on, so their success count
- * is an unbiased estimate of the plan's rate; the K it was selected on are
- * not). Adds them to *score (samples and successes; cost_m unchanged); -1
- * only when the sampler fails */
-int mgRobust_confirm(const mgSampler *sampler, const mgPlan *plan, int first, int n,
-                     mgRobustScore *score, mgError *err);
+ * (first >= K: samples no candidate was selected on, so their outcomes are
+ * an unbiased estimate of the plan's rate; the K it was selected on are
+ * not). ok[i] is 1 when sample first + i reached the goal, else 0, for the
+ * sequential tests of stoprule.h; -1 only when the sampler fails */
+int mgRobust_outcomes(const mgSampler *sampler, const mgPlan *plan, long first, int n,
+                      unsigned char *ok, mgError *err);
 /* the GA fitness of a nominal evaluation and its score (see above) */
 double mgRobust_fitness(const mgRobustDef *def, const mgEvaluation *nominal,
                         const mgRobustScore *score);

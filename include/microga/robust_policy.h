@@ -7,18 +7,23 @@
  *              MG_POLICY_LEGS_MARGIN_CM down to 5 cm beyond the fitness's,
  *              that reach the goal's centre within the plan's moves; else
  *              the nominal search's route
- *   confirm    a best plan that passed all K scored samples is tried on
- *              `confirm` fresh ones (samples K.. of the optimise stream);
- *              the count goes into its cache entry, so a checkpoint keeps it
- *   stop rule  the run stops on a confirmed best: at most
- *              MG_POLICY_CONFIRM_FAIL of its fresh samples failed
+ *   confirm    a best plan that passed all K scored samples, and the start
+ *              after the first generation, is tried by the sequential test
+ *              of stoprule.h (mgStopRule_default: accepts a plan at 95 %
+ *              with a chance of 4.95 %, rejects one at 98 % with 4.21 %)
+ *              on its own fresh range of the optimise stream: samples
+ *              K + c x n_max.. for the c-th plan tried (c counts the cache's
+ *              tried entries, so a checkpoint needs no counter). Its counts
+ *              go into its cache entry, which gives the decision back
+ *   stop rule  the run stops once the best plan's test accepted it
  *              (mgPolicy_stopRule, the one place that decides it), or when
- *              its simulation budget is spent
- *   re-test    a run the stop rule did not end tries its
- *              MG_POLICY_FINALISTS best tried plans and its start on
- *              MG_POLICY_FINAL more fresh samples each (after the
- *              confirmation's), and answers with the one that passed the
- *              largest share of all its samples
+ *              the budget of mgStopRule_budget is spent: 1,000 simulations
+ *              a move, times the chance that the start is below 98 % given
+ *              all its samples, within 1,000..12,000
+ *   re-test    a run the stop rule did not end races its
+ *              MG_POLICY_FINALISTS best tried plans and its start
+ *              (mgStopRace_default) on ranges after every confirmation's,
+ *              and answers with the race's leader
  *   answer     otherwise the tried plan that passed the largest share of its
  *              samples, then the most samples, the lowest fitness, the lowest
  *              bits: the K samples a plan was selected on flatter it, K + the
@@ -30,14 +35,15 @@
 #include "microga/distfield.h"
 #include "microga/plan.h"
 #include "microga/robust.h"
+#include "microga/stoprule.h"
 #include "microga/world.h"
 
-#define MG_POLICY_CONFIRM 48      /* fresh samples of a confirmation */
-#define MG_POLICY_CONFIRM_FAIL 1  /* failures among them that still stop the run */
 #define MG_POLICY_FINALISTS 3
-#define MG_POLICY_FINAL 200       /* fresh samples of each finalist in the re-test */
-/* the run's simulations (retries aside, which depend on the machine's load)
- * after which a robust run stops */
+#define MG_POLICY_CONFIRM_BATCH 32 /* fresh samples simulated at a time */
+/* the budget (mgStopBudgetDef): simulations a move, and its clamp; the
+ * simulations are counted without retries, which depend on the load */
+#define MG_POLICY_PER_MOVE 1000L
+#define MG_POLICY_SIMULATIONS_MIN 1000L
 #define MG_POLICY_SIMULATIONS 12000L
 #define MG_POLICY_LEGS_STOP_M 0.02 /* the start's legs end this near the goal's centre (m) */
 #define MG_POLICY_LEGS_CUT_M 0.04  /* their trace keeps this much wider of the walls (m) */
@@ -46,20 +52,31 @@
 #define MG_POLICY_LEGS_MARGIN_CM 15
 #define MG_POLICY_LEGS_MARGIN_MIN_CM 5
 
+/* what a policy's own simulations are for, for the run's progress */
+enum { MG_POLICY_PHASE_CONFIRM = 1, MG_POLICY_PHASE_RETEST = 2 };
+/* before each batch of a phase: samples done and the phase's most */
+typedef void (*mgPolicyPhase)(void *user, int phase, int done, int total);
+
 typedef struct mgPolicy {
   const mgRobustDef *def;    /* K, the race; def->samples 0: not a robust run */
   const mgCodec *codec;
   mgCache *cache;            /* every evaluated chromosome, confirmations included */
   mgSampler sampler;         /* def's spread and optimise stream */
-  int confirm;               /* fresh samples of a confirmation (0: no stop rule) */
+  int confirm;               /* 1: confirmations and the stop rule (a robust run) */
+  mgStopRuleDef rule;        /* the confirmation's test */
+  mgStopRaceDef race;        /* the re-test's race */
   const mgChromosome *start; /* the first population's way to the goal, or NULL */
   int answered;              /* answer holds the re-test's choice */
   mgChromosome answer;
+  mgPolicyPhase phase;       /* progress, or NULL */
+  void *phase_user;
 } mgPolicy;
 
-/* a policy for def (samples > 0) over cache and sampler; confirm is
- * MG_POLICY_CONFIRM, less where K + it would pass MG_ROBUST_K_MAX (the
- * checkpointed sample counts stay within it) */
+/* most samples a cache entry holds: K and a confirmation's range */
+#define MG_POLICY_SAMPLES_MAX (MG_ROBUST_K_MAX + MG_STOPRULE_N_DEFAULT)
+
+/* a policy for def (samples > 0: a robust run) over cache and sampler,
+ * with the default test and race */
 mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *cache,
                        mgSampler sampler);
 
@@ -73,12 +90,17 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
                    mgError *err);
 
 /* after each generation: confirms best when it passed all K scored samples
- * and was not tried yet; -1 only when the sampler fails */
+ * and was not tried yet, and the start after the first; -1 only when the
+ * sampler fails */
 int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err);
-/* THE STOP RULE: 1 when best was confirmed (its fresh samples had at most
- * MG_POLICY_CONFIRM_FAIL failures) */
+/* THE STOP RULE: 1 when the test of best, or of a plan tried before it,
+ * accepted it (mgPolicy_answer then answers with that plan) */
 int mgPolicy_stopRule(const mgPolicy *p, const mgChromosome *best);
-/* the stop rule, or simulations (retries aside) past MG_POLICY_SIMULATIONS */
+/* best's test decision (MG_STOP_UNDECIDED when it was not tried) */
+mgStopDecision mgPolicy_decision(const mgPolicy *p, const mgChromosome *best);
+/* the search budget in simulations (mgStopRule_budget of the start's samples) */
+long mgPolicy_budget(const mgPolicy *p);
+/* the stop rule, or simulations (retries aside) past mgPolicy_budget */
 int mgPolicy_done(const mgPolicy *p, const mgChromosome *best, long simulations);
 /* the re-test of a run the stop rule did not end (see above); -1 when the
  * sampler fails, with no answer chosen */

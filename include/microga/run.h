@@ -36,6 +36,7 @@
 #include "microga/plan.h"
 #include "microga/pool.h"
 #include "microga/robust.h"
+#include "microga/rundir.h"
 
 #define MG_RUN_GENERATIONS_MAX 10000000L
 #define MG_RUN_TOLERANCE_MAX_M 1000.0
@@ -92,12 +93,26 @@ long mgRun_generations(const mgRunOptions *o);
  * extension ("worlds/maze2.world" -> "maze2") */
 void mgRun_worldName(const char *world, char *out, size_t size);
 
-/* a generation's progress, for the caller to show */
+/* what the run is doing, for the progress line */
+typedef enum mgRunPhase {
+  MG_RUN_PHASE_ROUTE,    /* the start's route and the distance fields */
+  MG_RUN_PHASE_SEARCH,   /* the generations */
+  MG_RUN_PHASE_CONFIRM,  /* the stop rule's test of a plan on fresh samples */
+  MG_RUN_PHASE_RETEST,   /* the finalists' race */
+  MG_RUN_PHASE_VALIDATE  /* the answer on the validate stream */
+} mgRunPhase;
+
+/* the run's progress, for the caller to show */
 typedef struct mgRunProgress {
-  const mgGaReport *report;
+  mgRunPhase phase;
+  const mgGaReport *report; /* the last generation's (NULL before the first) */
   int total;               /* generations in the budget */
   double best_m;           /* the best's plain fitness: what the summary reports */
   double elapsed_s;
+  long simulations;        /* so far, retries aside */
+  long budget;             /* a robust search's simulation budget (0: none) */
+  int done, of;            /* confirm, retest, validate: samples drawn, and the most */
+  double left_s;           /* an estimate of the time left (< 0: unknown) */
 } mgRunProgress;
 
 /* a finished (or interrupted) run, for the caller to print */
@@ -109,11 +124,13 @@ typedef struct mgRunReport {
   const mgPoolStats *stats;
   const mgRobustStats *spread; /* the best's validation, or NULL */
   int confirmed;               /* the stop rule ended the run */
+  const mgRunSummary *summary; /* what summary.json holds */
   double wall_s;
 } mgRunReport;
 
 typedef struct mgRunHooks {
-  /* after each generation, and with p NULL once they end (may be NULL) */
+  /* after each generation and before each batch of the other phases, and
+   * with p NULL once the run's simulations end (may be NULL) */
   void (*progress)(void *user, const mgRunProgress *p);
   int (*report)(void *user, const mgRunReport *r, mgError *err); /* unless quiet; may be NULL */
   void *user;

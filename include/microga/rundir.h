@@ -71,6 +71,14 @@ typedef struct mgRunSummary {
   long retried;               /* failed simulations run once more (a repeat is the result) */
   long robust;                /* --robust K (0: the nominal search) */
   const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
+  /* a robust run's stop rule (stop_rule NULL: none): how the run ended
+   * ("accepted", "raced", "interrupted"), the answer's own test
+   * ("accepted", "rejected", "truncated", "untested"), its fresh samples and
+   * failures, and the test's exact error rates */
+  const char *stop_rule, *stop_test;
+  int stop_samples, stop_failures;
+  double stop_p0, stop_p1, stop_alpha, stop_beta;
+  long stop_budget;            /* the search budget (simulations) */
 } mgRunSummary;
 
 /* creates dir and its parents (like mkdir -p); an existing directory is fine */

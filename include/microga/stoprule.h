@@ -44,6 +44,7 @@
 #include "microga/common.h"
 
 #define MG_STOPRULE_N_MAX 100000 /* samples a test may reserve */
+#define MG_STOPRULE_N_DEFAULT 800 /* mgStopRule_default's n_max */
 
 typedef struct mgStopRuleDef {
   double p0;    /* a plan at or below this rate is bad (0.95) */

@@ -123,28 +123,71 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 
 /* ---------------------------------------------------------------- output */
 
+/* a plain progress line at least this often (s), and at each phase */
+#define PROGRESS_EVERY_S 4.0
+
 typedef struct Output {
   int tty;
+  int lines;       /* progress lines or updates shown */
+  int phase;       /* of the last one */
+  double shown_s;  /* its elapsed time */
 } Output;
 
+static const char *const kPhase[] = {"route", "search", "confirming a plan", "re-testing finalists",
+                                     "validating"};
+
+/* one progress line into buf: the phase, how far, the time left */
+static void progressLine(const mgRunProgress *p, char *buf, size_t size) {
+  const mgGaReport *r = p->report;
+  int n = snprintf(buf, size, "%s: ", kPhase[p->phase]);
+  size_t at = n > 0 && (size_t)n < size ? (size_t)n : 0;
+#define ADD(...)                                                    \
+  do {                                                              \
+    int k_ = snprintf(buf + at, size - at, __VA_ARGS__);            \
+    if (k_ > 0) at = (size_t)k_ < size - at ? at + (size_t)k_ : size - 1; \
+  } while (0)
+  switch (p->phase) {
+  case MG_RUN_PHASE_ROUTE: ADD("the start's way to the goal"); break;
+  case MG_RUN_PHASE_SEARCH:
+    ADD("generation %d/%d", r ? r->generation + 1 : 0, p->total);
+    break;
+  case MG_RUN_PHASE_CONFIRM: ADD("%d of at most %d fresh samples", p->done, p->of); break;
+  case MG_RUN_PHASE_RETEST: ADD("%d of at most %d fresh samples", p->done, p->of); break;
+  case MG_RUN_PHASE_VALIDATE: ADD("%d samples of the validate stream", p->of); break;
+  }
+  if (p->phase != MG_RUN_PHASE_ROUTE) {
+    if (p->budget > 0) ADD(", %ld of %ld simulations", p->simulations, p->budget);
+    else ADD(", %ld simulations", p->simulations);
+    /* the score selection ranks by, as convergence.csv's best_distance_m,
+     * and the best plan's distance, as summary.json's */
+    if (r) ADD(", score %.4f m, best plan %.4f m", r->best, p->best_m);
+  }
+  ADD(", %.1f s", p->elapsed_s);
+  if (p->left_s >= 0) ADD(", about %.0f s left", p->left_s);
+#undef ADD
+}
+
 static void progress(void *user, const mgRunProgress *p) {
-  const Output *out = user;
-  if (!p) { /* the generations ended: so does the progress line */
-    if (out->tty) fputc('\n', stderr);
+  Output *out = user;
+  if (!p) { /* the simulations ended: so does the progress line */
+    if (out->tty && out->lines) fputc('\n', stderr);
     return;
   }
   const mgGaReport *r = p->report;
-  int done = r->generation + 1;
-  double rate = p->elapsed_s > 0 ? (double)r->evaluations / p->elapsed_s : 0.0;
-  double eta = done > 0 ? p->elapsed_s / done * (p->total - done) : 0.0;
-  if (out->tty) {
-    fprintf(stderr, "\rgeneration %d/%d  best %.4f m  %.0f eval/s  %.0f s left   ", done,
-            p->total, p->best_m, rate, eta);
-    fflush(stderr);
-  } else if (r->cycle_ended || done == p->total) {
-    fprintf(stderr, "cycle %d: generation %d/%d, best %.6f m, %ld evaluations, %.1f s\n",
-            r->cycle + 1, done, p->total, p->best_m, r->evaluations, p->elapsed_s);
-  }
+  int last_gen = p->phase == MG_RUN_PHASE_SEARCH && r && r->generation + 1 == p->total;
+  if (!out->tty && out->lines && (int)p->phase == out->phase && !last_gen &&
+      p->elapsed_s - out->shown_s < PROGRESS_EVERY_S)
+    return;
+  char line[320];
+  progressLine(p, line, sizeof line);
+  if (out->tty)
+    fprintf(stderr, "\r%-100s", line);
+  else
+    fprintf(stderr, "%s\n", line);
+  fflush(stderr);
+  out->lines++;
+  out->phase = (int)p->phase;
+  out->shown_s = p->elapsed_s;
 }
 
 /* the summary on stdout; an error when stdout cannot take it (a full
@@ -166,10 +209,23 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
   long steps = ps->simulated_steps + ps->reused_steps;
   printf("physics steps: %ld simulated, %ld reused from the prefix cache (%.1f%%)\n",
          ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
-  if (best->robust_samples > 0)
-    printf("optimised under the spread: %d of %d perturbed executions reach the goal%s\n",
-           best->robust_successes, best->robust_samples,
-           r->confirmed ? " (the fresh ones confirmed it: the run stopped there)" : "");
+  const mgRunSummary *sum = r->summary;
+  if (best->robust_samples > 0 && sum && sum->stop_rule) {
+    int scored = best->robust_samples - sum->stop_samples;
+    printf("optimised under the spread: %d of %d scored samples reach the goal", scored -
+           (best->robust_samples - best->robust_successes - sum->stop_failures), scored);
+    if (scored < sum->robust) /* the race ended its scoring early */
+      printf(" (too many failed among the first %d of --robust %ld)", scored, sum->robust);
+    if (sum->stop_samples > 0)
+      printf("; the stop rule's test on fresh samples: %s after %d (%d failed)", sum->stop_test,
+             sum->stop_samples, sum->stop_failures);
+    printf("\nstop rule: %s (a plan at %.0f%% is accepted with a chance of %.2f%%, one at %.0f%% "
+           "rejected with %.2f%%)\n",
+           strcmp(sum->stop_rule, "accepted") == 0 ? "the run stopped on the accepted plan"
+           : strcmp(sum->stop_rule, "raced") == 0  ? "the budget ran out; the finalists raced"
+                                                   : "interrupted",
+           100 * sum->stop_p0, 100 * sum->stop_alpha, 100 * sum->stop_p1, 100 * sum->stop_beta);
+  }
   const mgRobustStats *spread = r->spread;
   if (spread)
     printf("under the robot's spread: %ld of %ld executions reach the goal untouched, %.1f%% "
@@ -194,7 +250,7 @@ int mgCli_run(int argc, char **argv) {
     opt.has_seed = 1;
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)opt.seed);
   }
-  Output out = {isatty(STDERR_FILENO)};
+  Output out = {isatty(STDERR_FILENO), 0, 0, 0.0};
   mgRunHooks hooks = {progress, printSummary, &out};
   int status = mgRun_main(&opt, start_s, &hooks, &err);
   if (status != 0 && err.msg[0]) fprintf(stderr, "microga: %s\n", err.msg);

@@ -51,6 +51,7 @@
 #include "microga/algorithms.h"
 #include "microga/hash.h"
 #include "microga/robust.h"
+#include "microga/robust_policy.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -106,8 +107,8 @@ static const mgStateField kEval[] = {
     {"sim_seconds", MG_STATE_DOUBLE_ANY, EV(sim.sim_seconds), 1, 0, 0},
     {"stopped_at_contact", MG_STATE_INT, EV(sim.stopped_at_contact), 1, 0, 1},
     {"tipped", MG_STATE_INT, EV(sim.tipped), 1, 0, 1},
-    {"robust_samples", MG_STATE_INT, EV(robust_samples), 1, 0, MG_ROBUST_K_MAX},
-    {"robust_successes", MG_STATE_INT, EV(robust_successes), 1, 0, MG_ROBUST_K_MAX},
+    {"robust_samples", MG_STATE_INT, EV(robust_samples), 1, 0, MG_POLICY_SAMPLES_MAX},
+    {"robust_successes", MG_STATE_INT, EV(robust_successes), 1, 0, MG_POLICY_SAMPLES_MAX},
     {"robust_fitness", MG_STATE_DOUBLE_ANY, EV(robust_fitness), 1, 0, 0},
 };
 #undef EV

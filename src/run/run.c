@@ -110,20 +110,68 @@ static int evaluate(void *user, const mgChromosome *chroms, int n, double *fitne
   return 0;
 }
 
-/* the progress line's distance: the best's plain fitness (the straight
- * line, or at first contact + the penalty), what the summary reports;
- * never the distance field's guide or the robust fitness */
+/* the simulations so far, retries aside (they depend on the load) */
+static long runSimulations(const Run *run) {
+  const mgPoolStats *ps = mgPool_stats(run->re.pool);
+  return ps->simulations - ps->retried;
+}
+
+/* the time left: the search's (its simulation budget, or its generations,
+ * whichever is nearer) and the validation's, at the rate so far */
+static double timeLeft(const Run *run, const mgRunProgress *p) {
+  long sims = p->simulations;
+  if (sims <= 0 || p->elapsed_s <= 0) return -1.0;
+  double per_sim = p->elapsed_s / (double)sims;
+  long validate = run->opt->spread_samples >= 0 ? run->opt->spread_samples
+                  : run->opt->robust > 0        ? MG_RUN_SPREAD_SAMPLES
+                                                : 0;
+  double left = 0.0;
+  if (p->phase == MG_RUN_PHASE_SEARCH || p->phase == MG_RUN_PHASE_CONFIRM) {
+    int done = p->report ? p->report->generation + 1 : 0;
+    double by_gen = done > 0 ? p->elapsed_s / done * (p->total - done) : -1.0;
+    double by_sims = p->budget > sims ? per_sim * (double)(p->budget - sims) : 0.0;
+    left = p->budget > 0 && (by_gen < 0 || by_sims < by_gen) ? by_sims : by_gen;
+    if (left < 0) return -1.0;
+  }
+  if (p->phase == MG_RUN_PHASE_RETEST) left = per_sim * (double)(p->of - p->done);
+  if (p->phase == MG_RUN_PHASE_VALIDATE) validate = p->of - p->done;
+  return left + per_sim * (double)validate;
+}
+
+/* the progress hook, for phase (report: the last generation's, or NULL) */
+static void showProgress(Run *run, mgRunPhase phase, const mgGaReport *r, int done, int of) {
+  if (run->opt->quiet || !run->hooks || !run->hooks->progress) return;
+  mgRunProgress p = {phase, r ? r : (run->has_report ? &run->last : NULL),
+                     mgGa_totalGenerations(&run->def), 0.0, mgClock_seconds() - run->prog_start_s,
+                     0, 0, done, of, -1.0};
+  if (phase != MG_RUN_PHASE_ROUTE) {
+    mgChromosome best;
+    mgOptimiser_best(run->ga, &best, NULL);
+    const mgEvaluation *ev = mgCache_find(run->re.cache, &best);
+    p.best_m = ev ? ev->fitness : p.report ? p.report->best : 0.0;
+    p.simulations = runSimulations(run);
+    if (run->opt->robust > 0) p.budget = mgPolicy_budget(&run->policy);
+    p.left_s = timeLeft(run, &p);
+  }
+  run->hooks->progress(run->hooks->user, &p);
+}
+
+/* after a generation: its convergence row (the fitness selection ranks
+ * by, docs/optimiser.md) and the progress line */
 static void progress(Run *run, const mgGaReport *r) {
   double elapsed = mgClock_seconds() - run->prog_start_s;
   mgConvergenceRow row = {r->generation + 1, r->cycle, r->best, r->mean, r->evaluations, elapsed};
   if (!run->prog_failed && mgConvergence_add(&run->conv, &row, &run->prog_err) != 0)
     run->prog_failed = 1;
-  if (run->opt->quiet || !run->hooks || !run->hooks->progress) return;
-  mgChromosome best;
-  mgOptimiser_best(run->ga, &best, NULL);
-  const mgEvaluation *ev = mgCache_find(run->re.cache, &best);
-  mgRunProgress p = {r, mgGa_totalGenerations(&run->def), ev ? ev->fitness : r->best, elapsed};
-  run->hooks->progress(run->hooks->user, &p);
+  run->last = *r;
+  run->has_report = 1;
+  showProgress(run, MG_RUN_PHASE_SEARCH, r, 0, 0);
+}
+
+/* the policy's phases, into the progress line */
+static void policyPhase(void *user, int phase, int done, int total) {
+  showProgress(user, phase == MG_POLICY_PHASE_CONFIRM ? MG_RUN_PHASE_CONFIRM : MG_RUN_PHASE_RETEST,
+               NULL, done, total);
 }
 
 /* ---------------------------------------------------------------- set-up */
@@ -199,6 +247,8 @@ static int runSetup(Run *run, mgError *err) {
   if (setupField(run, err) != 0) return -1;
   if (opt->robust > 0) setupRobust(run);
   if (re->field) {
+    run->prog_start_s = run->start_s;
+    showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
     int found = mgPolicy_start(world, run->goal, re->field, &def->codec, def->goal_tolerance_m,
                                opt->robust > 0, &run->route, err);
     if (found < 0) return -1;
@@ -213,7 +263,13 @@ static int runSetup(Run *run, mgError *err) {
   re->sampler = mgRobust_poolSampler(&re->bind);
   run->policy = mgPolicy_make(&re->robust, &def->codec, re->cache, re->sampler);
   run->policy.start = def->route;
+  run->policy.phase = policyPhase;
+  run->policy.phase_user = run;
   run->prog_start_s = run->start_s;
+  /* the stop rule's exact error rates, for the summary */
+  if (opt->robust > 0 &&
+      mgStopRule_rates(&run->policy.rule, &run->stop_alpha, &run->stop_beta) != 0)
+    return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the stop rule's error rates");
   if (!run->ck->resume) {
     /* an earlier run's checkpoint in this directory must not outlive the
      * files this run replaces (a --resume would continue the other run) */
@@ -257,6 +313,7 @@ static int validateBest(Run *run, mgError *err) {
   mgPlan *plan = &run->re.plans[0];
   mgCodec_decode(&run->def.codec, &best, plan);
   uint64_t stream = mgSpread_stream(run->seed, MG_SPREAD_STREAM_VALIDATE);
+  showProgress(run, MG_RUN_PHASE_VALIDATE, NULL, 0, (int)n);
   if (mgRobust_run(run->re.pool, &run->re.robust.spread, plan, stream, n, &run->spread, NULL, err) == 0) return 0;
   run->stopped = mgPool_stopSignal(run->re.pool);
   return run->stopped ? 0 : -1;
@@ -267,10 +324,9 @@ static int validateBest(Run *run, mgError *err) {
 static int runDone(const Run *run) {
   if (mgOptimiser_done(run->ga)) return 1;
   if (run->opt->robust == 0) return 0;
-  const mgPoolStats *ps = mgPool_stats(run->re.pool);
   mgChromosome best;
   mgOptimiser_best(run->ga, &best, NULL);
-  return mgPolicy_done(&run->policy, &best, ps->simulations - ps->retried);
+  return mgPolicy_done(&run->policy, &best, runSimulations(run));
 }
 
 static int writeCheckpoint(Run *run, mgError *err) {
@@ -319,18 +375,18 @@ static int runLoop(Run *run, mgError *err) {
       return -1;
     if (r.cycle_ended || since_checkpoint >= MG_RUN_CHECKPOINT_EVERY) since_checkpoint = 0;
   }
-  if (!run->opt->quiet && run->hooks && run->hooks->progress)
-    run->hooks->progress(run->hooks->user, NULL);
   if (!run->stopped) {
     mgChromosome best;
     mgOptimiser_best(run->ga, &best, NULL);
     run->confirmed = mgPolicy_stopRule(&run->policy, &best);
   }
-  if (!run->stopped && !run->confirmed && run->policy.confirm > 0 &&
+  if (!run->stopped && !run->confirmed && run->policy.confirm &&
       mgPolicy_retest(&run->policy, err) != 0 &&
       (run->stopped = mgPool_stopSignal(run->re.pool)) == 0)
     return -1;
   if (!run->stopped && validateBest(run, err) != 0) return -1;
+  if (!run->opt->quiet && run->hooks && run->hooks->progress)
+    run->hooks->progress(run->hooks->user, NULL);
   /* no more simulations in workers: the scratch directory goes now, so a
    * second signal while the outputs are written leaves nothing in TMPDIR */
   run->pstats = *mgPool_stats(run->re.pool);
@@ -372,6 +428,22 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.retried = run->pstats.retried;
   s.robust = run->opt->robust;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
+  if (run->opt->robust > 0) {
+    static const char *const kTest[] = {"untested", "accepted", "rejected", "truncated"};
+    const mgPolicy *p = &run->policy;
+    s.stop_rule = run->stopped ? "interrupted" : run->confirmed ? "accepted" : "raced";
+    s.stop_test = kTest[mgPolicy_decision(p, best)];
+    if (ev->robust_samples > run->re.robust.samples &&
+        ev->robust_successes >= run->re.robust.samples) {
+      s.stop_samples = ev->robust_samples - run->re.robust.samples;
+      s.stop_failures = ev->robust_samples - ev->robust_successes;
+    }
+    s.stop_p0 = p->rule.p0;
+    s.stop_p1 = p->rule.p1;
+    s.stop_alpha = run->stop_alpha;
+    s.stop_beta = run->stop_beta;
+    s.stop_budget = mgPolicy_budget(p);
+  }
   return s;
 }
 
@@ -461,8 +533,8 @@ static int runFinish(Run *run, mgError *err) {
   /* a finished run needs no checkpoint; an interrupted one resumes from it */
   if (!run->stopped) unlink(run->ck->path);
   if (run->opt->quiet || !run->hooks || !run->hooks->report) return 0;
-  mgRunReport rep = {run->dir,     &ev,           plan,           s.evaluations,
-                     &run->pstats, s.spread,      run->confirmed, s.wall_seconds};
+  mgRunReport rep = {run->dir,     &ev,      plan,           s.evaluations, &run->pstats,
+                     s.spread,     run->confirmed, &s, s.wall_seconds};
   return run->hooks->report(run->hooks->user, &rep, err);
 }
 

@@ -61,6 +61,9 @@ typedef struct Run {
   mgChromosome route;     /* the first population's way to the goal (def.route) */
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
+  mgGaReport last;        /* the last generation's report (has_report) */
+  int has_report;
+  double stop_alpha, stop_beta; /* the stop rule's exact error rates */
 } Run;
 
 /* set-up, loop and finish of run (its opt, world, dir, seed, ck filled);

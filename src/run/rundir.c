@@ -13,6 +13,9 @@
  *                       "retried": 0},
  *    "robust": 0, "spread_samples": 200, "spread_success_rate": 0.97,
  *    "spread_wilson": [0.936, 0.986], "spread_collisions": 2,
+ *    "stop_rule": {"end": "accepted", "test": "accepted", "fresh_samples": 95,
+ *                  "fresh_failures": 0, "p0": 0.95, "p1": 0.98,
+ *                  "alpha": 0.0495, "beta": 0.0421, "budget_simulations": 6000},
  *    "version": "0.1.0"}
  * The seed is a JSON integer up to 2^64 - 1 (exact in Python; JavaScript
  * readers need a big-integer parse). evaluations counts fitness requests
@@ -25,7 +28,11 @@
  * counts the failures that repeated on their one retry, and "retried" the
  * failed simulations that were run again. robust is --robust K; the spread_
  * keys validate the best plan under the robot's spread (include/microga/
- * spread.h) and are null when no validation ran. */
+ * spread.h) and are null when no validation ran. stop_rule (null for a
+ * nominal run) is the robust run's sequential stop rule (robust_policy.h):
+ * how the run ended, the answer's test on its fresh samples, and the test's
+ * exact chance of accepting a plan at p0 (alpha) and of not accepting one
+ * at p1 (beta). */
 #include "microga/rundir.h"
 
 #include <errno.h>
@@ -182,6 +189,15 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
   else
     fputs("  \"spread_samples\": 0,\n  \"spread_success_rate\": null,\n"
           "  \"spread_wilson\": null,\n  \"spread_collisions\": null,\n", fp);
+  if (s->stop_rule)
+    fprintf(fp,
+            "  \"stop_rule\": {\"end\": \"%s\", \"test\": \"%s\", \"fresh_samples\": %d, "
+            "\"fresh_failures\": %d, \"p0\": %.17g, \"p1\": %.17g, \"alpha\": %.17g, "
+            "\"beta\": %.17g, \"budget_simulations\": %ld},\n",
+            s->stop_rule, s->stop_test, s->stop_samples, s->stop_failures, s->stop_p0, s->stop_p1,
+            s->stop_alpha, s->stop_beta, s->stop_budget);
+  else
+    fputs("  \"stop_rule\": null,\n", fp);
   fputs("  \"version\": ", fp);
   mgJson_string(fp, s->version);
   fputs("\n}\n", fp);

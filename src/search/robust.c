@@ -158,22 +158,24 @@ static int addSamples(const mgSampler *sampler, const mgRobustDef *def, const mg
   return rc;
 }
 
-static void tallyConfirm(void *user, int plan, long k, const mgEvaluation *ev) {
+/* mgRobust_outcomes' tally: sample first + i into ok[i] */
+typedef struct Outcomes {
+  long first;
+  unsigned char *ok;
+} Outcomes;
+
+static void tallyOutcome(void *user, int plan, long k, const mgEvaluation *ev) {
   (void)plan;
-  (void)k;
-  ((mgRobustScore *)user)->successes += ev->reached;
+  Outcomes *o = user;
+  o->ok[k - o->first] = ev->reached != 0;
 }
 
-int mgRobust_confirm(const mgSampler *sampler, const mgPlan *plan, int first, int n,
-                     mgRobustScore *score, mgError *err) {
+int mgRobust_outcomes(const mgSampler *sampler, const mgPlan *plan, long first, int n,
+                      unsigned char *ok, mgError *err) {
   if (n < 1 || n > MG_ROBUST_K_MAX)
     return mgError_set(err, MG_EXIT_USAGE, "confirmation samples must be 1..%d", MG_ROBUST_K_MAX);
-  mgRobustScore add = {0, 0, 0.0};
-  if (sampler->sample(sampler->ctx, &plan, 1, first, first + n, tallyConfirm, &add, err) != 0)
-    return -1;
-  score->successes += add.successes;
-  score->samples += n;
-  return 0;
+  Outcomes o = {first, ok};
+  return sampler->sample(sampler->ctx, &plan, 1, first, first + n, tallyOutcome, &o, err);
 }
 
 int mgRobust_score(const mgSampler *sampler, const mgRobustDef *def, const mgPlan *plans,

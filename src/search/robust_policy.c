@@ -81,46 +81,10 @@ mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *ca
   p.codec = codec;
   p.cache = cache;
   p.sampler = sampler;
-  if (def->samples > 0) {
-    p.confirm = MG_ROBUST_K_MAX - def->samples;
-    if (p.confirm > MG_POLICY_CONFIRM) p.confirm = MG_POLICY_CONFIRM;
-  }
+  p.confirm = def->samples > 0;
+  p.rule = mgStopRule_default();
+  p.race = mgStopRace_default();
   return p;
-}
-
-/* best's cache entry when it passed all K scored samples (and so is or was
- * up for confirmation), else NULL */
-static const mgEvaluation *perfectBest(const mgPolicy *p, const mgChromosome *best) {
-  if (p->def->samples == 0 || p->confirm == 0) return NULL;
-  const mgEvaluation *ev = mgCache_find(p->cache, best);
-  if (!ev || !ev->reached || ev->robust_samples < p->def->samples ||
-      ev->robust_successes < p->def->samples)
-    return NULL;
-  return ev;
-}
-
-int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err) {
-  const mgEvaluation *found = perfectBest(p, best);
-  if (!found || found->robust_samples > p->def->samples) return 0;
-  mgEvaluation ev = *found;
-  mgRobustScore sc = {ev.robust_samples, ev.robust_successes, 0.0};
-  mgPlan plan;
-  mgCodec_decode(p->codec, best, &plan);
-  /* numbered after the scored ones: samples K.. of the optimise stream */
-  if (mgRobust_confirm(&p->sampler, &plan, p->def->samples, p->confirm, &sc, err) != 0) return -1;
-  ev.robust_samples = sc.samples;
-  ev.robust_successes = sc.successes;
-  return mgCache_insert(p->cache, best, &ev, err);
-}
-
-int mgPolicy_stopRule(const mgPolicy *p, const mgChromosome *best) {
-  const mgEvaluation *ev = perfectBest(p, best);
-  return ev && ev->robust_samples > p->def->samples &&
-         ev->robust_samples - ev->robust_successes <= MG_POLICY_CONFIRM_FAIL;
-}
-
-int mgPolicy_done(const mgPolicy *p, const mgChromosome *best, long simulations) {
-  return mgPolicy_stopRule(p, best) || simulations >= MG_POLICY_SIMULATIONS;
 }
 
 /* the answer's order: the largest share of its samples passed, then the
@@ -135,10 +99,18 @@ static int betterChoice(const mgEvaluation *a, const mgChromosome *ca, const mgE
   return memcmp(ca->bit, cb->bit, (size_t)ca->nbits) < 0;
 }
 
+/* an entry's test accepted it (it passed all K, then its fresh samples) */
+static int acceptedEntry(const mgStopRuleDef *rule, int k, const mgEvaluation *ev) {
+  if (!ev->reached || ev->robust_samples <= k || ev->robust_successes < k) return 0;
+  int fresh = ev->robust_samples - k, failed = ev->robust_samples - ev->robust_successes;
+  return mgStopRule_decision(rule, fresh, failed) == MG_STOP_ACCEPT;
+}
+
 /* the tried plans (more than K samples) that rank first by betterChoice:
  * the first `want` of them, best first */
 typedef struct Ranked {
   int samples, want, n;
+  const mgStopRuleDef *accepted; /* not NULL: only the plans its test accepted */
   mgChromosome c[MG_POLICY_FINALISTS + 1];
   const mgEvaluation *ev[MG_POLICY_FINALISTS + 1];
 } Ranked;
@@ -147,6 +119,7 @@ static int visitRanked(void *user, const mgChromosome *c, const mgEvaluation *ev
   Ranked *r = user;
   const int last = r->want - 1;
   if (!ev->reached || ev->robust_samples <= r->samples) return 0;
+  if (r->accepted && !acceptedEntry(r->accepted, r->samples, ev)) return 0;
   if (r->n > last && !betterChoice(ev, c, r->ev[last], &r->c[last])) return 0;
   int at = r->n > last ? last : r->n++;
   for (; at > 0 && betterChoice(ev, c, r->ev[at - 1], &r->c[at - 1]); at--)
@@ -155,8 +128,104 @@ static int visitRanked(void *user, const mgChromosome *c, const mgEvaluation *ev
   return 0;
 }
 
-/* the 64 samples of a tried plan cannot tell 95 % from 98 %: a best found
- * late that passed them is often worse than the start (docs/optimiser.md) */
+/* best's cache entry when it passed all K scored samples (and so is or was
+ * up for confirmation), else NULL */
+static const mgEvaluation *perfectBest(const mgPolicy *p, const mgChromosome *best) {
+  if (!p->confirm) return NULL;
+  const mgEvaluation *ev = mgCache_find(p->cache, best);
+  if (!ev || !ev->reached || ev->robust_samples < p->def->samples ||
+      ev->robust_successes < p->def->samples)
+    return NULL;
+  return ev;
+}
+
+static int countTried(void *user, const mgChromosome *c, const mgEvaluation *ev) {
+  (void)c;
+  int *n = user;
+  *n += ev->robust_samples > n[1];
+  return 0;
+}
+
+/* the first sample after every confirmation's range: K + (plans tried) x
+ * n_max, a function of the cache alone */
+static int64_t nextRange(const mgPolicy *p) {
+  int n[2] = {0, p->def->samples};
+  mgCache_forEach(p->cache, countTried, n);
+  return (int64_t)p->def->samples + (int64_t)n[0] * p->rule.n_max;
+}
+
+/* the test of plan c (its entry ev passed all K) on its own range, into
+ * its cache entry */
+static int confirmPlan(mgPolicy *p, const mgChromosome *c, const mgEvaluation *found,
+                       mgError *err) {
+  mgEvaluation ev = *found;
+  int64_t next = nextRange(p);
+  mgStopTest t;
+  mgStopRule_begin(&p->rule, &next, &t);
+  mgPlan plan;
+  mgCodec_decode(p->codec, c, &plan);
+  int want;
+  unsigned char ok[MG_POLICY_CONFIRM_BATCH];
+  while ((want = mgStopRule_want(&p->rule, &t, MG_POLICY_CONFIRM_BATCH)) > 0) {
+    if (p->phase) p->phase(p->phase_user, MG_POLICY_PHASE_CONFIRM, t.n, p->rule.n_max);
+    if (mgRobust_outcomes(&p->sampler, &plan, (long)(t.first + t.n), want, ok, err) != 0)
+      return -1;
+    mgStopRule_add(&p->rule, &t, ok, want);
+  }
+  ev.robust_samples = p->def->samples + t.n;
+  ev.robust_successes = p->def->samples + t.n - t.failures;
+  return mgCache_insert(p->cache, c, &ev, err);
+}
+
+int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err) {
+  const mgEvaluation *found = perfectBest(p, best);
+  if (found && found->robust_samples == p->def->samples &&
+      confirmPlan(p, best, found, err) != 0)
+    return -1;
+  /* the start too, whatever the best: its test sets the budget */
+  found = p->start ? perfectBest(p, p->start) : NULL;
+  if (found && found->robust_samples == p->def->samples &&
+      confirmPlan(p, p->start, found, err) != 0)
+    return -1;
+  return 0;
+}
+
+mgStopDecision mgPolicy_decision(const mgPolicy *p, const mgChromosome *best) {
+  const mgEvaluation *ev = perfectBest(p, best);
+  if (!ev || ev->robust_samples == p->def->samples) return MG_STOP_UNDECIDED;
+  return mgStopRule_decision(&p->rule, ev->robust_samples - p->def->samples,
+                             ev->robust_samples - ev->robust_successes);
+}
+
+/* the accepted plan that ranks first by betterChoice into *c, if any */
+static int firstAccepted(const mgPolicy *p, mgChromosome *c) {
+  Ranked r = {.samples = p->def->samples, .want = 1, .accepted = &p->rule};
+  if (p->confirm) mgCache_forEach(p->cache, visitRanked, &r);
+  if (r.n && c) *c = r.c[0];
+  return r.n;
+}
+
+int mgPolicy_stopRule(const mgPolicy *p, const mgChromosome *best) {
+  /* a plan accepted earlier is as good an answer as the best's would be */
+  return mgPolicy_decision(p, best) == MG_STOP_ACCEPT || firstAccepted(p, NULL);
+}
+
+long mgPolicy_budget(const mgPolicy *p) {
+  mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
+                       p->codec->moves, 0, 0, p->rule.p1};
+  /* every sample of the start counts: it was built, not selected on them */
+  const mgEvaluation *ev = p->start ? mgCache_find(p->cache, p->start) : NULL;
+  if (ev && ev->reached) b.start_n = ev->robust_samples, b.start_successes = ev->robust_successes;
+  return mgStopRule_budget(&b);
+}
+
+int mgPolicy_done(const mgPolicy *p, const mgChromosome *best, long simulations) {
+  return mgPolicy_stopRule(p, best) || simulations >= mgPolicy_budget(p);
+}
+
+/* the samples of a tried plan cannot tell 95 % from 98 % when its test
+ * ran out: a best found late is often worse than the start
+ * (docs/optimiser.md), so the finalists race on fresh samples */
 int mgPolicy_retest(mgPolicy *p, mgError *err) {
   Ranked f = {.samples = p->def->samples, .want = MG_POLICY_FINALISTS};
   mgCache_forEach(p->cache, visitRanked, &f);
@@ -165,23 +234,26 @@ int mgPolicy_retest(mgPolicy *p, mgError *err) {
   for (int i = 0; start && i < f.n; i++)
     has_start |= memcmp(f.c[i].bit, p->start->bit, (size_t)f.c[i].nbits) == 0;
   if (start && start->reached && !has_start) f.c[f.n] = *p->start, f.ev[f.n++] = start;
-  mgRobustScore best = {0, 0, 0.0};
   p->answered = 0;
-  for (int i = 0; i < f.n; i++) {
-    mgRobustScore sc = {f.ev[i]->robust_samples, f.ev[i]->robust_successes, 0.0};
-    mgPlan plan;
-    mgCodec_decode(p->codec, &f.c[i], &plan);
-    if (mgRobust_confirm(&p->sampler, &plan, p->def->samples + p->confirm, MG_POLICY_FINAL, &sc,
-                         err) != 0) {
-      p->answered = 0;
+  if (f.n == 0) return 0;
+  mgStopArm arms[MG_POLICY_FINALISTS + 1];
+  mgPlan plans[MG_POLICY_FINALISTS + 1];
+  int64_t next = nextRange(p);
+  mgStopRace_begin(&p->race, &next, arms, f.n);
+  for (int i = 0; i < f.n; i++) mgCodec_decode(p->codec, &f.c[i], &plans[i]);
+  int arm, count, drawn = 0;
+  unsigned char ok[MG_ROBUST_K_MAX];
+  while (mgStopRace_next(&p->race, arms, f.n, &arm, &count)) {
+    if (count > MG_ROBUST_K_MAX) count = MG_ROBUST_K_MAX;
+    if (p->phase) p->phase(p->phase_user, MG_POLICY_PHASE_RETEST, drawn, f.n * p->race.n_max);
+    if (mgRobust_outcomes(&p->sampler, &plans[arm], (long)(arms[arm].first + arms[arm].n), count,
+                          ok, err) != 0)
       return -1;
-    }
-    if (!p->answered || (long)sc.successes * best.samples > (long)best.successes * sc.samples) {
-      best = sc;
-      p->answer = f.c[i];
-      p->answered = 1;
-    }
+    mgStopRace_add(&arms[arm], ok, count);
+    drawn += count;
   }
+  p->answer = f.c[mgStopRace_leader(arms, f.n)];
+  p->answered = 1;
   return 0;
 }
 
@@ -193,6 +265,8 @@ void mgPolicy_answer(const mgPolicy *p, const mgChromosome *best, mgChromosome *
   }
   const mgEvaluation *ev = mgCache_find(p->cache, best);
   if (p->def->samples == 0 || !ev || !ev->reached) return;
+  /* the stop rule's plan: best when accepted, else the first accepted */
+  if (mgPolicy_decision(p, best) == MG_STOP_ACCEPT || firstAccepted(p, answer)) return;
   Ranked r = {.samples = p->def->samples, .want = 1, .n = 1};
   r.c[0] = *best;
   r.ev[0] = ev;

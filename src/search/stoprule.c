@@ -15,7 +15,8 @@
 #define MG_CF_TINY 1e-300
 
 mgStopRuleDef mgStopRule_default(void) {
-  return (mgStopRuleDef){.p0 = 0.95, .p1 = 0.98, .alpha = 0.05, .beta = 0.05, .n_max = 800};
+  return (mgStopRuleDef){
+      .p0 = 0.95, .p1 = 0.98, .alpha = 0.05, .beta = 0.05, .n_max = MG_STOPRULE_N_DEFAULT};
 }
 
 int mgStopRule_validate(const mgStopRuleDef *def, mgError *err) {
