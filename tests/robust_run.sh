@@ -30,14 +30,15 @@ assert 0 <= lo <= a["spread_success_rate"] <= hi <= 1, a
 assert a["simulations"] > a["evaluations"], a
 PY
 # the stop rule: on an empty floor with the goal 40 cm ahead the first
-# generation's best passes all 8 scored samples and 48 fresh ones, so the run
+# generation's best passes all 8 scored samples and the sequential test
+# accepts it on its first 95 fresh ones (the fewest that can), so the run
 # stops there (without the rule it would run its 100 generations), the same
-# for --jobs 1 and 2
+# for --jobs 1 and 2; the summary gives the test's exact error rates
 cp "$2/worlds/empty.world" e.world
 stop=(--world e.world --goal 0.4,0 --seed 3 --robust 8 --moves 1 --generations 100 --spread-samples 20)
 "$bin" "${stop[@]}" --jobs 1 --out s1 > s1.out
 "$bin" "${stop[@]}" --jobs 2 --out s2 --quiet > /dev/null
-grep -q "optimised under the spread: 56 of 56 perturbed executions reach the goal (the fresh ones confirmed it" s1.out ||
+grep -q "optimised under the spread: 8 of 8 scored samples reach the goal; the stop rule's test on fresh samples: accepted after 95 (0 failed)" s1.out ||
   fail "no confirmed stop: $(cat s1.out)"
 cmp s1/best.plan s2/best.plan
 python3 - s1/summary.json s2/summary.json <<'PY'
@@ -46,6 +47,11 @@ a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert a["generations"] == 1 and a["evaluations"] == 15, a
 assert a["simulations"] == b["simulations"], (a, b)
 assert a["reached_goal"] and a["spread_success_rate"] >= 0.95, a
+r = a["stop_rule"]
+assert r["end"] == "accepted" and r["test"] == "accepted", r
+assert r["fresh_samples"] == 95 and r["fresh_failures"] == 0, r
+assert abs(r["alpha"] - 0.0495) < 5e-5 and abs(r["beta"] - 0.0421) < 5e-5, r
+assert r["p0"] == 0.95 and r["p1"] == 0.98 and r["budget_simulations"] == 1000, r
 PY
 # a --robust run decodes turns the short way round, where the lowest turn
 # gene is exactly 0 deg (no spread) and not the plain codec's -360 deg;
@@ -68,7 +74,7 @@ rc=0
 python3 -c "import json; s = json.load(open('d/summary.json')); p = json.load(open('dp/summary.json')); assert s['robust'] == 16 and s['spread_samples'] == 200 and p['robust'] == 0, (s, p)"
 # a nominal run validates nothing unless asked, and then on the same stream
 "$bin" --world w.world --seed 3 --generations 5 --moves 3 --robust 0 --quiet --out n > /dev/null
-python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None, s"
+python3 -c "import json; s = json.load(open('n/summary.json')); assert s['robust'] == 0 and s['spread_success_rate'] is None and s['stop_rule'] is None, s"
 "$bin" --world w.world --seed 3 --generations 5 --moves 3 --robust 0 --quiet --out v --spread-samples 20 > /dev/null
 python3 -c "import json; s = json.load(open('v/summary.json')); assert s['spread_samples'] == 20 and 0 <= s['spread_success_rate'] <= 1, s"
 rc=0
