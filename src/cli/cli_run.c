@@ -131,6 +131,7 @@ typedef struct Output {
   int lines;       /* progress lines or updates shown */
   int phase;       /* of the last one */
   double shown_s;  /* its elapsed time */
+  char held[320];  /* off a terminal: the latest line not shown yet */
 } Output;
 
 static const char *const kPhase[] = {"route", "search", "confirming a plan", "re-testing finalists",
@@ -171,15 +172,18 @@ static void progress(void *user, const mgRunProgress *p) {
   Output *out = user;
   if (!p) { /* the simulations ended: so does the progress line */
     if (out->tty && out->lines) fputc('\n', stderr);
+    if (!out->tty && out->held[0]) fprintf(stderr, "%s\n", out->held);
+    out->held[0] = '\0';
     return;
   }
-  const mgGaReport *r = p->report;
-  int last_gen = p->phase == MG_RUN_PHASE_SEARCH && r && r->generation + 1 == p->total;
-  if (!out->tty && out->lines && (int)p->phase == out->phase && !last_gen &&
-      p->elapsed_s - out->shown_s < PROGRESS_EVERY_S)
-    return;
-  char line[320];
+  char line[sizeof out->held];
   progressLine(p, line, sizeof line);
+  if (!out->tty && out->lines && (int)p->phase == out->phase &&
+      p->elapsed_s - out->shown_s < PROGRESS_EVERY_S) {
+    memcpy(out->held, line, sizeof line); /* shown at the end if nothing follows */
+    return;
+  }
+  out->held[0] = '\0';
   if (out->tty)
     fprintf(stderr, "\r%-100s", line);
   else
@@ -250,7 +254,7 @@ int mgCli_run(int argc, char **argv) {
     opt.has_seed = 1;
     if (!opt.quiet) fprintf(stderr, "microga: seed %llu\n", (unsigned long long)opt.seed);
   }
-  Output out = {isatty(STDERR_FILENO), 0, 0, 0.0};
+  Output out = {isatty(STDERR_FILENO), 0, 0, 0.0, ""};
   mgRunHooks hooks = {progress, printSummary, &out};
   int status = mgRun_main(&opt, start_s, &hooks, &err);
   if (status != 0 && err.msg[0]) fprintf(stderr, "microga: %s\n", err.msg);
