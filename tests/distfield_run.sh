@@ -38,9 +38,9 @@ script -qec "$(printf '%q ' "$bin" --world "$tmp/far.world" "${run[@]}" --out "$
 python3 - "$tmp/tty" "$tmp/far/summary.json" "$tmp/near/summary.json" "$tmp/replay.json" <<'PY'
 import json, re, sys
 lines = [l for l in open(sys.argv[1], newline="").read().replace("\r", "\n").split("\n")
-         if l.startswith("generation ")]
+         if l.startswith("search: generation ")]
 assert lines, "no progress line"
-shown = float(re.search(r"best ([0-9.]+) m", lines[-1]).group(1))
+shown = float(re.search(r"best plan ([0-9.]+) m", lines[-1]).group(1))
 far, near, replay = (json.load(open(p)) for p in sys.argv[2:5])
 best = far["best_distance_m"]
 # the progress line shows the plain distance the summary reports (4 decimals)

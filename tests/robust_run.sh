@@ -36,7 +36,13 @@ PY
 # for --jobs 1 and 2; the summary gives the test's exact error rates
 cp "$2/worlds/empty.world" e.world
 stop=(--world e.world --goal 0.4,0 --seed 3 --robust 8 --moves 1 --generations 100 --spread-samples 20)
-"$bin" "${stop[@]}" --jobs 1 --out s1 > s1.out
+"$bin" "${stop[@]}" --jobs 1 --out s1 > s1.out 2> s1.err
+# off a terminal, plain progress lines name each phase in order, with the
+# simulations against the budget and the time left
+phases=$(sed -n 's/^\([a-z ]*\): .*/\1/p' s1.err | uniq | tr '\n' ,)
+[ "$phases" = "route,search,confirming a plan,validating," ] || fail "progress phases: $(cat s1.err)"
+grep -q '^search: generation 1/100, [0-9]* of 1000 simulations, .*, about [0-9]* s left$' s1.err ||
+  fail "progress line: $(cat s1.err)"
 "$bin" "${stop[@]}" --jobs 2 --out s2 --quiet > /dev/null
 grep -q "optimised under the spread: 8 of 8 scored samples reach the goal; the stop rule's test on fresh samples: accepted after 95 (0 failed)" s1.out ||
   fail "no confirmed stop: $(cat s1.out)"
