@@ -13,9 +13,11 @@ args=(--world maze2.world --algorithm paper --seed 4242 --generations 4 --cycle 
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/a" > "$tmp/a.out" 2> "$tmp/a.err"
 "$bin" "${args[@]}" --jobs 2 --out "$tmp/b" --quiet > "$tmp/b.out" 2>&1
 "$bin" "${args[@]}" --jobs 1 --out "$tmp/c" --quiet > /dev/null
-# --quiet prints nothing; otherwise one progress line per cycle (not a terminal)
+# --quiet prints nothing; otherwise (not a terminal) a progress line at the
+# first generation and at each cycle end
 [ ! -s "$tmp/b.out" ]
-[ "$(grep -c '^cycle [12]: generation [24]/4, best ' "$tmp/a.err")" -eq 2 ]
+[ "$(grep -c '^search: generation [24]/4, [0-9]* simulations, score ' "$tmp/a.err")" -eq 2 ]
+[ "$(grep -c '^search: generation ' "$tmp/a.err")" -eq 3 ]
 for f in best.chromosome best.plan best.log; do
   cmp "$tmp/a/$f" "$tmp/b/$f"
   cmp "$tmp/a/$f" "$tmp/c/$f"
@@ -27,7 +29,7 @@ want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interr
         "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
         "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "spread_samples",
-        "spread_success_rate", "spread_wilson", "spread_collisions", "version"]
+        "spread_success_rate", "spread_wilson", "spread_collisions", "stop_rule", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())
 # which prefixes are cached when a plan is dispatched depends on the order
@@ -45,7 +47,7 @@ assert a["evaluations"] == 5 + 40 + 3, a["evaluations"]
 assert 0 < a["simulations"] <= a["evaluations"]
 assert a["failed_evaluations"] == 0 and set(a["failed_by_kind"]) == {"crash", "exit", "timeout", "log", "nan", "retried"}
 assert a["algorithm"] == "paper" and a["restart"] == "none" and a["stop_at_goal"] is False
-assert a["interrupted"] is False
+assert a["interrupted"] is False and a["stop_rule"] is None
 assert len(a["best_chromosome"]) == 144 and set(a["best_chromosome"]) <= {"0", "1"}
 assert len(a["best_plan"]) == 6 and all(set(m) == {"turn_deg", "advance_cm"} for m in a["best_plan"])
 assert a["best_chromosome"] == open(f"{tmp}/a/best.chromosome").read().strip()

@@ -123,7 +123,8 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 
 /* ---------------------------------------------------------------- output */
 
-/* a plain progress line at least this often (s), and at each phase */
+/* off a terminal, a progress line at least this often (s), and at each
+ * phase and cycle end */
 #define PROGRESS_EVERY_S 4.0
 
 typedef struct Output {
@@ -178,7 +179,9 @@ static void progress(void *user, const mgRunProgress *p) {
   }
   char line[sizeof out->held];
   progressLine(p, line, sizeof line);
-  if (!out->tty && out->lines && (int)p->phase == out->phase &&
+  const mgGaReport *r = p->report;
+  int cycle_end = p->phase == MG_RUN_PHASE_SEARCH && r && r->cycle_ended;
+  if (!out->tty && out->lines && (int)p->phase == out->phase && !cycle_end &&
       p->elapsed_s - out->shown_s < PROGRESS_EVERY_S) {
     memcpy(out->held, line, sizeof line); /* shown at the end if nothing follows */
     return;
