@@ -229,7 +229,7 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
     printf("\nstop rule: %s (a plan at %.0f%% is accepted with a chance of %.2f%%, one at %.0f%% "
            "rejected with %.2f%%)\n",
            strcmp(sum->stop_rule, "accepted") == 0 ? "the run stopped on the accepted plan"
-           : strcmp(sum->stop_rule, "raced") == 0  ? "the budget ran out; the finalists raced"
+           : strcmp(sum->stop_rule, "raced") == 0  ? "none accepted; the finalists raced"
                                                    : "interrupted",
            100 * sum->stop_p0, 100 * sum->stop_alpha, 100 * sum->stop_p1, 100 * sum->stop_beta);
   }
