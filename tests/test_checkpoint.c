@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "ensure.h"
+#include "microga/robust_policy.h"
 #include "search/ga_improved.h"
 #include "search/ga_paper.h"
 #include "microga/checkpoint.h"
@@ -37,6 +38,10 @@ static int fakeEvaluate(void *user, const mgChromosome *c, int n, double *fit, m
     ev.sim.contact_pos[1] = 2e-300;
     ev.sim.sim_seconds = 9.87654321;
     ev.sim.tipped = d % 3 == 0;
+    /* a robust entry holds K and a confirmation's fresh samples: up to
+     * 256 + 800, past the K of a scored race alone */
+    ev.robust_samples = MG_POLICY_SAMPLES_MAX - d % 3;
+    ev.robust_successes = ev.robust_samples - d % 5;
     if (mgCache_insert(f->cache, &c[i], &ev, err) != 0) return -1;
   }
   return 0;
@@ -84,7 +89,9 @@ static int sameEval(const mgEvaluation *a, const mgEvaluation *b) {
          a->sim.collided == b->sim.collided && a->sim.contact_t_s == b->sim.contact_t_s &&
          memcmp(a->sim.contact_pos, b->sim.contact_pos, sizeof a->sim.contact_pos) == 0 &&
          a->sim.sim_seconds == b->sim.sim_seconds &&
-         a->sim.stopped_at_contact == b->sim.stopped_at_contact && a->sim.tipped == b->sim.tipped;
+         a->sim.stopped_at_contact == b->sim.stopped_at_contact && a->sim.tipped == b->sim.tipped &&
+         a->robust_samples == b->robust_samples && a->robust_successes == b->robust_successes &&
+         a->robust_fitness == b->robust_fitness;
 }
 
 typedef struct Compare {
