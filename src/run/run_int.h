@@ -64,6 +64,9 @@ typedef struct Run {
   int route_moves;        /* the moves that way needs (0: no way found) */
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
+  mgGaReport last;        /* the last generation's report (has_report) */
+  int has_report;
+  double stop_alpha, stop_beta; /* the stop rule's exact error rates */
 } Run;
 
 /* set-up, loop and finish of run (its opt, world, dir, seed, ck filled);
