@@ -172,6 +172,11 @@ void mgWorld_free(mgWorld *world);
  * worlds/ directory (mgWorld_bundledDir). Writes the path found. */
 int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err);
 
+/* resolves name (mgWorld_resolve), loads it and, when robot is not NULL,
+ * puts that model in its robot's place (mgWorld_replaceRobot): the world
+ * every subcommand and the run work on. *world NULL on error */
+int mgWorld_open(const char *name, const char *robot, mgWorld **world, mgError *err);
+
 /* the bundled worlds/ directory (models, shipped worlds, calibration) into
  * buf: beside an installed binary (<bin>/../share/microga/worlds), else the
  * source tree's, else the configured install directory; 0, or -1 when

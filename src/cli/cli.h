@@ -79,7 +79,7 @@ int mgCli_fail(const mgError *err);
 /* resolves and loads --world; prints the error and returns its status, 0 on success */
 int mgCli_loadWorld(const char *name, mgWorld **world);
 /* mgCli_loadWorld, then --robot URI (NULL: the world's own robot) in place
- * of the world's robot (cli_robot.c) */
+ * of the world's robot, at the world's start pose (mgWorld_open) */
 int mgCli_loadWorldRobot(const char *name, const char *robot, mgWorld **world);
 /* export --format gazebo: the world with the plan as the robot's actor
  * trajectory, to out ("-" or NULL: stdout) (cli_export_gazebo.c) */

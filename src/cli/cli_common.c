@@ -282,14 +282,15 @@ int mgCli_fail(const mgError *err) {
   return err->status ? err->status : MG_EXIT_RUNTIME;
 }
 
-int mgCli_loadWorld(const char *name, mgWorld **world) {
+int mgCli_loadWorldRobot(const char *name, const char *robot, mgWorld **world) {
   mgError err = {0};
-  char path[4096];
-  *world = NULL;
-  if (mgWorld_resolve(name, path, sizeof path, &err) != 0 || mgWorld_load(path, world, &err) != 0)
-    return mgCli_fail(&err);
+  if (mgWorld_open(name, robot, world, &err) != 0) return mgCli_fail(&err);
   mgWorld_printWarnings(*world, stderr);
   return 0;
+}
+
+int mgCli_loadWorld(const char *name, mgWorld **world) {
+  return mgCli_loadWorldRobot(name, NULL, world);
 }
 
 void mgCli_usage(FILE *fp) {

@@ -607,6 +607,19 @@ static int tryPath(const char *dir, size_t dirlen, const char *name, char *path,
   return 1;
 }
 
+int mgWorld_open(const char *name, const char *robot, mgWorld **world, mgError *err) {
+  char path[4096];
+  *world = NULL;
+  if (mgWorld_resolve(name, path, sizeof path, err) != 0 || mgWorld_load(path, world, err) != 0)
+    return -1;
+  if (robot && mgWorld_replaceRobot(*world, robot, err) != 0) {
+    mgWorld_free(*world);
+    *world = NULL;
+    return -1;
+  }
+  return 0;
+}
+
 int mgWorld_resolve(const char *name, char *path, size_t path_size, mgError *err) {
   if (!name || !name[0]) return mgError_set(err, MG_EXIT_INPUT, "no world file given");
   if (access(name, F_OK) == 0) {

@@ -108,15 +108,6 @@ static int changedFile(const mgCheckpointDef *d, const mgWorld *world) {
   return -1;
 }
 
-/* resolves and loads name; 0, or -1 with err */
-static int loadWorld(const char *name, mgWorld **world, mgError *err) {
-  char path[4096];
-  *world = NULL;
-  return mgWorld_resolve(name, path, sizeof path, err) != 0 || mgWorld_load(path, world, err) != 0
-             ? -1
-             : 0;
-}
-
 /* the run's options from its checkpoint (a resumed run's definition) */
 static void optionsFrom(const mgCheckpointDef *d, mgRunOptions *o) {
   o->has_seed = 1;
@@ -162,7 +153,7 @@ static int resumeRun(mgRunOptions *o, RunCheckpoint *ck, mgWorld **world, mgErro
     snprintf(path, sizeof path, "%s", d->world_path);
   else
     snprintf(path, sizeof path, "%s/%s", d->world_dir, d->world_path);
-  if (loadWorld(path, world, err) != 0) return -1;
+  if (mgWorld_open(path, NULL, world, err) != 0) return -1;
   uint64_t wh, mh;
   if (mgCheckpoint_hashFile((*world)->path, &wh, err) != 0 ||
       mgCheckpoint_hashFile((*world)->robot.path, &mh, err) != 0)
@@ -209,12 +200,11 @@ int mgRun_main(mgRunOptions *o, double start_s, const mgRunHooks *hooks, mgError
    * directory exists (a resumed run's directory is left as it was) */
   mgSpread spread = mgSpread_default();
   int failed = o->resume ? resumeRun(o, &ck, &world, err) != 0
-                         : loadWorld(o->world, &world, err) != 0 ||
-                               (o->robot && mgWorld_replaceRobot(world, o->robot, err) != 0) ||
+                         : mgWorld_open(o->world, o->robot, &world, err) != 0 ||
                                (o->calibration &&
                                 mgCalibration_apply(o->calibration, world, &spread, err) != 0) ||
                                mgWorld_check(world, err) != 0;
-  if (!failed && o->robot && !o->quiet) mgWorld_printWarnings(world, stderr);
+  if (!failed && !o->quiet) mgWorld_printWarnings(world, stderr);
   if (failed) {
     int status = statusOf(err);
     mgCheckpoint_free(ck.resume);
