@@ -6,8 +6,9 @@
  *
  * SAMPLE RANGES. Every test draws its own fresh samples: a test reserves a
  * range [first, first + n_max) of the stream's sample indices from a counter
- * the caller keeps (`next_sample`, checkpointed with the run), so no two
- * tests ever share a sample, whether they used their whole range or not.
+ * the caller keeps (`next_sample`; the run derives it from the number of
+ * plans its cache holds as tested, so its checkpoint needs no field), so no
+ * two tests ever share a sample, whether they used their whole range or not.
  *
  *   stream indices:  0 .. K-1   | first_1 .. +n_max | first_2 .. +n_max | ...
  *                    scored (K)  | confirmation 1    | confirmation 2    |
