@@ -16,8 +16,8 @@
 # DIR/summary.json into want_evaluations / want_fine below, saying why in
 # the commit. The default run (--robust 16): its start, well clear of the
 # walls, passes 16 of 16 scored samples and the sequential test accepts it
-# on its first 95 fresh ones, so it stops after the first generation (15
-# evaluations, 514 simulations) with at least 95 % of 200 validation
+# on its first 82 fresh ones, so it stops after the first generation (15
+# evaluations, 345 simulations) with at least 95 % of 200 validation
 # executions reaching the goal.
 set -euo pipefail
 bin=$1
@@ -57,8 +57,8 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 r = json.load(open(sys.argv[2]))
 assert s["algorithm"] == "microga" and s["robust"] == 16, s
-assert s["generations"] == 1 and s["evaluations"] == 15 and s["simulations"] == 514, s
-assert s["stop_rule"]["end"] == "accepted" and s["stop_rule"]["fresh_samples"] == 95, s
+assert s["generations"] == 1 and s["evaluations"] == 15 and s["simulations"] == 345, s
+assert s["stop_rule"]["end"] == "accepted" and s["stop_rule"]["fresh_samples"] == 82, s
 assert s["reached_goal"] is True and s["spread_samples"] == 200, s
 assert s["spread_success_rate"] >= 0.95, s["spread_success_rate"]
 assert abs(r["distance_m"] - s["best_distance_m"]) <= 1e-9, (r, s["best_distance_m"])

@@ -31,7 +31,7 @@ assert a["simulations"] > a["evaluations"], a
 PY
 # the stop rule: on an empty floor with the goal 40 cm ahead the first
 # generation's best passes all 8 scored samples and the sequential test
-# accepts it on its first 95 fresh ones (the fewest that can), so the run
+# accepts it on its first 82 fresh ones (the fewest that can), so the run
 # stops there (without the rule it would run its 100 generations), the same
 # for --jobs 1 and 2; the summary gives the test's exact error rates
 cp "$2/worlds/empty.world" e.world
@@ -41,10 +41,10 @@ stop=(--world e.world --goal 0.4,0 --seed 3 --robust 8 --moves 1 --generations 1
 # simulations against the budget and the time left
 phases=$(sed -n 's/^\([a-z ]*\): .*/\1/p' s1.err | uniq | tr '\n' ,)
 [ "$phases" = "route,search,confirming a plan,validating," ] || fail "progress phases: $(cat s1.err)"
-grep -q '^search: generation 1/100, [0-9]* of 1000 simulations, .*, about [0-9]* s left$' s1.err ||
+grep -q '^search: generation 1/100, [0-9]* of 200 simulations, .*, about [0-9]* s left$' s1.err ||
   fail "progress line: $(cat s1.err)"
 "$bin" "${stop[@]}" --jobs 2 --out s2 --quiet > /dev/null
-grep -q "optimised under the spread: 8 of 8 scored samples reach the goal; the stop rule's test on fresh samples: accepted after 95 (0 failed)" s1.out ||
+grep -q "optimised under the spread: 8 of 8 scored samples reach the goal; the stop rule's test on fresh samples: accepted after 82 (0 failed)" s1.out ||
   fail "no confirmed stop: $(cat s1.out)"
 cmp s1/best.plan s2/best.plan
 python3 - s1/summary.json s2/summary.json <<'PY'
@@ -55,9 +55,9 @@ assert a["simulations"] == b["simulations"], (a, b)
 assert a["reached_goal"] and a["spread_success_rate"] >= 0.95, a
 r = a["stop_rule"]
 assert r["end"] == "accepted" and r["test"] == "accepted", r
-assert r["fresh_samples"] == 95 and r["fresh_failures"] == 0, r
-assert abs(r["alpha"] - 0.0495) < 5e-5 and abs(r["beta"] - 0.0421) < 5e-5, r
-assert r["p0"] == 0.95 and r["p1"] == 0.98 and r["budget_simulations"] == 1000, r
+assert r["fresh_samples"] == 82 and r["fresh_failures"] == 0, r
+assert abs(r["alpha"] - 0.0500) < 5e-5 and abs(r["beta"] - 0.1217) < 5e-5, r
+assert r["p0"] == 0.95 and r["p1"] == 0.985 and r["budget_simulations"] == 200, r
 PY
 # a --robust run decodes turns the short way round, where the lowest turn
 # gene is exactly 0 deg (no spread) and not the plain codec's -360 deg;

@@ -18,10 +18,11 @@
 static int fails(int i, long k) {
   long j = k >= K ? (k - K) % MG_STOPRULE_N_DEFAULT : -1;
   switch (i) {
-    case 0: return 0;                    /* never: accepted after 95 */
-    case 1: return j == 4;               /* one fresh failure: accepted after 126 */
-    case 2: return j % 30 == 29;         /* 1 in 30: undecided until 800 */
-    case 3: return k >= K;               /* flattered by its K: rejected after 4 */
+    case 0: return 0;                    /* never: accepted after 82 */
+    case 1: /* one fresh failure: accepted after 116; 1 in 10 past 4 tests' ranges (a race's) */
+      return j == 4 || (k >= K + 4L * MG_STOPRULE_N_DEFAULT && k % 10 == 0);
+    case 2: return j % 34 == 33;         /* 1 in 34: undecided until 800 */
+    case 3: return k >= K;               /* flattered by its K: rejected after 3 */
     case 4: return k < 4 ? k < 2 : 0;    /* two of the race's four: the race ends */
     default: return j >= 0 && j % 50 == 0; /* 1 in 50 fresh */
   }
@@ -108,6 +109,23 @@ static void put(mgCache *cache, const mgCodec *codec, int i, int samples, int su
   ENSURE(mgCache_insert(cache, &c, &ev, &err) == 0);
 }
 
+/* candidate i after its K scored samples (all passed) and a test of n
+ * fresh samples with `failures` failed */
+static void tested(mgCache *cache, const mgCodec *codec, int i, int n, int failures,
+                   double robust_fitness) {
+  mgEvaluation ev;
+  memset(&ev, 0, sizeof ev);
+  ev.reached = 1;
+  ev.robust_samples = K + n;
+  ev.robust_successes = K + n - failures;
+  ev.test_samples = n;
+  ev.test_failures = failures;
+  ev.robust_fitness = robust_fitness;
+  mgChromosome c = chromosome(codec, i);
+  mgError err = {0};
+  ENSURE(mgCache_insert(cache, &c, &ev, &err) == 0);
+}
+
 static const mgEvaluation *get(mgCache *cache, const mgCodec *codec, int i) {
   mgChromosome c = chromosome(codec, i);
   return mgCache_find(cache, &c);
@@ -121,8 +139,8 @@ static void testMake(void) {
   setup(&f, &def, &cache);
   mgSampler s = {fakeSample, &f};
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, s);
-  ENSURE(p.confirm == 1 && p.rule.p0 == 0.95 && p.rule.p1 == 0.98 &&
-         p.rule.n_max == MG_STOPRULE_N_DEFAULT && p.race.n_max == 400);
+  ENSURE(p.confirm == 1 && p.rule.p0 == 0.95 && p.rule.p1 == 0.985 &&
+         p.rule.n_max == MG_STOPRULE_N_DEFAULT && p.race.n_max == 160);
   def.samples = 0;
   p = mgPolicy_make(&def, &f.codec, cache, s);
   ENSURE(p.confirm == 0);
@@ -135,9 +153,10 @@ static void testMake(void) {
 }
 
 /* plan i's test: its calls cover [first, first + n) in order, and its
- * entry holds K + n samples with `failures` of them failed */
-static void checkTest(const Fake *f, int from, mgCache *cache, int i, long first, int n,
-                      int failures) {
+ * entry holds `scored` + n samples, n of them its test's with `failures`
+ * failed */
+static void checkTest(const Fake *f, int from, mgCache *cache, int i, int scored, long first,
+                      int n, int failures) {
   long at = first;
   for (int c = from; c < f->ncalls; c++) {
     ENSURE(f->calls[c].plan == i && f->calls[c].first == at);
@@ -146,7 +165,8 @@ static void checkTest(const Fake *f, int from, mgCache *cache, int i, long first
   }
   ENSURE(at >= first + n && at < first + n + MG_POLICY_CONFIRM_BATCH);
   const mgEvaluation *ev = get(cache, &f->codec, i);
-  ENSURE(ev->robust_samples == K + n && ev->robust_successes == K + n - failures);
+  ENSURE(ev->test_samples == n && ev->test_failures == failures);
+  ENSURE(ev->robust_samples == scored + n);
 }
 
 /* each best that passed its K gets its own range K + c x 800; the stop
@@ -159,21 +179,21 @@ static void testConfirmAndStop(void) {
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
   mgError err = {0};
   for (int i = 0; i < 4; i++) put(cache, &f.codec, i, K, K, 0.01 * (i + 1));
-  put(cache, &f.codec, 5, K, K - 1, 0.02); /* missed one of its K: never up for confirmation */
-  const int order[4] = {3, 2, 1, 0}, n[4] = {4, 800, 126, 95}, failed[4] = {4, 26, 1, 0};
+  put(cache, &f.codec, 5, K, K - 2, 0.02); /* missed two of its K: never up for confirmation */
+  const int order[4] = {3, 2, 1, 0}, n[4] = {3, 800, 116, 82}, failed[4] = {3, 23, 1, 0};
   const mgStopDecision want[4] = {MG_STOP_REJECT, MG_STOP_TRUNCATED, MG_STOP_ACCEPT,
                                   MG_STOP_ACCEPT};
   mgChromosome c2 = chromosome(&f.codec, 2), c1 = chromosome(&f.codec, 1), answer;
-  /* no start: the uniform prior's 98 % of 6 moves x 1,000 */
-  ENSURE(mgPolicy_budget(&p) == 5880);
-  ENSURE(!mgPolicy_done(&p, &c2, 5879) && mgPolicy_done(&p, &c2, 5880));
+  /* no start: the uniform prior's 98.5 % of 6 moves x 200 */
+  ENSURE(mgPolicy_budget(&p) == 1182);
+  ENSURE(!mgPolicy_done(&p, &c2, 1181) && mgPolicy_done(&p, &c2, 1182));
   for (int t = 0; t < 4; t++) {
     int i = order[t];
     mgChromosome c = chromosome(&f.codec, i);
     ENSURE(mgPolicy_decision(&p, &c) == MG_STOP_UNDECIDED); /* not tried yet */
     int before = f.ncalls;
     ENSURE(mgPolicy_confirm(&p, &c, &err) == 0);
-    checkTest(&f, before, cache, i, K + (long)t * MG_STOPRULE_N_DEFAULT, n[t], failed[t]);
+    checkTest(&f, before, cache, i, K, K + (long)t * MG_STOPRULE_N_DEFAULT, n[t], failed[t]);
     ENSURE(mgPolicy_decision(&p, &c) == want[t]);
     ENSURE(get(cache, &f.codec, i)->robust_fitness == 0.01 * (i + 1)); /* the K's fitness stays */
     ENSURE(mgPolicy_stopRule(&p, &c2) == (t >= 2)); /* any accepted plan stops the run */
@@ -185,24 +205,25 @@ static void testConfirmAndStop(void) {
       ENSURE(memcmp(answer.bit, c1.bit, (size_t)answer.nbits) == 0);
     }
   }
-  /* two accepted: the larger share, 0's 111 of 111 */
+  /* two accepted: the larger share, 0's 98 of 98 */
   mgPolicy_answer(&p, &c2, &answer);
   ENSURE(memcmp(answer.bit, chromosome(&f.codec, 0).bit, (size_t)answer.nbits) == 0);
   mgChromosome c5 = chromosome(&f.codec, 5);
   int before = f.ncalls;
   ENSURE(mgPolicy_confirm(&p, &c5, &err) == 0 && f.ncalls == before);
   ENSURE(mgPolicy_decision(&p, &c5) == MG_STOP_UNDECIDED);
-  /* the budget follows the start's samples: 3, rejected (16 of 20),
-   * leaves all of it; 0, accepted on 111 of 111, the least */
+  /* the budget follows the start's samples: 3, rejected (16 of 19),
+   * leaves all of it; 0, accepted on 98 of 98, 1,200 x 0.985^99 */
   mgChromosome start = chromosome(&f.codec, 3);
   p.start = &start;
-  ENSURE(mgPolicy_budget(&p) == 6000);
+  ENSURE(mgPolicy_budget(&p) == 1200);
   start = chromosome(&f.codec, 0);
-  ENSURE(mgPolicy_budget(&p) == MG_POLICY_SIMULATIONS_MIN);
+  ENSURE(mgPolicy_budget(&p) == 269);
   mgCache_free(cache);
 }
 
-/* the start is tested too, after the first generation, whatever the best */
+/* the start is tested after a best its test did not accept, whatever its
+ * samples (here 2 of the race's first 4), and not after one it accepted */
 static void testConfirmStart(void) {
   Fake f;
   mgRobustDef def;
@@ -210,19 +231,31 @@ static void testConfirmStart(void) {
   setup(&f, &def, &cache);
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
   mgError err = {0};
-  put(cache, &f.codec, 1, K, K, 0.01);
-  put(cache, &f.codec, 0, K, K, 0.02);
-  mgChromosome best = chromosome(&f.codec, 1), start = chromosome(&f.codec, 0);
+  put(cache, &f.codec, 3, K, K, 0.01);
+  put(cache, &f.codec, 0, 4, 2, 0.02);
+  put(cache, &f.codec, 1, K, K - 1, 0.03);
+  mgChromosome best = chromosome(&f.codec, 3), start = chromosome(&f.codec, 0);
   p.start = &start;
   ENSURE(mgPolicy_confirm(&p, &best, &err) == 0);
-  ENSURE(get(cache, &f.codec, 1)->robust_samples == K + 126);
-  ENSURE(get(cache, &f.codec, 0)->robust_samples == K + 95);
-  ENSURE(f.calls[f.ncalls - 1].plan == 0 &&
-         f.calls[f.ncalls - 1].end == K + MG_STOPRULE_N_DEFAULT + 95);
-  /* the budget: 6 moves x 1,000 x P(rate < 98 % | 111 of 111), clamped */
+  ENSURE(mgPolicy_decision(&p, &best) == MG_STOP_REJECT);
+  checkTest(&f, 1, cache, 0, 4, K + MG_STOPRULE_N_DEFAULT, 82, 0);
+  ENSURE(mgPolicy_decision(&p, &start) == MG_STOP_ACCEPT && mgPolicy_stopRule(&p, &best));
+  /* the budget: 6 moves x 200 x P(rate < 98.5 % | 84 of 86), clamped */
   mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
-                       f.codec.moves, K + 95, K + 95, 0.98};
+                       f.codec.moves, 4 + 82, 2 + 82, 0.985};
   ENSURE(mgPolicy_budget(&p) == mgStopRule_budget(&b));
+  mgCache_free(cache);
+
+  /* a best with one failure of its K is tested; accepted, the start is not */
+  setup(&f, &def, &cache);
+  p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  put(cache, &f.codec, 1, K, K - 1, 0.03);
+  put(cache, &f.codec, 0, K, K, 0.02);
+  best = chromosome(&f.codec, 1);
+  p.start = &start;
+  ENSURE(mgPolicy_confirm(&p, &best, &err) == 0);
+  checkTest(&f, 0, cache, 1, K, K, 116, 1);
+  ENSURE(get(cache, &f.codec, 0)->test_samples == 0);
   mgCache_free(cache);
 }
 
@@ -236,10 +269,10 @@ static void testRetestAndAnswer(void) {
   mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
   mgError err = {0};
   /* as tests that did not accept left them */
-  put(cache, &f.codec, 3, K + 4, K, 0.001);          /* rejected */
-  put(cache, &f.codec, 2, K + 800, K + 800 - 26, 0.002); /* ran out */
-  put(cache, &f.codec, 1, K + 60, K + 57, 0.003);   /* 73/76 */
-  put(cache, &f.codec, 5, K + 100, K + 94, 0.004);  /* 110/116 */
+  tested(cache, &f.codec, 3, 3, 3, 0.001);     /* rejected */
+  tested(cache, &f.codec, 2, 800, 23, 0.002);  /* ran out */
+  tested(cache, &f.codec, 1, 60, 3, 0.003);    /* 73/76 */
+  tested(cache, &f.codec, 5, 100, 6, 0.004);   /* 110/116 */
   put(cache, &f.codec, 0, K, K, 0.005);             /* the start, never confirmed */
   put(cache, &f.codec, 4, K, K, 0.0001);            /* not tried: never an answer */
   mgChromosome best = chromosome(&f.codec, 4), start = chromosome(&f.codec, 0), answer;
@@ -254,9 +287,9 @@ static void testRetestAndAnswer(void) {
     int a = 0;
     while (a < 4 && arm_plan[a] != f.calls[c].plan) a++;
     ENSURE(a < 4);
-    ENSURE(f.calls[c].first == race0 + 400L * a + at[a]); /* in order, in its own range */
+    ENSURE(f.calls[c].first == race0 + (long)p.race.n_max * a + at[a]); /* its own range */
     at[a] += f.calls[c].end - f.calls[c].first;
-    ENSURE(at[a] <= 400);
+    ENSURE(at[a] <= p.race.n_max);
   }
   for (int a = 0; a < 4; a++) ENSURE(at[a] >= 32); /* every arm its n_min */
   ENSURE(p.answered);

@@ -80,25 +80,25 @@ static void testSequential(void) {
   bad.n_max = 0;
   ENSURE(mgStopRule_validate(&bad, &err) == -1);
 
-  /* with no failure, acceptance takes ceil(ln 19 / ln(0.98 / 0.95)) = 95 samples */
+  /* with no failure, acceptance takes ceil(ln 19 / ln(0.985 / 0.95)) = 82 samples */
   int64_t next = 16; /* samples 0..15 were scored */
   mgStopTest t;
   mgStopRule_begin(&def, &next, &t);
   ENSURE(t.first == 16 && next == 16 + def.n_max);
-  ENSURE(mgStopRule_want(&def, &t, 1000) == 95 && mgStopRule_want(&def, &t, 16) == 16);
+  ENSURE(mgStopRule_want(&def, &t, 1000) == 82 && mgStopRule_want(&def, &t, 16) == 16);
   unsigned char all[100];
   memset(all, 1, sizeof all);
-  ENSURE(mgStopRule_add(&def, &t, all, 94) == MG_STOP_UNDECIDED &&
+  ENSURE(mgStopRule_add(&def, &t, all, 81) == MG_STOP_UNDECIDED &&
          mgStopRule_want(&def, &t, 16) == 1);
-  ENSURE(mgStopRule_add(&def, &t, all, 6) == MG_STOP_ACCEPT && t.n == 95);
+  ENSURE(mgStopRule_add(&def, &t, all, 6) == MG_STOP_ACCEPT && t.n == 82);
   ENSURE(mgStopRule_want(&def, &t, 16) == 0);
-  /* four failures at once reject: 4 ln(0.4) is below ln(0.05 / 0.95) */
+  /* three failures at once reject: 3 ln(0.3) is below ln(0.05 / 0.95) */
   mgStopTest r;
   mgStopRule_begin(&def, &next, &r);
   ENSURE(r.first == 16 + def.n_max && next == 16 + 2 * (int64_t)def.n_max);
   const unsigned char fails[5] = {0, 0, 0, 0, 0};
-  ENSURE(mgStopRule_add(&def, &r, fails, 3) == MG_STOP_UNDECIDED);
-  ENSURE(mgStopRule_add(&def, &r, fails, 2) == MG_STOP_REJECT && r.n == 4 && r.failures == 4);
+  ENSURE(mgStopRule_add(&def, &r, fails, 2) == MG_STOP_UNDECIDED);
+  ENSURE(mgStopRule_add(&def, &r, fails, 3) == MG_STOP_REJECT && r.n == 3 && r.failures == 3);
 
   /* the decision does not depend on the batch sizes: one recorded sequence
    * fed one at a time and 37 at a time */
@@ -123,7 +123,7 @@ static void testSequential(void) {
 
   /* error rates: 20,000 synthetic plans per rate against the exact values */
   const double rates[4] = {0.93, 0.95, 0.98, 0.99};
-  printf("sequential test p0 %.2f p1 %.2f alpha %.2f beta %.2f n_max %d, %d decisions a rate\n",
+  printf("sequential test p0 %.3f p1 %.3f alpha %.2f beta %.2f n_max %d, %d decisions a rate\n",
          def.p0, def.p1, def.alpha, def.beta, def.n_max, DECISIONS);
   printf(
       "| true rate | accepted (exact) | accepted (measured) | mean samples (exact) | mean samples "
@@ -156,12 +156,16 @@ static void testSequential(void) {
     if (rates[j] >= def.p1)
       ENSURE(1.0 - share <= def.beta + 4.5 * sqrt(def.beta * (1 - def.beta) / DECISIONS));
   }
-  /* the stated rates: exact, at most Wald's nominal ones */
-  ENSURE(exact_acc[0] < exact_acc[1] && exact_acc[1] <= def.alpha);
-  ENSURE(1.0 - exact_acc[2] <= def.beta && 1.0 - exact_acc[3] < 1.0 - exact_acc[2]);
+  /* exact, about Wald's nominal rates at p0 (95 %: 5.0001 %, his bounds are
+   * approximations) and within them beyond p1 (99 %) */
+  ENSURE(def.p0 == rates[1] && def.p1 > rates[2] && def.p1 < rates[3]);
+  ENSURE(exact_acc[0] < exact_acc[1] && exact_acc[1] <= def.alpha + 1e-4);
+  ENSURE(1.0 - exact_acc[3] <= def.beta && 1.0 - exact_acc[3] < 1.0 - exact_acc[2]);
+  /* the stated rates, at 95 and 98 %: 5.0 % and 12.2 % */
   double alpha, beta;
   ENSURE(mgStopRule_rates(&def, &alpha, &beta) == 0);
   ENSURE(alpha == exact_acc[1] && beta == 1.0 - exact_acc[2]);
+  ENSURE(alpha > 0.049 && alpha < 0.051 && beta > 0.12 && beta < 0.125);
   printf("alpha (a 95 %% plan accepted) %.4f, beta (a 98 %% plan not accepted) %.4f\n", alpha,
          beta);
 }
@@ -239,9 +243,10 @@ static void testRace(void) {
       "200 samples each, the best share: %.4f, 800 samples\n",
       def.margin, def.delta, def.n_max, def.batch, RACES, miss, mean, capped,
       (double)fixed_misses / RACES);
-  /* the race's miss rate is about 4.5 %: 0.07 is 3.7 standard errors above */
-  ENSURE(miss <= 0.07);
-  ENSURE(mean < 600.0);
+  /* the race's miss rate is about 10 % (4.5 % at n_max 400, which costs
+   * twice the samples): 0.13 is 3 standard errors above */
+  ENSURE(miss <= 0.13);
+  ENSURE(mean < 450.0);
 }
 
 static void testBudget(void) {

@@ -53,6 +53,10 @@ typedef struct mgEvaluation {
   int robust_samples;    /* --robust: perturbed executions scored (0: none) */
   int robust_successes;  /* of those, reached the goal */
   double robust_fitness; /* --robust: the optimiser's fitness (robust.h) */
+  int test_samples;      /* the stop rule's test on fresh samples (robust_policy.h):
+                            samples counted, 0 when not tested; robust_samples
+                            includes them */
+  int test_failures;     /* of those, failed */
 } mgEvaluation;
 
 /* scores a simulation result; a non-finite pose counts as MG_EVAL_NAN */

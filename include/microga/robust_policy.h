@@ -9,19 +9,24 @@
  *              need every move at full length and leave a centimetre or
  *              two), that reach the goal's centre within the plan's moves;
  *              else the nominal search's route
- *   confirm    a best plan that passed all K scored samples, and the start
- *              after the first generation, is tried by the sequential test
- *              of stoprule.h (mgStopRule_default: accepts a plan at 95 %
- *              with a chance of 4.95 %, rejects one at 98 % with 4.21 %)
- *              on its own fresh range of the optimise stream: samples
- *              K + c x n_max.. for the c-th plan tried (c counts the cache's
- *              tried entries, so a checkpoint needs no counter). Its counts
- *              go into its cache entry, which gives the decision back
+ *   confirm    after each generation, the best plan when it passed all but
+ *              MG_POLICY_TEST_SLACK of its K scored samples (a 98 % plan
+ *              passes all 16 only 72 % of the time), then, unless that test
+ *              accepted it, the start, whatever its samples (it was built,
+ *              not selected on them), each once, by the sequential test of
+ *              stoprule.h (mgStopRule_default: accepts a plan at 95 % with
+ *              a chance of 5.0 %, rejects one at 98 % with 12.2 %) on its
+ *              own fresh range of the optimise stream: samples K + c x
+ *              n_max.. for the c-th plan tested (c counts the cache's
+ *              tested entries, so a checkpoint needs no counter). Its
+ *              counts go into its cache entry (test_samples, test_failures),
+ *              which gives the decision back
  *   stop rule  the run stops once the best plan's test accepted it
  *              (mgPolicy_stopRule, the one place that decides it), or when
- *              the budget of mgStopRule_budget is spent: 1,000 simulations
- *              a move, times the chance that the start is below 98 % given
- *              all its samples, within 1,000..12,000
+ *              the budget of mgStopRule_budget is spent: 200 simulations
+ *              a move, times the chance that the start is below p1 given
+ *              all its samples, within 200..12,000 (a 6-move world's
+ *              search, its tests and race end in about 10 s on 2 cores)
  *   re-test    a run the stop rule did not end races its
  *              MG_POLICY_FINALISTS best tried plans and its start
  *              (mgStopRace_default) on ranges after every confirmation's,
@@ -41,11 +46,12 @@
 #include "microga/world.h"
 
 #define MG_POLICY_FINALISTS 3
+#define MG_POLICY_TEST_SLACK 1 /* scored failures a best may have and be tested */
 #define MG_POLICY_CONFIRM_BATCH 32 /* fresh samples simulated at a time */
 /* the budget (mgStopBudgetDef): simulations a move, and its clamp; the
  * simulations are counted without retries, which depend on the load */
-#define MG_POLICY_PER_MOVE 1000L
-#define MG_POLICY_SIMULATIONS_MIN 1000L
+#define MG_POLICY_PER_MOVE 200L
+#define MG_POLICY_SIMULATIONS_MIN 200L
 #define MG_POLICY_SIMULATIONS 12000L
 #define MG_POLICY_LEGS_STOP_M 0.02 /* the start's legs end this near the goal's centre (m) */
 #define MG_POLICY_LEGS_CUT_M 0.04  /* their trace keeps this much wider of the walls (m) */

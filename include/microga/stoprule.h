@@ -46,17 +46,24 @@
 
 #define MG_STOPRULE_N_MAX 100000 /* samples a test may reserve */
 #define MG_STOPRULE_N_DEFAULT 800 /* mgStopRule_default's n_max */
+/* the rates the stated error rates are given at: a plan at or below BAD
+ * is one to reject, one at or above GOOD one to keep */
+#define MG_STOPRULE_BAD 0.95
+#define MG_STOPRULE_GOOD 0.98
 
 typedef struct mgStopRuleDef {
   double p0;    /* a plan at or below this rate is bad (0.95) */
-  double p1;    /* a plan at or above this rate is good (0.98); p0 < p1 */
+  double p1;    /* a plan at or above this rate is good (0.985); p0 < p1 */
   double alpha; /* Wald's nominal chance of accepting a plan at p0 */
   double beta;  /* Wald's nominal chance of not accepting a plan at p1 */
   int n_max;    /* samples at which an undecided test ends, not accepted */
 } mgStopRuleDef;
 
-/* p0 0.95, p1 0.98, alpha = beta = 0.05, n_max 800 (docs/optimiser.md:
- * exact rates 4.95 % and 4.21 %) */
+/* p0 0.95, p1 0.985, alpha = beta = 0.05, n_max 800 (docs/optimiser.md:
+ * a plan at 95 % accepted with a chance of 5.00 %, one at 98 % not
+ * accepted with 12.2 %; p1 0.98 would make that 4.2 % but spend 224
+ * samples, not 195, on a 98 % plan, and accept a 97 % one with 63 %, not
+ * 49 %) */
 mgStopRuleDef mgStopRule_default(void);
 /* 0 < p0 < p1 < 1, 0 < alpha, beta < 0.5, 1 <= n_max <= MG_STOPRULE_N_MAX */
 int mgStopRule_validate(const mgStopRuleDef *def, mgError *err);
@@ -97,8 +104,9 @@ void mgStopRule_bounds(const mgStopRuleDef *def, double *reject_llr, double *acc
 /* for a plan whose true rate is p: the chance that the test accepts it and
  * the mean number of samples to its decision, exactly; -1 when out of memory */
 int mgStopRule_operating(const mgStopRuleDef *def, double p, double *accept, double *mean_n);
-/* the stated error rates: the exact chance of accepting a plan at p0
- * (alpha) and of not accepting one at p1 (beta); -1 when out of memory */
+/* the stated error rates: the exact chance of accepting a plan at
+ * MG_STOPRULE_BAD (alpha) and of not accepting one at MG_STOPRULE_GOOD
+ * (beta); -1 when out of memory */
 int mgStopRule_rates(const mgStopRuleDef *def, double *alpha, double *beta);
 
 /* P(rate_a > rate_b + margin) for independent posteriors Beta(1 + s, 1 + n - s)
@@ -117,7 +125,7 @@ typedef struct mgStopRaceDef {
   int n_min;     /* samples every arm draws before any is ruled out (32):
                     with few, a uniform prior makes every challenger of a
                     leader with a clean first batch look hopeless */
-  int n_max;     /* samples an arm may draw (400) */
+  int n_max;     /* samples an arm may draw (160) */
   int batch;     /* samples an arm draws at a time (16) */
 } mgStopRaceDef;
 
@@ -142,8 +150,8 @@ int mgStopRace_next(const mgStopRaceDef *def, const mgStopArm *arms, int n_arms,
 void mgStopRace_add(mgStopArm *arm, const unsigned char *ok, int n);
 
 typedef struct mgStopBudgetDef {
-  long per_move; /* simulations per plan move at full difficulty (1,000) */
-  long min, max; /* clamp (1,000 and 12,000 simulations) */
+  long per_move; /* simulations per plan move at full difficulty (200) */
+  long min, max; /* clamp (200 and 12,000 simulations) */
   int moves;     /* the plan's moves */
   int start_n, start_successes; /* the start's fresh samples (its confirmation) */
   double p1;     /* the good rate (mgStopRuleDef.p1) */

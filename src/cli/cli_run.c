@@ -12,6 +12,7 @@
 #include "microga/algorithms.h"
 #include "microga/export.h"
 #include "microga/run.h"
+#include "microga/stoprule.h"
 
 /* the run's flags as typed; NULL: not given */
 typedef struct RunArgs {
@@ -218,9 +219,9 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
          ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
   const mgRunSummary *sum = r->summary;
   if (best->robust_samples > 0 && sum && sum->stop_rule) {
-    int scored = best->robust_samples - sum->stop_samples;
-    printf("optimised under the spread: %d of %d scored samples reach the goal", scored -
-           (best->robust_samples - best->robust_successes - sum->stop_failures), scored);
+    int scored = best->robust_samples - best->test_samples;
+    printf("optimised under the spread: %d of %d scored samples reach the goal",
+           scored - (best->robust_samples - best->robust_successes - best->test_failures), scored);
     if (scored < sum->robust) /* the race ended its scoring early */
       printf(" (too many failed among the first %d of --robust %ld)", scored, sum->robust);
     if (sum->stop_samples > 0)
@@ -231,7 +232,8 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
            strcmp(sum->stop_rule, "accepted") == 0 ? "the run stopped on the accepted plan"
            : strcmp(sum->stop_rule, "raced") == 0  ? "none accepted; the finalists raced"
                                                    : "interrupted",
-           100 * sum->stop_p0, 100 * sum->stop_alpha, 100 * sum->stop_p1, 100 * sum->stop_beta);
+           100 * MG_STOPRULE_BAD, 100 * sum->stop_alpha, 100 * MG_STOPRULE_GOOD,
+           100 * sum->stop_beta);
   }
   const mgRobustStats *spread = r->spread;
   if (spread)

@@ -43,7 +43,8 @@
  *   cache <bits> failure fitness distance_m collided reached
  *         final_x y z roll pitch yaw sim_collided contact_t_s contact_x y z
  *         sim_seconds stopped_at_contact tipped
- *         robust_samples robust_successes robust_fitness (one line)
+ *         robust_samples robust_successes robust_fitness
+ *         test_samples test_failures (one line)
  *   checksum 5f0e...                      FNV-1a 64 of every byte above, 16 hex digits
  *   end                                   last line: a file without it is truncated
  *
@@ -115,6 +116,8 @@ static const mgStateField kEval[] = {
     {"robust_samples", MG_STATE_INT, EV(robust_samples), 1, 0, MG_POLICY_SAMPLES_MAX},
     {"robust_successes", MG_STATE_INT, EV(robust_successes), 1, 0, MG_POLICY_SAMPLES_MAX},
     {"robust_fitness", MG_STATE_DOUBLE_ANY, EV(robust_fitness), 1, 0, 0},
+    {"test_samples", MG_STATE_INT, EV(test_samples), 1, 0, MG_STOPRULE_N_DEFAULT},
+    {"test_failures", MG_STATE_INT, EV(test_failures), 1, 0, MG_STOPRULE_N_DEFAULT},
 };
 #undef EV
 /* a cache entry's key: the chromosome itself */

@@ -439,11 +439,8 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
     const mgPolicy *p = &run->policy;
     s.stop_rule = run->stopped ? "interrupted" : run->confirmed ? "accepted" : "raced";
     s.stop_test = kTest[mgPolicy_decision(p, best)];
-    if (ev->robust_samples > run->re.robust.samples &&
-        ev->robust_successes >= run->re.robust.samples) {
-      s.stop_samples = ev->robust_samples - run->re.robust.samples;
-      s.stop_failures = ev->robust_samples - ev->robust_successes;
-    }
+    s.stop_samples = ev->test_samples;
+    s.stop_failures = ev->test_failures;
     s.stop_p0 = p->rule.p0;
     s.stop_p1 = p->rule.p1;
     s.stop_alpha = run->stop_alpha;

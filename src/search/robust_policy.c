@@ -101,17 +101,16 @@ static int betterChoice(const mgEvaluation *a, const mgChromosome *ca, const mgE
   return memcmp(ca->bit, cb->bit, (size_t)ca->nbits) < 0;
 }
 
-/* an entry's test accepted it (it passed all K, then its fresh samples) */
-static int acceptedEntry(const mgStopRuleDef *rule, int k, const mgEvaluation *ev) {
-  if (!ev->reached || ev->robust_samples <= k || ev->robust_successes < k) return 0;
-  int fresh = ev->robust_samples - k, failed = ev->robust_samples - ev->robust_successes;
-  return mgStopRule_decision(rule, fresh, failed) == MG_STOP_ACCEPT;
+/* an entry's test accepted it */
+static int acceptedEntry(const mgStopRuleDef *rule, const mgEvaluation *ev) {
+  return ev->reached && ev->test_samples > 0 &&
+         mgStopRule_decision(rule, ev->test_samples, ev->test_failures) == MG_STOP_ACCEPT;
 }
 
-/* the tried plans (more than K samples) that rank first by betterChoice:
- * the first `want` of them, best first */
+/* the tested plans that rank first by betterChoice: the first `want` of
+ * them, best first */
 typedef struct Ranked {
-  int samples, want, n;
+  int want, n;
   const mgStopRuleDef *accepted; /* not NULL: only the plans its test accepted */
   mgChromosome c[MG_POLICY_FINALISTS + 1];
   const mgEvaluation *ev[MG_POLICY_FINALISTS + 1];
@@ -120,8 +119,8 @@ typedef struct Ranked {
 static int visitRanked(void *user, const mgChromosome *c, const mgEvaluation *ev) {
   Ranked *r = user;
   const int last = r->want - 1;
-  if (!ev->reached || ev->robust_samples <= r->samples) return 0;
-  if (r->accepted && !acceptedEntry(r->accepted, r->samples, ev)) return 0;
+  if (!ev->reached || ev->test_samples == 0) return 0;
+  if (r->accepted && !acceptedEntry(r->accepted, ev)) return 0;
   if (r->n > last && !betterChoice(ev, c, r->ev[last], &r->c[last])) return 0;
   int at = r->n > last ? last : r->n++;
   for (; at > 0 && betterChoice(ev, c, r->ev[at - 1], &r->c[at - 1]); at--)
@@ -130,34 +129,35 @@ static int visitRanked(void *user, const mgChromosome *c, const mgEvaluation *ev
   return 0;
 }
 
-/* best's cache entry when it passed all K scored samples (and so is or was
- * up for confirmation), else NULL */
-static const mgEvaluation *perfectBest(const mgPolicy *p, const mgChromosome *best) {
+/* c's cache entry when it is up for its test: not tested yet and, unless
+ * it is the start (built, not selected on its samples: any of them, even
+ * the 4-sample race's), scored on all K with at most MG_POLICY_TEST_SLACK
+ * failures; else NULL */
+static const mgEvaluation *untested(const mgPolicy *p, const mgChromosome *c, int start) {
   if (!p->confirm) return NULL;
-  const mgEvaluation *ev = mgCache_find(p->cache, best);
-  if (!ev || !ev->reached || ev->robust_samples < p->def->samples ||
-      ev->robust_successes < p->def->samples)
+  const mgEvaluation *ev = mgCache_find(p->cache, c);
+  if (!ev || !ev->reached || ev->test_samples > 0) return NULL;
+  if (!start && (ev->robust_samples < p->def->samples ||
+                 ev->robust_samples - ev->robust_successes > MG_POLICY_TEST_SLACK))
     return NULL;
   return ev;
 }
 
-static int countTried(void *user, const mgChromosome *c, const mgEvaluation *ev) {
+static int countTested(void *user, const mgChromosome *c, const mgEvaluation *ev) {
   (void)c;
-  int *n = user;
-  *n += ev->robust_samples > n[1];
+  *(int *)user += ev->test_samples > 0;
   return 0;
 }
 
-/* the first sample after every confirmation's range: K + (plans tried) x
- * n_max, a function of the cache alone */
+/* the first sample after every test's range: K + (plans tested) x n_max,
+ * a function of the cache alone */
 static int64_t nextRange(const mgPolicy *p) {
-  int n[2] = {0, p->def->samples};
-  mgCache_forEach(p->cache, countTried, n);
-  return (int64_t)p->def->samples + (int64_t)n[0] * p->rule.n_max;
+  int n = 0;
+  mgCache_forEach(p->cache, countTested, &n);
+  return (int64_t)p->def->samples + (int64_t)n * p->rule.n_max;
 }
 
-/* the test of plan c (its entry ev passed all K) on its own range, into
- * its cache entry */
+/* the test of plan c on its own range, into its cache entry */
 static int confirmPlan(mgPolicy *p, const mgChromosome *c, const mgEvaluation *found,
                        mgError *err) {
   mgEvaluation ev = *found;
@@ -174,34 +174,33 @@ static int confirmPlan(mgPolicy *p, const mgChromosome *c, const mgEvaluation *f
       return -1;
     mgStopRule_add(&p->rule, &t, ok, want);
   }
-  ev.robust_samples = p->def->samples + t.n;
-  ev.robust_successes = p->def->samples + t.n - t.failures;
+  ev.robust_samples += t.n;
+  ev.robust_successes += t.n - t.failures;
+  ev.test_samples = t.n;
+  ev.test_failures = t.failures;
   return mgCache_insert(p->cache, c, &ev, err);
 }
 
 int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err) {
-  const mgEvaluation *found = perfectBest(p, best);
-  if (found && found->robust_samples == p->def->samples &&
-      confirmPlan(p, best, found, err) != 0)
-    return -1;
-  /* the start too, whatever the best: its test sets the budget */
-  found = p->start ? perfectBest(p, p->start) : NULL;
-  if (found && found->robust_samples == p->def->samples &&
-      confirmPlan(p, p->start, found, err) != 0)
-    return -1;
+  const mgEvaluation *found = untested(p, best, 0);
+  if (found && confirmPlan(p, best, found, err) != 0) return -1;
+  /* then the start, whatever its K, when best was not accepted: its test
+   * sets the budget */
+  if (mgPolicy_stopRule(p, best)) return 0;
+  found = p->start ? untested(p, p->start, 1) : NULL;
+  if (found && confirmPlan(p, p->start, found, err) != 0) return -1;
   return 0;
 }
 
 mgStopDecision mgPolicy_decision(const mgPolicy *p, const mgChromosome *best) {
-  const mgEvaluation *ev = perfectBest(p, best);
-  if (!ev || ev->robust_samples == p->def->samples) return MG_STOP_UNDECIDED;
-  return mgStopRule_decision(&p->rule, ev->robust_samples - p->def->samples,
-                             ev->robust_samples - ev->robust_successes);
+  const mgEvaluation *ev = p->confirm ? mgCache_find(p->cache, best) : NULL;
+  if (!ev || ev->test_samples == 0) return MG_STOP_UNDECIDED;
+  return mgStopRule_decision(&p->rule, ev->test_samples, ev->test_failures);
 }
 
 /* the accepted plan that ranks first by betterChoice into *c, if any */
 static int firstAccepted(const mgPolicy *p, mgChromosome *c) {
-  Ranked r = {.samples = p->def->samples, .want = 1, .accepted = &p->rule};
+  Ranked r = {.want = 1, .accepted = &p->rule};
   if (p->confirm) mgCache_forEach(p->cache, visitRanked, &r);
   if (r.n && c) *c = r.c[0];
   return r.n;
@@ -229,7 +228,7 @@ int mgPolicy_done(const mgPolicy *p, const mgChromosome *best, long simulations)
  * ran out: a best found late is often worse than the start
  * (docs/optimiser.md), so the finalists race on fresh samples */
 int mgPolicy_retest(mgPolicy *p, mgError *err) {
-  Ranked f = {.samples = p->def->samples, .want = MG_POLICY_FINALISTS};
+  Ranked f = {.want = MG_POLICY_FINALISTS};
   mgCache_forEach(p->cache, visitRanked, &f);
   const mgEvaluation *start = p->start ? mgCache_find(p->cache, p->start) : NULL;
   int has_start = 0;
@@ -269,7 +268,7 @@ void mgPolicy_answer(const mgPolicy *p, const mgChromosome *best, mgChromosome *
   if (p->def->samples == 0 || !ev || !ev->reached) return;
   /* the stop rule's plan: best when accepted, else the first accepted */
   if (mgPolicy_decision(p, best) == MG_STOP_ACCEPT || firstAccepted(p, answer)) return;
-  Ranked r = {.samples = p->def->samples, .want = 1, .n = 1};
+  Ranked r = {.want = 1, .n = 1};
   r.c[0] = *best;
   r.ev[0] = ev;
   mgCache_forEach(p->cache, visitRanked, &r);

@@ -16,7 +16,7 @@
 
 mgStopRuleDef mgStopRule_default(void) {
   return (mgStopRuleDef){
-      .p0 = 0.95, .p1 = 0.98, .alpha = 0.05, .beta = 0.05, .n_max = MG_STOPRULE_N_DEFAULT};
+      .p0 = MG_STOPRULE_BAD, .p1 = 0.985, .alpha = 0.05, .beta = 0.05, .n_max = MG_STOPRULE_N_DEFAULT};
 }
 
 int mgStopRule_validate(const mgStopRuleDef *def, mgError *err) {
@@ -131,12 +131,12 @@ int mgStopRule_operating(const mgStopRuleDef *def, double p, double *accept, dou
 }
 
 int mgStopRule_rates(const mgStopRuleDef *def, double *alpha, double *beta) {
-  double at_p0, at_p1, mean_n;
-  if (mgStopRule_operating(def, def->p0, &at_p0, &mean_n) != 0 ||
-      mgStopRule_operating(def, def->p1, &at_p1, &mean_n) != 0)
+  double at_bad, at_good, mean_n;
+  if (mgStopRule_operating(def, MG_STOPRULE_BAD, &at_bad, &mean_n) != 0 ||
+      mgStopRule_operating(def, MG_STOPRULE_GOOD, &at_good, &mean_n) != 0)
     return -1;
-  *alpha = at_p0;
-  *beta = 1.0 - at_p1;
+  *alpha = at_bad;
+  *beta = 1.0 - at_good;
   return 0;
 }
 
@@ -214,7 +214,7 @@ double mgStopRule_beats(int s_a, int n_a, int s_b, int n_b, double margin) {
 }
 
 mgStopRaceDef mgStopRace_default(void) {
-  return (mgStopRaceDef){.margin = 0.01, .delta = 0.05, .n_min = 32, .n_max = 400, .batch = 16};
+  return (mgStopRaceDef){.margin = 0.01, .delta = 0.05, .n_min = 32, .n_max = 160, .batch = 16};
 }
 
 int mgStopRace_validate(const mgStopRaceDef *def, mgError *err) {
