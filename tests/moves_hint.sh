@@ -2,7 +2,9 @@
 # A plan too short for the way says so: on a generated grid maze that needs
 # 12 moves, a 6-move run that misses the goal ends with "the way needs at
 # least 12 moves; the plan has 6 (--moves)" on stderr (the start route's
-# count); a 12-move run does not. Skipped where python3 is missing.
+# count); a 12-move run does not. Without --moves the run chooses 14, the
+# fewest whose legs keep 5 cm of clearance, reaches the goal and says why;
+# the paper's algorithm stays at 6. Skipped where python3 is missing.
 set -euo pipefail
 bin=$1
 src=$2
@@ -15,10 +17,24 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 python3 "$src/scripts/gen-maze" --kind grid --size 4 --moves 12 -o g12.world
 grep -q "reached in 12 moves" g12.world || fail "gen-maze: $(sed -n 3p g12.world)"
 args=(--world g12.world --seed 1 --generations 1 --spread-samples 0)
-"$bin" "${args[@]}" --out six >six.out 2>six.err
+"$bin" "${args[@]}" --moves 6 --out six >six.out 2>six.err
 grep -q "(goal not reached)" six.out || fail "the 6-move plan reached the goal: $(head -1 six.out)"
 grep -qxF "microga: the way needs at least 12 moves; the plan has 6 (--moves)" six.err ||
   fail "no hint: $(cat six.err)"
 "$bin" "${args[@]}" --moves 12 --out twelve >twelve.out 2>twelve.err
 ! grep -q "the way needs" twelve.err || fail "a 12-move plan was told: $(cat twelve.err)"
+# the run's own number
+"$bin" "${args[@]}" --out auto >auto.out 2>auto.err
+grep -qx "moves: 14 (14 moves keep 5.0 cm of clearance from the walls; the paper's 6 keep less than 5 cm)" auto.out ||
+  fail "auto moves: $(cat auto.out)"
+grep -q "(goal reached)" auto.out || fail "the chosen moves missed: $(head -1 auto.out)"
+python3 - auto/summary.json <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["moves"] == 14 and s["moves_chosen"] == "auto", s
+assert len(s["best_chromosome"]) == 14 * 24 and len(s["best_plan"]) == 14, s
+PY
+"$bin" "${args[@]}" --algorithm paper --out paper >paper.out 2>paper.err
+grep -qx "moves: 6 (the paper's 6)" paper.out || fail "paper moves: $(cat paper.out)"
+grep -q '"moves_chosen": "fixed"' paper/summary.json || fail "paper: $(cat paper/summary.json)"
 echo "moves hint: ok"

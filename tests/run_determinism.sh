@@ -29,7 +29,7 @@ tmp = sys.argv[1]
 want = ["world", "seed", "algorithm", "restart", "stop_at_goal", "jobs", "interrupted", "generations",
         "evaluations", "simulations", "simulated_steps", "reused_steps", "best_distance_m", "goal", "goal_tolerance_m",
         "reached_goal", "collided", "best_chromosome", "best_plan", "plan_duration_s",
-        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "moves", "spread_samples",
+        "wall_seconds", "failed_evaluations", "failed_by_kind", "robust", "moves", "moves_chosen", "moves_reason", "spread_samples",
         "spread_success_rate", "spread_wilson", "spread_collisions", "stop_rule", "version"]
 s = {k: json.load(open(f"{tmp}/{k}/summary.json")) for k in "abc"}
 assert list(s["a"].keys()) == want, list(s["a"].keys())

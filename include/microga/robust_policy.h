@@ -99,6 +99,23 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
                    const mgCodec *codec, double tolerance_m, int robust, mgChromosome *route,
                    mgError *err);
 
+/* THE NUMBER OF MOVES, for a run that does not fix it: the paper's
+ * MG_POLICY_MOVES_PAPER where the legs (above) keep at least
+ * MG_POLICY_MOVES_MARGIN_MM of clearance with them, else the fewest that
+ * keep that much (or, when no margin that wide fits in max_moves, the
+ * widest that does), at most max_moves */
+#define MG_POLICY_MOVES_PAPER 6
+#define MG_POLICY_MOVES_MARGIN_MM 50
+typedef struct mgPolicyMoves {
+  int moves;       /* the plan's moves */
+  double margin_m; /* the clearance the legs keep with them (beyond the robot's radius) */
+  int found;       /* 0: no legs reach the goal in max_moves (moves is then the paper's) */
+} mgPolicyMoves;
+/* codec: the run's gene widths (its moves ignored); -1 when a distance
+ * field fails (a stop signal: 128 + signal) */
+int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
+                   int max_moves, mgPolicyMoves *out, mgError *err);
+
 /* after each generation: confirms best when it passed all K scored samples
  * and was not tried yet, and the start after the first; -1 only when the
  * sampler fails */

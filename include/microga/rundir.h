@@ -71,6 +71,11 @@ typedef struct mgRunSummary {
   long retried;               /* failed simulations run once more (a repeat is the result) */
   long robust;                /* --robust K (0: the nominal search) */
   const mgCodec *codec;       /* how best_chromosome decodes (its moves, turn mapping) */
+  /* how the moves were chosen: moves_auto 0, --moves (or the paper's 6);
+   * 1, by the run: the legs found (moves_found) keep moves_margin_m of
+   * clearance, or none reach the goal in the most moves a plan may have */
+  int moves_auto, moves_found;
+  double moves_margin_m;
   const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
   /* a robust run's stop rule (stop_rule NULL: none): how the run ended
    * ("accepted", "raced", "interrupted"), the answer's own test
@@ -81,6 +86,10 @@ typedef struct mgRunSummary {
   double stop_p0, stop_p1, stop_alpha, stop_beta;
   long stop_budget;            /* the search budget (simulations) */
 } mgRunSummary;
+
+/* why the run has its moves, in words ("6 moves keep 9.0 cm of clearance
+ * from the walls", "--moves 24"), into buf */
+void mgRundir_movesReason(const mgRunSummary *s, char *buf, size_t size);
 
 /* creates dir and its parents (like mkdir -p); an existing directory is fine */
 int mgRundir_create(const char *dir, mgError *err);

@@ -12,6 +12,7 @@
 #include "microga/algorithms.h"
 #include "microga/export.h"
 #include "microga/run.h"
+#include "microga/rundir.h"
 #include "microga/stoprule.h"
 
 /* the run's flags as typed; NULL: not given */
@@ -127,6 +128,9 @@ static int drawSeed(uint64_t *seed, mgError *err) {
 /* off a terminal, a progress line at least this often (s), and at each
  * phase and cycle end */
 #define PROGRESS_EVERY_S 4.0
+/* below this share of the validation's executions the summary says the way
+ * is too long for an open-loop plan */
+#define MG_CLI_LOW_SUCCESS 0.8
 
 typedef struct Output {
   int tty;
@@ -205,6 +209,7 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
   const mgEvaluation *best = r->best;
   const mgPlan *plan = r->plan;
   const mgPoolStats *ps = r->stats;
+  const mgRunSummary *sum = r->summary;
   printf("best distance: %.6f m (%s%s)\n", best->fitness,
          best->reached ? "goal reached" : "goal not reached",
          best->collided ? ", collided: contact distance + penalty" : "");
@@ -212,12 +217,16 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
   for (int i = 0; i < plan->n; i++)
     printf("%s %s %.2f %s", i ? ";" : "", plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance",
            plan->cmd[i].value, plan->cmd[i].type == MG_CMD_TURN ? "deg" : "cm");
+  if (sum) {
+    char why[160];
+    mgRundir_movesReason(sum, why, sizeof why);
+    printf("\nmoves: %d (%s)", sum->codec->moves, why);
+  }
   printf("\nevaluations: %ld, simulations: %ld, failed: %ld\n", r->evaluations, ps->simulations,
          ps->failed_total);
   long steps = ps->simulated_steps + ps->reused_steps;
   printf("physics steps: %ld simulated, %ld reused from the prefix cache (%.1f%%)\n",
          ps->simulated_steps, ps->reused_steps, steps ? 100.0 * ps->reused_steps / steps : 0.0);
-  const mgRunSummary *sum = r->summary;
   if (best->robust_samples > 0 && sum && sum->stop_rule) {
     int scored = best->robust_samples - best->test_samples;
     printf("optimised under the spread: %d of %d scored samples reach the goal",
@@ -241,6 +250,12 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
            "(95%% interval %.1f-%.1f%%), %ld collide\n",
            spread->successes, spread->n, 100 * spread->rate, 100 * spread->wilson_lo,
            100 * spread->wilson_hi, spread->collisions);
+  /* an open-loop plan's spread grows with every move: say so where it ruins it */
+  if (spread && spread->rate < MG_CLI_LOW_SUCCESS)
+    printf("expect the robot to reach the goal in about %.0f%% of executions: an open-loop plan of "
+           "%d moves drifts too far under the spread; the way is too long for an open-loop plan "
+           "(no plan of fixed moves does much better here)\n",
+           100 * spread->rate, sum ? sum->codec->moves : 0);
   printf("wall time: %.2f s\nrun directory: %s\n", r->wall_s, r->dir);
   if (fflush(stdout) != 0 || ferror(stdout))
     return mgError_set(err, MG_EXIT_RUNTIME, "cannot write the summary to standard output: %s",

@@ -275,7 +275,7 @@ static int parseDef(mgStateDoc *doc, mgCheckpointDef *d, mgError *err) {
   ENTRY("cycle");
   if (mgState_parseLong(p, 1, INT_MAX, &d->cycle) != 0) BAD("cycle");
   ENTRY("moves");
-  if (mgState_parseLong(p, 1, MG_PLAN_MAX / 2, &d->moves) != 0) BAD("moves");
+  if (mgState_parseLong(p, 0, MG_PLAN_MAX / 2, &d->moves) != 0) BAD("moves");
   ENTRY("goal");
   d->has_goal = strcmp(p, "-") != 0;
   if (d->has_goal) {

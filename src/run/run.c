@@ -28,7 +28,6 @@ void mgRun_defaultOptions(mgRunOptions *o) {
   memset(o, 0, sizeof *o);
   o->algorithm = mgAlgorithms_find(MG_ALGORITHM_DEFAULT);
   o->cycle = MG_RUN_CYCLE_DEFAULT;
-  o->moves = mgCodec_default().moves;
   o->spread_samples = -1;
   o->robust = -1;
 }
@@ -225,7 +224,7 @@ static int runSetup(Run *run, mgError *err) {
   *def = mgGa_defaultDef();
   def->generations_per_cycle = (int)opt->cycle;
   def->generations = (int)mgRun_generations(opt);
-  def->codec.moves = (int)opt->moves;
+  def->codec.moves = opt->moves > 0 ? (int)opt->moves : MG_POLICY_MOVES_PAPER;
   def->restart = opt->restart;
   def->stop_at_goal = opt->stop_at_goal;
   def->goal_tolerance_m = opt->has_tolerance ? opt->tolerance_m : world->goal_tolerance_m;
@@ -246,6 +245,14 @@ static int runSetup(Run *run, mgError *err) {
   if (!re->plans || !re->evs || !re->slot) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   if (setupField(run, err) != 0) return -1;
   if (opt->robust > 0) setupRobust(run);
+  /* no --moves: the improved search's own number (the paper keeps 6) */
+  if (opt->moves == 0 && re->field) {
+    if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(), &run->moves, err) !=
+        0)
+      return -1;
+    def->codec.moves = run->moves.moves;
+    run->moves_auto = 1;
+  }
   if (re->field) {
     run->prog_start_s = run->start_s;
     showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
@@ -433,6 +440,9 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.retried = run->pstats.retried;
   s.robust = run->opt->robust;
   s.codec = &run->def.codec;
+  s.moves_auto = run->moves_auto;
+  s.moves_found = run->moves.found;
+  s.moves_margin_m = run->moves.margin_m;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
   if (run->opt->robust > 0) {
     static const char *const kTest[] = {"untested", "accepted", "rejected", "truncated"};

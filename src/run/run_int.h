@@ -62,6 +62,8 @@ typedef struct Run {
   mgRobustStats spread;   /* the best plan under the run's spread (spread.n 0: not run) */
   mgChromosome route;     /* the first population's way to the goal (def.route) */
   int route_moves;        /* the moves that way needs (0: no way found) */
+  int moves_auto;         /* the run chose its moves (no --moves): run.moves says why */
+  mgPolicyMoves moves;
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
   mgGaReport last;        /* the last generation's report (has_report) */

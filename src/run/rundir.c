@@ -36,6 +36,8 @@
  * at p1 (beta). */
 #include "microga/rundir.h"
 
+#include "microga/robust_policy.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
@@ -59,6 +61,20 @@ void mgConvergence_free(mgConvergence *conv) {
   free(conv->rows);
   conv->rows = NULL;
   conv->n = conv->cap = 0;
+}
+
+void mgRundir_movesReason(const mgRunSummary *s, char *buf, size_t size) {
+  int moves = s->codec->moves;
+  if (!s->moves_auto)
+    snprintf(buf, size, "%s %d", strcmp(s->algorithm, "paper") == 0 ? "the paper's" : "--moves",
+             moves);
+  else if (!s->moves_found)
+    snprintf(buf, size, "no legs reach the goal in the most moves a plan may have; the paper's %d",
+             moves);
+  else
+    snprintf(buf, size, "%d moves keep %.1f cm of clearance from the walls%s", moves,
+             100.0 * s->moves_margin_m,
+             moves > MG_POLICY_MOVES_PAPER ? "; the paper's 6 keep less than 5 cm" : "");
 }
 
 int mgRundir_create(const char *dir, mgError *err) {
@@ -182,6 +198,11 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
             s->failed_by_kind[k]);
   fprintf(fp, ", \"retried\": %ld},\n  \"robust\": %ld,\n  \"moves\": %d,\n", s->retried, s->robust,
           s->codec->moves);
+  char why[160];
+  mgRundir_movesReason(s, why, sizeof why);
+  fprintf(fp, "  \"moves_chosen\": \"%s\",\n  \"moves_reason\": ", s->moves_auto ? "auto" : "fixed");
+  mgJson_string(fp, why);
+  fputs(",\n", fp);
   if (s->spread)
     fprintf(fp,
             "  \"spread_samples\": %ld,\n  \"spread_success_rate\": %.17g,\n"

@@ -73,6 +73,36 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
   return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
 }
 
+int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
+                   int max_moves, mgPolicyMoves *out, mgError *err) {
+  mgCodec wide_codec = *codec;
+  wide_codec.moves = max_moves;
+  LegFields lf = {0};
+  const double *s = world->start_xyzrpy;
+  *out = (mgPolicyMoves){MG_POLICY_MOVES_PAPER, 0.0, 0};
+  int status = 0;
+  /* from the widest margin down: the first at which the paper's number
+   * fits, or at or below MG_POLICY_MOVES_MARGIN_MM the first any number
+   * fits */
+  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0; mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+    const mgDistfield *narrow = legField(&lf, world, goal, codec, mm / 1000.0, err);
+    const mgDistfield *wide =
+        narrow ? legField(&lf, world, goal, codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
+    if (!wide) {
+      status = -1;
+      break;
+    }
+    mgChromosome c;
+    int n = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &wide_codec, &c);
+    if (n > 0 && (n <= MG_POLICY_MOVES_PAPER || mm <= MG_POLICY_MOVES_MARGIN_MM)) {
+      *out = (mgPolicyMoves){n > MG_POLICY_MOVES_PAPER ? n : MG_POLICY_MOVES_PAPER, mm / 1000.0, 1};
+      break;
+    }
+  }
+  for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+  return status;
+}
+
 /* --------------------------------------------------------------- policy */
 
 mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *cache,
