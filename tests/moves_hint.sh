@@ -2,9 +2,10 @@
 # A plan too short for the way says so: on a generated grid maze that needs
 # 12 moves, a 6-move run that misses the goal ends with "the way needs at
 # least 12 moves; the plan has 6 (--moves)" on stderr (the start route's
-# count); a 12-move run does not. Without --moves the run chooses 14, the
-# fewest whose legs keep 5 cm of clearance, reaches the goal and says why;
-# the paper's algorithm stays at 6. Skipped where python3 is missing.
+# count); a 12-move run does not. Without --moves a nominal run chooses 14,
+# the fewest whose legs keep 5 cm of clearance, a robust one the legs that
+# did best under the spread; both reach the goal and say why; the paper's
+# algorithm stays at 6. Skipped where python3 is missing.
 set -euo pipefail
 bin=$1
 src=$2
@@ -23,8 +24,8 @@ grep -qxF "microga: the way needs at least 12 moves; the plan has 6 (--moves)" s
   fail "no hint: $(cat six.err)"
 "$bin" "${args[@]}" --moves 12 --out twelve >twelve.out 2>twelve.err
 ! grep -q "the way needs" twelve.err || fail "a 12-move plan was told: $(cat twelve.err)"
-# the run's own number
-"$bin" "${args[@]}" --out auto >auto.out 2>auto.err
+# the run's own number: nominal, the first legs that keep 5 cm
+"$bin" "${args[@]}" --robust 0 --out auto >auto.out 2>auto.err
 grep -qx "moves: 14 (14 moves keep 5.0 cm of clearance from the walls; the paper's 6 keep less than 5 cm)" auto.out ||
   fail "auto moves: $(cat auto.out)"
 grep -q "(goal reached)" auto.out || fail "the chosen moves missed: $(head -1 auto.out)"
@@ -34,6 +35,13 @@ s = json.load(open(sys.argv[1]))
 assert s["moves"] == 14 and s["moves_chosen"] == "auto", s
 assert len(s["best_chromosome"]) == 14 * 24 and len(s["best_plan"]) == 14, s
 PY
+# robust: the legs that reached the goal most often under the spread (the
+# widest margin, 19 cm, here), on 2 x K samples each and 6 x K more for
+# the three best
+"$bin" "${args[@]}" --robust 2 --out sampled >sampled.out 2>sampled.err
+grep -qx "moves: 15 (15 moves keep 19.0 cm of clearance from the walls; of 36 ways tried under the spread, these legs reached the goal most often, 8 of 16 times)" sampled.out ||
+  fail "sampled moves: $(cat sampled.out)"
+grep -q "(goal reached)" sampled.out || fail "the sampled legs missed: $(head -1 sampled.out)"
 "$bin" "${args[@]}" --algorithm paper --out paper >paper.out 2>paper.err
 grep -qx "moves: 6 (the paper's 6)" paper.out || fail "paper moves: $(cat paper.out)"
 grep -q '"moves_chosen": "fixed"' paper/summary.json || fail "paper: $(cat paper/summary.json)"

@@ -99,22 +99,42 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
                    const mgCodec *codec, double tolerance_m, int robust, mgChromosome *route,
                    mgError *err);
 
-/* THE NUMBER OF MOVES, for a run that does not fix it: the paper's
- * MG_POLICY_MOVES_PAPER where the legs (above) keep at least
- * MG_POLICY_MOVES_MARGIN_MM of clearance with them, else the fewest that
- * keep that much (or, when no margin that wide fits in max_moves, the
- * widest that does), at most max_moves */
+/* THE NUMBER OF MOVES, for a run that does not fix it. The candidates: for
+ * each margin of the start's legs (above), widest first, its legs in the
+ * moves they take (at least MG_POLICY_MOVES_PAPER, at most max_moves; the
+ * same legs as a wider margin's once), until the paper's number fits. That number when its
+ * margin is at least MG_POLICY_MOVES_MARGIN_MM. Else, with a sampler (a
+ * robust run), the candidate whose legs reach the goal untouched most
+ * often under the spread: all on the same MG_POLICY_MOVES_SAMPLES_K x k
+ * samples (k: robust_k, --robust K) of the sampler's stream from
+ * MG_POLICY_MOVES_FIRST_SAMPLE (past every test's range), then the best
+ * MG_POLICY_MOVES_FINALISTS, one by one, on MG_POLICY_MOVES_MORE_K x k more, the most sampled and then the largest share
+ * winning, fewer moves among equals: a long maze's spread grows with its
+ * length, so a wider way of more moves often does better; its legs are
+ * then the run's start. Without a sampler, the first candidate at or below
+ * MG_POLICY_MOVES_MARGIN_MM. Margins go up to MG_POLICY_MOVES_MARGIN_MAX_CM
+ * here, wider than the start's own MG_POLICY_LEGS_MARGIN_CM */
 #define MG_POLICY_MOVES_PAPER 6
+#define MG_POLICY_MOVES_MARGIN_MAX_CM 30 /* the widest margin tried (a long maze's corridors are wide) */
 #define MG_POLICY_MOVES_MARGIN_MM 50
+#define MG_POLICY_MOVES_SAMPLES_K 2 /* 32 samples with --robust 16 */
+#define MG_POLICY_MOVES_MORE_K 6    /* 96 */
+#define MG_POLICY_MOVES_FINALISTS 3
+#define MG_POLICY_MOVES_FIRST_SAMPLE (1L << 40)
 typedef struct mgPolicyMoves {
   int moves;       /* the plan's moves */
   double margin_m; /* the clearance the legs keep with them (beyond the robot's radius) */
   int found;       /* 0: no legs reach the goal in max_moves (moves is then the paper's) */
+  int candidates;  /* legs considered */
+  int samples, successes; /* the chosen legs' under the spread (0: not sampled) */
+  mgChromosome legs;      /* when sampled: the chosen legs, the run's start */
 } mgPolicyMoves;
-/* codec: the run's gene widths (its moves ignored); -1 when a distance
- * field fails (a stop signal: 128 + signal) */
+/* codec: the run's gene widths (its moves ignored); sampler NULL: no
+ * sampling; -1 when a distance field or the sampler fails (a stop signal:
+ * 128 + signal) */
 int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
-                   int max_moves, mgPolicyMoves *out, mgError *err);
+                   int max_moves, const mgSampler *sampler, int robust_k, mgPolicyMoves *out,
+                   mgError *err);
 
 /* after each generation: confirms best when it passed all K scored samples
  * and was not tried yet, and the start after the first; -1 only when the

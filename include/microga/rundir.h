@@ -76,6 +76,7 @@ typedef struct mgRunSummary {
    * clearance, or none reach the goal in the most moves a plan may have */
   int moves_auto, moves_found;
   double moves_margin_m;
+  int moves_candidates, moves_samples, moves_successes; /* mgPolicyMoves' */
   const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
   /* a robust run's stop rule (stop_rule NULL: none): how the run ended
    * ("accepted", "raced", "interrupted"), the answer's own test

@@ -218,7 +218,7 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
     printf("%s %s %.2f %s", i ? ";" : "", plan->cmd[i].type == MG_CMD_TURN ? "turn" : "advance",
            plan->cmd[i].value, plan->cmd[i].type == MG_CMD_TURN ? "deg" : "cm");
   if (sum) {
-    char why[160];
+    char why[256];
     mgRundir_movesReason(sum, why, sizeof why);
     printf("\nmoves: %d (%s)", sum->codec->moves, why);
   }

@@ -245,30 +245,37 @@ static int runSetup(Run *run, mgError *err) {
   if (!re->plans || !re->evs || !re->slot) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory");
   if (setupField(run, err) != 0) return -1;
   if (opt->robust > 0) setupRobust(run);
+  if (mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0) return -1;
+  re->bind = (mgRobustPoolSampler){re->pool, &re->robust.spread, re->robust.stream};
+  re->sampler = mgRobust_poolSampler(&re->bind);
+  if (re->field) {
+    run->prog_start_s = run->start_s;
+    showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
+  }
   /* no --moves: the improved search's own number (the paper keeps 6) */
   if (opt->moves == 0 && re->field) {
-    if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(), &run->moves, err) !=
-        0)
+    if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(),
+                       opt->robust > 0 ? &re->sampler : NULL, (int)opt->robust, &run->moves,
+                       err) != 0)
       return -1;
     def->codec.moves = run->moves.moves;
     run->moves_auto = 1;
   }
   if (re->field) {
-    run->prog_start_s = run->start_s;
-    showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
-    int found = mgPolicy_start(world, run->goal, re->field, &def->codec, def->goal_tolerance_m,
-                               opt->robust > 0, &run->route, err);
+    /* legs the moves' choice simulated are the start */
+    int found = run->moves.samples > 0 ? run->moves.moves
+                                       : mgPolicy_start(world, run->goal, re->field, &def->codec,
+                                                        def->goal_tolerance_m, opt->robust > 0,
+                                                        &run->route, err);
+    if (run->moves.samples > 0) run->route = run->moves.legs;
     if (found < 0) return -1;
     if (found) def->route = &run->route;
     run->route_moves = found;
   }
   if (mgGa_validate(def, err) != 0 ||
       mgCache_create(mgCodec_bits(&def->codec), &re->cache, err) != 0 ||
-      mgPool_create(world, &run->fit, &run->pdef, &re->pool, err) != 0 ||
       mgOptimiser_create(opt->algorithm, def, evaluate, re, &run->ga, err) != 0)
     return -1;
-  re->bind = (mgRobustPoolSampler){re->pool, &re->robust.spread, re->robust.stream};
-  re->sampler = mgRobust_poolSampler(&re->bind);
   run->policy = mgPolicy_make(&re->robust, &def->codec, re->cache, re->sampler);
   run->policy.start = def->route;
   run->policy.phase = policyPhase;
@@ -443,6 +450,9 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.moves_auto = run->moves_auto;
   s.moves_found = run->moves.found;
   s.moves_margin_m = run->moves.margin_m;
+  s.moves_candidates = run->moves.candidates;
+  s.moves_samples = run->moves.samples;
+  s.moves_successes = run->moves.successes;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
   if (run->opt->robust > 0) {
     static const char *const kTest[] = {"untested", "accepted", "rejected", "truncated"};

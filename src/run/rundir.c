@@ -71,6 +71,12 @@ void mgRundir_movesReason(const mgRunSummary *s, char *buf, size_t size) {
   else if (!s->moves_found)
     snprintf(buf, size, "no legs reach the goal in the most moves a plan may have; the paper's %d",
              moves);
+  else if (s->moves_samples > 0)
+    snprintf(buf, size,
+             "%d moves keep %.1f cm of clearance from the walls; of %d ways tried under the "
+             "spread, these legs reached the goal most often, %d of %d times",
+             moves, 100.0 * s->moves_margin_m, s->moves_candidates, s->moves_successes,
+             s->moves_samples);
   else
     snprintf(buf, size, "%d moves keep %.1f cm of clearance from the walls%s", moves,
              100.0 * s->moves_margin_m,
@@ -198,7 +204,7 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
             s->failed_by_kind[k]);
   fprintf(fp, ", \"retried\": %ld},\n  \"robust\": %ld,\n  \"moves\": %d,\n", s->retried, s->robust,
           s->codec->moves);
-  char why[160];
+  char why[256];
   mgRundir_movesReason(s, why, sizeof why);
   fprintf(fp, "  \"moves_chosen\": \"%s\",\n  \"moves_reason\": ", s->moves_auto ? "auto" : "fixed");
   mgJson_string(fp, why);

@@ -2,6 +2,7 @@
  * answer (see include/microga/robust_policy.h). */
 #include "microga/robust_policy.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "microga/route.h"
@@ -12,7 +13,8 @@
  * wide field is margin m + 4 cm's own where the two inflations are the
  * same double (reused only then, so every field is the one built before),
  * so a stage that tries every margin builds fewer than two a margin */
-#define LEGS_MARGINS (MG_POLICY_LEGS_MARGIN_CM - MG_POLICY_LEGS_FINE_MM / 10 + 1 + MG_POLICY_LEGS_FINE_MM / 5)
+#define MARGINS(cm) ((cm) - MG_POLICY_LEGS_FINE_MM / 10 + 1 + MG_POLICY_LEGS_FINE_MM / 5)
+#define LEGS_MARGINS MARGINS(MG_POLICY_MOVES_MARGIN_MAX_CM)
 #define LEGS_FIELDS_MAX (2 * LEGS_MARGINS)
 
 typedef struct LegFields {
@@ -73,18 +75,52 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
   return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
 }
 
+/* one number of moves the legs may take: the widest margin its legs keep */
+typedef struct MovesCandidate {
+  int moves;
+  double margin_m;
+  mgChromosome legs; /* encoded with `moves` moves */
+  int samples, successes;
+} MovesCandidate;
+
+/* candidate c's outcomes on samples [first, first + n) of the sampler's stream */
+static int sampleCandidate(const mgSampler *sampler, const mgCodec *codec, MovesCandidate *c,
+                           long first, int n, mgError *err) {
+  mgCodec cc = *codec;
+  cc.moves = c->moves;
+  mgPlan plan;
+  mgCodec_decode(&cc, &c->legs, &plan);
+  unsigned char ok[MG_POLICY_CONFIRM_BATCH];
+  for (int done = 0; done < n;) {
+    int k = n - done < MG_POLICY_CONFIRM_BATCH ? n - done : MG_POLICY_CONFIRM_BATCH;
+    if (mgRobust_outcomes(sampler, &plan, first + done, k, ok, err) != 0) return -1;
+    for (int i = 0; i < k; i++) c->successes += ok[i] != 0;
+    c->samples += k, done += k;
+  }
+  return 0;
+}
+
+/* c ranks before d: the larger share of successes, then fewer moves */
+static int betterCandidate(const MovesCandidate *c, const MovesCandidate *d) {
+  long share = (long)c->successes * d->samples - (long)d->successes * c->samples;
+  return share != 0 ? share > 0 : c->moves < d->moves;
+}
+
 int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
-                   int max_moves, mgPolicyMoves *out, mgError *err) {
-  mgCodec wide_codec = *codec;
-  wide_codec.moves = max_moves;
+                   int max_moves, const mgSampler *sampler, int robust_k, mgPolicyMoves *out,
+                   mgError *err) {
+  const int first_n = MG_POLICY_MOVES_SAMPLES_K * robust_k, more_n = MG_POLICY_MOVES_MORE_K * robust_k;
   LegFields lf = {0};
   const double *s = world->start_xyzrpy;
-  *out = (mgPolicyMoves){MG_POLICY_MOVES_PAPER, 0.0, 0};
-  int status = 0;
-  /* from the widest margin down: the first at which the paper's number
-   * fits, or at or below MG_POLICY_MOVES_MARGIN_MM the first any number
-   * fits */
-  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0; mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+  memset(out, 0, sizeof *out);
+  out->moves = MG_POLICY_MOVES_PAPER;
+  MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS);
+  if (!cand) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the moves' candidates");
+  int status = 0, n_cand = 0;
+  /* from the widest margin down, each number of moves at its widest margin,
+   * until the paper's number fits */
+  for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
+       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     const mgDistfield *narrow = legField(&lf, world, goal, codec, mm / 1000.0, err);
     const mgDistfield *wide =
         narrow ? legField(&lf, world, goal, codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
@@ -92,14 +128,66 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
       status = -1;
       break;
     }
+    mgCodec most = *codec;
+    most.moves = max_moves;
     mgChromosome c;
-    int n = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &wide_codec, &c);
-    if (n > 0 && (n <= MG_POLICY_MOVES_PAPER || mm <= MG_POLICY_MOVES_MARGIN_MM)) {
-      *out = (mgPolicyMoves){n > MG_POLICY_MOVES_PAPER ? n : MG_POLICY_MOVES_PAPER, mm / 1000.0, 1};
-      break;
-    }
+    int n = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &most, &c);
+    if (n <= 0) continue;
+    if (n < MG_POLICY_MOVES_PAPER) n = MG_POLICY_MOVES_PAPER;
+    MovesCandidate *m = &cand[n_cand];
+    memset(m, 0, sizeof *m);
+    m->moves = n, m->margin_m = mm / 1000.0;
+    most.moves = n;
+    mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &most, &m->legs);
+    int seen = 0; /* the same legs as a wider margin's */
+    for (int k = 0; k < n_cand; k++)
+      seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
+    n_cand += !seen;
+    if (n == MG_POLICY_MOVES_PAPER) break;
   }
   for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+  if (status == 0 && n_cand > 0) {
+    out->found = 1;
+    out->candidates = n_cand;
+    int pick = 0;
+    /* the paper's number with its margin: no sampling; else the candidates
+     * under the spread, every one on the same samples, then the best few
+     * on more */
+    int paper_wide = cand[n_cand - 1].moves == MG_POLICY_MOVES_PAPER &&
+                     cand[n_cand - 1].margin_m >= MG_POLICY_MOVES_MARGIN_MM / 1000.0 - 1e-9;
+    if (paper_wide || !sampler) {
+      pick = n_cand - 1;
+      for (int k = 0; !paper_wide && k < n_cand; k++)
+        if (cand[k].margin_m <= MG_POLICY_MOVES_MARGIN_MM / 1000.0 + 1e-9) {
+          pick = k;
+          break;
+        }
+    } else if (n_cand > 1 && robust_k > 0) {
+      for (int k = 0; k < n_cand && status == 0; k++)
+        status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, first_n, err);
+      for (int round = 0; round < MG_POLICY_MOVES_FINALISTS && status == 0; round++) {
+        /* the best not yet resampled gets the second round's samples */
+        int best = -1;
+        for (int k = 0; k < n_cand; k++)
+          if (cand[k].samples == first_n &&
+              (best < 0 || betterCandidate(&cand[k], &cand[best])))
+            best = k;
+        if (best < 0) break;
+        status = sampleCandidate(sampler, codec, &cand[best], MG_POLICY_MOVES_FIRST_SAMPLE + first_n,
+                                 more_n, err);
+      }
+      for (int k = 1; k < n_cand; k++)
+        if (cand[k].samples > cand[pick].samples ||
+            (cand[k].samples == cand[pick].samples && betterCandidate(&cand[k], &cand[pick])))
+          pick = k;
+    }
+    out->moves = cand[pick].moves;
+    out->margin_m = cand[pick].margin_m;
+    out->samples = cand[pick].samples;
+    out->successes = cand[pick].successes;
+    out->legs = cand[pick].legs;
+  }
+  free(cand);
   return status;
 }
 
