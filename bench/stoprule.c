@@ -28,6 +28,7 @@
 #include "microga/plan.h"
 #include "microga/pool.h"
 #include "microga/robust.h"
+#include "microga/robust_policy.h"
 #include "microga/spread.h"
 #include "microga/stoprule.h"
 #include "microga/world.h"
@@ -73,6 +74,9 @@ static int table(void) {
   mgStopRuleDef looser = def;
   looser.beta = 0.10;
   printDesign("beta 0.10", &looser);
+  mgStopRuleDef before = def;
+  before.p1 = 0.98;
+  printDesign("p1 0.98 (the default until the 6-move runs had to end in seconds)", &before);
   mgStopRuleDef wider = def;
   wider.p1 = 0.99;
   printDesign("p1 0.99", &wider);
@@ -213,7 +217,8 @@ static int policy(const Outcomes *o, int n, int k, int moves) {
            i ? "finalist" : "start", o[i].path, (long long)t.first, (long long)(t.first + t.n - 1),
            decisionName(t.decision), t.n, t.failures, sims);
     if (i == 0) {
-      mgStopBudgetDef b = {1000, 1000, 12000, moves, t.n, t.n - t.failures, def.p1};
+      mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
+                           moves, t.n, t.n - t.failures, def.p1, MG_POLICY_HOPELESS};
       printf("  search budget: %ld simulations\n", mgStopRule_budget(&b));
     }
     if (t.decision == MG_STOP_ACCEPT) {

@@ -213,10 +213,11 @@ static void testConfirmAndStop(void) {
   ENSURE(mgPolicy_confirm(&p, &c5, &err) == 0 && f.ncalls == before);
   ENSURE(mgPolicy_decision(&p, &c5) == MG_STOP_UNDECIDED);
   /* the budget follows the start's samples: 3, rejected (16 of 19),
-   * leaves all of it; 0, accepted on 98 of 98, 1,200 x 0.985^99 */
+   * leaves nearly all of it (1,200 x P(rate > 50 % | 16 of 19), 0.9987);
+   * 0, accepted on 98 of 98, 1,200 x 0.985^99 */
   mgChromosome start = chromosome(&f.codec, 3);
   p.start = &start;
-  ENSURE(mgPolicy_budget(&p) == 1200);
+  ENSURE(mgPolicy_budget(&p) == 1198);
   start = chromosome(&f.codec, 0);
   ENSURE(mgPolicy_budget(&p) == 269);
   mgCache_free(cache);
@@ -242,8 +243,11 @@ static void testConfirmStart(void) {
   ENSURE(mgPolicy_decision(&p, &start) == MG_STOP_ACCEPT && mgPolicy_stopRule(&p, &best));
   /* the budget: 6 moves x 200 x P(rate < 98.5 % | 84 of 86), clamped */
   mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
-                       f.codec.moves, 4 + 82, 2 + 82, 0.985};
+                       f.codec.moves, 4 + 82, 2 + 82, 0.985, MG_POLICY_HOPELESS};
   ENSURE(mgPolicy_budget(&p) == mgStopRule_budget(&b));
+  /* the moves' choice's samples count too: with 10 of 400, 94 of 486 leave the least */
+  p.start_n = 400, p.start_successes = 10;
+  ENSURE(mgPolicy_budget(&p) == MG_POLICY_SIMULATIONS_MIN);
   mgCache_free(cache);
 
   /* a best with one failure of its K is tested; accepted, the start is not */

@@ -270,6 +270,14 @@ static void testBudget(void) {
   printf("budget, 6 moves: no start 5880, start 245/250 %ld, start 180/200 6000 simulations\n",
          mid);
   ENSURE(mid > 1000 && mid < 6000);
+  /* a floor: a start surely below half leaves the least, one near the
+   * target keeps its budget, and no evidence (start_n 0) ignores it */
+  b.floor = 0.5;
+  ENSURE(mgStopRule_budget(&b) == mid);
+  b.start_n = 128, b.start_successes = 40;
+  ENSURE(mgStopRule_budget(&b) == 1000);
+  b.start_n = 0, b.start_successes = 0;
+  ENSURE(mgStopRule_budget(&b) == 5880);
 }
 
 int main(void) {

@@ -24,9 +24,12 @@
  *   stop rule  the run stops once the best plan's test accepted it
  *              (mgPolicy_stopRule, the one place that decides it), or when
  *              the budget of mgStopRule_budget is spent: 200 simulations
- *              a move, times the chance that the start is below p1 given
- *              all its samples, within 200..12,000 (a 6-move world's
- *              search, its tests and race end in about 10 s on 2 cores)
+ *              a move, times the chance that the start is below p1 and
+ *              the chance that it is above MG_POLICY_HOPELESS given all
+ *              its samples (those of the moves' choice too), within
+ *              200..12,000 (a 6-move world's search, its tests and race
+ *              end in about 10 s on 2 cores; a long maze whose start
+ *              fails most of the time searches the least)
  *   re-test    a run the stop rule did not end races its
  *              MG_POLICY_FINALISTS best tried plans and its start
  *              (mgStopRace_default) on ranges after every confirmation's,
@@ -53,6 +56,7 @@
 #define MG_POLICY_PER_MOVE 200L
 #define MG_POLICY_SIMULATIONS_MIN 200L
 #define MG_POLICY_SIMULATIONS 12000L
+#define MG_POLICY_HOPELESS 0.5 /* the budget's floor (mgStopBudgetDef.floor) */
 #define MG_POLICY_LEGS_STOP_M 0.02 /* the start's legs end this near the goal's centre (m) */
 #define MG_POLICY_LEGS_CUT_M 0.04  /* their trace keeps this much wider of the walls (m) */
 /* the legs' clearance beyond the robot's radius, at most: more lengthens the
@@ -74,6 +78,7 @@ typedef struct mgPolicy {
   mgStopRuleDef rule;        /* the confirmation's test */
   mgStopRaceDef race;        /* the re-test's race */
   const mgChromosome *start; /* the first population's way to the goal, or NULL */
+  int start_n, start_successes; /* its samples in the moves' choice (mgPolicy_moves), if any */
   int answered;              /* answer holds the re-test's choice */
   mgChromosome answer;
   mgPolicyPhase phase;       /* progress, or NULL */

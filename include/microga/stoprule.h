@@ -155,12 +155,17 @@ typedef struct mgStopBudgetDef {
   int moves;     /* the plan's moves */
   int start_n, start_successes; /* the start's fresh samples (its confirmation) */
   double p1;     /* the good rate (mgStopRuleDef.p1) */
+  double floor;  /* a start surely below this rate leaves the least (0: none) */
 } mgStopBudgetDef;
 
-/* per_move x moves x P(start's rate < p1 | its samples), clamped to
- * [min, max]: a start that is nearly good leaves a short search, one that
- * missed or never reached the goal (start_n 0: the uniform prior) the
- * whole of it, and a plan of many moves more than one of few */
+/* per_move x moves x P(start's rate < p1 | its samples) x P(start's rate
+ * > floor | its samples), clamped to [min, max]: a start that is nearly
+ * good leaves a short search, one that missed or never reached the goal
+ * (start_n 0: the uniform prior, and no floor) the whole of it, a plan of
+ * many moves more than one of few; and a start far below any good rate
+ * (a long maze, where open loop fails most of the time) the least: the
+ * search near it cannot bring it to p1, and its K samples a candidate
+ * cannot tell one poor plan from another */
 long mgStopRule_budget(const mgStopBudgetDef *def);
 
 #endif

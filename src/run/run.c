@@ -278,6 +278,8 @@ static int runSetup(Run *run, mgError *err) {
     return -1;
   run->policy = mgPolicy_make(&re->robust, &def->codec, re->cache, re->sampler);
   run->policy.start = def->route;
+  run->policy.start_n = run->moves.samples;
+  run->policy.start_successes = run->moves.successes;
   run->policy.phase = policyPhase;
   run->policy.phase_user = run;
   run->prog_start_s = run->start_s;

@@ -331,10 +331,12 @@ int mgPolicy_stopRule(const mgPolicy *p, const mgChromosome *best) {
 
 long mgPolicy_budget(const mgPolicy *p) {
   mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
-                       p->codec->moves, 0, 0, p->rule.p1};
-  /* every sample of the start counts: it was built, not selected on them */
+                       p->codec->moves, 0, 0, p->rule.p1, MG_POLICY_HOPELESS};
+  /* every sample of the start counts: it was built, not selected on them
+   * (the moves' choice selected it on its own, but only among legs) */
   const mgEvaluation *ev = p->start ? mgCache_find(p->cache, p->start) : NULL;
-  if (ev && ev->reached) b.start_n = ev->robust_samples, b.start_successes = ev->robust_successes;
+  if (ev && ev->reached)
+    b.start_n = ev->robust_samples + p->start_n, b.start_successes = ev->robust_successes + p->start_successes;
   return mgStopRule_budget(&b);
 }
 

@@ -293,7 +293,8 @@ long mgStopRule_budget(const mgStopBudgetDef *def) {
   int n = def->start_n > 0 ? def->start_n : 0;
   int s = def->start_successes < 0 ? 0 : def->start_successes > n ? n : def->start_successes;
   double room = mgStopRule_betaCdf(def->p1, 1.0 + s, 1.0 + (n - s));
-  double sims = (double)def->per_move * (double)def->moves * room;
+  double reach = n > 0 && def->floor > 0 ? 1.0 - mgStopRule_betaCdf(def->floor, 1.0 + s, 1.0 + (n - s)) : 1.0;
+  double sims = (double)def->per_move * (double)def->moves * room * reach;
   if (sims < (double)def->min) return def->min;
   if (sims > (double)def->max) return def->max;
   return lround(sims);
