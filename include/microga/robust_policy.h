@@ -132,7 +132,8 @@ typedef struct mgPolicyMoves {
   int found;       /* 0: no legs reach the goal in max_moves (moves is then the paper's) */
   int candidates;  /* legs considered */
   int samples, successes; /* the chosen legs' under the spread (0: not sampled) */
-  mgChromosome legs;      /* when sampled: the chosen legs, the run's start */
+  int has_legs;           /* legs holds the chosen legs (found), a robust run's start */
+  mgChromosome legs;
 } mgPolicyMoves;
 /* codec: the run's gene widths (its moves ignored); sampler NULL: no
  * sampling; -1 when a distance field or the sampler fails (a stop signal:

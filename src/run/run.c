@@ -262,12 +262,12 @@ static int runSetup(Run *run, mgError *err) {
     run->moves_auto = 1;
   }
   if (re->field) {
-    /* legs the moves' choice simulated are the start */
-    int found = run->moves.samples > 0 ? run->moves.moves
-                                       : mgPolicy_start(world, run->goal, re->field, &def->codec,
-                                                        def->goal_tolerance_m, opt->robust > 0,
-                                                        &run->route, err);
-    if (run->moves.samples > 0) run->route = run->moves.legs;
+    /* a robust run starts from the legs the moves' choice took */
+    int own = run->moves.has_legs && opt->robust > 0;
+    int found = own ? run->moves.moves
+                    : mgPolicy_start(world, run->goal, re->field, &def->codec,
+                                     def->goal_tolerance_m, opt->robust > 0, &run->route, err);
+    if (own) run->route = run->moves.legs;
     if (found < 0) return -1;
     if (found) def->route = &run->route;
     run->route_moves = found;

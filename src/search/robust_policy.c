@@ -114,6 +114,28 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   const double *s = world->start_xyzrpy;
   memset(out, 0, sizeof *out);
   out->moves = MG_POLICY_MOVES_PAPER;
+  /* the paper's number first, as the start takes its legs, down to
+   * MG_POLICY_MOVES_MARGIN_MM: most worlds stop here */
+  mgCodec paper = *codec;
+  paper.moves = MG_POLICY_MOVES_PAPER;
+  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found;
+       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+    const mgDistfield *narrow = legField(&lf, world, goal, &paper, mm / 1000.0, err);
+    const mgDistfield *wide =
+        narrow ? legField(&lf, world, goal, &paper, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
+    if (!wide) {
+      for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+      return -1;
+    }
+    if (mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &paper, &out->legs) > 0)
+      out->found = out->has_legs = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
+  }
+  for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+  if (out->found) return 0;
+  lf.n = 0;
+  /* the fields of the candidates reach as far as their moves do */
+  mgCodec most = *codec;
+  most.moves = max_moves;
   MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS);
   if (!cand) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the moves' candidates");
   int status = 0, n_cand = 0;
@@ -121,14 +143,13 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
    * until the paper's number fits */
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    const mgDistfield *narrow = legField(&lf, world, goal, codec, mm / 1000.0, err);
+    const mgDistfield *narrow = legField(&lf, world, goal, &most, mm / 1000.0, err);
     const mgDistfield *wide =
-        narrow ? legField(&lf, world, goal, codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
+        narrow ? legField(&lf, world, goal, &most, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
     if (!wide) {
       status = -1;
       break;
     }
-    mgCodec most = *codec;
     most.moves = max_moves;
     mgChromosome c;
     int n = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &most, &c);
@@ -147,35 +168,29 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   }
   for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
   if (status == 0 && n_cand > 0) {
-    out->found = 1;
+    out->found = out->has_legs = 1;
     out->candidates = n_cand;
-    int pick = 0;
-    /* the paper's number with its margin: no sampling; else the candidates
-     * under the spread, every one on the same samples, then the best few
-     * on more */
-    int paper_wide = cand[n_cand - 1].moves == MG_POLICY_MOVES_PAPER &&
-                     cand[n_cand - 1].margin_m >= MG_POLICY_MOVES_MARGIN_MM / 1000.0 - 1e-9;
-    if (paper_wide || !sampler) {
-      pick = n_cand - 1;
-      for (int k = 0; !paper_wide && k < n_cand; k++)
-        if (cand[k].margin_m <= MG_POLICY_MOVES_MARGIN_MM / 1000.0 + 1e-9) {
-          pick = k;
-          break;
-        }
-    } else if (n_cand > 1 && robust_k > 0) {
+    /* without a sampler the first at or below MG_POLICY_MOVES_MARGIN_MM (or
+     * the narrowest); else the candidates under the spread, every one on
+     * the same samples, then the best few on more */
+    int pick = n_cand - 1;
+    if (!sampler || robust_k <= 0 || n_cand == 1) {
+      for (int k = n_cand - 1; k >= 0; k--)
+        if (cand[k].margin_m <= MG_POLICY_MOVES_MARGIN_MM / 1000.0 + 1e-9) pick = k;
+    } else {
       for (int k = 0; k < n_cand && status == 0; k++)
         status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, first_n, err);
       for (int round = 0; round < MG_POLICY_MOVES_FINALISTS && status == 0; round++) {
         /* the best not yet resampled gets the second round's samples */
         int best = -1;
         for (int k = 0; k < n_cand; k++)
-          if (cand[k].samples == first_n &&
-              (best < 0 || betterCandidate(&cand[k], &cand[best])))
+          if (cand[k].samples == first_n && (best < 0 || betterCandidate(&cand[k], &cand[best])))
             best = k;
         if (best < 0) break;
         status = sampleCandidate(sampler, codec, &cand[best], MG_POLICY_MOVES_FIRST_SAMPLE + first_n,
                                  more_n, err);
       }
+      pick = 0;
       for (int k = 1; k < n_cand; k++)
         if (cand[k].samples > cand[pick].samples ||
             (cand[k].samples == cand[pick].samples && betterCandidate(&cand[k], &cand[pick])))
