@@ -102,12 +102,14 @@ run_h = open(f"{src}/include/microga/run.h").read()
 policy_h = open(f"{src}/include/microga/robust_policy.h").read()
 gens = int(re.search(r"#define MG_RUN_ROBUST_GENERATIONS (\d+)", run_h).group(1))
 sims = int(re.search(r"#define MG_POLICY_SIMULATIONS (\d+)L?", policy_h).group(1))
+per_move = int(re.search(r"#define MG_POLICY_PER_MOVE (\d+)L?", policy_h).group(1))
 k = int(re.search(r"#define MG_RUN_ROBUST_DEFAULT (\d+)", run_h).group(1))
 flat_page = " ".join(page.split())
 for where, text in [("microga --help", " ".join(top.split())), ("the man page", flat_page)]:
     if where == "the man page" and not page:
         continue
-    for phrase in [f"{gens} generations", f"{sims:,} simulations", f"--robust {k}"]:
+    for phrase in [f"{gens} generations", f"{sims:,} simulations", f"{per_move:,} simulations a move",
+                   f"--robust {k}"]:
         if phrase not in text:
             errors.append(f"{where} does not say the default budget's '{phrase}'")
 

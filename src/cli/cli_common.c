@@ -303,7 +303,7 @@ void mgCli_usage(FILE *fp) {
       "          [--robot model://NAME] [--calibration FILE]\n"
       "          (default: microga, the improved micro-GA, robust to the robot's spread\n"
       "          (--robust 16): until a sequential test accepts a plan on fresh samples,\n"
-      "          at most 900 generations or 1,000 simulations a move, 12,000 simulations;\n"
+      "          at most 900 generations or 200 simulations a move, 12,000 simulations;\n"
       "          --robust 0: 450 generations, at most 4,500 evaluations;\n"
       "          paper: the paper's, 30 cycles x 10 generations)\n"
       "          --quiet: no progress on stderr and no summary on stdout\n"
