@@ -95,35 +95,34 @@ static void setup(Fake *f, mgRobustDef *def, mgCache **cache) {
   ENSURE(mgCache_create(mgCodec_bits(&f->codec), cache, &err) == 0);
 }
 
-/* candidate i in the cache with `samples` scored samples, `successes` passed */
-static void put(mgCache *cache, const mgCodec *codec, int i, int samples, int successes,
-                double robust_fitness) {
+/* candidate i in the cache with `samples` samples, `successes` passed, n
+ * of them (f failed) its test's */
+static void entry(mgCache *cache, const mgCodec *codec, int i, int samples, int successes, int n,
+                  int f, double robust_fitness) {
   mgEvaluation ev;
   memset(&ev, 0, sizeof ev);
   ev.reached = 1;
   ev.robust_samples = samples;
   ev.robust_successes = successes;
+  ev.test_samples = n;
+  ev.test_failures = f;
   ev.robust_fitness = robust_fitness;
   mgChromosome c = chromosome(codec, i);
   mgError err = {0};
   ENSURE(mgCache_insert(cache, &c, &ev, &err) == 0);
 }
 
+/* candidate i with `samples` scored samples, `successes` passed, untested */
+static void put(mgCache *cache, const mgCodec *codec, int i, int samples, int successes,
+                double robust_fitness) {
+  entry(cache, codec, i, samples, successes, 0, 0, robust_fitness);
+}
+
 /* candidate i after its K scored samples (all passed) and a test of n
  * fresh samples with `failures` failed */
 static void tested(mgCache *cache, const mgCodec *codec, int i, int n, int failures,
                    double robust_fitness) {
-  mgEvaluation ev;
-  memset(&ev, 0, sizeof ev);
-  ev.reached = 1;
-  ev.robust_samples = K + n;
-  ev.robust_successes = K + n - failures;
-  ev.test_samples = n;
-  ev.test_failures = failures;
-  ev.robust_fitness = robust_fitness;
-  mgChromosome c = chromosome(codec, i);
-  mgError err = {0};
-  ENSURE(mgCache_insert(cache, &c, &ev, &err) == 0);
+  entry(cache, codec, i, K + n, K + n - failures, n, failures, robust_fitness);
 }
 
 static const mgEvaluation *get(mgCache *cache, const mgCodec *codec, int i) {
