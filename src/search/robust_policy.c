@@ -2,6 +2,7 @@
  * answer (see include/microga/robust_policy.h). */
 #include "microga/robust_policy.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -118,7 +119,10 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
    * MG_POLICY_MOVES_MARGIN_MM: most worlds stop here */
   mgCodec paper = *codec;
   paper.moves = MG_POLICY_MOVES_PAPER;
-  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found;
+  const double crow_m = hypot(goal[0] - s[0], goal[1] - s[1]);
+  const double move_m = codec->advance_max_cm / 100.0;
+  for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10;
+       mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found && crow_m <= paper.moves * move_m;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     const mgDistfield *narrow = legField(&lf, world, goal, &paper, mm / 1000.0, err);
     const mgDistfield *wide =
@@ -133,9 +137,11 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
   if (out->found) return 0;
   lf.n = 0;
-  /* the fields of the candidates reach as far as their moves do */
+  /* the fields of the candidates reach as far as their moves do; a goal
+   * farther than that in a straight line has no legs to find */
   mgCodec most = *codec;
   most.moves = max_moves;
+  if (crow_m > max_moves * move_m) return 0;
   MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS);
   if (!cand) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the moves' candidates");
   int status = 0, n_cand = 0;
