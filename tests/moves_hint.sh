@@ -38,10 +38,14 @@ PY
 # robust: the legs that reached the goal most often under the spread (the
 # widest margin, 19 cm, here), on 2 x K samples each and 6 x K more for
 # the three best
-"$bin" "${args[@]}" --robust 2 --out sampled >sampled.out 2>sampled.err
+"$bin" --world g12.world --seed 1 --generations 1 --spread-samples 20 --robust 2 --out sampled \
+  >sampled.out 2>sampled.err
 grep -qx "moves: 15 (15 moves keep 19.0 cm of clearance from the walls; of 36 ways tried under the spread, these legs reached the goal most often, 8 of 16 times)" sampled.out ||
   fail "sampled moves: $(cat sampled.out)"
 grep -q "(goal reached)" sampled.out || fail "the sampled legs missed: $(head -1 sampled.out)"
+# its validation (20 executions) is below 80 %: the summary says so
+grep -Eq "^expect the robot to reach the goal in about [0-9]+% of executions: an open-loop plan of 15 moves drifts too far under the spread; the way is too long for an open-loop plan to be reliable$" sampled.out ||
+  fail "no open-loop warning: $(cat sampled.out)"
 "$bin" "${args[@]}" --algorithm paper --out paper >paper.out 2>paper.err
 grep -qx "moves: 6 (the paper's 6)" paper.out || fail "paper moves: $(cat paper.out)"
 grep -q '"moves_chosen": "fixed"' paper/summary.json || fail "paper: $(cat paper/summary.json)"

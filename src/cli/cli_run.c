@@ -254,7 +254,7 @@ static int printSummary(void *user, const mgRunReport *r, mgError *err) {
   if (spread && spread->rate < MG_CLI_LOW_SUCCESS)
     printf("expect the robot to reach the goal in about %.0f%% of executions: an open-loop plan of "
            "%d moves drifts too far under the spread; the way is too long for an open-loop plan "
-           "(no plan of fixed moves does much better here)\n",
+           "to be reliable\n",
            100 * spread->rate, sum ? sum->codec->moves : 0);
   printf("wall time: %.2f s\nrun directory: %s\n", r->wall_s, r->dir);
   if (fflush(stdout) != 0 || ferror(stdout))
