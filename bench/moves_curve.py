@@ -33,7 +33,7 @@ def main():
     ap.add_argument("tables", nargs="+", help="MOVES:FILE")
     a = ap.parse_args()
     data = []
-    print("| moves | planner | mazes | success median | min | max | contacts | moves used |")
+    print("| moves | planner | mazes | success median | min | max | nominal contacts | moves used |")
     print("|---|---|---|---|---|---|---|---|")
     for spec in a.tables:
         need, path = spec.split(":", 1)
