@@ -76,7 +76,7 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
   return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
 }
 
-/* one number of moves the legs may take: the widest margin its legs keep */
+/* one margin's legs, the moves they take, and their samples under the spread */
 typedef struct MovesCandidate {
   int moves;
   double margin_m;
@@ -145,7 +145,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS);
   if (!cand) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the moves' candidates");
   int status = 0, n_cand = 0;
-  /* from the widest margin down, each number of moves at its widest margin,
+  /* from the widest margin down, each margin's legs (the same legs once),
    * until the paper's number fits */
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
