@@ -37,6 +37,25 @@ static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const do
   return f;
 }
 
+/* the legs at margin mm (the fields built with fields_codec's reach, once)
+ * into out: their moves (0: none within legs_codec's), -1 when a field fails */
+static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
+                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
+                  mgChromosome *out, mgError *err) {
+  const mgDistfield *narrow = legField(lf, world, goal, fields_codec, mm / 1000.0, err);
+  const mgDistfield *wide =
+      narrow ? legField(lf, world, goal, fields_codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err)
+             : NULL;
+  if (!wide) return -1;
+  const double *s = world->start_xyzrpy;
+  return mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec, out);
+}
+
+static void freeFields(LegFields *lf) {
+  for (int i = 0; i < lf->n; i++) mgDistfield_free(lf->field[i]);
+  lf->n = 0;
+}
+
 /* the nominal route: the trace keeps out of a field inflated
  * MG_ROUTE_MARGIN_M more than the fitness's, and ends halfway into the
  * goal's tolerance */
@@ -59,19 +78,10 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
   if (!robust) return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
   LegFields lf = {0};
   int found = 0;
-  const double *s = world->start_xyzrpy;
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0 && !found;
-       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    const mgDistfield *narrow = legField(&lf, world, goal, codec, mm / 1000.0, err);
-    const mgDistfield *wide =
-        narrow ? legField(&lf, world, goal, codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
-    if (!wide) {
-      found = -1;
-      break;
-    }
-    found = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, codec, route);
-  }
-  for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5)
+    found = legsAt(&lf, world, goal, codec, mm, codec, route, err);
+  freeFields(&lf);
   if (found != 0) return found;
   return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
 }
@@ -124,19 +134,15 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10;
        mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found && crow_m <= paper.moves * move_m;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    const mgDistfield *narrow = legField(&lf, world, goal, &paper, mm / 1000.0, err);
-    const mgDistfield *wide =
-        narrow ? legField(&lf, world, goal, &paper, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
-    if (!wide) {
-      for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+    int n = legsAt(&lf, world, goal, &paper, mm, &paper, &out->legs, err);
+    if (n < 0) {
+      freeFields(&lf);
       return -1;
     }
-    if (mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &paper, &out->legs) > 0)
-      out->found = out->has_legs = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
+    if (n > 0) out->found = out->has_legs = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
   }
-  for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+  freeFields(&lf);
   if (out->found) return 0;
-  lf.n = 0;
   /* the fields of the candidates reach as far as their moves do; a goal
    * farther than that in a straight line has no legs to find */
   mgCodec most = *codec;
@@ -149,30 +155,27 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
    * until the paper's number fits */
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    const mgDistfield *narrow = legField(&lf, world, goal, &most, mm / 1000.0, err);
-    const mgDistfield *wide =
-        narrow ? legField(&lf, world, goal, &most, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err) : NULL;
-    if (!wide) {
+    mgChromosome c;
+    int n = legsAt(&lf, world, goal, &most, mm, &most, &c, err);
+    if (n < 0) {
       status = -1;
       break;
     }
-    most.moves = max_moves;
-    mgChromosome c;
-    int n = mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &most, &c);
-    if (n <= 0) continue;
+    if (n == 0) continue;
     if (n < MG_POLICY_MOVES_PAPER) n = MG_POLICY_MOVES_PAPER;
     MovesCandidate *m = &cand[n_cand];
     memset(m, 0, sizeof *m);
     m->moves = n, m->margin_m = mm / 1000.0;
-    most.moves = n;
-    mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, &most, &m->legs);
+    mgCodec exact = *codec;
+    exact.moves = n;
+    legsAt(&lf, world, goal, &most, mm, &exact, &m->legs, err);
     int seen = 0; /* the same legs as a wider margin's */
     for (int k = 0; k < n_cand; k++)
       seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
     n_cand += !seen;
     if (n == MG_POLICY_MOVES_PAPER) break;
   }
-  for (int i = 0; i < lf.n; i++) mgDistfield_free(lf.field[i]);
+  freeFields(&lf);
   if (status == 0 && n_cand > 0) {
     out->found = out->has_legs = 1;
     out->candidates = n_cand;
