@@ -129,10 +129,10 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
 typedef struct mgPolicyMoves {
   int moves;       /* the plan's moves */
   double margin_m; /* the clearance the legs keep with them (beyond the robot's radius) */
-  int found;       /* 0: no legs reach the goal in max_moves (moves is then the paper's) */
+  int found;       /* 0: no legs reach the goal in max_moves (moves is then the
+                      paper's); 1: legs holds them, a robust run's start */
   int candidates;  /* legs considered */
   int samples, successes; /* the chosen legs' under the spread (0: not sampled) */
-  int has_legs;           /* legs holds the chosen legs (found), a robust run's start */
   mgChromosome legs;
 } mgPolicyMoves;
 /* codec: the run's gene widths (its moves ignored); sampler NULL: no

@@ -21,6 +21,7 @@
 #include <stdint.h>
 
 #include "microga/common.h"
+#include "microga/robust_policy.h"
 #include "microga/robust.h"
 #include "microga/fitness.h"
 #include "microga/plan.h"
@@ -71,12 +72,7 @@ typedef struct mgRunSummary {
   long retried;               /* failed simulations run once more (a repeat is the result) */
   long robust;                /* --robust K (0: the nominal search) */
   const mgCodec *codec;       /* how best_chromosome decodes (its moves, turn mapping) */
-  /* how the moves were chosen: moves_auto 0, --moves (or the paper's 6);
-   * 1, by the run: the legs found (moves_found) keep moves_margin_m of
-   * clearance, or none reach the goal in the most moves a plan may have */
-  int moves_auto, moves_found;
-  double moves_margin_m;
-  int moves_candidates, moves_samples, moves_successes; /* mgPolicyMoves' */
+  const mgPolicyMoves *moves;  /* how the run chose its moves, NULL: --moves (or the paper's 6) */
   const mgRobustStats *spread; /* the best plan's validation under the spread, or NULL */
   /* a robust run's stop rule (stop_rule NULL: none): how the run ended
    * ("accepted", "raced", "interrupted"), the answer's own test

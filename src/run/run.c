@@ -251,19 +251,17 @@ static int runSetup(Run *run, mgError *err) {
   if (re->field) {
     run->prog_start_s = run->start_s;
     showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
-  }
-  /* no --moves: the improved search's own number (the paper keeps 6) */
-  if (opt->moves == 0 && re->field) {
-    if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(),
-                       opt->robust > 0 ? &re->sampler : NULL, (int)opt->robust, &run->moves,
-                       err) != 0)
-      return -1;
-    def->codec.moves = run->moves.moves;
-    run->moves_auto = 1;
-  }
-  if (re->field) {
+    /* no --moves: the improved search's own number (the paper keeps 6) */
+    if (opt->moves == 0) {
+      if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(),
+                         opt->robust > 0 ? &re->sampler : NULL, (int)opt->robust, &run->moves,
+                         err) != 0)
+        return -1;
+      def->codec.moves = run->moves.moves;
+      run->moves_auto = 1;
+    }
     /* a robust run starts from the legs the moves' choice took */
-    int own = run->moves.has_legs && opt->robust > 0;
+    int own = run->moves.found && opt->robust > 0;
     int found = own ? run->moves.moves
                     : mgPolicy_start(world, run->goal, re->field, &def->codec,
                                      def->goal_tolerance_m, opt->robust > 0, &run->route, err);
@@ -449,12 +447,7 @@ static mgRunSummary runSummary(const Run *run, const mgChromosome *best, const m
   s.retried = run->pstats.retried;
   s.robust = run->opt->robust;
   s.codec = &run->def.codec;
-  s.moves_auto = run->moves_auto;
-  s.moves_found = run->moves.found;
-  s.moves_margin_m = run->moves.margin_m;
-  s.moves_candidates = run->moves.candidates;
-  s.moves_samples = run->moves.samples;
-  s.moves_successes = run->moves.successes;
+  s.moves = run->moves_auto ? &run->moves : NULL;
   s.spread = run->spread.n > 0 ? &run->spread : NULL;
   if (run->opt->robust > 0) {
     static const char *const kTest[] = {"untested", "accepted", "rejected", "truncated"};

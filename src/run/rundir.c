@@ -36,8 +36,6 @@
  * at p1 (beta). */
 #include "microga/rundir.h"
 
-#include "microga/robust_policy.h"
-
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
@@ -65,21 +63,21 @@ void mgConvergence_free(mgConvergence *conv) {
 
 void mgRundir_movesReason(const mgRunSummary *s, char *buf, size_t size) {
   int moves = s->codec->moves;
-  if (!s->moves_auto)
+  const mgPolicyMoves *m = s->moves;
+  if (!m)
     snprintf(buf, size, "%s %d", strcmp(s->algorithm, "paper") == 0 ? "the paper's" : "--moves",
              moves);
-  else if (!s->moves_found)
+  else if (!m->found)
     snprintf(buf, size, "no legs reach the goal in the most moves a plan may have; the paper's %d",
              moves);
-  else if (s->moves_samples > 0)
+  else if (m->samples > 0)
     snprintf(buf, size,
              "%d moves keep %.1f cm of clearance from the walls; of %d ways tried under the "
              "spread, these legs reached the goal most often, %d of %d times",
-             moves, 100.0 * s->moves_margin_m, s->moves_candidates, s->moves_successes,
-             s->moves_samples);
+             moves, 100.0 * m->margin_m, m->candidates, m->successes, m->samples);
   else
     snprintf(buf, size, "%d moves keep %.1f cm of clearance from the walls%s", moves,
-             100.0 * s->moves_margin_m,
+             100.0 * m->margin_m,
              moves > MG_POLICY_MOVES_PAPER ? "; the paper's 6 keep less than 5 cm" : "");
 }
 
@@ -206,7 +204,7 @@ int mgRundir_writeSummary(const char *dir, const mgRunSummary *s, mgError *err) 
           s->codec->moves);
   char why[256];
   mgRundir_movesReason(s, why, sizeof why);
-  fprintf(fp, "  \"moves_chosen\": \"%s\",\n  \"moves_reason\": ", s->moves_auto ? "auto" : "fixed");
+  fprintf(fp, "  \"moves_chosen\": \"%s\",\n  \"moves_reason\": ", s->moves ? "auto" : "fixed");
   mgJson_string(fp, why);
   fputs(",\n", fp);
   if (s->spread)

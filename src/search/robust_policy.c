@@ -139,7 +139,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
       freeFields(&lf);
       return -1;
     }
-    if (n > 0) out->found = out->has_legs = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
+    if (n > 0) out->found = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
   }
   freeFields(&lf);
   if (out->found) return 0;
@@ -177,7 +177,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   }
   freeFields(&lf);
   if (status == 0 && n_cand > 0) {
-    out->found = out->has_legs = 1;
+    out->found = 1;
     out->candidates = n_cand;
     /* without a sampler the first at or below MG_POLICY_MOVES_MARGIN_MM (or
      * the narrowest); else the candidates under the spread, every one on
