@@ -63,6 +63,15 @@ int mgAtomicFile_open(mgAtomicFile *af, const char *path, mgError *err) {
   return 0;
 }
 
+/* a failed buffered write's errno is gone with the stream's error flag,
+ * which a checkpoint's size decides; one byte more at the (discarded)
+ * temporary file's end meets the same full disk or size limit again */
+static int lostWriteErrno(int fd) {
+  errno = 0;
+  if (lseek(fd, 0, SEEK_END) >= 0 && write(fd, "", 1) < 0 && errno) return errno;
+  return EIO;
+}
+
 int mgAtomicFile_commit(mgAtomicFile *af, mgError *err) {
   if (!af->fp) return mgError_set(err, MG_EXIT_RUNTIME, "%s: not open", af->path);
   /* the first failure wins: an earlier write's error is sticky (ferror), a
@@ -71,7 +80,7 @@ int mgAtomicFile_commit(mgAtomicFile *af, mgError *err) {
   int e = 0;
   errno = 0;
   if (fflush(af->fp) != 0) e = errno ? errno : EIO;
-  else if (ferror(af->fp)) e = EIO; /* the failed write's errno is gone */
+  else if (ferror(af->fp)) e = lostWriteErrno(fileno(af->fp));
   else if (fsync(fileno(af->fp)) != 0) e = errno;
   if (fclose(af->fp) != 0 && !e) e = errno ? errno : EIO;
   af->fp = NULL;
