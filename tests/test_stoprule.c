@@ -203,6 +203,16 @@ static void testRace(void) {
   /* a pair both at n_max stays undecided and ends the race */
   arms[0].n = arms[2].n = def.n_max, arms[0].successes = arms[2].successes = def.n_max - 8;
   ENSURE(mgStopRace_next(&def, arms, 3, &arm, &count) == 0);
+  /* a test's samples count: a plan tested on 300 (290 passed) needs no
+   * first round, leads a fresh arm's clean 32, and the fresh arm is drawn on */
+  mgStopRace_begin(&def, &next, arms, 2);
+  arms[0].prior_n = 300, arms[0].prior_successes = 290;
+  ENSURE(mgStopRace_next(&def, arms, 2, &arm, &count) == 1 && arm == 1);
+  arms[1].n = arms[1].successes = def.n_min;
+  ENSURE(mgStopRace_leader(arms, 2) == 1); /* 33/34 against 291/302 */
+  arms[1].successes = def.n_min - 2;       /* 31/34: the tested plan leads */
+  ENSURE(mgStopRace_leader(arms, 2) == 0);
+  ENSURE(mgStopRace_next(&def, arms, 2, &arm, &count) == 1 && arm == 1);
 
   /* finalists at 95, 97, 98 and 99 %: a miss is an answer more than a point
    * below the best (95 or 97 %) */

@@ -133,12 +133,17 @@ typedef struct mgStopArm {
   int64_t first; /* sample index of its range's first sample */
   int n;         /* samples counted */
   int successes;
+  /* fresh samples of the same plan drawn before the race (its test's):
+   * they count in the leader and the chances, and towards n_min, but the
+   * range (first + n, at most n_max) is the race's own */
+  int prior_n, prior_successes;
 } mgStopArm;
 
 mgStopRaceDef mgStopRace_default(void);
 int mgStopRace_validate(const mgStopRaceDef *def, mgError *err);
-/* arms[0..n_arms-1] start with no samples, each on its own range of n_max
- * samples reserved from *next_sample; 1 <= n_arms <= MG_STOPRACE_ARMS_MAX */
+/* arms[0..n_arms-1] start with no samples (and no prior: set it after),
+ * each on its own range of n_max samples reserved from *next_sample;
+ * 1 <= n_arms <= MG_STOPRACE_ARMS_MAX */
 void mgStopRace_begin(const mgStopRaceDef *def, int64_t *next_sample, mgStopArm *arms, int n_arms);
 /* the arm with the highest posterior mean (the lowest index among equals) */
 int mgStopRace_leader(const mgStopArm *arms, int n_arms);

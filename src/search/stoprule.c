@@ -236,12 +236,16 @@ void mgStopRace_begin(const mgStopRaceDef *def, int64_t *next_sample, mgStopArm 
   }
 }
 
+/* an arm's samples and successes, its prior's with them */
+static int armN(const mgStopArm *a) { return a->n + a->prior_n; }
+static int armS(const mgStopArm *a) { return a->successes + a->prior_successes; }
+
 int mgStopRace_leader(const mgStopArm *arms, int n_arms) {
   int best = 0;
   for (int i = 1; i < n_arms; i++) {
     /* posterior means (s + 1) / (n + 2) compared exactly */
-    long lhs = (long)(arms[i].successes + 1) * (arms[best].n + 2);
-    long rhs = (long)(arms[best].successes + 1) * (arms[i].n + 2);
+    long lhs = (long)(armS(&arms[i]) + 1) * (armN(&arms[best]) + 2);
+    long rhs = (long)(armS(&arms[best]) + 1) * (armN(&arms[i]) + 2);
     if (lhs > rhs) best = i;
   }
   return best;
@@ -252,9 +256,11 @@ int mgStopRace_next(const mgStopRaceDef *def, const mgStopArm *arms, int n_arms,
   /* the first round: the arm with the fewest samples below n_min */
   int few = -1;
   for (int i = 0; i < n_arms; i++)
-    if (arms[i].n < def->n_min && (few < 0 || arms[i].n < arms[few].n)) few = i;
+    if (armN(&arms[i]) < def->n_min && arms[i].n < def->n_max &&
+        (few < 0 || armN(&arms[i]) < armN(&arms[few])))
+      few = i;
   if (few >= 0) {
-    int rest = def->n_min - arms[few].n;
+    int rest = def->n_min - armN(&arms[few]);
     *arm = few;
     *count = rest < def->batch ? rest : def->batch;
     return 1;
@@ -263,8 +269,8 @@ int mgStopRace_next(const mgStopRaceDef *def, const mgStopArm *arms, int n_arms,
   double q[MG_STOPRACE_ARMS_MAX];
   for (int i = 0; i < n_arms; i++)
     q[i] = i == lead ? 0.0
-                     : mgStopRule_beats(arms[i].successes, arms[i].n, arms[lead].successes,
-                                        arms[lead].n, def->margin);
+                     : mgStopRule_beats(armS(&arms[i]), armN(&arms[i]), armS(&arms[lead]),
+                                        armN(&arms[lead]), def->margin);
   /* challengers from the likeliest to beat the leader down, while above delta */
   for (;;) {
     int c = -1;
@@ -274,7 +280,7 @@ int mgStopRace_next(const mgStopRaceDef *def, const mgStopArm *arms, int n_arms,
     int open_c = arms[c].n < def->n_max, open_l = arms[lead].n < def->n_max;
     if (open_c || open_l) {
       /* the one with fewer samples; the challenger among equals */
-      int pick = !open_l || (open_c && arms[c].n <= arms[lead].n) ? c : lead;
+      int pick = !open_l || (open_c && armN(&arms[c]) <= armN(&arms[lead])) ? c : lead;
       int rest = def->n_max - arms[pick].n;
       *arm = pick;
       *count = rest < def->batch ? rest : def->batch;
