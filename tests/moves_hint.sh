@@ -3,9 +3,10 @@
 # 12 moves, a 6-move run that misses the goal ends with "the way needs at
 # least 12 moves; the plan has 6 (--moves)" on stderr (the start route's
 # count); a 12-move run does not. Without --moves a nominal run chooses 14,
-# the fewest whose legs keep 5 cm of clearance, a robust one the legs that
-# did best under the spread; both reach the goal and say why; the paper's
-# algorithm stays at 6. Skipped where python3 is missing.
+# the fewest whose legs keep 5 cm of clearance (widened to 11 cm), a robust
+# one the legs that did best under the spread, simulated and kinematic;
+# both reach the goal and say why; the paper's algorithm stays at 6.
+# Skipped where python3 is missing.
 set -euo pipefail
 bin=$1
 src=$2
@@ -24,9 +25,9 @@ grep -qxF "microga: the way needs at least 12 moves; the plan has 6 (--moves)" s
   fail "no hint: $(cat six.err)"
 "$bin" "${args[@]}" --moves 12 --out twelve >twelve.out 2>twelve.err
 ! grep -q "the way needs" twelve.err || fail "a 12-move plan was told: $(cat twelve.err)"
-# the run's own number: nominal, the first legs that keep 5 cm
+# the run's own number: nominal, the first legs that keep 5 cm, widened
 "$bin" "${args[@]}" --robust 0 --out auto >auto.out 2>auto.err
-grep -qx "moves: 14 (14 moves keep 5.0 cm of clearance from the walls; the paper's 6 keep less than 5 cm)" auto.out ||
+grep -qx "moves: 14 (14 moves keep 11.0 cm of clearance from the walls; the paper's 6 keep less than 5 cm)" auto.out ||
   fail "auto moves: $(cat auto.out)"
 grep -q "(goal reached)" auto.out || fail "the chosen moves missed: $(head -1 auto.out)"
 python3 - auto/summary.json <<'PY'
@@ -35,12 +36,12 @@ s = json.load(open(sys.argv[1]))
 assert s["moves"] == 14 and s["moves_chosen"] == "auto", s
 assert len(s["best_chromosome"]) == 14 * 24 and len(s["best_plan"]) == 14, s
 PY
-# robust: the legs that reached the goal most often under the spread (the
-# widest margin, 19 cm, here), on 2 x K samples each and 6 x K more for
-# the three best
-"$bin" --world g12.world --seed 1 --generations 1 --spread-samples 20 --robust 2 --out sampled \
+# robust: of the 36 ways, the three the kinematic spread passes most often
+# (400 samples at 15 moves) are simulated on 8 x K samples each; the best
+# mean of the two rates wins
+"$bin" --world g12.world --seed 2 --generations 1 --spread-samples 20 --robust 2 --out sampled \
   >sampled.out 2>sampled.err
-grep -qx "moves: 15 (15 moves keep 19.0 cm of clearance from the walls; of 36 ways tried under the spread, these legs reached the goal most often, 8 of 16 times)" sampled.out ||
+grep -qx "moves: 15 (15 moves keep 15.1 cm of clearance from the walls; of 36 ways tried under the spread, these legs did best: 12 of 16 simulated and 248 of 400 kinematic executions reached the goal)" sampled.out ||
   fail "sampled moves: $(cat sampled.out)"
 grep -q "(goal reached)" sampled.out || fail "the sampled legs missed: $(head -1 sampled.out)"
 # its validation (20 executions) is below 80 %: the summary says so

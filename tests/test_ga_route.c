@@ -16,7 +16,9 @@
 #include "ensure.h"
 #include "search/ga_improved.h"
 #include "microga/optimiser.h"
+#include "microga/clearmap.h"
 #include "microga/route.h"
+#include "microga/spread.h"
 
 typedef struct Maze {
   mgWorld *world;
@@ -157,7 +159,7 @@ static void testLegs(void) {
   const double *s = m.world->start_xyzrpy;
   mgDistfield *field = inflated(&m, 0.09), *wide = inflated(&m, 0.13);
   mgChromosome c;
-  int moves = mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &codec, &c);
+  int moves = mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c);
   printf("maze2 legs at 9 cm: %d moves\n", moves);
   ENSURE(moves == 6);
   mgPlan plan;
@@ -178,15 +180,122 @@ static void testLegs(void) {
   mgCodec plain = codec;
   plain.short_turns = 0;
   mgChromosome p;
-  ENSURE(mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &plain, &p) == 6);
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &plain, &p) == 6);
   mgCodec_decode(&plain, &p, &plan);
   for (int i = 0; i < plan.n; i += 2) ENSURE(plan.cmd[i].value != 0.0);
   mgDistfield_free(field);
   mgDistfield_free(wide);
   field = inflated(&m, 0.15), wide = inflated(&m, 0.19);
   mgChromosome untouched = c;
-  ENSURE(mgRoute_legs(wide, field, s[0], s[1], s[5], 0.02, &codec, &c) == 0);
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c) == 0);
   ENSURE(memcmp(&c, &untouched, sizeof c) == 0);
+  mgDistfield_free(field);
+  mgDistfield_free(wide);
+  freeMaze(&m);
+}
+
+/* the clearance map (clearmap.h) against a brute-force search of the
+ * nearest blocked cell, at every 7th cell of maze2's field */
+static void testClearmap(void) {
+  Maze m;
+  loadMaze2(&m);
+  mgClearmap *map;
+  mgError err = {0};
+  ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
+  double h, x0, y0;
+  int nx, ny, checked = 0;
+  mgDistfield_size(m.field, &h, &nx, &ny);
+  mgDistfield_origin(m.field, &x0, &y0);
+  for (int j = 0; j < ny; j += 7)
+    for (int i = 0; i < nx; i += 7) {
+      double best = hypot(nx, ny);
+      for (int q = 0; q < ny; q++)
+        for (int p = 0; p < nx; p++)
+          if (mgDistfield_cellBlocked(m.field, p, q)) best = fmin(best, hypot(p - i, q - j));
+      double want = best > 0 ? (best - 0.5) * h : 0.0;
+      double got = mgClearmap_at(map, x0 + (i + 0.5) * h, y0 + (j + 0.5) * h);
+      ENSURE(fabs(got - want) < 1e-9);
+      checked++;
+    }
+  printf("clearance map: %d cells as a brute-force search gives\n", checked);
+  ENSURE(checked > 100);
+  /* off the grid: no clearance */
+  ENSURE(mgClearmap_at(map, x0 - 1.0, y0) == 0.0);
+  mgClearmap_free(map);
+  freeMaze(&m);
+}
+
+/* a score for the polish: minus the distance (m) from where the plan's
+ * first move ends to a point `to` */
+typedef struct Pull {
+  const mgCodec *codec;
+  const double *start, *to;
+} Pull;
+
+static double pullScore(void *user, const mgChromosome *c) {
+  const Pull *pl = user;
+  mgPlan plan;
+  mgCodec_decode(pl->codec, c, &plan);
+  double yaw = pl->start[5] + plan.cmd[0].value * MG_RAD_PER_DEG, d = plan.cmd[1].value / 100.0;
+  return -hypot(pl->start[0] + cos(yaw) * d - pl->to[0], pl->start[1] + sin(yaw) * d - pl->to[1]);
+}
+
+/* maze2's legs cut at 9 cm keep 9 cm; widened (counted up to 15 cm) their
+ * corners move off the walls and keep at least a centimetre more, in the
+ * same 6 moves, still ending at the goal's centre; the kinematic spread
+ * passes them at least as often; a polish with a score only accepts
+ * nudges that raise it */
+static void testWiden(void) {
+  Maze m;
+  loadMaze2(&m);
+  mgCodec codec = mgCodec_default();
+  codec.short_turns = 1;
+  const double *s = m.world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
+  mgDistfield *field = inflated(&m, 0.09), *wide = inflated(&m, 0.13);
+  mgClearmap *map;
+  mgError err = {0};
+  ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
+  mgChromosome cut, widened;
+  mgRouteLegsDef def = {map, 0.15, NULL, NULL, 0};
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &cut) == 6);
+  ENSURE(mgRoute_legs(wide, field, &def, s[0], s[1], s[5], 0.02, &codec, &widened) == 6);
+  mgPlan pc, pw;
+  mgCodec_decode(&codec, &cut, &pc);
+  mgCodec_decode(&codec, &widened, &pw);
+  double c_cut = mgClearmap_plan(map, s[0], s[1], s[5], &pc);
+  double c_wide = mgClearmap_plan(map, s[0], s[1], s[5], &pw);
+  printf("maze2 legs at 9 cm: %.2f cm of clearance as cut, %.2f cm widened\n", 100 * c_cut,
+         100 * c_wide);
+  ENSURE(c_cut >= 0.085 && c_cut < 0.10);
+  ENSURE(c_wide >= c_cut + 0.01);
+  double end[2];
+  ENSURE(driveIn(&m, field, &codec, &widened, end) == 0);
+  ENSURE(hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]) <= 0.03);
+  mgSpread sp = mgSpread_default();
+  uint64_t stream = mgSpread_stream(0, MG_SPREAD_STREAM_LEGS);
+  int k_cut = mgClearmap_spread(map, start, &pc, &sp, stream, 0, 1000, m.world->goal, 0.2);
+  int k_wide = mgClearmap_spread(map, start, &pw, &sp, stream, 0, 1000, m.world->goal, 0.2);
+  printf("maze2 legs under the kinematic spread: %d of 1000 as cut, %d widened\n", k_cut, k_wide);
+  ENSURE(k_cut > 900 && k_wide > 900);
+  /* the same samples, the same count; no spread: the nominal end */
+  ENSURE(mgClearmap_spread(map, start, &pw, &sp, stream, 0, 1000, m.world->goal, 0.2) == k_wide);
+  mgSpread none = {0, 0, 0, 0};
+  ENSURE(mgClearmap_spread(map, start, &pw, &none, stream, 0, 10, m.world->goal, 0.03) == 10);
+  ENSURE(mgClearmap_spread(map, start, &pw, &none, stream, 0, 10, m.world->goal, 0.001) == 0);
+  /* a polish pulling the first move's end 4 cm back gets it there within
+   * the last step's few mm, the end staying at the goal's centre */
+  double yaw = s[5] + pw.cmd[0].value * MG_RAD_PER_DEG, d = pw.cmd[1].value / 100.0 - 0.04;
+  double to[2] = {s[0] + cos(yaw) * d, s[1] + sin(yaw) * d};
+  Pull pl = {&codec, s, to};
+  mgRouteLegsDef polish = {map, 0.15, pullScore, &pl, 1000};
+  mgChromosome polished;
+  ENSURE(mgRoute_legs(wide, field, &polish, s[0], s[1], s[5], 0.02, &codec, &polished) == 6);
+  printf("polished: the first move ends %.4f m from the pull, %.4f m widened\n",
+         -pullScore(&pl, &polished), -pullScore(&pl, &widened));
+  ENSURE(-pullScore(&pl, &polished) < 0.006 && -pullScore(&pl, &widened) > 0.039);
+  ENSURE(driveIn(&m, m.field, &codec, &polished, end) == 0);
+  ENSURE(hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]) <= 0.03);
+  mgClearmap_free(map);
   mgDistfield_free(field);
   mgDistfield_free(wide);
   freeMaze(&m);
@@ -274,6 +383,8 @@ int main(void) {
   testEncodeHeading();
   testMaze2();
   testLegs();
+  testClearmap();
+  testWiden();
   testFirstPopulation();
   puts("route: ok");
   return 0;

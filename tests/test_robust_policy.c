@@ -263,7 +263,8 @@ static void testConfirmStart(void) {
 }
 
 /* no stop: the three best tried plans and the start race on their own
- * ranges after every confirmation's; the answer is the race's leader */
+ * ranges after every confirmation's, each with its test's samples as a
+ * prior; the answer is the race's leader */
 static void testRetestAndAnswer(void) {
   Fake f;
   mgRobustDef def;
@@ -294,7 +295,10 @@ static void testRetestAndAnswer(void) {
     at[a] += f.calls[c].end - f.calls[c].first;
     ENSURE(at[a] <= p.race.n_max);
   }
-  for (int a = 0; a < 4; a++) ENSURE(at[a] >= 32); /* every arm its n_min */
+  /* every arm its n_min, its test's samples counting: only the start draws them all */
+  const long prior[4] = {800, 60, 100, 0};
+  for (int a = 0; a < 4; a++) ENSURE(at[a] + prior[a] >= 32);
+  ENSURE(at[3] >= 32);
   ENSURE(p.answered);
   mgPolicy_answer(&p, &best, &answer);
   ENSURE(memcmp(answer.bit, start.bit, (size_t)answer.nbits) == 0); /* the one that never fails */
@@ -311,6 +315,46 @@ static void testRetestAndAnswer(void) {
   mgPolicy_answer(&p, &best, &answer);
   ENSURE(memcmp(answer.bit, best.bit, (size_t)answer.nbits) == 0);
   mgCache_free(cache);
+}
+
+/* the kinematic prior (mgPolicy.kin): the start, which never fails, wins
+ * the race against a plan failing 1 in 50, unless the kinematic spread
+ * puts the start at 70 % and the other at 100 %: 200 samples' worth of
+ * prior that the race's 160 fresh ones do not overturn */
+typedef struct KinFake {
+  const Fake *f;
+  int calls;
+} KinFake;
+
+static int fakeKin(void *user, const mgChromosome *c) {
+  KinFake *k = user;
+  mgPlan plan;
+  mgCodec_decode(&k->f->codec, c, &plan);
+  k->calls++;
+  return planIndex(k->f, &plan) == 0 ? 700 : MG_POLICY_KIN_SAMPLES;
+}
+
+static void testRetestKin(void) {
+  for (int with_kin = 0; with_kin < 2; with_kin++) {
+    Fake f;
+    mgRobustDef def;
+    mgCache *cache;
+    setup(&f, &def, &cache);
+    mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+    mgError err = {0};
+    tested(cache, &f.codec, 5, 100, 2, 0.004);
+    put(cache, &f.codec, 0, K, K, 0.005);
+    mgChromosome start = chromosome(&f.codec, 0), other = chromosome(&f.codec, 5), answer;
+    p.start = &start;
+    KinFake kf = {&f, 0};
+    if (with_kin) p.kin = fakeKin, p.kin_user = &kf;
+    ENSURE(mgPolicy_retest(&p, &err) == 0 && p.answered);
+    mgPolicy_answer(&p, &start, &answer);
+    const mgChromosome *want = with_kin ? &other : &start;
+    ENSURE(memcmp(answer.bit, want->bit, (size_t)answer.nbits) == 0);
+    ENSURE(kf.calls == (with_kin ? 2 : 0)); /* once a finalist */
+    mgCache_free(cache);
+  }
 }
 
 /* the scored race: 4 samples, all K only for a candidate with at most one
@@ -358,8 +402,8 @@ static void testStart(void) {
   mgDistfield *field;
   ENSURE(mgDistfield_build(w, w->goal, &fdef, &field, &err) == 0);
   mgChromosome legs, route;
-  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 1, &legs, &err) > 0);
-  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 0, &route, &err) > 0);
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 1, NULL, &legs, &err) > 0);
+  ENSURE(mgPolicy_start(w, w->goal, field, &codec, w->goal_tolerance_m, 0, NULL, &route, &err) > 0);
   ENSURE(legs.nbits == mgCodec_bits(&codec) && route.nbits == legs.nbits);
   ENSURE(memcmp(legs.bit, route.bit, (size_t)legs.nbits) != 0);
   mgDistfield_free(field);
@@ -371,6 +415,7 @@ int main(void) {
   testConfirmAndStop();
   testConfirmStart();
   testRetestAndAnswer();
+  testRetestKin();
   testScoreRace();
   testStart();
   printf("robust policy: ok\n");

@@ -7,8 +7,13 @@
  *              MG_POLICY_LEGS_MARGIN_CM down to 0 beyond the fitness's
  *              (1 cm steps, 5 mm at and below 5 cm: a hard stage's way may
  *              need every move at full length and leave a centimetre or
- *              two), that reach the goal's centre within the plan's moves;
- *              else the nominal search's route
+ *              two), that reach the goal's centre within the plan's moves,
+ *              their corners nudged wider of the walls; else the nominal
+ *              search's route. Without --moves (mgPolicy_moves) the
+ *              widening's cap is the one the kinematic spread
+ *              (clearmap.h) passes most often, and the corners are then
+ *              polished on it: more clearance lengthens the way, and each
+ *              metre of it spreads the end
  *   confirm    after each generation, the best plan when it passed all but
  *              MG_POLICY_TEST_SLACK of its K scored samples (a 98 % plan
  *              passes all 16 only 72 % of the time), then, unless that test
@@ -33,7 +38,9 @@
  *   re-test    a run the stop rule did not end races its
  *              MG_POLICY_FINALISTS best tried plans and its start
  *              (mgStopRace_default) on ranges after every confirmation's,
- *              and answers with the race's leader
+ *              each arm starting from its test's fresh samples and the
+ *              kinematic spread's count (mgPolicy.kin), and answers with
+ *              the race's leader
  *   answer     otherwise the tried plan that passed the largest share of its
  *              samples, then the most samples, the lowest fitness, the lowest
  *              bits: the K samples a plan was selected on flatter it, K + the
@@ -83,7 +90,14 @@ typedef struct mgPolicy {
   mgChromosome answer;
   mgPolicyPhase phase;       /* progress, or NULL */
   void *phase_user;
+  /* the race's prior beside each finalist's test: its successes in
+   * MG_POLICY_KIN_SAMPLES executions under the kinematic spread, on samples
+   * the start's legs were not polished on (counted as MG_POLICY_KIN_PRIOR
+   * samples); NULL: none */
+  int (*kin)(void *user, const mgChromosome *c);
+  void *kin_user;
 } mgPolicy;
+#define MG_POLICY_KIN_PRIOR 200
 
 /* most samples a cache entry holds: K and a confirmation's range */
 #define MG_POLICY_SAMPLES_MAX (MG_ROBUST_K_MAX + MG_STOPRULE_N_DEFAULT)
@@ -93,6 +107,17 @@ typedef struct mgPolicy {
 mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *cache,
                        mgSampler sampler);
 
+/* the kinematic spread the start's legs are ranked on (mgClearmap_spread):
+ * the run's spread, its goal tolerance, and a stream of its own */
+typedef struct mgPolicyKin {
+  const mgSpread *spread;
+  uint64_t stream;
+  double tolerance_m;
+} mgPolicyKin;
+#define MG_POLICY_KIN_SAMPLES 1000 /* the legs' ranking and polish use samples 0..999 */
+#define MG_POLICY_POLISH_SCORES 600 /* the polish's scores of nudged legs, at most */
+#define MG_POLICY_KIN_SAMPLES_MIN 200 /* a long maze's legs: fewer (MG_POLICY_KIN_SAMPLES x 6 / moves) */
+
 /* START. The nominal search's route (route.h: the shortest way round the
  * walls, its trace MG_ROUTE_MARGIN_M wider than field's inflation), and for
  * a robust run (robust 1) the legs above, into *route; the moves the way
@@ -101,46 +126,51 @@ mgPolicy mgPolicy_make(const mgRobustDef *def, const mgCodec *codec, mgCache *ca
  * distance field fails (a stop signal: 128 + signal).
  * field is the fitness's distance field (the guide) */
 int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield *field,
-                   const mgCodec *codec, double tolerance_m, int robust, mgChromosome *route,
-                   mgError *err);
+                   const mgCodec *codec, double tolerance_m, int robust, const mgPolicyKin *kin,
+                   mgChromosome *route, mgError *err);
 
-/* THE NUMBER OF MOVES, for a run that does not fix it. The candidates: for
- * each margin of the start's legs (above), widest first, its legs in the
- * moves they take (at least MG_POLICY_MOVES_PAPER, at most max_moves; the
- * same legs as a wider margin's once), until the paper's number fits. That number when its
- * margin is at least MG_POLICY_MOVES_MARGIN_MM. Else, with a sampler (a
- * robust run), the candidate whose legs reach the goal untouched most
- * often under the spread: all on the same MG_POLICY_MOVES_SAMPLES_K x k
- * samples (k: robust_k, --robust K) of the sampler's stream from
- * MG_POLICY_MOVES_FIRST_SAMPLE (past every test's range), then the best
- * MG_POLICY_MOVES_FINALISTS, one by one, on MG_POLICY_MOVES_MORE_K x k more, the most sampled and then the largest share
- * winning, fewer moves among equals: a long maze's spread grows with its
- * length, so a wider way of more moves often does better; its legs are
- * then the run's start. Without a sampler, the first candidate at or below
- * MG_POLICY_MOVES_MARGIN_MM. Margins go up to MG_POLICY_MOVES_MARGIN_MAX_CM
- * here, wider than the start's own MG_POLICY_LEGS_MARGIN_CM */
+/* THE NUMBER OF MOVES, for a run that does not fix it. The paper's 6 first:
+ * the first legs from MG_POLICY_LEGS_MARGIN_CM down to
+ * MG_POLICY_MOVES_MARGIN_MM that fit them, widened and polished on kin
+ * (above). Else the candidates: for each margin, widest first (up to
+ * MG_POLICY_MOVES_MARGIN_MAX_CM), its legs in the moves they take (at
+ * least MG_POLICY_MOVES_PAPER, at most max_moves; the same legs as a
+ * wider margin's once), widened to the cap kin passes most often, until
+ * the paper's number fits. With a sampler (a robust run) and kin, the
+ * MG_POLICY_MOVES_SIMULATED candidates kin passes most often are polished
+ * on it and simulated on the same MG_POLICY_MOVES_SAMPLES_K x k samples
+ * (k: robust_k, --robust K) of the sampler's stream from
+ * MG_POLICY_MOVES_FIRST_SAMPLE (past every test's range); the one whose
+ * simulated and kinematic rates average highest wins, fewer moves among
+ * equals: a long maze's spread grows with its length, so a wider way of
+ * more moves often does better; its legs are then the run's start.
+ * Without, the first candidate at or below MG_POLICY_MOVES_MARGIN_MM.
+ * kin's samples: MG_POLICY_KIN_SAMPLES for up to 6 moves, fewer for more
+ * (a sample's cost grows with the way), at least MG_POLICY_KIN_SAMPLES_MIN */
 #define MG_POLICY_MOVES_PAPER 6
 #define MG_POLICY_MOVES_MARGIN_MAX_CM 30 /* the widest margin tried (a long maze's corridors are wide) */
 #define MG_POLICY_MOVES_MARGIN_MM 50
-#define MG_POLICY_MOVES_SAMPLES_K 2 /* 32 samples with --robust 16 */
-#define MG_POLICY_MOVES_MORE_K 6    /* 96 */
-#define MG_POLICY_MOVES_FINALISTS 3
+#define MG_POLICY_MOVES_SAMPLES_K 8 /* 128 samples with --robust 16 */
+#define MG_POLICY_MOVES_SIMULATED 3 /* candidates simulated: the kinematic spread's best */
 #define MG_POLICY_MOVES_FIRST_SAMPLE (1L << 40)
 typedef struct mgPolicyMoves {
   int moves;       /* the plan's moves */
-  double margin_m; /* the clearance the legs keep with them (beyond the robot's radius) */
+  double margin_m; /* the margin the legs were cut at (beyond the robot's radius) */
+  double clearance_m; /* the least clearance the widened legs keep (clearmap.h) */
   int found;       /* 0: no legs reach the goal in max_moves (moves is then the
                       paper's); 1: legs holds them, a robust run's start */
   int candidates;  /* legs considered */
   int samples, successes; /* the chosen legs' under the spread (0: not sampled) */
+  int kin_successes, kin_samples; /* under the kinematic spread */
   mgChromosome legs;
 } mgPolicyMoves;
 /* codec: the run's gene widths (its moves ignored); sampler NULL: no
- * sampling; -1 when a distance field or the sampler fails (a stop signal:
- * 128 + signal) */
+ * sampling; kin NULL (a nominal run): the legs widened to their cap, no
+ * polish; -1 when a distance field, memory or the sampler fails (a stop
+ * signal: 128 + signal) */
 int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
-                   int max_moves, const mgSampler *sampler, int robust_k, mgPolicyMoves *out,
-                   mgError *err);
+                   int max_moves, const mgSampler *sampler, int robust_k, const mgPolicyKin *kin,
+                   mgPolicyMoves *out, mgError *err);
 
 /* after each generation: confirms best when it passed all K scored samples
  * and was not tried yet, and the start after the first; -1 only when the

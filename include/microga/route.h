@@ -23,6 +23,7 @@
 #ifndef MICROGA_ROUTE_H
 #define MICROGA_ROUTE_H
 
+#include "microga/clearmap.h"
 #include "microga/common.h"
 #include "microga/distfield.h"
 #include "microga/plan.h"
@@ -56,18 +57,35 @@ int mgRoute_chromosome(const mgDistfield *margin, const mgDistfield *field, doub
 int mgRoute_encode(const double *v, int nv, double start_yaw_rad, const mgCodec *codec,
                    mgChromosome *c);
 
+/* how mgRoute_legs shapes its legs after the cut */
+typedef struct mgRouteLegsDef {
+  /* the clearance map of the fitness's inflation, or NULL: the legs as cut */
+  const mgClearmap *clear;
+  double cap_m; /* a leg's clearance counts up to this (m) */
+  /* then, unless NULL, a score of the legs' chromosome (higher: better),
+   * which the corners are nudged to raise */
+  double (*score)(void *user, const mgChromosome *c);
+  void *user;
+  int max_scores; /* the nudges scored, at most */
+} mgRouteLegsDef;
+
 /* the route for a plan the robot's spread must not push into a wall or
  * off the goal: traced down wide's own distance to within stop_m of the
  * goal, cut into the fewest straight legs clear of field's blocked cells
  * (field: inflated for the clearance wanted; wide: a little more, so a leg
  * may cut across the trace's bends round a wall), each leg split evenly into
- * moves of at most the longest advance. A move straight on from the last
+ * moves of at most the longest advance. With def's clearance map, their
+ * inner corners are then nudged wider of the walls, each leg's clearance
+ * counted up to def->cap_m (a corner the cut leaves at exactly field's
+ * margin often has more room across the corridor); with def's score, nudged
+ * again to raise it. The legs keep their moves, the start and the end their
+ * places (def NULL: the legs as cut). A move straight on from the last
  * turns 0 deg, exactly so with codec->short_turns, where it gets no spread
  * (as moves past the way's end, which also advance 0). Returns the moves,
  * or 0 (out untouched) when the trace ends farther than stop_m or the legs
  * need more moves than codec->moves */
-int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start_x,
-                 double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
-                 mgChromosome *out);
+int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRouteLegsDef *def,
+                 double start_x, double start_y, double start_yaw_rad, double stop_m,
+                 const mgCodec *codec, mgChromosome *out);
 
 #endif

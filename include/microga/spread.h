@@ -34,8 +34,10 @@ int mgSpread_valid(const mgSpread *s);
 double mgSpread_halfWidth(const mgSpread *s, const mgCommand *cmd);
 
 /* the independent streams: samples an optimiser scores with and samples a
- * result is validated with never coincide for one seed */
-enum { MG_SPREAD_STREAM_OPTIMISE = 1, MG_SPREAD_STREAM_VALIDATE = 2 };
+ * result is validated with never coincide for one seed; the start's legs
+ * are ranked on a stream of their own (seed 0: the same start for every
+ * seed) */
+enum { MG_SPREAD_STREAM_OPTIMISE = 1, MG_SPREAD_STREAM_VALIDATE = 2, MG_SPREAD_STREAM_LEGS = 3 };
 uint64_t mgSpread_stream(uint64_t seed, int purpose);
 
 /* the error factor in [-1, 1) of command j in sample k of a stream */

@@ -199,6 +199,18 @@ static int setupField(Run *run, mgError *err) {
   return 0;
 }
 
+/* the race's kinematic prior (mgPolicy.kin): samples after those the
+ * start's legs were ranked and polished on */
+static int kinRace(void *user, const mgChromosome *c) {
+  const Run *run = user;
+  mgPlan plan;
+  mgCodec_decode(&run->def.codec, c, &plan);
+  const double *s = run->world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
+  return mgClearmap_spread(run->re.clear, start, &plan, &run->re.robust.spread,
+                           mgSpread_stream(0, MG_SPREAD_STREAM_LEGS), MG_POLICY_KIN_SAMPLES,
+                           MG_POLICY_KIN_SAMPLES, run->goal, run->def.goal_tolerance_m);
+}
+
 /* --robust: the scored samples' definition, under the run's spread (the
  * one spread every sample of the run uses) */
 static void setupRobust(Run *run) {
@@ -251,11 +263,15 @@ static int runSetup(Run *run, mgError *err) {
   if (re->field) {
     run->prog_start_s = run->start_s;
     showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
+    /* a robust run's legs are ranked on the kinematic spread */
+    mgPolicyKin kin = {&re->robust.spread, mgSpread_stream(0, MG_SPREAD_STREAM_LEGS),
+                       def->goal_tolerance_m};
+    const mgPolicyKin *legs_kin = opt->robust > 0 ? &kin : NULL;
     /* no --moves: the improved search's own number (the paper keeps 6) */
     if (opt->moves == 0) {
       if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(),
-                         opt->robust > 0 ? &re->sampler : NULL, (int)opt->robust, &run->moves,
-                         err) != 0)
+                         opt->robust > 0 ? &re->sampler : NULL, (int)opt->robust, legs_kin,
+                         &run->moves, err) != 0)
         return -1;
       def->codec.moves = run->moves.moves;
       run->moves_auto = 1;
@@ -264,7 +280,8 @@ static int runSetup(Run *run, mgError *err) {
     int own = run->moves.found && opt->robust > 0;
     int found = own ? run->moves.moves
                     : mgPolicy_start(world, run->goal, re->field, &def->codec,
-                                     def->goal_tolerance_m, opt->robust > 0, &run->route, err);
+                                     def->goal_tolerance_m, opt->robust > 0, legs_kin, &run->route,
+                                     err);
     if (own) run->route = run->moves.legs;
     if (found < 0) return -1;
     if (found) def->route = &run->route;
@@ -280,6 +297,11 @@ static int runSetup(Run *run, mgError *err) {
   run->policy.start_successes = run->moves.successes;
   run->policy.phase = policyPhase;
   run->policy.phase_user = run;
+  if (re->field && opt->robust > 0) {
+    if (mgClearmap_build(re->field, &re->clear, err) != 0) return -1;
+    run->policy.kin = kinRace;
+    run->policy.kin_user = run;
+  }
   run->prog_start_s = run->start_s;
   /* the stop rule's exact error rates, for the summary */
   if (opt->robust > 0 &&
@@ -567,6 +589,7 @@ int mgRun_optimise(Run *run, mgError *err) {
   mgPool_free(run->re.pool);
   mgCache_free(run->re.cache);
   mgDistfield_free(run->re.field);
+  mgClearmap_free(run->re.clear);
   mgConvergence_free(&run->conv);
   free(run->re.plans);
   free(run->re.evs);

@@ -7,6 +7,7 @@
 
 #include "microga/cache.h"
 #include "microga/checkpoint.h"
+#include "microga/clearmap.h"
 #include "microga/distfield.h"
 #include "microga/robust_policy.h"
 #include "microga/run.h"
@@ -20,6 +21,7 @@ typedef struct RunEval {
   mgEvaluation *evs;      /* MG_RUN_BATCH_MAX */
   int *slot;              /* per request: index into plans/evs of its miss, or -1 (cache hit) */
   mgDistfield *field;     /* --algorithm microga: selection by geodesic distance; else NULL */
+  mgClearmap *clear;      /* field's clearance, for the kinematic spread; NULL without field */
   double penalty_m;       /* collision penalty for the geodesic fitness (m) */
   mgRobustDef robust;     /* robust.samples 0: the nominal search; robust.spread: the run's */
   mgRobustPoolSampler bind;

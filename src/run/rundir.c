@@ -73,11 +73,13 @@ void mgRundir_movesReason(const mgRunSummary *s, char *buf, size_t size) {
   else if (m->samples > 0)
     snprintf(buf, size,
              "%d moves keep %.1f cm of clearance from the walls; of %d ways tried under the "
-             "spread, these legs reached the goal most often, %d of %d times",
-             moves, 100.0 * m->margin_m, m->candidates, m->successes, m->samples);
+             "spread, these legs did best: %d of %d simulated and %d of %d kinematic "
+             "executions reached the goal",
+             moves, 100.0 * m->clearance_m, m->candidates, m->successes, m->samples,
+             m->kin_successes, m->kin_samples);
   else
     snprintf(buf, size, "%d moves keep %.1f cm of clearance from the walls%s", moves,
-             100.0 * m->margin_m,
+             100.0 * m->clearance_m,
              moves > MG_POLICY_MOVES_PAPER ? "; the paper's 6 keep less than 5 cm" : "");
 }
 

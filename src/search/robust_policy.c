@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "microga/clearmap.h"
 #include "microga/route.h"
 
 /* ---------------------------------------------------------------- start */
@@ -22,6 +23,7 @@ typedef struct LegFields {
   int n;
   double inflate_m[LEGS_FIELDS_MAX];
   mgDistfield *field[LEGS_FIELDS_MAX];
+  mgClearmap *clear; /* the clearance of the fitness's inflation, which the legs are widened on */
 } LegFields;
 
 static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const double goal[2],
@@ -37,23 +39,117 @@ static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const do
   return f;
 }
 
-/* the legs at margin mm (the fields built with fields_codec's reach, once)
- * into out: their moves (0: none within legs_codec's), -1 when a field fails */
+/* the legs at margin mm (the fields built with fields_codec's reach, once),
+ * widened up to cap_m (0: as cut) and polished on score (NULL: not), into
+ * out: their moves (0: none within legs_codec's), -1 when a field fails */
 static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
-                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
-                  mgChromosome *out, mgError *err) {
+                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec, double cap_m,
+                  double (*score)(void *, const mgChromosome *), void *user, mgChromosome *out,
+                  mgError *err) {
+  if (!lf->clear) {
+    const mgDistfield *base = legField(lf, world, goal, fields_codec, 0.0, err);
+    if (!base || mgClearmap_build(base, &lf->clear, err) != 0) return -1;
+  }
   const mgDistfield *narrow = legField(lf, world, goal, fields_codec, mm / 1000.0, err);
   const mgDistfield *wide =
       narrow ? legField(lf, world, goal, fields_codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err)
              : NULL;
   if (!wide) return -1;
   const double *s = world->start_xyzrpy;
-  return mgRoute_legs(wide, narrow, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec, out);
+  mgRouteLegsDef def = {cap_m > 0 ? lf->clear : NULL, cap_m, score, user, MG_POLICY_POLISH_SCORES};
+  return mgRoute_legs(wide, narrow, &def, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec,
+                      out);
+}
+
+/* legs of codec scored on n samples of the kinematic spread (mgRouteLegsDef.score) */
+typedef struct KinScore {
+  const mgClearmap *clear;
+  const mgWorld *world;
+  const double *goal;
+  const mgCodec *codec;
+  const mgPolicyKin *kin;
+  int n;
+} KinScore;
+
+static double kinScore(void *user, const mgChromosome *c) {
+  const KinScore *k = user;
+  mgPlan plan;
+  mgCodec_decode(k->codec, c, &plan);
+  const double *s = k->world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
+  return mgClearmap_spread(k->clear, start, &plan, k->kin->spread, k->kin->stream, 0, k->n, k->goal,
+                           k->kin->tolerance_m);
+}
+
+/* the kinematic samples legs of `moves` moves are ranked on: a sample's cost
+ * grows with the way's length, so a long maze's legs get fewer */
+static int kinSamples(int moves) {
+  int n = MG_POLICY_KIN_SAMPLES * MG_POLICY_MOVES_PAPER / (moves > 0 ? moves : 1);
+  return n < MG_POLICY_KIN_SAMPLES_MIN    ? MG_POLICY_KIN_SAMPLES_MIN
+         : n > MG_POLICY_KIN_SAMPLES ? MG_POLICY_KIN_SAMPLES
+                                     : n;
+}
+
+/* the least clearance (m) legs of codec (its moves) keep, on lf's map */
+static double legsClearance(const LegFields *lf, const mgWorld *world, const mgCodec *codec,
+                            const mgChromosome *legs) {
+  mgPlan plan;
+  mgCodec_decode(codec, legs, &plan);
+  const double *s = world->start_xyzrpy;
+  return mgClearmap_plan(lf->clear, s[0], s[1], s[5], &plan);
+}
+
+/* the caps the legs at a margin are widened to, in turn (m) */
+static const double kWidenCaps[] = {0.0, 0.05, 0.075, 0.10, 0.125, 0.15, 0.20, 0.30};
+#define WIDEN_CAPS ((int)(sizeof kWidenCaps / sizeof kWidenCaps[0]))
+
+/* the legs at margin mm as cut and widened to each cap above it up to
+ * cap_max_m, the one the kinematic spread passes most often (the narrower
+ * cap among equals) into out, its cap into *cap_m and its successes of
+ * kinSamples into *kin_successes; returns their moves (0: none), -1 when
+ * a field fails. kin NULL: the legs widened to cap_max_m */
+static int screenLegsAt(LegFields *lf, const mgWorld *world, const double goal[2],
+                        const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
+                        double cap_max_m, const mgPolicyKin *kin, mgChromosome *out,
+                        double *cap_m, int *kin_successes, mgError *err) {
+  *kin_successes = 0, *cap_m = cap_max_m;
+  if (!kin)
+    return legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_max_m, NULL, NULL, out, err);
+  int moves = 0, best = -1;
+  KinScore ks = {NULL, world, goal, legs_codec, kin, kinSamples(legs_codec->moves)};
+  for (int i = 0; i < WIDEN_CAPS && kWidenCaps[i] <= cap_max_m + 1e-9; i++) {
+    if (i > 0 && kWidenCaps[i] <= mm / 1000.0) continue; /* the legs keep that already */
+    mgChromosome c;
+    int n = legsAt(lf, world, goal, fields_codec, mm, legs_codec, kWidenCaps[i], NULL, NULL, &c, err);
+    if (n <= 0) return n;
+    ks.clear = lf->clear;
+    int ok = (int)kinScore(&ks, &c);
+    if (ok > best) best = ok, *cap_m = kWidenCaps[i], moves = n, *out = c;
+  }
+  *kin_successes = best;
+  return moves;
+}
+
+/* the legs at margin mm widened to cap_m, then polished on the kinematic
+ * spread (mgRouteLegsDef.score), into *legs when they pass it more often
+ * than *kin_successes (which then takes their count); -1 when a field fails */
+static int polishLegsAt(LegFields *lf, const mgWorld *world, const double goal[2],
+                        const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
+                        double cap_m, const mgPolicyKin *kin, mgChromosome *legs,
+                        int *kin_successes, mgError *err) {
+  KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves)};
+  mgChromosome c;
+  if (legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_m, kinScore, &ks, &c, err) < 0)
+    return -1;
+  int ok = (int)kinScore(&ks, &c);
+  if (ok > *kin_successes) *kin_successes = ok, *legs = c;
+  return 0;
 }
 
 static void freeFields(LegFields *lf) {
   for (int i = 0; i < lf->n; i++) mgDistfield_free(lf->field[i]);
+  mgClearmap_free(lf->clear);
   lf->n = 0;
+  lf->clear = NULL;
 }
 
 /* the nominal route: the trace keeps out of a field inflated
@@ -73,14 +169,19 @@ static int nominalRoute(const mgWorld *world, const double goal[2], const mgDist
 }
 
 int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield *field,
-                   const mgCodec *codec, double tolerance_m, int robust, mgChromosome *route,
-                   mgError *err) {
+                   const mgCodec *codec, double tolerance_m, int robust, const mgPolicyKin *kin,
+                   mgChromosome *route, mgError *err) {
   if (!robust) return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
   LegFields lf = {0};
-  int found = 0;
+  int found = 0, ok;
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0 && !found;
-       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5)
-    found = legsAt(&lf, world, goal, codec, mm, codec, route, err);
+       mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+    double cap_m;
+    found = screenLegsAt(&lf, world, goal, codec, mm, codec, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin,
+                         route, &cap_m, &ok, err);
+    if (found > 0 && kin && polishLegsAt(&lf, world, goal, codec, mm, codec, cap_m, kin, route, &ok, err) != 0)
+      found = -1;
+  }
   freeFields(&lf);
   if (found != 0) return found;
   return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
@@ -89,7 +190,10 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
 /* one margin's legs, the moves they take, and their samples under the spread */
 typedef struct MovesCandidate {
   int moves;
-  double margin_m;
+  double margin_m, clearance_m; /* the cut's margin; the widened legs' clearance */
+  double cap_m;                 /* the widening's cap (m) */
+  int kin;                      /* successes of kinSamples(moves) under the kinematic spread */
+  int top;                      /* among the kinematic spread's best: polished and simulated */
   mgChromosome legs; /* encoded with `moves` moves */
   int samples, successes;
 } MovesCandidate;
@@ -111,16 +215,28 @@ static int sampleCandidate(const mgSampler *sampler, const mgCodec *codec, Moves
   return 0;
 }
 
-/* c ranks before d: the larger share of successes, then fewer moves */
+/* candidate c's rate under the kinematic spread */
+static double kinRate(const MovesCandidate *c) { return (double)c->kin / kinSamples(c->moves); }
+
+/* the candidates whose kinematic rate is above k's (or as high, listed before it) */
+static int kinRank(const MovesCandidate *cand, int n, int k) {
+  int above = 0;
+  for (int j = 0; j < n; j++)
+    above += kinRate(&cand[j]) > kinRate(&cand[k]) || (kinRate(&cand[j]) == kinRate(&cand[k]) && j < k);
+  return above;
+}
+
+/* c ranks before d (both simulated on as many samples): the higher mean
+ * of the simulated and the kinematic rate, then fewer moves */
 static int betterCandidate(const MovesCandidate *c, const MovesCandidate *d) {
-  long share = (long)c->successes * d->samples - (long)d->successes * c->samples;
-  return share != 0 ? share > 0 : c->moves < d->moves;
+  double score = (double)(c->successes - d->successes) / c->samples + kinRate(c) - kinRate(d);
+  return score != 0 ? score > 0 : c->moves < d->moves;
 }
 
 int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *codec,
-                   int max_moves, const mgSampler *sampler, int robust_k, mgPolicyMoves *out,
-                   mgError *err) {
-  const int first_n = MG_POLICY_MOVES_SAMPLES_K * robust_k, more_n = MG_POLICY_MOVES_MORE_K * robust_k;
+                   int max_moves, const mgSampler *sampler, int robust_k, const mgPolicyKin *kin,
+                   mgPolicyMoves *out, mgError *err) {
+  const int sim_n = MG_POLICY_MOVES_SAMPLES_K * robust_k;
   LegFields lf = {0};
   const double *s = world->start_xyzrpy;
   memset(out, 0, sizeof *out);
@@ -134,12 +250,22 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10;
        mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found && crow_m <= paper.moves * move_m;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    int n = legsAt(&lf, world, goal, &paper, mm, &paper, &out->legs, err);
+    double cap_m;
+    int n = screenLegsAt(&lf, world, goal, &paper, mm, &paper, MG_POLICY_LEGS_MARGIN_CM / 100.0,
+                         kin, &out->legs, &cap_m, &out->kin_successes, err);
+    if (n > 0 && kin &&
+        polishLegsAt(&lf, world, goal, &paper, mm, &paper, cap_m, kin, &out->legs,
+                     &out->kin_successes, err) != 0)
+      n = -1;
     if (n < 0) {
       freeFields(&lf);
       return -1;
     }
-    if (n > 0) out->found = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
+    if (n > 0) {
+      out->found = 1, out->margin_m = mm / 1000.0, out->candidates = 1;
+      out->kin_samples = kin ? kinSamples(paper.moves) : 0;
+      out->clearance_m = legsClearance(&lf, world, &paper, &out->legs);
+    }
   }
   freeFields(&lf);
   if (out->found) return 0;
@@ -156,7 +282,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     mgChromosome c;
-    int n = legsAt(&lf, world, goal, &most, mm, &most, &c, err);
+    const double cap_m = MG_POLICY_MOVES_MARGIN_MAX_CM / 100.0;
+    int n = legsAt(&lf, world, goal, &most, mm, &most, 0.0, NULL, NULL, &c, err);
     if (n < 0) {
       status = -1;
       break;
@@ -168,46 +295,54 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     m->moves = n, m->margin_m = mm / 1000.0;
     mgCodec exact = *codec;
     exact.moves = n;
-    legsAt(&lf, world, goal, &most, mm, &exact, &m->legs, err);
+    if (screenLegsAt(&lf, world, goal, &most, mm, &exact, cap_m, kin, &m->legs, &m->cap_m, &m->kin,
+                     err) < 0) {
+      status = -1;
+      break;
+    }
+    m->clearance_m = legsClearance(&lf, world, &exact, &m->legs);
     int seen = 0; /* the same legs as a wider margin's */
     for (int k = 0; k < n_cand; k++)
       seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
     n_cand += !seen;
     if (n == MG_POLICY_MOVES_PAPER) break;
   }
+  /* the kinematic spread's best few, polished on it */
+  for (int k = 0; k < n_cand && status == 0 && kin; k++) {
+    cand[k].top = kinRank(cand, n_cand, k) < MG_POLICY_MOVES_SIMULATED;
+    if (!cand[k].top) continue;
+    mgCodec exact = *codec;
+    exact.moves = cand[k].moves;
+    status = polishLegsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0), &exact,
+                          cand[k].cap_m, kin, &cand[k].legs, &cand[k].kin, err);
+    cand[k].clearance_m = legsClearance(&lf, world, &exact, &cand[k].legs);
+  }
   freeFields(&lf);
   if (status == 0 && n_cand > 0) {
     out->found = 1;
     out->candidates = n_cand;
     /* without a sampler the first at or below MG_POLICY_MOVES_MARGIN_MM (or
-     * the narrowest); else the candidates under the spread, every one on
-     * the same samples, then the best few on more */
+     * the narrowest); else the kinematic spread's best few simulated, all
+     * on the same samples, and the one whose simulated and kinematic rates
+     * average highest wins */
     int pick = n_cand - 1;
-    if (!sampler || robust_k <= 0 || n_cand == 1) {
+    if (!sampler || robust_k <= 0 || !kin || n_cand == 1) {
       for (int k = n_cand - 1; k >= 0; k--)
         if (cand[k].margin_m <= MG_POLICY_MOVES_MARGIN_MM / 1000.0 + 1e-9) pick = k;
     } else {
       for (int k = 0; k < n_cand && status == 0; k++)
-        status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, first_n, err);
-      for (int round = 0; round < MG_POLICY_MOVES_FINALISTS && status == 0; round++) {
-        /* the best not yet resampled gets the second round's samples */
-        int best = -1;
-        for (int k = 0; k < n_cand; k++)
-          if (cand[k].samples == first_n && (best < 0 || betterCandidate(&cand[k], &cand[best])))
-            best = k;
-        if (best < 0) break;
-        status = sampleCandidate(sampler, codec, &cand[best], MG_POLICY_MOVES_FIRST_SAMPLE + first_n,
-                                 more_n, err);
-      }
-      pick = 0;
-      for (int k = 1; k < n_cand; k++)
-        if (cand[k].samples > cand[pick].samples ||
-            (cand[k].samples == cand[pick].samples && betterCandidate(&cand[k], &cand[pick])))
-          pick = k;
+        if (cand[k].top)
+          status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, sim_n, err);
+      pick = -1;
+      for (int k = 0; k < n_cand; k++)
+        if (cand[k].samples > 0 && (pick < 0 || betterCandidate(&cand[k], &cand[pick]))) pick = k;
     }
     out->moves = cand[pick].moves;
     out->margin_m = cand[pick].margin_m;
+    out->clearance_m = cand[pick].clearance_m;
     out->samples = cand[pick].samples;
+    out->kin_successes = cand[pick].kin;
+    out->kin_samples = kinSamples(cand[pick].moves);
     out->successes = cand[pick].successes;
     out->legs = cand[pick].legs;
   }
@@ -385,7 +520,18 @@ int mgPolicy_retest(mgPolicy *p, mgError *err) {
   mgPlan plans[MG_POLICY_FINALISTS + 1];
   int64_t next = nextRange(p);
   mgStopRace_begin(&p->race, &next, arms, f.n);
-  for (int i = 0; i < f.n; i++) mgCodec_decode(p->codec, &f.c[i], &plans[i]);
+  for (int i = 0; i < f.n; i++) {
+    mgCodec_decode(p->codec, &f.c[i], &plans[i]);
+    /* a test's samples were fresh too: a plan tested long is raced on them */
+    arms[i].prior_n = f.ev[i]->test_samples;
+    arms[i].prior_successes = f.ev[i]->test_samples - f.ev[i]->test_failures;
+    if (p->kin) {
+      long k = p->kin(p->kin_user, &f.c[i]);
+      arms[i].prior_n += MG_POLICY_KIN_PRIOR;
+      arms[i].prior_successes += (int)((k * MG_POLICY_KIN_PRIOR + MG_POLICY_KIN_SAMPLES / 2) /
+                                       MG_POLICY_KIN_SAMPLES);
+    }
+  }
   int arm, count, drawn = 0;
   unsigned char ok[MG_ROBUST_K_MAX];
   while (mgStopRace_next(&p->race, arms, f.n, &arm, &count)) {

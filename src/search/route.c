@@ -20,6 +20,14 @@
 #define ROUTE_BFS_MAX_CELLS 4000000L /* the fewest-moves search's memory bound (24 bytes a cell) */
 #define ROUTE_REACH_MARGIN_M 1.0 /* the search's box: the plan's reach around the start plus this */
 #define ROUTE_POLL_CELLS 256 /* cells of the search between polls for a stop signal */
+#define ROUTE_WIDEN_LEGS 128        /* legs widened at most (a plan has at most 85 moves) */
+#define ROUTE_WIDEN_STEP_M 0.04     /* the first nudge */
+#define ROUTE_WIDEN_STEP_MIN_M 0.004 /* the last (halved from the first) */
+#define ROUTE_WIDEN_DIRECTIONS 8
+#define ROUTE_WIDEN_PASSES 50       /* passes over the vertices a step, at most */
+#define ROUTE_WIDEN_EPS_M 1e-4      /* a clearance wider by less is the same */
+#define ROUTE_POLISH_STEP_M 0.02    /* the polish's first nudge */
+#define ROUTE_POLISH_PASSES 10
 
 /* 1 when the chord a -> b crosses no blocked cell (the part within
  * ROUTE_START_FREE_M of a is skipped when a itself is blocked) */
@@ -286,34 +294,144 @@ static int fewestLegs(const mgDistfield *check, const double *pts, int n, double
   return nv;
 }
 
-int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, double start_x,
-                 double start_y, double start_yaw_rad, double stop_m, const mgCodec *codec,
-                 mgChromosome *out) {
+/* leg i's clearance (from v[i] to v[i + 1]), at most cap_m */
+static double legClearance(const mgClearmap *clear, const double *v, int i, double cap_m) {
+  double c = mgClearmap_segment(clear, &v[2 * i], &v[2 * i + 2]);
+  return c < cap_m ? c : cap_m;
+}
+
+/* the n clearances c in ascending order into out */
+static void ascending(const double *c, int n, double *out) {
+  for (int i = 0; i < n; i++) {
+    int at = i;
+    for (; at > 0 && out[at - 1] > c[i]; at--) out[at] = out[at - 1];
+    out[at] = c[i];
+  }
+}
+
+/* 1 when the ascending clearances a are wider than b: at the first leg
+ * where they differ by more than ROUTE_WIDEN_EPS_M, a's is larger */
+static int wider(const double *a, const double *b, int n) {
+  for (int i = 0; i < n; i++)
+    if (fabs(a[i] - b[i]) > ROUTE_WIDEN_EPS_M) return a[i] > b[i];
+  return 0;
+}
+
+/* the legs' inner vertices v[1 .. nv - 2] nudged, each in turn, to where
+ * the legs' clearances (each capped at cap_m) sort widest: the narrowest
+ * first, then the next (a leg not the narrowest is widened too), every leg
+ * i kept within pieces[i] moves of reach_m; steps of ROUTE_WIDEN_STEP_M
+ * halved down to a few mm, until no nudge widens them. The start and the
+ * end stay put */
+static void widenLegs(const mgClearmap *clear, double *v, int nv, const int *pieces,
+                      double reach_m, double cap_m) {
+  double leg[ROUTE_WIDEN_LEGS], now[ROUTE_WIDEN_LEGS], trial[ROUTE_WIDEN_LEGS];
+  if (nv < 3 || nv - 1 > ROUTE_WIDEN_LEGS) return;
+  const int legs = nv - 1;
+  for (int i = 0; i < legs; i++) leg[i] = legClearance(clear, v, i, cap_m);
+  ascending(leg, legs, now);
+  for (double step = ROUTE_WIDEN_STEP_M; step >= ROUTE_WIDEN_STEP_MIN_M; step /= 2)
+    for (int pass = 0, moved = 1; moved && pass < ROUTE_WIDEN_PASSES; pass++) {
+      moved = 0;
+      for (int i = 1; i + 1 < nv; i++) {
+        const double x = v[2 * i], y = v[2 * i + 1];
+        double best[4] = {x, y, leg[i - 1], leg[i]}; /* the vertex and its two legs */
+        for (int d = 0; d < ROUTE_WIDEN_DIRECTIONS; d++) {
+          double a = 2.0 * MG_PI * d / ROUTE_WIDEN_DIRECTIONS;
+          v[2 * i] = x + step * cos(a), v[2 * i + 1] = y + step * sin(a);
+          const double *p = &v[2 * i - 2], *q = &v[2 * i], *r = &v[2 * i + 2];
+          if (hypot(q[0] - p[0], q[1] - p[1]) > pieces[i - 1] * reach_m ||
+              hypot(r[0] - q[0], r[1] - q[1]) > pieces[i] * reach_m)
+            continue;
+          leg[i - 1] = legClearance(clear, v, i - 1, cap_m);
+          leg[i] = legClearance(clear, v, i, cap_m);
+          ascending(leg, legs, trial);
+          if (wider(trial, now, legs)) {
+            memcpy(now, trial, sizeof *now * (size_t)legs);
+            best[0] = v[2 * i], best[1] = v[2 * i + 1], best[2] = leg[i - 1], best[3] = leg[i];
+          }
+        }
+        v[2 * i] = best[0], v[2 * i + 1] = best[1], leg[i - 1] = best[2], leg[i] = best[3];
+        moved |= best[0] != x || best[1] != y;
+      }
+    }
+}
+
+/* the legs v (nv corners, leg i in pieces[i] equal moves) encoded into c;
+ * w: scratch of codec->moves + 1 vertices */
+static int encodeLegs(const double *v, int nv, const int *pieces, double start_yaw_rad,
+                      const mgCodec *codec, double *w, mgChromosome *c) {
+  int nw = 1;
+  w[0] = v[0], w[1] = v[1];
+  for (int i = 0; i + 1 < nv; i++) {
+    const double *a = &v[2 * i], *b = &v[2 * i + 2];
+    for (int p = 1; p <= pieces[i]; p++, nw++) {
+      w[2 * nw] = a[0] + (b[0] - a[0]) * p / pieces[i];
+      w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces[i];
+    }
+  }
+  return mgRoute_encode(w, nw, start_yaw_rad, codec, c);
+}
+
+/* the inner corners nudged, each in turn, to where def's score of the
+ * encoded legs is highest (steps of ROUTE_POLISH_STEP_M halved down to
+ * ROUTE_WIDEN_STEP_MIN_M, a nudge kept when it scores higher, at most
+ * ROUTE_POLISH_PASSES passes a step and def->max_scores scores in all),
+ * each leg within its moves' reach */
+static void polishLegs(const mgRouteLegsDef *def, double *v, int nv, const int *pieces,
+                       double reach_m, double start_yaw_rad, const mgCodec *codec, double *w) {
+  mgChromosome c;
+  encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, &c);
+  double now = def->score(def->user, &c);
+  int scores = 1;
+  for (double step = ROUTE_POLISH_STEP_M; step >= ROUTE_WIDEN_STEP_MIN_M && scores < def->max_scores;
+       step /= 2)
+    for (int pass = 0, moved = 1; moved && pass < ROUTE_POLISH_PASSES; pass++) {
+      moved = 0;
+      for (int i = 1; i + 1 < nv; i++) {
+        const double x = v[2 * i], y = v[2 * i + 1];
+        double best[2] = {x, y};
+        for (int d = 0; d < ROUTE_WIDEN_DIRECTIONS && scores < def->max_scores; d++) {
+          double a = 2.0 * MG_PI * d / ROUTE_WIDEN_DIRECTIONS;
+          v[2 * i] = x + step * cos(a), v[2 * i + 1] = y + step * sin(a);
+          const double *p = &v[2 * i - 2], *q = &v[2 * i], *r = &v[2 * i + 2];
+          if (hypot(q[0] - p[0], q[1] - p[1]) > pieces[i - 1] * reach_m ||
+              hypot(r[0] - q[0], r[1] - q[1]) > pieces[i] * reach_m)
+            continue;
+          encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, &c);
+          double sc = def->score(def->user, &c);
+          scores++;
+          if (sc > now) now = sc, best[0] = v[2 * i], best[1] = v[2 * i + 1];
+        }
+        v[2 * i] = best[0], v[2 * i + 1] = best[1];
+        moved |= best[0] != x || best[1] != y;
+      }
+    }
+}
+
+int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRouteLegsDef *def,
+                 double start_x, double start_y, double start_yaw_rad, double stop_m,
+                 const mgCodec *codec, mgChromosome *out) {
   double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
   double *v = malloc(sizeof *v * 2 * ROUTE_MAX_POINTS);
   double *w = malloc(sizeof *w * 2 * (size_t)(codec->moves + 1));
+  int *pieces = malloc(sizeof *pieces * (size_t)(codec->moves + 1));
   double end_m = DBL_MAX;
-  int n = pts && v && w ? trace(wide, wide, start_x, start_y, stop_m, pts, &end_m) : 0;
+  int n = pts && v && w && pieces ? trace(wide, wide, start_x, start_y, stop_m, pts, &end_m) : 0;
   int moves = 0;
   if (n >= 2 && end_m <= stop_m) {
     const double reach_m = codec->advance_max_cm / 100.0;
     int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, v), total = 0;
-    for (int i = 0; i + 1 < nv; i++)
-      total += legPieces(hypot(v[2 * i + 2] - v[2 * i], v[2 * i + 3] - v[2 * i + 1]), reach_m);
+    for (int i = 0; i + 1 < nv && total <= codec->moves; i++) {
+      pieces[i] = legPieces(hypot(v[2 * i + 2] - v[2 * i], v[2 * i + 3] - v[2 * i + 1]), reach_m);
+      total += pieces[i];
+    }
     if (nv >= 2 && total <= codec->moves) {
-      int nw = 1;
-      w[0] = v[0], w[1] = v[1];
-      for (int i = 0; i + 1 < nv; i++) {
-        const double *a = &v[2 * i], *b = &v[2 * i + 2];
-        int pieces = legPieces(hypot(b[0] - a[0], b[1] - a[1]), reach_m);
-        for (int p = 1; p <= pieces; p++, nw++) {
-          w[2 * nw] = a[0] + (b[0] - a[0]) * p / pieces;
-          w[2 * nw + 1] = a[1] + (b[1] - a[1]) * p / pieces;
-        }
-      }
-      moves = mgRoute_encode(w, nw, start_yaw_rad, codec, out);
+      if (def && def->clear) widenLegs(def->clear, v, nv, pieces, reach_m, def->cap_m);
+      if (def && def->score) polishLegs(def, v, nv, pieces, reach_m, start_yaw_rad, codec, w);
+      moves = encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, out);
     }
   }
-  free(pts), free(v), free(w);
+  free(pts), free(v), free(w), free(pieces);
   return moves;
 }
