@@ -317,6 +317,18 @@ static int wider(const double *a, const double *b, int n) {
   return 0;
 }
 
+/* corner i of v moved from (x, y) by step in direction d of
+ * ROUTE_WIDEN_DIRECTIONS; 1 when both its legs stay within their moves'
+ * reach (pieces of reach_m) */
+static int nudge(double *v, int i, double x, double y, double step, int d, const int *pieces,
+                 double reach_m) {
+  double a = 2.0 * MG_PI * d / ROUTE_WIDEN_DIRECTIONS;
+  v[2 * i] = x + step * cos(a), v[2 * i + 1] = y + step * sin(a);
+  const double *p = &v[2 * i - 2], *q = &v[2 * i], *r = &v[2 * i + 2];
+  return hypot(q[0] - p[0], q[1] - p[1]) <= pieces[i - 1] * reach_m &&
+         hypot(r[0] - q[0], r[1] - q[1]) <= pieces[i] * reach_m;
+}
+
 /* the legs' inner vertices v[1 .. nv - 2] nudged, each in turn, to where
  * the legs' clearances (each capped at cap_m) sort widest: the narrowest
  * first, then the next (a leg not the narrowest is widened too), every leg
@@ -337,12 +349,7 @@ static void widenLegs(const mgClearmap *clear, double *v, int nv, const int *pie
         const double x = v[2 * i], y = v[2 * i + 1];
         double best[4] = {x, y, leg[i - 1], leg[i]}; /* the vertex and its two legs */
         for (int d = 0; d < ROUTE_WIDEN_DIRECTIONS; d++) {
-          double a = 2.0 * MG_PI * d / ROUTE_WIDEN_DIRECTIONS;
-          v[2 * i] = x + step * cos(a), v[2 * i + 1] = y + step * sin(a);
-          const double *p = &v[2 * i - 2], *q = &v[2 * i], *r = &v[2 * i + 2];
-          if (hypot(q[0] - p[0], q[1] - p[1]) > pieces[i - 1] * reach_m ||
-              hypot(r[0] - q[0], r[1] - q[1]) > pieces[i] * reach_m)
-            continue;
+          if (!nudge(v, i, x, y, step, d, pieces, reach_m)) continue;
           leg[i - 1] = legClearance(clear, v, i - 1, cap_m);
           leg[i] = legClearance(clear, v, i, cap_m);
           ascending(leg, legs, trial);
@@ -392,12 +399,7 @@ static void polishLegs(const mgRouteLegsDef *def, double *v, int nv, const int *
         const double x = v[2 * i], y = v[2 * i + 1];
         double best[2] = {x, y};
         for (int d = 0; d < ROUTE_WIDEN_DIRECTIONS && scores < def->max_scores; d++) {
-          double a = 2.0 * MG_PI * d / ROUTE_WIDEN_DIRECTIONS;
-          v[2 * i] = x + step * cos(a), v[2 * i + 1] = y + step * sin(a);
-          const double *p = &v[2 * i - 2], *q = &v[2 * i], *r = &v[2 * i + 2];
-          if (hypot(q[0] - p[0], q[1] - p[1]) > pieces[i - 1] * reach_m ||
-              hypot(r[0] - q[0], r[1] - q[1]) > pieces[i] * reach_m)
-            continue;
+          if (!nudge(v, i, x, y, step, d, pieces, reach_m)) continue;
           encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, &c);
           double sc = def->score(def->user, &c);
           scores++;
