@@ -135,7 +135,8 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
  * (above). Else the candidates: for each margin, widest first (up to
  * MG_POLICY_MOVES_MARGIN_MAX_CM), its legs in the moves they take (at
  * least MG_POLICY_MOVES_PAPER, at most max_moves; the same legs as a
- * wider margin's once), widened to the cap kin passes most often, until
+ * wider margin's once), widened to the cap kin passes most often (up to
+ * MG_POLICY_MOVES_CAP_MAX_CM), until
  * the paper's number fits. With a sampler (a robust run) and kin, the
  * MG_POLICY_MOVES_SIMULATED candidates kin passes most often are polished
  * on it and simulated on the same MG_POLICY_MOVES_SAMPLES_K x k samples
@@ -149,6 +150,7 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
  * (a sample's cost grows with the way), at least MG_POLICY_KIN_SAMPLES_MIN */
 #define MG_POLICY_MOVES_PAPER 6
 #define MG_POLICY_MOVES_MARGIN_MAX_CM 30 /* the widest margin tried (a long maze's corridors are wide) */
+#define MG_POLICY_MOVES_CAP_MAX_CM 40 /* the widest their legs are widened to (a 1 m corridor's middle) */
 #define MG_POLICY_MOVES_MARGIN_MM 50
 #define MG_POLICY_MOVES_SAMPLES_K 8 /* 128 samples with --robust 16 */
 #define MG_POLICY_MOVES_SIMULATED 3 /* candidates simulated: the kinematic spread's best */

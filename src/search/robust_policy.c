@@ -99,7 +99,7 @@ static double legsClearance(const LegFields *lf, const mgWorld *world, const mgC
 }
 
 /* the caps the legs at a margin are widened to, in turn (m) */
-static const double kWidenCaps[] = {0.0, 0.05, 0.075, 0.10, 0.125, 0.15, 0.20, 0.30};
+static const double kWidenCaps[] = {0.0, 0.05, 0.075, 0.10, 0.125, 0.15, 0.20, 0.30, 0.40};
 #define WIDEN_CAPS ((int)(sizeof kWidenCaps / sizeof kWidenCaps[0]))
 
 /* the legs at margin mm as cut and widened to each cap above it up to
@@ -282,7 +282,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     mgChromosome c;
-    const double cap_m = MG_POLICY_MOVES_MARGIN_MAX_CM / 100.0;
+    const double cap_m = MG_POLICY_MOVES_CAP_MAX_CM / 100.0;
     int n = legsAt(&lf, world, goal, &most, mm, &most, 0.0, NULL, NULL, &c, err);
     if (n < 0) {
       status = -1;
