@@ -14,6 +14,8 @@
 #   SEEDS        seeds of obstacle1, obstacle2 and maze2 (0..9); SEEDS_<world>
 #                overrides one world's (SEEDS_maze2="0 1 2")
 #   STAGE_SEEDS  seeds of each generated stage (0)
+#   STAGE_FIRST  the generated stages' first gen-maze seed (1000; 1200 is
+#                a second held-out set of ten)
 #   K JOBS OUT   --robust K (16), --jobs (2), the run directories (a new
 #                temporary one); runs finished in OUT are not run again,
 #                interrupted ones are resumed
@@ -44,10 +46,11 @@ worldFiles() {
   if [ "$1" = stages ] || [ "$1" = stages6 ]; then
     local more=()
     [ "$1" = stages6 ] && more=(--max-moves 6)
-    [ -e "$out/$1/stage-1009.world" ] ||
-      $python "$here/scripts/gen-maze" --set "$out/$1" --count 10 --first-seed 1000 "${more[@]}" \
+    local first=${STAGE_FIRST:-1000}
+    [ -e "$out/$1/stage-$((first + 9)).world" ] ||
+      $python "$here/scripts/gen-maze" --set "$out/$1" --count 10 --first-seed "$first" "${more[@]}" \
         > /dev/null
-    for f in "$out/$1"/stage-10??.world; do echo "$f $(basename "$f" .world)"; done
+    for s in $(seq "$first" $((first + 9))); do echo "$out/$1/stage-$s.world stage-$s"; done
   else
     echo "$here/worlds/$1.world $1"
   fi
