@@ -44,6 +44,9 @@ PY
 grep -qx "moves: 15 (15 moves keep 15.1 cm of clearance from the walls; of 36 ways tried under the spread, these legs did best: 12 of 16 simulated and 248 of 400 kinematic executions reached the goal)" sampled.out ||
   fail "sampled moves: $(cat sampled.out)"
 grep -q "(goal reached)" sampled.out || fail "the sampled legs missed: $(head -1 sampled.out)"
+# the choice says how far it is: its steps (36 margins, 3 polished, 3 simulated)
+grep -Eq "^route: the start's way to the goal, step [0-9]+ of 42, [0-9.]+ s" sampled.err ||
+  fail "no progress of the moves' choice: $(cat sampled.err)"
 # its validation (20 executions) is below 80 %: the summary says so
 grep -Eq "^expect the robot to reach the goal in about [0-9]+% of executions: an open-loop plan of 15 moves drifts too far under the spread; the way is too long for an open-loop plan to be reliable$" sampled.out ||
   fail "no open-loop warning: $(cat sampled.out)"

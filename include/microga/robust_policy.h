@@ -72,7 +72,7 @@
 #define MG_POLICY_LEGS_FINE_MM 50 /* below this margin, 5 mm steps instead of 10 */
 
 /* what a policy's own simulations are for, for the run's progress */
-enum { MG_POLICY_PHASE_CONFIRM = 1, MG_POLICY_PHASE_RETEST = 2 };
+enum { MG_POLICY_PHASE_CONFIRM = 1, MG_POLICY_PHASE_RETEST = 2, MG_POLICY_PHASE_LEGS = 3 };
 /* before each batch of a phase: samples done and the phase's most */
 typedef void (*mgPolicyPhase)(void *user, int phase, int done, int total);
 
@@ -113,6 +113,11 @@ typedef struct mgPolicyKin {
   const mgSpread *spread;
   uint64_t stream;
   double tolerance_m;
+  /* MG_POLICY_PHASE_LEGS with the steps done and their most (each margin,
+   * then each best candidate's polish and simulation; 50 scores of a
+   * polish at a time), or NULL */
+  mgPolicyPhase phase;
+  void *phase_user;
 } mgPolicyKin;
 #define MG_POLICY_KIN_SAMPLES 1000 /* the legs' ranking and polish use samples 0..999 */
 #define MG_POLICY_POLISH_SCORES 600 /* the polish's scores of nudged legs, at most */

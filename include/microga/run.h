@@ -121,7 +121,9 @@ typedef struct mgRunProgress {
   double elapsed_s;
   long simulations;        /* so far, retries aside */
   long budget;             /* a robust search's simulation budget (0: none) */
-  int done, of;            /* confirm, retest, validate: samples drawn, and the most */
+  int done, of;            /* confirm, retest, validate: samples drawn, and the most; route: the
+                            * start's legs' steps done (each margin, each best candidate's
+                            * polish and simulation), and their most (0: none) */
   double left_s;           /* an estimate of the time left (< 0: unknown) */
 } mgRunProgress;
 

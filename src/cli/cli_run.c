@@ -154,7 +154,10 @@ static void progressLine(const mgRunProgress *p, char *buf, size_t size) {
     if (k_ > 0) at = (size_t)k_ < size - at ? at + (size_t)k_ : size - 1; \
   } while (0)
   switch (p->phase) {
-  case MG_RUN_PHASE_ROUTE: ADD("the start's way to the goal"); break;
+  case MG_RUN_PHASE_ROUTE:
+    ADD("the start's way to the goal");
+    if (p->of > 0) ADD(", step %d of %d", p->done + 1, p->of);
+    break;
   case MG_RUN_PHASE_SEARCH:
     ADD("generation %d/%d", r ? r->generation + 1 : 0, p->total);
     break;

@@ -169,7 +169,10 @@ static void progress(Run *run, const mgGaReport *r) {
 
 /* the policy's phases, into the progress line */
 static void policyPhase(void *user, int phase, int done, int total) {
-  showProgress(user, phase == MG_POLICY_PHASE_CONFIRM ? MG_RUN_PHASE_CONFIRM : MG_RUN_PHASE_RETEST,
+  showProgress(user,
+               phase == MG_POLICY_PHASE_CONFIRM ? MG_RUN_PHASE_CONFIRM
+               : phase == MG_POLICY_PHASE_LEGS  ? MG_RUN_PHASE_ROUTE
+                                                : MG_RUN_PHASE_RETEST,
                NULL, done, total);
 }
 
@@ -265,7 +268,7 @@ static int runSetup(Run *run, mgError *err) {
     showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
     /* a robust run's legs are ranked on the kinematic spread */
     mgPolicyKin kin = {&re->robust.spread, mgSpread_stream(0, MG_SPREAD_STREAM_LEGS),
-                       def->goal_tolerance_m};
+                       def->goal_tolerance_m, policyPhase, run};
     const mgPolicyKin *legs_kin = opt->robust > 0 ? &kin : NULL;
     /* no --moves: the improved search's own number (the paper keeps 6) */
     if (opt->moves == 0) {

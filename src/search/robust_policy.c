@@ -69,10 +69,17 @@ typedef struct KinScore {
   const mgCodec *codec;
   const mgPolicyKin *kin;
   int n;
+  int scores, step, steps; /* scored so far; the progress's step and its most */
 } KinScore;
 
+/* the legs' progress: step of steps */
+static void legsPhase(const mgPolicyKin *kin, int step, int steps) {
+  if (kin && kin->phase) kin->phase(kin->phase_user, MG_POLICY_PHASE_LEGS, step, steps);
+}
+
 static double kinScore(void *user, const mgChromosome *c) {
-  const KinScore *k = user;
+  KinScore *k = user;
+  if (++k->scores % 50 == 0) legsPhase(k->kin, k->step, k->steps);
   mgPlan plan;
   mgCodec_decode(k->codec, c, &plan);
   const double *s = k->world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
@@ -115,7 +122,7 @@ static int screenLegsAt(LegFields *lf, const mgWorld *world, const double goal[2
   if (!kin)
     return legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_max_m, NULL, NULL, out, err);
   int moves = 0, best = -1;
-  KinScore ks = {NULL, world, goal, legs_codec, kin, kinSamples(legs_codec->moves)};
+  KinScore ks = {NULL, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, 0, 0};
   for (int i = 0; i < WIDEN_CAPS && kWidenCaps[i] <= cap_max_m + 1e-9; i++) {
     if (i > 0 && kWidenCaps[i] <= mm / 1000.0) continue; /* the legs keep that already */
     mgChromosome c;
@@ -134,9 +141,10 @@ static int screenLegsAt(LegFields *lf, const mgWorld *world, const double goal[2
  * than *kin_successes (which then takes their count); -1 when a field fails */
 static int polishLegsAt(LegFields *lf, const mgWorld *world, const double goal[2],
                         const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
-                        double cap_m, const mgPolicyKin *kin, mgChromosome *legs,
-                        int *kin_successes, mgError *err) {
-  KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves)};
+                        double cap_m, const mgPolicyKin *kin, int step, int steps,
+                        mgChromosome *legs, int *kin_successes, mgError *err) {
+  KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, step,
+                 steps};
   mgChromosome c;
   if (legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_m, kinScore, &ks, &c, err) < 0)
     return -1;
@@ -179,7 +187,8 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
     double cap_m;
     found = screenLegsAt(&lf, world, goal, codec, mm, codec, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin,
                          route, &cap_m, &ok, err);
-    if (found > 0 && kin && polishLegsAt(&lf, world, goal, codec, mm, codec, cap_m, kin, route, &ok, err) != 0)
+    if (found > 0 && kin &&
+        polishLegsAt(&lf, world, goal, codec, mm, codec, cap_m, kin, 0, 1, route, &ok, err) != 0)
       found = -1;
   }
   freeFields(&lf);
@@ -198,15 +207,18 @@ typedef struct MovesCandidate {
   int samples, successes;
 } MovesCandidate;
 
-/* candidate c's outcomes on samples [first, first + n) of the sampler's stream */
+/* candidate c's outcomes on samples [first, first + n) of the sampler's
+ * stream, step of steps of the legs' progress */
 static int sampleCandidate(const mgSampler *sampler, const mgCodec *codec, MovesCandidate *c,
-                           long first, int n, mgError *err) {
+                           long first, int n, const mgPolicyKin *kin, int step, int steps,
+                           mgError *err) {
   mgCodec cc = *codec;
   cc.moves = c->moves;
   mgPlan plan;
   mgCodec_decode(&cc, &c->legs, &plan);
   unsigned char ok[MG_POLICY_CONFIRM_BATCH];
   for (int done = 0; done < n;) {
+    legsPhase(kin, step, steps);
     int k = n - done < MG_POLICY_CONFIRM_BATCH ? n - done : MG_POLICY_CONFIRM_BATCH;
     if (mgRobust_outcomes(sampler, &plan, first + done, k, ok, err) != 0) return -1;
     for (int i = 0; i < k; i++) c->successes += ok[i] != 0;
@@ -254,7 +266,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     int n = screenLegsAt(&lf, world, goal, &paper, mm, &paper, MG_POLICY_LEGS_MARGIN_CM / 100.0,
                          kin, &out->legs, &cap_m, &out->kin_successes, err);
     if (n > 0 && kin &&
-        polishLegsAt(&lf, world, goal, &paper, mm, &paper, cap_m, kin, &out->legs,
+        polishLegsAt(&lf, world, goal, &paper, mm, &paper, cap_m, kin, 0, 1, &out->legs,
                      &out->kin_successes, err) != 0)
       n = -1;
     if (n < 0) {
@@ -279,8 +291,11 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   int status = 0, n_cand = 0;
   /* from the widest margin down, each margin's legs (the same legs once),
    * until the paper's number fits */
+  const int steps = LEGS_MARGINS + 2 * MG_POLICY_MOVES_SIMULATED;
+  int step = 0;
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
+    legsPhase(kin, step++, steps);
     mgChromosome c;
     const double cap_m = MG_POLICY_MOVES_CAP_MAX_CM / 100.0;
     int n = legsAt(&lf, world, goal, &most, mm, &most, 0.0, NULL, NULL, &c, err);
@@ -313,8 +328,10 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     if (!cand[k].top) continue;
     mgCodec exact = *codec;
     exact.moves = cand[k].moves;
+    step = step > LEGS_MARGINS ? step : LEGS_MARGINS;
+    legsPhase(kin, step, steps);
     status = polishLegsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0), &exact,
-                          cand[k].cap_m, kin, &cand[k].legs, &cand[k].kin, err);
+                          cand[k].cap_m, kin, step++, steps, &cand[k].legs, &cand[k].kin, err);
     cand[k].clearance_m = legsClearance(&lf, world, &exact, &cand[k].legs);
   }
   freeFields(&lf);
@@ -332,7 +349,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     } else {
       for (int k = 0; k < n_cand && status == 0; k++)
         if (cand[k].top)
-          status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, sim_n, err);
+          status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, sim_n, kin,
+                                   step++, steps, err);
       pick = -1;
       for (int k = 0; k < n_cand; k++)
         if (cand[k].samples > 0 && (pick < 0 || betterCandidate(&cand[k], &cand[pick]))) pick = k;
