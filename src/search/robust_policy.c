@@ -351,9 +351,11 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
         if (cand[k].top)
           status = sampleCandidate(sampler, codec, &cand[k], MG_POLICY_MOVES_FIRST_SAMPLE, sim_n, kin,
                                    step++, steps, err);
+      /* (a sampler that failed leaves some unsampled: the run ends anyway) */
       pick = -1;
       for (int k = 0; k < n_cand; k++)
         if (cand[k].samples > 0 && (pick < 0 || betterCandidate(&cand[k], &cand[pick]))) pick = k;
+      if (pick < 0) pick = n_cand - 1;
     }
     out->moves = cand[pick].moves;
     out->margin_m = cand[pick].margin_m;
