@@ -232,9 +232,12 @@ static double kinRate(const MovesCandidate *c) { return (double)c->kin / kinSamp
 
 /* the candidates whose kinematic rate is above k's (or as high, listed before it) */
 static int kinRank(const MovesCandidate *cand, int n, int k) {
+  const double rk = kinRate(&cand[k]);
   int above = 0;
-  for (int j = 0; j < n; j++)
-    above += kinRate(&cand[j]) > kinRate(&cand[k]) || (kinRate(&cand[j]) == kinRate(&cand[k]) && j < k);
+  for (int j = 0; j < n; j++) {
+    const double rj = kinRate(&cand[j]);
+    above += rj > rk || (rj == rk && j < k);
+  }
   return above;
 }
 
