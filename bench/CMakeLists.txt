@@ -11,3 +11,7 @@ target_link_libraries(distfield_bench PRIVATE microga_core)
 # the stop rule off line: its exact rates, and its decisions on recorded outcomes
 add_executable(stoprule_bench stoprule.c)
 target_link_libraries(stoprule_bench PRIVATE microga_core)
+
+# the moves' choice's time, without and with the kinematic spread
+add_executable(legs_bench legs.c)
+target_link_libraries(legs_bench PRIVATE microga_core)
