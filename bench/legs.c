@@ -36,7 +36,7 @@ int main(int argc, char **argv) {
     codec.short_turns = 1;
     mgSpread spread = mgSpread_default();
     mgPolicyKin kin = {&spread, mgSpread_stream(0, MG_SPREAD_STREAM_LEGS), w->goal_tolerance_m,
-                       NULL, NULL};
+                       NULL, 0, NULL, NULL};
     for (int k = 0; k < 2; k++) {
       mgPolicyMoves m;
       double t0 = wallSeconds();

@@ -159,7 +159,7 @@ static void testLegs(void) {
   const double *s = m.world->start_xyzrpy;
   mgDistfield *field = inflated(&m, 0.09), *wide = inflated(&m, 0.13);
   mgChromosome c;
-  int moves = mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c);
+  int moves = mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c, NULL);
   printf("maze2 legs at 9 cm: %d moves\n", moves);
   ENSURE(moves == 6);
   mgPlan plan;
@@ -180,14 +180,14 @@ static void testLegs(void) {
   mgCodec plain = codec;
   plain.short_turns = 0;
   mgChromosome p;
-  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &plain, &p) == 6);
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &plain, &p, NULL) == 6);
   mgCodec_decode(&plain, &p, &plan);
   for (int i = 0; i < plan.n; i += 2) ENSURE(plan.cmd[i].value != 0.0);
   mgDistfield_free(field);
   mgDistfield_free(wide);
   field = inflated(&m, 0.15), wide = inflated(&m, 0.19);
   mgChromosome untouched = c;
-  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c) == 0);
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &c, NULL) == 0);
   ENSURE(memcmp(&c, &untouched, sizeof c) == 0);
   mgDistfield_free(field);
   mgDistfield_free(wide);
@@ -256,9 +256,10 @@ static void testWiden(void) {
   mgError err = {0};
   ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
   mgChromosome cut, widened;
-  mgRouteLegsDef def = {map, 0.15, NULL, NULL, 0};
-  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &cut) == 6);
-  ENSURE(mgRoute_legs(wide, field, &def, s[0], s[1], s[5], 0.02, &codec, &widened) == 6);
+  const double cap = 0.15;
+  mgRouteLegsDef def = {map, &cap, 1, NULL, NULL, 0};
+  ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &cut, NULL) == 6);
+  ENSURE(mgRoute_legs(wide, field, &def, s[0], s[1], s[5], 0.02, &codec, &widened, NULL) == 6);
   mgPlan pc, pw;
   mgCodec_decode(&codec, &cut, &pc);
   mgCodec_decode(&codec, &widened, &pw);
@@ -287,9 +288,9 @@ static void testWiden(void) {
   double yaw = s[5] + pw.cmd[0].value * MG_RAD_PER_DEG, d = pw.cmd[1].value / 100.0 - 0.04;
   double to[2] = {s[0] + cos(yaw) * d, s[1] + sin(yaw) * d};
   Pull pl = {&codec, s, to};
-  mgRouteLegsDef polish = {map, 0.15, pullScore, &pl, 1000};
+  mgRouteLegsDef polish = {map, &cap, 1, pullScore, &pl, 1000};
   mgChromosome polished;
-  ENSURE(mgRoute_legs(wide, field, &polish, s[0], s[1], s[5], 0.02, &codec, &polished) == 6);
+  ENSURE(mgRoute_legs(wide, field, &polish, s[0], s[1], s[5], 0.02, &codec, &polished, NULL) == 6);
   printf("polished: the first move ends %.4f m from the pull, %.4f m widened\n",
          -pullScore(&pl, &polished), -pullScore(&pl, &widened));
   ENSURE(-pullScore(&pl, &polished) < 0.006 && -pullScore(&pl, &widened) > 0.039);

@@ -49,6 +49,7 @@
 #define MICROGA_ROBUST_POLICY_H
 
 #include "microga/cache.h"
+#include "microga/clearmap.h"
 #include "microga/distfield.h"
 #include "microga/plan.h"
 #include "microga/robust.h"
@@ -113,6 +114,11 @@ typedef struct mgPolicyKin {
   const mgSpread *spread;
   uint64_t stream;
   double tolerance_m;
+  /* the clearance of the fitness field (mgDistfield_planDef) for plans of
+   * clear_moves moves, which legs of as many moves are widened on instead
+   * of building it again; NULL: built where needed */
+  const mgClearmap *clear;
+  int clear_moves;
   /* MG_POLICY_PHASE_LEGS with the steps done and their most (each margin,
    * then each best candidate's polish and simulation; 50 scores of a
    * polish at a time), or NULL */
@@ -120,6 +126,11 @@ typedef struct mgPolicyKin {
   void *phase_user;
 } mgPolicyKin;
 #define MG_POLICY_KIN_SAMPLES 1000 /* the legs' ranking and polish use samples 0..999 */
+/* chromosome c's (codec's moves) successes in samples [first, first + n)
+ * of kin's stream, executed by mgClearmap_spread from world's start on clear */
+int mgPolicy_kinSuccesses(const mgPolicyKin *kin, const mgClearmap *clear, const mgWorld *world,
+                          const double goal[2], const mgCodec *codec, const mgChromosome *c,
+                          long first, int n);
 #define MG_POLICY_POLISH_SCORES 600 /* the polish's scores of nudged legs, at most */
 #define MG_POLICY_KIN_SAMPLES_MIN 200 /* a long maze's legs: fewer (MG_POLICY_KIN_SAMPLES x 6 / moves) */
 

@@ -61,13 +61,23 @@ int mgRoute_encode(const double *v, int nv, double start_yaw_rad, const mgCodec 
 typedef struct mgRouteLegsDef {
   /* the clearance map of the fitness's inflation, or NULL: the legs as cut */
   const mgClearmap *clear;
-  double cap_m; /* a leg's clearance counts up to this (m) */
-  /* then, unless NULL, a score of the legs' chromosome (higher: better),
-   * which the corners are nudged to raise */
+  /* the caps a leg's clearance counts up to (m; 0: as cut), each tried on
+   * the same cut; with more than one, score must rank them */
+  const double *caps_m;
+  int n_caps;
+  /* unless NULL, a score of the legs' chromosome (higher: better): the cap
+   * scoring highest is kept (the first among equals), and with max_scores
+   * > 0 its corners are then nudged to raise it */
   double (*score)(void *user, const mgChromosome *c);
   void *user;
-  int max_scores; /* the nudges scored, at most */
+  int max_scores; /* the polish's nudges scored, at most (0: no polish) */
 } mgRouteLegsDef;
+
+/* which cap mgRoute_legs kept (an index into caps_m) and its score, polished */
+typedef struct mgRouteLegsPick {
+  int cap;
+  double score;
+} mgRouteLegsPick;
 
 /* the route for a plan the robot's spread must not push into a wall or
  * off the goal: traced down wide's own distance to within stop_m of the
@@ -76,16 +86,17 @@ typedef struct mgRouteLegsDef {
  * may cut across the trace's bends round a wall), each leg split evenly into
  * moves of at most the longest advance. With def's clearance map, their
  * inner corners are then nudged wider of the walls, each leg's clearance
- * counted up to def->cap_m (a corner the cut leaves at exactly field's
- * margin often has more room across the corridor); with def's score, nudged
- * again to raise it. The legs keep their moves, the start and the end their
- * places (def NULL: the legs as cut). A move straight on from the last
- * turns 0 deg, exactly so with codec->short_turns, where it gets no spread
- * (as moves past the way's end, which also advance 0). Returns the moves,
- * or 0 (out untouched) when the trace ends farther than stop_m or the legs
- * need more moves than codec->moves */
+ * counted up to a cap (a corner the cut leaves at exactly field's margin
+ * often has more room across the corridor); of several caps, the one
+ * def's score ranks first, polished on it. The trace and the cut are done
+ * once whatever the caps. The legs keep their moves, the start and the end
+ * their places (def NULL: the legs as cut). A move straight on from the
+ * last turns 0 deg, exactly so with codec->short_turns, where it gets no
+ * spread (as moves past the way's end, which also advance 0). Returns the
+ * moves, or 0 (out and pick untouched) when the trace ends farther than
+ * stop_m or the legs need more moves than codec->moves; pick may be NULL */
 int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRouteLegsDef *def,
                  double start_x, double start_y, double start_yaw_rad, double stop_m,
-                 const mgCodec *codec, mgChromosome *out);
+                 const mgCodec *codec, mgChromosome *out, mgRouteLegsPick *pick);
 
 #endif

@@ -206,12 +206,8 @@ static int setupField(Run *run, mgError *err) {
  * start's legs were ranked and polished on */
 static int kinRace(void *user, const mgChromosome *c) {
   const Run *run = user;
-  mgPlan plan;
-  mgCodec_decode(&run->def.codec, c, &plan);
-  const double *s = run->world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
-  return mgClearmap_spread(run->re.clear, start, &plan, &run->re.robust.spread,
-                           mgSpread_stream(0, MG_SPREAD_STREAM_LEGS), MG_POLICY_KIN_SAMPLES,
-                           MG_POLICY_KIN_SAMPLES, run->goal, run->def.goal_tolerance_m);
+  return mgPolicy_kinSuccesses(&run->kin, run->re.clear, run->world, run->goal, &run->def.codec, c,
+                               MG_POLICY_KIN_SAMPLES, MG_POLICY_KIN_SAMPLES);
 }
 
 /* --robust: the scored samples' definition, under the run's spread (the
@@ -266,10 +262,12 @@ static int runSetup(Run *run, mgError *err) {
   if (re->field) {
     run->prog_start_s = run->start_s;
     showProgress(run, MG_RUN_PHASE_ROUTE, NULL, 0, 0);
-    /* a robust run's legs are ranked on the kinematic spread */
-    mgPolicyKin kin = {&re->robust.spread, mgSpread_stream(0, MG_SPREAD_STREAM_LEGS),
-                       def->goal_tolerance_m, policyPhase, run};
-    const mgPolicyKin *legs_kin = opt->robust > 0 ? &kin : NULL;
+    /* a robust run's legs are ranked on the kinematic spread, against the
+     * fitness field's clearance (the race's prior uses it too) */
+    if (opt->robust > 0 && mgClearmap_build(re->field, &re->clear, err) != 0) return -1;
+    run->kin = (mgPolicyKin){&re->robust.spread, mgSpread_stream(0, MG_SPREAD_STREAM_LEGS),
+                             def->goal_tolerance_m, re->clear, def->codec.moves, policyPhase, run};
+    const mgPolicyKin *legs_kin = opt->robust > 0 ? &run->kin : NULL;
     /* no --moves: the improved search's own number (the paper keeps 6) */
     if (opt->moves == 0) {
       if (mgPolicy_moves(world, run->goal, &def->codec, (int)mgRun_maxMoves(),
@@ -300,8 +298,7 @@ static int runSetup(Run *run, mgError *err) {
   run->policy.start_successes = run->moves.successes;
   run->policy.phase = policyPhase;
   run->policy.phase_user = run;
-  if (re->field && opt->robust > 0) {
-    if (mgClearmap_build(re->field, &re->clear, err) != 0) return -1;
+  if (re->clear) {
     run->policy.kin = kinRace;
     run->policy.kin_user = run;
   }

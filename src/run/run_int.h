@@ -66,6 +66,7 @@ typedef struct Run {
   int route_moves;        /* the moves that way needs (0: no way found) */
   int moves_auto;         /* the run chose its moves (no --moves): run.moves says why */
   mgPolicyMoves moves;
+  mgPolicyKin kin;        /* a robust run's kinematic spread (mgPolicy_moves, the race's prior) */
   int confirmed;          /* the run stopped on a confirmed best plan */
   int ck_written;         /* this process wrote a checkpoint */
   mgGaReport last;        /* the last generation's report (has_report) */

@@ -23,7 +23,8 @@ typedef struct LegFields {
   int n;
   double inflate_m[LEGS_FIELDS_MAX];
   mgDistfield *field[LEGS_FIELDS_MAX];
-  mgClearmap *clear; /* the clearance of the fitness's inflation, which the legs are widened on */
+  const mgClearmap *clear; /* the clearance of the fitness's inflation, which the legs are widened on */
+  mgClearmap *own;          /* clear when built here, not the caller's (mgPolicyKin.clear) */
 } LegFields;
 
 static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const double goal[2],
@@ -39,26 +40,14 @@ static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const do
   return f;
 }
 
-/* the legs at margin mm (the fields built with fields_codec's reach, once),
- * widened up to cap_m (0: as cut) and polished on score (NULL: not), into
- * out: their moves (0: none within legs_codec's), -1 when a field fails */
-static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
-                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec, double cap_m,
-                  double (*score)(void *, const mgChromosome *), void *user, mgChromosome *out,
-                  mgError *err) {
-  if (!lf->clear) {
-    const mgDistfield *base = legField(lf, world, goal, fields_codec, 0.0, err);
-    if (!base || mgClearmap_build(base, &lf->clear, err) != 0) return -1;
-  }
-  const mgDistfield *narrow = legField(lf, world, goal, fields_codec, mm / 1000.0, err);
-  const mgDistfield *wide =
-      narrow ? legField(lf, world, goal, fields_codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err)
-             : NULL;
-  if (!wide) return -1;
-  const double *s = world->start_xyzrpy;
-  mgRouteLegsDef def = {cap_m > 0 ? lf->clear : NULL, cap_m, score, user, MG_POLICY_POLISH_SCORES};
-  return mgRoute_legs(wide, narrow, &def, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec,
-                      out);
+int mgPolicy_kinSuccesses(const mgPolicyKin *kin, const mgClearmap *clear, const mgWorld *world,
+                          const double goal[2], const mgCodec *codec, const mgChromosome *c,
+                          long first, int n) {
+  mgPlan plan;
+  mgCodec_decode(codec, c, &plan);
+  const double *s = world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
+  return mgClearmap_spread(clear, start, &plan, kin->spread, kin->stream, first, n, goal,
+                           kin->tolerance_m);
 }
 
 /* legs of codec scored on n samples of the kinematic spread (mgRouteLegsDef.score) */
@@ -80,11 +69,7 @@ static void legsPhase(const mgPolicyKin *kin, int step, int steps) {
 static double kinScore(void *user, const mgChromosome *c) {
   KinScore *k = user;
   if (++k->scores % 50 == 0) legsPhase(k->kin, k->step, k->steps);
-  mgPlan plan;
-  mgCodec_decode(k->codec, c, &plan);
-  const double *s = k->world->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
-  return mgClearmap_spread(k->clear, start, &plan, k->kin->spread, k->kin->stream, 0, k->n, k->goal,
-                           k->kin->tolerance_m);
+  return mgPolicy_kinSuccesses(k->kin, k->clear, k->world, k->goal, k->codec, c, 0, k->n);
 }
 
 /* the kinematic samples legs of `moves` moves are ranked on: a sample's cost
@@ -96,6 +81,58 @@ static int kinSamples(int moves) {
                                      : n;
 }
 
+/* the caps the legs at a margin are widened to, in turn (m) */
+static const double kWidenCaps[] = {0.0, 0.05, 0.075, 0.10, 0.125, 0.15, 0.20, 0.30, 0.40};
+#define WIDEN_CAPS ((int)(sizeof kWidenCaps / sizeof kWidenCaps[0]))
+
+/* the caps legs cut at margin mm are tried at into caps (WIDEN_CAPS at
+ * most): as cut and each above mm up to cap_max_m, ranked on kin; kin NULL
+ * (nothing to rank them on): cap_max_m alone. Returns their number */
+static int capsAt(int mm, double cap_max_m, const mgPolicyKin *kin, double *caps) {
+  if (!kin) {
+    caps[0] = cap_max_m;
+    return 1;
+  }
+  int n = 0;
+  for (int i = 0; i < WIDEN_CAPS && kWidenCaps[i] <= cap_max_m + 1e-9; i++)
+    if (i == 0 || kWidenCaps[i] > mm / 1000.0) caps[n++] = kWidenCaps[i]; /* else kept already */
+  return n;
+}
+
+/* the legs at margin mm (the fields built with fields_codec's reach, once)
+ * in legs_codec's moves, widened to each of caps (n_caps of them; 0: as
+ * cut), the one kin passes most often kept (kin NULL: caps[0]) and, with
+ * polish, polished on kin, into out, with that cap into *cap_m and kin's
+ * successes into *kin_successes (either may be NULL); step of steps: the
+ * progress. Returns the moves (0: none within legs_codec's), -1 when a
+ * field fails */
+static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
+                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
+                  const double *caps, int n_caps, const mgPolicyKin *kin, int polish, int step,
+                  int steps, mgChromosome *out, double *cap_m, int *kin_successes, mgError *err) {
+  if (!lf->clear) {
+    const mgDistfield *base = legField(lf, world, goal, fields_codec, 0.0, err);
+    if (!base || mgClearmap_build(base, &lf->own, err) != 0) return -1;
+    lf->clear = lf->own;
+  }
+  const mgDistfield *narrow = legField(lf, world, goal, fields_codec, mm / 1000.0, err);
+  const mgDistfield *wide =
+      narrow ? legField(lf, world, goal, fields_codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err)
+             : NULL;
+  if (!wide) return -1;
+  const double *s = world->start_xyzrpy;
+  KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, step,
+                 steps};
+  mgRouteLegsDef def = {lf->clear, caps, kin ? n_caps : 1, kin ? kinScore : NULL, &ks,
+                        kin && polish ? MG_POLICY_POLISH_SCORES : 0};
+  mgRouteLegsPick pick = {0, 0.0};
+  int moves = mgRoute_legs(wide, narrow, &def, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec,
+                           out, &pick);
+  if (cap_m) *cap_m = caps[pick.cap];
+  if (kin_successes) *kin_successes = (int)pick.score;
+  return moves;
+}
+
 /* the least clearance (m) legs of codec (its moves) keep, on lf's map */
 static double legsClearance(const LegFields *lf, const mgWorld *world, const mgCodec *codec,
                             const mgChromosome *legs) {
@@ -105,59 +142,11 @@ static double legsClearance(const LegFields *lf, const mgWorld *world, const mgC
   return mgClearmap_plan(lf->clear, s[0], s[1], s[5], &plan);
 }
 
-/* the caps the legs at a margin are widened to, in turn (m) */
-static const double kWidenCaps[] = {0.0, 0.05, 0.075, 0.10, 0.125, 0.15, 0.20, 0.30, 0.40};
-#define WIDEN_CAPS ((int)(sizeof kWidenCaps / sizeof kWidenCaps[0]))
-
-/* the legs at margin mm as cut and widened to each cap above it up to
- * cap_max_m, the one the kinematic spread passes most often (the narrower
- * cap among equals) into out, its cap into *cap_m and its successes of
- * kinSamples into *kin_successes; returns their moves (0: none), -1 when
- * a field fails. kin NULL: the legs widened to cap_max_m */
-static int screenLegsAt(LegFields *lf, const mgWorld *world, const double goal[2],
-                        const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
-                        double cap_max_m, const mgPolicyKin *kin, mgChromosome *out,
-                        double *cap_m, int *kin_successes, mgError *err) {
-  *kin_successes = 0, *cap_m = cap_max_m;
-  if (!kin)
-    return legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_max_m, NULL, NULL, out, err);
-  int moves = 0, best = -1;
-  KinScore ks = {NULL, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, 0, 0};
-  for (int i = 0; i < WIDEN_CAPS && kWidenCaps[i] <= cap_max_m + 1e-9; i++) {
-    if (i > 0 && kWidenCaps[i] <= mm / 1000.0) continue; /* the legs keep that already */
-    mgChromosome c;
-    int n = legsAt(lf, world, goal, fields_codec, mm, legs_codec, kWidenCaps[i], NULL, NULL, &c, err);
-    if (n <= 0) return n;
-    ks.clear = lf->clear;
-    int ok = (int)kinScore(&ks, &c);
-    if (ok > best) best = ok, *cap_m = kWidenCaps[i], moves = n, *out = c;
-  }
-  *kin_successes = best;
-  return moves;
-}
-
-/* the legs at margin mm widened to cap_m, then polished on the kinematic
- * spread (mgRouteLegsDef.score), into *legs when they pass it more often
- * than *kin_successes (which then takes their count); -1 when a field fails */
-static int polishLegsAt(LegFields *lf, const mgWorld *world, const double goal[2],
-                        const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
-                        double cap_m, const mgPolicyKin *kin, int step, int steps,
-                        mgChromosome *legs, int *kin_successes, mgError *err) {
-  KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, step,
-                 steps};
-  mgChromosome c;
-  if (legsAt(lf, world, goal, fields_codec, mm, legs_codec, cap_m, kinScore, &ks, &c, err) < 0)
-    return -1;
-  int ok = (int)kinScore(&ks, &c);
-  if (ok > *kin_successes) *kin_successes = ok, *legs = c;
-  return 0;
-}
-
 static void freeFields(LegFields *lf) {
   for (int i = 0; i < lf->n; i++) mgDistfield_free(lf->field[i]);
-  mgClearmap_free(lf->clear);
+  mgClearmap_free(lf->own);
   lf->n = 0;
-  lf->clear = NULL;
+  lf->clear = lf->own = NULL;
 }
 
 /* the nominal route: the trace keeps out of a field inflated
@@ -181,15 +170,14 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
                    mgChromosome *route, mgError *err) {
   if (!robust) return nominalRoute(world, goal, field, codec, tolerance_m, route, err);
   LegFields lf = {0};
-  int found = 0, ok;
+  if (kin && kin->clear && kin->clear_moves == codec->moves) lf.clear = kin->clear;
+  int found = 0;
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10; mm >= 0 && !found;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    double cap_m;
-    found = screenLegsAt(&lf, world, goal, codec, mm, codec, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin,
-                         route, &cap_m, &ok, err);
-    if (found > 0 && kin &&
-        polishLegsAt(&lf, world, goal, codec, mm, codec, cap_m, kin, 0, 1, route, &ok, err) != 0)
-      found = -1;
+    double caps[WIDEN_CAPS];
+    int n_caps = capsAt(mm, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin, caps);
+    found = legsAt(&lf, world, goal, codec, mm, codec, caps, n_caps, kin, 1, 0, 1, route, NULL, NULL,
+                   err);
   }
   freeFields(&lf);
   if (found != 0) return found;
@@ -260,18 +248,16 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
    * MG_POLICY_MOVES_MARGIN_MM: most worlds stop here */
   mgCodec paper = *codec;
   paper.moves = MG_POLICY_MOVES_PAPER;
+  if (kin && kin->clear && kin->clear_moves == paper.moves) lf.clear = kin->clear;
   const double crow_m = hypot(goal[0] - s[0], goal[1] - s[1]);
   const double move_m = codec->advance_max_cm / 100.0;
   for (int mm = MG_POLICY_LEGS_MARGIN_CM * 10;
        mm >= MG_POLICY_MOVES_MARGIN_MM && !out->found && crow_m <= paper.moves * move_m;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
-    double cap_m;
-    int n = screenLegsAt(&lf, world, goal, &paper, mm, &paper, MG_POLICY_LEGS_MARGIN_CM / 100.0,
-                         kin, &out->legs, &cap_m, &out->kin_successes, err);
-    if (n > 0 && kin &&
-        polishLegsAt(&lf, world, goal, &paper, mm, &paper, cap_m, kin, 0, 1, &out->legs,
-                     &out->kin_successes, err) != 0)
-      n = -1;
+    double caps[WIDEN_CAPS];
+    int n_caps = capsAt(mm, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin, caps);
+    int n = legsAt(&lf, world, goal, &paper, mm, &paper, caps, n_caps, kin, 1, 0, 1, &out->legs,
+                   NULL, &out->kin_successes, err);
     if (n < 0) {
       freeFields(&lf);
       return -1;
@@ -300,8 +286,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     legsPhase(kin, step++, steps);
     mgChromosome c;
-    const double cap_m = MG_POLICY_MOVES_CAP_MAX_CM / 100.0;
-    int n = legsAt(&lf, world, goal, &most, mm, &most, 0.0, NULL, NULL, &c, err);
+    const double as_cut = 0.0;
+    int n = legsAt(&lf, world, goal, &most, mm, &most, &as_cut, 1, NULL, 0, 0, 0, &c, NULL, NULL, err);
     if (n < 0) {
       status = -1;
       break;
@@ -313,8 +299,10 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     m->moves = n, m->margin_m = mm / 1000.0;
     mgCodec exact = *codec;
     exact.moves = n;
-    if (screenLegsAt(&lf, world, goal, &most, mm, &exact, cap_m, kin, &m->legs, &m->cap_m, &m->kin,
-                     err) < 0) {
+    double caps[WIDEN_CAPS];
+    int n_caps = capsAt(mm, MG_POLICY_MOVES_CAP_MAX_CM / 100.0, kin, caps);
+    if (legsAt(&lf, world, goal, &most, mm, &exact, caps, n_caps, kin, 0, step - 1, steps, &m->legs,
+               &m->cap_m, &m->kin, err) < 0) {
       status = -1;
       break;
     }
@@ -333,8 +321,11 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     exact.moves = cand[k].moves;
     step = step > LEGS_MARGINS ? step : LEGS_MARGINS;
     legsPhase(kin, step, steps);
-    status = polishLegsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0), &exact,
-                          cand[k].cap_m, kin, step++, steps, &cand[k].legs, &cand[k].kin, err);
+    status = legsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0), &exact,
+                    &cand[k].cap_m, 1, kin, 1, step++, steps, &cand[k].legs, NULL, &cand[k].kin,
+                    err) < 0
+                 ? -1
+                 : 0;
     cand[k].clearance_m = legsClearance(&lf, world, &exact, &cand[k].legs);
   }
   freeFields(&lf);

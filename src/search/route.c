@@ -385,11 +385,10 @@ static int encodeLegs(const double *v, int nv, const int *pieces, double start_y
  * ROUTE_WIDEN_STEP_MIN_M, a nudge kept when it scores higher, at most
  * ROUTE_POLISH_PASSES passes a step and def->max_scores scores in all),
  * each leg within its moves' reach */
-static void polishLegs(const mgRouteLegsDef *def, double *v, int nv, const int *pieces,
-                       double reach_m, double start_yaw_rad, const mgCodec *codec, double *w) {
+static double polishLegs(const mgRouteLegsDef *def, double *v, int nv, const int *pieces,
+                         double reach_m, double start_yaw_rad, const mgCodec *codec, double now,
+                         double *w) {
   mgChromosome c;
-  encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, &c);
-  double now = def->score(def->user, &c);
   int scores = 1;
   for (double step = ROUTE_POLISH_STEP_M; step >= ROUTE_WIDEN_STEP_MIN_M && scores < def->max_scores;
        step /= 2)
@@ -409,17 +408,22 @@ static void polishLegs(const mgRouteLegsDef *def, double *v, int nv, const int *
         moved |= best[0] != x || best[1] != y;
       }
     }
+  return now;
 }
 
 int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRouteLegsDef *def,
                  double start_x, double start_y, double start_yaw_rad, double stop_m,
-                 const mgCodec *codec, mgChromosome *out) {
+                 const mgCodec *codec, mgChromosome *out, mgRouteLegsPick *pick) {
   double *pts = malloc(sizeof *pts * 2 * ROUTE_MAX_POINTS);
   double *v = malloc(sizeof *v * 2 * ROUTE_MAX_POINTS);
   double *w = malloc(sizeof *w * 2 * (size_t)(codec->moves + 1));
+  double *cut = malloc(sizeof *cut * 2 * (size_t)(codec->moves + 1));
+  double *kept = malloc(sizeof *kept * 2 * (size_t)(codec->moves + 1));
   int *pieces = malloc(sizeof *pieces * (size_t)(codec->moves + 1));
   double end_m = DBL_MAX;
-  int n = pts && v && w && pieces ? trace(wide, wide, start_x, start_y, stop_m, pts, &end_m) : 0;
+  int n = pts && v && w && cut && kept && pieces
+              ? trace(wide, wide, start_x, start_y, stop_m, pts, &end_m)
+              : 0;
   int moves = 0;
   if (n >= 2 && end_m <= stop_m) {
     const double reach_m = codec->advance_max_cm / 100.0;
@@ -429,11 +433,30 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRout
       total += pieces[i];
     }
     if (nv >= 2 && total <= codec->moves) {
-      if (def && def->clear) widenLegs(def->clear, v, nv, pieces, reach_m, def->cap_m);
-      if (def && def->score) polishLegs(def, v, nv, pieces, reach_m, start_yaw_rad, codec, w);
-      moves = encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, out);
+      /* each cap widens the same cut; the one scoring highest is kept */
+      const size_t bytes = sizeof *v * 2 * (size_t)nv;
+      memcpy(cut, v, bytes);
+      memcpy(kept, v, bytes);
+      int n_caps = def && def->clear ? def->n_caps : 0, chosen = 0;
+      double best = 0.0;
+      mgChromosome c;
+      for (int k = 0; k < n_caps; k++) {
+        memcpy(v, cut, bytes);
+        if (def->caps_m[k] > 0) widenLegs(def->clear, v, nv, pieces, reach_m, def->caps_m[k]);
+        if (!def->score) {
+          memcpy(kept, v, bytes); /* one cap, nothing to rank it on */
+          break;
+        }
+        encodeLegs(v, nv, pieces, start_yaw_rad, codec, w, &c);
+        double sc = def->score(def->user, &c);
+        if (k == 0 || sc > best) best = sc, chosen = k, memcpy(kept, v, bytes);
+      }
+      if (n_caps > 0 && def->score && def->max_scores > 0)
+        best = polishLegs(def, kept, nv, pieces, reach_m, start_yaw_rad, codec, best, w);
+      moves = encodeLegs(kept, nv, pieces, start_yaw_rad, codec, w, out);
+      if (pick) pick->cap = chosen, pick->score = best;
     }
   }
-  free(pts), free(v), free(w), free(pieces);
+  free(pts), free(v), free(w), free(cut), free(kept), free(pieces);
   return moves;
 }
