@@ -6,11 +6,23 @@
  *
  * One line per world and variant: the wall time of the choice, the moves,
  * the legs' clearance and, with the kinematic spread, its count. No
- * sampler: a long maze's three best candidates are not simulated here. */
+ * sampler: a long maze's three best candidates are not simulated here.
+ *
+ *   legs_bench --plans N WORLD PLAN...
+ *
+ * The kinematic spread's count for each plan file on N samples of the
+ * stream `microga replay --spread N` executes (--spread-seed 0), so its
+ * rate sets beside the simulated one sample by sample, and the legs'
+ * clearance. */
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
+#include "microga/clearmap.h"
+#include "microga/distfield.h"
 #include "microga/robust_policy.h"
+#include "microga/run.h"
 #include "microga/spread.h"
 #include "microga/world.h"
 
@@ -20,9 +32,47 @@ static double wallSeconds(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* --plans: each plan's kinematic count on samples [0, n) of replay's stream */
+static int kinPlans(int n, const char *world_path, char **plans, int n_plans) {
+  mgWorld *w;
+  mgError err = {0};
+  if (mgWorld_load(world_path, &w, &err) != 0) {
+    fprintf(stderr, "legs_bench: %s\n", err.msg);
+    return 1;
+  }
+  mgCodec codec = mgCodec_default();
+  codec.moves = (int)mgRun_maxMoves(); /* the field reaches as far as any plan */
+  mgDistfieldDef fdef = mgDistfield_planDef(w, &codec);
+  mgDistfield *field = NULL;
+  mgClearmap *clear = NULL;
+  int status = mgDistfield_build(w, w->goal, &fdef, &field, &err) != 0 ||
+               mgClearmap_build(field, &clear, &err) != 0;
+  const mgSpread spread = mgSpread_default();
+  const double *s = w->start_xyzrpy, start[3] = {s[0], s[1], s[5]};
+  for (int i = 0; i < n_plans && !status; i++) {
+    mgPlan plan;
+    if ((status = mgPlan_read(plans[i], &plan, &err) != 0)) break;
+    int moves = 0;
+    for (int c = 0; c < plan.n; c++) moves += plan.cmd[c].type == MG_CMD_ADVANCE;
+    int k = mgClearmap_spread(clear, start, &plan, &spread,
+                              mgSpread_stream(0, MG_SPREAD_STREAM_VALIDATE), 0, n, w->goal,
+                              w->goal_tolerance_m);
+    printf("%s: %d moves, %.1f cm of clearance, %d of %d kinematic executions reach the goal (%.1f%%)\n",
+           plans[i], moves, 100.0 * mgClearmap_plan(clear, start[0], start[1], start[2], &plan), k, n,
+           100.0 * k / n);
+  }
+  if (status) fprintf(stderr, "legs_bench: %s\n", err.msg);
+  mgClearmap_free(clear);
+  mgDistfield_free(field);
+  mgWorld_free(w);
+  return status;
+}
+
 int main(int argc, char **argv) {
-  if (argc < 2) {
-    fprintf(stderr, "usage: legs_bench WORLD...\n");
+  if (argc >= 5 && strcmp(argv[1], "--plans") == 0 && atoi(argv[2]) > 0)
+    return kinPlans(atoi(argv[2]), argv[3], &argv[4], argc - 4);
+  if (argc < 2 || argv[1][0] == '-') {
+    fprintf(stderr, "usage: legs_bench WORLD...\n       legs_bench --plans N WORLD PLAN...\n");
     return 2;
   }
   for (int a = 1; a < argc; a++) {
