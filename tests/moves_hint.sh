@@ -36,12 +36,13 @@ s = json.load(open(sys.argv[1]))
 assert s["moves"] == 14 and s["moves_chosen"] == "auto", s
 assert len(s["best_chromosome"]) == 14 * 24 and len(s["best_plan"]) == 14, s
 PY
-# robust: of the 36 ways, the three the kinematic spread passes most often
-# (400 samples at 15 moves) are simulated on 8 x K samples each; the best
-# mean of the two rates wins
+# robust: of the 59 ways (each margin cut for the fewest moves and for the
+# fewest legs, the same legs once), the three the kinematic spread passes
+# most often on 2000 samples of their own are polished, ranked again and
+# simulated on 8 x K samples each; the best mean of the two rates wins
 "$bin" --world g12.world --seed 2 --generations 1 --spread-samples 20 --robust 2 --out sampled \
   >sampled.out 2>sampled.err
-grep -qx "moves: 15 (15 moves keep 15.1 cm of clearance from the walls; of 36 ways tried under the spread, these legs did best: 12 of 16 simulated and 248 of 400 kinematic executions reached the goal)" sampled.out ||
+grep -qx "moves: 15 (15 moves keep 11.9 cm of clearance from the walls; of 59 ways tried under the spread, these legs did best: 10 of 16 simulated and 1350 of 2000 kinematic executions reached the goal)" sampled.out ||
   fail "sampled moves: $(cat sampled.out)"
 grep -q "(goal reached)" sampled.out || fail "the sampled legs missed: $(head -1 sampled.out)"
 # the choice says how far it is: its steps (36 margins, 3 polished, 3 simulated)

@@ -149,8 +149,9 @@ static mgDistfield *inflated(const Maze *m, double margin_m) {
 /* --robust's start (mgRoute_legs): on maze2 with 9 cm beyond the robot's
  * radius, 4 straight legs in the plan's 6 moves, split where a leg is
  * longer than an advance with an exact 0 deg turn (short turns), kept out
- * of the 9 cm inflation and ending at the goal's centre; at 15 cm the way
- * from the start is shut, and nothing is written */
+ * of the 9 cm inflation and ending at the goal's centre; at 7 cm a cut
+ * for the fewest legs takes 7 moves in 3 legs where the fewest moves take
+ * 6 in 4; at 15 cm the way from the start is shut, and nothing is written */
 static void testLegs(void) {
   Maze m;
   loadMaze2(&m);
@@ -176,6 +177,29 @@ static void testLegs(void) {
   double miss = hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]);
   printf("maze2 legs end %.4f m from the goal's centre\n", miss);
   ENSURE(miss <= 0.03);
+  /* cut for the fewest legs instead: at 7 cm maze2's way takes 6 moves in
+   * 4 legs or 7 in 3 (a turn other than 0 deg starts each), the second
+   * out of the same inflation and ending at the goal's centre too */
+  mgCodec roomy = codec;
+  roomy.moves = 12;
+  mgDistfield *f7 = inflated(&m, 0.07), *w7 = inflated(&m, 0.11);
+  const mgRouteLegsDef legs_first = {NULL, NULL, 0, NULL, NULL, 0, 1};
+  const mgRouteLegsDef *cuts[2] = {NULL, &legs_first};
+  int want_moves[2] = {6, 7}, want_legs[2] = {4, 3};
+  for (int k = 0; k < 2; k++) {
+    mgChromosome legs;
+    int n = mgRoute_legs(w7, f7, cuts[k], s[0], s[1], s[5], 0.02, &roomy, &legs, NULL);
+    mgCodec_decode(&roomy, &legs, &plan);
+    int turns = 0;
+    for (int i = 0; i < plan.n; i += 2) turns += plan.cmd[i].value != 0.0;
+    printf("maze2 at 7 cm cut for the fewest %s: %d moves in %d legs\n", k ? "legs" : "moves", n,
+           turns);
+    ENSURE(n == want_moves[k] && turns == want_legs[k]);
+    ENSURE(driveIn(&m, f7, &roomy, &legs, end) == 0);
+    ENSURE(hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]) <= 0.03);
+  }
+  mgDistfield_free(f7);
+  mgDistfield_free(w7);
   /* without short turns no gene decodes to exactly 0 deg: the nearest */
   mgCodec plain = codec;
   plain.short_turns = 0;
@@ -257,7 +281,7 @@ static void testWiden(void) {
   ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
   mgChromosome cut, widened;
   const double cap = 0.15;
-  mgRouteLegsDef def = {map, &cap, 1, NULL, NULL, 0};
+  mgRouteLegsDef def = {map, &cap, 1, NULL, NULL, 0, 0};
   ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &cut, NULL) == 6);
   ENSURE(mgRoute_legs(wide, field, &def, s[0], s[1], s[5], 0.02, &codec, &widened, NULL) == 6);
   mgPlan pc, pw;
@@ -288,7 +312,7 @@ static void testWiden(void) {
   double yaw = s[5] + pw.cmd[0].value * MG_RAD_PER_DEG, d = pw.cmd[1].value / 100.0 - 0.04;
   double to[2] = {s[0] + cos(yaw) * d, s[1] + sin(yaw) * d};
   Pull pl = {&codec, s, to};
-  mgRouteLegsDef polish = {map, &cap, 1, pullScore, &pl, 1000};
+  mgRouteLegsDef polish = {map, &cap, 1, pullScore, &pl, 1000, 0};
   mgChromosome polished;
   ENSURE(mgRoute_legs(wide, field, &polish, s[0], s[1], s[5], 0.02, &codec, &polished, NULL) == 6);
   printf("polished: the first move ends %.4f m from the pull, %.4f m widened\n",

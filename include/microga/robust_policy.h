@@ -133,6 +133,10 @@ int mgPolicy_kinSuccesses(const mgPolicyKin *kin, const mgClearmap *clear, const
                           long first, int n);
 #define MG_POLICY_POLISH_SCORES 600 /* the polish's scores of nudged legs, at most */
 #define MG_POLICY_KIN_SAMPLES_MIN 200 /* a long maze's legs: fewer (MG_POLICY_KIN_SAMPLES x 6 / moves) */
+/* a long maze's candidates are ranked on samples of their own, after the
+ * polish's (0..999) and the race prior's (1000..1999) */
+#define MG_POLICY_KIN_RANK_FIRST 2000
+#define MG_POLICY_KIN_RANK 2000
 
 /* START. The nominal search's route (route.h: the shortest way round the
  * walls, its trace MG_ROUTE_MARGIN_M wider than field's inflation), and for
@@ -150,20 +154,22 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
  * MG_POLICY_MOVES_MARGIN_MM that fit them, widened and polished on kin
  * (above). Else the candidates: for each margin, widest first (up to
  * MG_POLICY_MOVES_MARGIN_MAX_CM), its legs in the moves they take (at
- * least MG_POLICY_MOVES_PAPER, at most max_moves; the same legs as a
- * wider margin's once), widened to the cap kin passes most often (up to
- * MG_POLICY_MOVES_CAP_MAX_CM), until
- * the paper's number fits. With a sampler (a robust run) and kin, the
- * MG_POLICY_MOVES_SIMULATED candidates kin passes most often are polished
- * on it and simulated on the same MG_POLICY_MOVES_SAMPLES_K x k samples
- * (k: robust_k, --robust K) of the sampler's stream from
- * MG_POLICY_MOVES_FIRST_SAMPLE (past every test's range); the one whose
- * simulated and kinematic rates average highest wins, fewer moves among
- * equals: a long maze's spread grows with its length, so a wider way of
- * more moves often does better; its legs are then the run's start.
- * Without, the first candidate at or below MG_POLICY_MOVES_MARGIN_MM.
- * kin's samples: MG_POLICY_KIN_SAMPLES for up to 6 moves, fewer for more
- * (a sample's cost grows with the way), at least MG_POLICY_KIN_SAMPLES_MIN */
+ * least MG_POLICY_MOVES_PAPER, at most max_moves; the same legs as a wider
+ * margin's once; with kin, a second candidate cut for the fewest legs
+ * rather than the fewest moves), widened to the cap kin passes most often
+ * (up to MG_POLICY_MOVES_CAP_MAX_CM), until the paper's number fits. With
+ * a sampler (a robust run) and kin, the MG_POLICY_MOVES_SIMULATED
+ * candidates kin passes most often on MG_POLICY_KIN_RANK samples of their
+ * own are polished on it, ranked again on those samples, and simulated on
+ * the same MG_POLICY_MOVES_SAMPLES_K x k samples (k: robust_k, --robust K)
+ * of the sampler's stream from MG_POLICY_MOVES_FIRST_SAMPLE (past every
+ * test's range); the one whose simulated and kinematic rates average
+ * highest wins, fewer moves among equals: a long maze's spread grows with
+ * its length, so a wider way of more moves often does better; its legs are
+ * then the run's start. Without, the first candidate at or below
+ * MG_POLICY_MOVES_MARGIN_MM. kin's samples for the caps and the polish:
+ * MG_POLICY_KIN_SAMPLES for up to 6 moves, fewer for more (a sample's cost
+ * grows with the way), at least MG_POLICY_KIN_SAMPLES_MIN */
 #define MG_POLICY_MOVES_PAPER 6
 #define MG_POLICY_MOVES_MARGIN_MAX_CM 30 /* the widest margin tried (a long maze's corridors are wide) */
 #define MG_POLICY_MOVES_CAP_MAX_CM 40 /* the widest their legs are widened to (a 1 m corridor's middle) */

@@ -71,6 +71,9 @@ typedef struct mgRouteLegsDef {
   double (*score)(void *user, const mgChromosome *c);
   void *user;
   int max_scores; /* the polish's nudges scored, at most (0: no polish) */
+  /* the cut: 0, the fewest moves, then the fewest legs; 1, the fewest legs,
+   * then the fewest moves (longer straight runs, often a move or two more) */
+  int legs_first;
 } mgRouteLegsDef;
 
 /* which cap mgRoute_legs kept (an index into caps_m) and its score, polished */
@@ -81,7 +84,8 @@ typedef struct mgRouteLegsPick {
 
 /* the route for a plan the robot's spread must not push into a wall or
  * off the goal: traced down wide's own distance to within stop_m of the
- * goal, cut into the fewest straight legs clear of field's blocked cells
+ * goal, cut into the fewest moves in straight legs clear of field's blocked cells
+ * (or the fewest legs, def->legs_first)
  * (field: inflated for the clearance wanted; wide: a little more, so a leg
  * may cut across the trace's bends round a wall), each leg split evenly into
  * moves of at most the longest advance. With def's clearance map, their

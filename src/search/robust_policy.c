@@ -99,15 +99,16 @@ static int capsAt(int mm, double cap_max_m, const mgPolicyKin *kin, double *caps
   return n;
 }
 
-/* the legs at margin mm (the fields built with fields_codec's reach, once)
- * in legs_codec's moves, widened to each of caps (n_caps of them; 0: as
- * cut), the one kin passes most often kept (kin NULL: caps[0]) and, with
+/* the legs at margin mm (the fields built with fields_codec's reach, once;
+ * the cut mgRouteLegsDef.legs_first) in legs_codec's moves, widened to each
+ * of caps (n_caps of them; 0: as cut), the one kin passes most often kept
+ * (kin NULL: caps[0]) and, with
  * polish, polished on kin, into out, with that cap into *cap_m and kin's
  * successes into *kin_successes (either may be NULL); step of steps: the
  * progress. Returns the moves (0: none within legs_codec's), -1 when a
  * field fails */
 static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
-                  const mgCodec *fields_codec, int mm, const mgCodec *legs_codec,
+                  const mgCodec *fields_codec, int mm, int legs_first, const mgCodec *legs_codec,
                   const double *caps, int n_caps, const mgPolicyKin *kin, int polish, int step,
                   int steps, mgChromosome *out, double *cap_m, int *kin_successes, mgError *err) {
   if (!lf->clear) {
@@ -124,7 +125,7 @@ static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
   KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, step,
                  steps};
   mgRouteLegsDef def = {lf->clear, caps, kin ? n_caps : 1, kin ? kinScore : NULL, &ks,
-                        kin && polish ? MG_POLICY_POLISH_SCORES : 0};
+                        kin && polish ? MG_POLICY_POLISH_SCORES : 0, legs_first};
   mgRouteLegsPick pick = {0, 0.0};
   int moves = mgRoute_legs(wide, narrow, &def, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec,
                            out, &pick);
@@ -176,8 +177,8 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     double caps[WIDEN_CAPS];
     int n_caps = capsAt(mm, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin, caps);
-    found = legsAt(&lf, world, goal, codec, mm, codec, caps, n_caps, kin, 1, 0, 1, route, NULL, NULL,
-                   err);
+    found = legsAt(&lf, world, goal, codec, mm, 0, codec, caps, n_caps, kin, 1, 0, 1, route, NULL,
+                   NULL, err);
   }
   freeFields(&lf);
   if (found != 0) return found;
@@ -187,9 +188,11 @@ int mgPolicy_start(const mgWorld *world, const double goal[2], const mgDistfield
 /* one margin's legs, the moves they take, and their samples under the spread */
 typedef struct MovesCandidate {
   int moves;
+  int legs_first;               /* the cut (mgRouteLegsDef) */
   double margin_m, clearance_m; /* the cut's margin; the widened legs' clearance */
   double cap_m;                 /* the widening's cap (m) */
   int kin;                      /* successes of kinSamples(moves) under the kinematic spread */
+  int rank;                     /* successes of MG_POLICY_KIN_RANK samples after the polish's */
   int top;                      /* among the kinematic spread's best: polished and simulated */
   mgChromosome legs; /* encoded with `moves` moves */
   int samples, successes;
@@ -215,8 +218,19 @@ static int sampleCandidate(const mgSampler *sampler, const mgCodec *codec, Moves
   return 0;
 }
 
-/* candidate c's rate under the kinematic spread */
-static double kinRate(const MovesCandidate *c) { return (double)c->kin / kinSamples(c->moves); }
+/* candidate c's rate under the kinematic spread, on the ranking's samples */
+static double kinRate(const MovesCandidate *c) { return (double)c->rank / MG_POLICY_KIN_RANK; }
+
+/* c's successes on the ranking's samples: past the polish's and the race
+ * prior's, and more of them than a long maze's polish can afford, so the
+ * best of many candidates is not the luckiest on a few samples */
+static int rankSamples(const LegFields *lf, const mgWorld *world, const double goal[2],
+                       const mgCodec *codec, const mgPolicyKin *kin, const MovesCandidate *c) {
+  mgCodec exact = *codec;
+  exact.moves = c->moves;
+  return mgPolicy_kinSuccesses(kin, lf->clear, world, goal, &exact, &c->legs,
+                               MG_POLICY_KIN_RANK_FIRST, MG_POLICY_KIN_RANK);
+}
 
 /* the candidates whose kinematic rate is above k's (or as high, listed before it) */
 static int kinRank(const MovesCandidate *cand, int n, int k) {
@@ -256,7 +270,7 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     double caps[WIDEN_CAPS];
     int n_caps = capsAt(mm, MG_POLICY_LEGS_MARGIN_CM / 100.0, kin, caps);
-    int n = legsAt(&lf, world, goal, &paper, mm, &paper, caps, n_caps, kin, 1, 0, 1, &out->legs,
+    int n = legsAt(&lf, world, goal, &paper, mm, 0, &paper, caps, n_caps, kin, 1, 0, 1, &out->legs,
                    NULL, &out->kin_successes, err);
     if (n < 0) {
       freeFields(&lf);
@@ -275,58 +289,68 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   mgCodec most = *codec;
   most.moves = max_moves;
   if (crow_m > max_moves * move_m) return 0;
-  MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS);
+  /* with kin, two cuts a margin: the fewest moves and the fewest legs */
+  const int cuts = kin ? 2 : 1;
+  MovesCandidate *cand = malloc(sizeof *cand * LEGS_MARGINS * (size_t)cuts);
   if (!cand) return mgError_set(err, MG_EXIT_RUNTIME, "out of memory for the moves' candidates");
   int status = 0, n_cand = 0;
   /* from the widest margin down, each margin's legs (the same legs once),
    * until the paper's number fits */
   const int steps = LEGS_MARGINS + 2 * MG_POLICY_MOVES_SIMULATED;
   int step = 0;
-  for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10; mm >= 0;
+  for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10, paper_fits = 0; mm >= 0 && !paper_fits;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     legsPhase(kin, step++, steps);
-    mgChromosome c;
-    const double as_cut = 0.0;
-    int n = legsAt(&lf, world, goal, &most, mm, &most, &as_cut, 1, NULL, 0, 0, 0, &c, NULL, NULL, err);
-    if (n < 0) {
-      status = -1;
-      break;
+    for (int cut = 0; cut < cuts && status == 0; cut++) {
+      mgChromosome c;
+      const double as_cut = 0.0;
+      int n = legsAt(&lf, world, goal, &most, mm, cut, &most, &as_cut, 1, NULL, 0, 0, 0, &c, NULL,
+                     NULL, err);
+      if (n < 0) {
+        status = -1;
+        break;
+      }
+      if (n == 0) continue;
+      if (n < MG_POLICY_MOVES_PAPER) n = MG_POLICY_MOVES_PAPER;
+      paper_fits |= cut == 0 && n == MG_POLICY_MOVES_PAPER;
+      MovesCandidate *m = &cand[n_cand];
+      memset(m, 0, sizeof *m);
+      m->moves = n, m->legs_first = cut, m->margin_m = mm / 1000.0;
+      mgCodec exact = *codec;
+      exact.moves = n;
+      double caps[WIDEN_CAPS];
+      int n_caps = capsAt(mm, MG_POLICY_MOVES_CAP_MAX_CM / 100.0, kin, caps);
+      if (legsAt(&lf, world, goal, &most, mm, cut, &exact, caps, n_caps, kin, 0, step - 1, steps,
+                 &m->legs, &m->cap_m, &m->kin, err) < 0) {
+        status = -1;
+        break;
+      }
+      m->clearance_m = legsClearance(&lf, world, &exact, &m->legs);
+      if (kin) m->rank = rankSamples(&lf, world, goal, codec, kin, m);
+      int seen = 0; /* the same legs as a wider margin's or the other cut's */
+      for (int k = 0; k < n_cand; k++)
+        seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
+      n_cand += !seen;
     }
-    if (n == 0) continue;
-    if (n < MG_POLICY_MOVES_PAPER) n = MG_POLICY_MOVES_PAPER;
-    MovesCandidate *m = &cand[n_cand];
-    memset(m, 0, sizeof *m);
-    m->moves = n, m->margin_m = mm / 1000.0;
-    mgCodec exact = *codec;
-    exact.moves = n;
-    double caps[WIDEN_CAPS];
-    int n_caps = capsAt(mm, MG_POLICY_MOVES_CAP_MAX_CM / 100.0, kin, caps);
-    if (legsAt(&lf, world, goal, &most, mm, &exact, caps, n_caps, kin, 0, step - 1, steps, &m->legs,
-               &m->cap_m, &m->kin, err) < 0) {
-      status = -1;
-      break;
-    }
-    m->clearance_m = legsClearance(&lf, world, &exact, &m->legs);
-    int seen = 0; /* the same legs as a wider margin's */
-    for (int k = 0; k < n_cand; k++)
-      seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
-    n_cand += !seen;
-    if (n == MG_POLICY_MOVES_PAPER) break;
+    if (status != 0) break;
   }
-  /* the kinematic spread's best few, polished on it */
-  for (int k = 0; k < n_cand && status == 0 && kin; k++) {
+  /* the kinematic spread's best few (all chosen before any is polished),
+   * polished on it and ranked again */
+  for (int k = 0; k < n_cand && status == 0 && kin; k++)
     cand[k].top = kinRank(cand, n_cand, k) < MG_POLICY_MOVES_SIMULATED;
+  for (int k = 0; k < n_cand && status == 0 && kin; k++) {
     if (!cand[k].top) continue;
     mgCodec exact = *codec;
     exact.moves = cand[k].moves;
     step = step > LEGS_MARGINS ? step : LEGS_MARGINS;
     legsPhase(kin, step, steps);
-    status = legsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0), &exact,
-                    &cand[k].cap_m, 1, kin, 1, step++, steps, &cand[k].legs, NULL, &cand[k].kin,
-                    err) < 0
+    status = legsAt(&lf, world, goal, &most, (int)lround(cand[k].margin_m * 1000.0),
+                    cand[k].legs_first, &exact, &cand[k].cap_m, 1, kin, 1, step++, steps,
+                    &cand[k].legs, NULL, &cand[k].kin, err) < 0
                  ? -1
                  : 0;
     cand[k].clearance_m = legsClearance(&lf, world, &exact, &cand[k].legs);
+    cand[k].rank = rankSamples(&lf, world, goal, codec, kin, &cand[k]);
   }
   freeFields(&lf);
   if (status == 0 && n_cand > 0) {
@@ -355,8 +379,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
     out->margin_m = cand[pick].margin_m;
     out->clearance_m = cand[pick].clearance_m;
     out->samples = cand[pick].samples;
-    out->kin_successes = cand[pick].kin;
-    out->kin_samples = kinSamples(cand[pick].moves);
+    out->kin_successes = kin ? cand[pick].rank : cand[pick].kin;
+    out->kin_samples = kin ? MG_POLICY_KIN_RANK : kinSamples(cand[pick].moves);
     out->successes = cand[pick].successes;
     out->legs = cand[pick].legs;
   }

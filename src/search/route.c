@@ -265,11 +265,13 @@ static int legPieces(double len_m, double reach_m) { return (int)ceil(len_m / re
 
 /* the vertices (into v, the start first) of the polyline on the trace with
  * the fewest moves of at most reach_m (each leg split evenly), then the
- * fewest legs, its legs clear of check's blocked cells and at most
- * max_leg_m long; returns them, or 0 (out of memory) */
+ * fewest legs (legs_first: the fewest legs, then the fewest moves), its
+ * legs clear of check's blocked cells and at most max_leg_m long; returns
+ * them, or 0 (out of memory) */
 static int fewestLegs(const mgDistfield *check, const double *pts, int n, double reach_m,
-                      double max_leg_m, double *v) {
-  long *cost = malloc(sizeof *cost * (size_t)n); /* moves * n + legs to each point */
+                      double max_leg_m, int legs_first, double *v) {
+  /* to each point: moves * n + legs, or legs * n + moves (either below n a point) */
+  long *cost = malloc(sizeof *cost * (size_t)n);
   int *pred = malloc(sizeof *pred * (size_t)n), nv = 0;
   if (cost && pred) {
     for (int i = 0; i < n; i++) cost[i] = LONG_MAX, pred[i] = -1;
@@ -282,7 +284,8 @@ static int fewestLegs(const mgDistfield *check, const double *pts, int n, double
         if (len > max_leg_m) break;
         /* the trace's own steps are clear or it is stuck in the inflation anyway */
         if (k > i + 1 && !chordClear(check, a, b)) continue;
-        long c = cost[i] + (long)legPieces(len, reach_m) * n + 1;
+        long pieces = legPieces(len, reach_m);
+        long c = cost[i] + (legs_first ? n + pieces : pieces * n + 1);
         if (c < cost[k]) cost[k] = c, pred[k] = i;
       }
     }
@@ -427,7 +430,8 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRout
   int moves = 0;
   if (n >= 2 && end_m <= stop_m) {
     const double reach_m = codec->advance_max_cm / 100.0;
-    int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, v), total = 0;
+    int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, def && def->legs_first, v),
+        total = 0;
     for (int i = 0; i + 1 < nv && total <= codec->moves; i++) {
       pieces[i] = legPieces(hypot(v[2 * i + 2] - v[2 * i], v[2 * i + 3] - v[2 * i + 1]), reach_m);
       total += pieces[i];
