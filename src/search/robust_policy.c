@@ -301,6 +301,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
   for (int mm = MG_POLICY_MOVES_MARGIN_MAX_CM * 10, paper_fits = 0; mm >= 0 && !paper_fits;
        mm -= mm > MG_POLICY_LEGS_FINE_MM ? 10 : 5) {
     legsPhase(kin, step++, steps);
+    mgChromosome cut0; /* the fewest moves' legs as cut */
+    memset(&cut0, 0, sizeof cut0);
     for (int cut = 0; cut < cuts && status == 0; cut++) {
       mgChromosome c;
       const double as_cut = 0.0;
@@ -311,6 +313,8 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
         break;
       }
       if (n == 0) continue;
+      if (cut == 0) cut0 = c;
+      else if (memcmp(&c, &cut0, sizeof c) == 0) continue; /* cut as the fewest moves: not widened twice */
       if (n < MG_POLICY_MOVES_PAPER) n = MG_POLICY_MOVES_PAPER;
       paper_fits |= cut == 0 && n == MG_POLICY_MOVES_PAPER;
       MovesCandidate *m = &cand[n_cand];
