@@ -95,6 +95,12 @@ static void setup(Fake *f, mgRobustDef *def, mgCache **cache) {
   ENSURE(mgCache_create(mgCodec_bits(&f->codec), cache, &err) == 0);
 }
 
+/* setup, and the policy that samples through f */
+static mgPolicy fakePolicy(Fake *f, mgRobustDef *def, mgCache **cache) {
+  setup(f, def, cache);
+  return mgPolicy_make(def, &f->codec, *cache, (mgSampler){fakeSample, f});
+}
+
 /* candidate i in the cache with `samples` samples, `successes` passed, n
  * of them (f failed) its test's */
 static void entry(mgCache *cache, const mgCodec *codec, int i, int samples, int successes, int n,
@@ -174,8 +180,7 @@ static void testConfirmAndStop(void) {
   Fake f;
   mgRobustDef def;
   mgCache *cache;
-  setup(&f, &def, &cache);
-  mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  mgPolicy p = fakePolicy(&f, &def, &cache);
   mgError err = {0};
   for (int i = 0; i < 4; i++) put(cache, &f.codec, i, K, K, 0.01 * (i + 1));
   put(cache, &f.codec, 5, K, K - 2, 0.02); /* missed two of its K: never up for confirmation */
@@ -228,8 +233,7 @@ static void testConfirmStart(void) {
   Fake f;
   mgRobustDef def;
   mgCache *cache;
-  setup(&f, &def, &cache);
-  mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  mgPolicy p = fakePolicy(&f, &def, &cache);
   mgError err = {0};
   put(cache, &f.codec, 3, K, K, 0.01);
   put(cache, &f.codec, 0, 4, 2, 0.02);
@@ -269,8 +273,7 @@ static void testRetestAndAnswer(void) {
   Fake f;
   mgRobustDef def;
   mgCache *cache;
-  setup(&f, &def, &cache);
-  mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  mgPolicy p = fakePolicy(&f, &def, &cache);
   mgError err = {0};
   /* as tests that did not accept left them */
   tested(cache, &f.codec, 3, 3, 3, 0.001);     /* rejected */
@@ -339,8 +342,7 @@ static void testRetestKin(void) {
     Fake f;
     mgRobustDef def;
     mgCache *cache;
-    setup(&f, &def, &cache);
-    mgPolicy p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+    mgPolicy p = fakePolicy(&f, &def, &cache);
     mgError err = {0};
     tested(cache, &f.codec, 5, 100, 2, 0.004);
     put(cache, &f.codec, 0, K, K, 0.005);

@@ -136,8 +136,8 @@ int mgClearmap_spread(const mgClearmap *map, const double start[3], const mgPlan
       double dx = cos(yaw) * cmd->value / 100.0, dy = sin(yaw) * cmd->value / 100.0;
       /* read every cell, and no farther than the first contact */
       int steps = (int)ceil(cmd->value / 100.0 / map->h);
-      for (int k = 1; k <= steps && clear; k++)
-        clear = mgClearmap_at(map, at[0] + dx * k / steps, at[1] + dy * k / steps) > 0;
+      for (int s = 1; s <= steps && clear; s++)
+        clear = mgClearmap_at(map, at[0] + dx * s / steps, at[1] + dy * s / steps) > 0;
       at[0] += dx, at[1] += dy;
     }
     successes += clear && hypot(at[0] - goal[0], at[1] - goal[1]) <= tolerance_m;

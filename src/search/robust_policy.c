@@ -330,11 +330,12 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
         break;
       }
       m->clearance_m = legsClearance(&lf, world, &exact, &m->legs);
-      if (kin) m->rank = rankSamples(&lf, world, goal, codec, kin, m);
       int seen = 0; /* the same legs as a wider margin's or the other cut's */
       for (int k = 0; k < n_cand; k++)
         seen |= cand[k].moves == n && memcmp(cand[k].legs.bit, m->legs.bit, (size_t)m->legs.nbits) == 0;
-      n_cand += !seen;
+      if (seen) continue;
+      if (kin) m->rank = rankSamples(&lf, world, goal, codec, kin, m);
+      n_cand++;
     }
     if (status != 0) break;
   }
