@@ -17,6 +17,7 @@
 #include "search/ga_improved.h"
 #include "microga/optimiser.h"
 #include "microga/clearmap.h"
+#include "microga/rng.h"
 #include "microga/route.h"
 #include "microga/spread.h"
 
@@ -249,6 +250,65 @@ static void testClearmap(void) {
   freeMaze(&m);
 }
 
+/* one execution of plan from start on map as the kinematic spread defines
+ * it (clearmap.h), every cell read: the outcome mgClearmap_spread must give */
+static int everyCell(const mgClearmap *map, const double start[3], const mgPlan *p,
+                     double h, const double goal[2]) {
+  double yaw = start[2], at[2] = {start[0], start[1]};
+  int clear = mgClearmap_at(map, at[0], at[1]) > 0;
+  for (int i = 0; i < p->n && clear; i++) {
+    if (p->cmd[i].type == MG_CMD_TURN) {
+      yaw += p->cmd[i].value * MG_RAD_PER_DEG;
+      continue;
+    }
+    double dx = cos(yaw) * p->cmd[i].value / 100.0, dy = sin(yaw) * p->cmd[i].value / 100.0;
+    int steps = (int)ceil(p->cmd[i].value / 100.0 / h);
+    for (int s = 1; s <= steps && clear; s++)
+      clear = mgClearmap_at(map, at[0] + dx * s / steps, at[1] + dy * s / steps) > 0;
+    at[0] += dx, at[1] += dy;
+  }
+  return clear && hypot(at[0] - goal[0], at[1] - goal[1]) <= 0.2;
+}
+
+/* the kinematic spread skips the points a clearance vouches for: on 20000
+ * random moves from random points of maze2's grid, most of them ending in
+ * or clipping a wall, each outcome is that of reading every cell (a skip
+ * of twice the safe length fails this) */
+static void testSpreadSkips(void) {
+  Maze m;
+  loadMaze2(&m);
+  mgClearmap *map;
+  mgError err = {0};
+  ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
+  double h, x0, y0;
+  int nx, ny;
+  mgDistfield_size(m.field, &h, &nx, &ny);
+  mgDistfield_origin(m.field, &x0, &y0);
+  mgRng rng;
+  mgRng_seed(&rng, 5);
+  mgSpread none = {0, 0, 0, 0};
+  int outcomes[2] = {0, 0};
+  for (int k = 0; k < 20000; k++) {
+    double start[3] = {x0 + nx * h * mgRng_double(&rng), y0 + ny * h * mgRng_double(&rng),
+                       2.0 * MG_PI * mgRng_double(&rng)};
+    double len_cm = 80.0 * mgRng_double(&rng);
+    mgPlan p = {.n = 2};
+    p.cmd[0] = (mgCommand){MG_CMD_TURN, 0.0};
+    p.cmd[1] = (mgCommand){MG_CMD_ADVANCE, len_cm};
+    /* the goal at the move's end: the outcome is the way's */
+    double goal[2] = {start[0] + cos(start[2]) * len_cm / 100.0,
+                      start[1] + sin(start[2]) * len_cm / 100.0};
+    int want = everyCell(map, start, &p, h, goal);
+    ENSURE(mgClearmap_spread(map, start, &p, &none, 0, 0, 1, goal, 0.2) == want);
+    outcomes[want]++;
+  }
+  printf("kinematic spread: 20000 random moves as every cell read gives (%d clear, %d not)\n",
+         outcomes[1], outcomes[0]);
+  ENSURE(outcomes[0] > 1000 && outcomes[1] > 1000);
+  mgClearmap_free(map);
+  freeMaze(&m);
+}
+
 /* a score for the polish: minus the distance (m) from where the plan's
  * first move ends to a point `to` */
 typedef struct Pull {
@@ -409,6 +469,7 @@ int main(void) {
   testMaze2();
   testLegs();
   testClearmap();
+  testSpreadSkips();
   testWiden();
   testFirstPopulation();
   puts("route: ok");

@@ -118,6 +118,9 @@ double mgClearmap_plan(const mgClearmap *map, double x_m, double y_m, double yaw
   return least;
 }
 
+/* 1 / sqrt(2), less a margin for rounding */
+static const double kVouch = 0.70;
+
 int mgClearmap_spread(const mgClearmap *map, const double start[3], const mgPlan *plan,
                       const mgSpread *spread, uint64_t stream, long first, int n,
                       const double goal[2], double tolerance_m) {
@@ -134,10 +137,21 @@ int mgClearmap_spread(const mgClearmap *map, const double start[3], const mgPlan
         continue;
       }
       double dx = cos(yaw) * cmd->value / 100.0, dy = sin(yaw) * cmd->value / 100.0;
-      /* read every cell, and no farther than the first contact */
-      int steps = (int)ceil(cmd->value / 100.0 / map->h);
-      for (int s = 1; s <= steps && clear; s++)
-        clear = mgClearmap_at(map, at[0] + dx * s / steps, at[1] + dy * s / steps) > 0;
+      /* the points a cell apart, to the first contact. A point of
+       * clearance c vouches for every point closer than c / sqrt(2) (the
+       * bilinear map's steepest slope), so those are not read: the
+       * outcome is that of reading them all. A point off the grid reads
+       * 0, and the grid is convex, so a skipped point lies on it when the
+       * next point read does. */
+      const int steps = (int)ceil(cmd->value / 100.0 / map->h);
+      const double step_m = cmd->value / 100.0 / (steps > 0 ? steps : 1);
+      for (int s = 1; s <= steps && clear;) {
+        const double c = mgClearmap_at(map, at[0] + dx * s / steps, at[1] + dy * s / steps);
+        clear = c > 0;
+        const double vouched = floor(c * kVouch / step_m); /* points past s */
+        if (s == steps || vouched < 1.0) s++;
+        else s = vouched >= steps - s ? steps : s + (int)vouched + 1;
+      }
       at[0] += dx, at[1] += dy;
     }
     successes += clear && hypot(at[0] - goal[0], at[1] - goal[1]) <= tolerance_m;
