@@ -227,23 +227,25 @@ static void testConfirmAndStop(void) {
   mgCache_free(cache);
 }
 
-/* the start is tested after a best its test did not accept, whatever its
- * samples (here 2 of the race's first 4), and not after one it accepted */
+/* the start is tested first, whatever its samples (here 2 of the race's
+ * first 4), and a best only after a start its test did not accept */
 static void testConfirmStart(void) {
   Fake f;
   mgRobustDef def;
   mgCache *cache;
   mgPolicy p = fakePolicy(&f, &def, &cache);
   mgError err = {0};
-  put(cache, &f.codec, 3, K, K, 0.01);
+  put(cache, &f.codec, 1, K, K, 0.01);
   put(cache, &f.codec, 0, 4, 2, 0.02);
-  put(cache, &f.codec, 1, K, K - 1, 0.03);
-  mgChromosome best = chromosome(&f.codec, 3), start = chromosome(&f.codec, 0);
+  mgChromosome best = chromosome(&f.codec, 1), start = chromosome(&f.codec, 0);
   p.start = &start;
   ENSURE(mgPolicy_confirm(&p, &best, &err) == 0);
-  ENSURE(mgPolicy_decision(&p, &best) == MG_STOP_REJECT);
-  checkTest(&f, 1, cache, 0, 4, K + MG_STOPRULE_N_DEFAULT, 82, 0);
+  checkTest(&f, 0, cache, 0, 4, K, 82, 0); /* the first range */
   ENSURE(mgPolicy_decision(&p, &start) == MG_STOP_ACCEPT && mgPolicy_stopRule(&p, &best));
+  ENSURE(get(cache, &f.codec, 1)->test_samples == 0); /* the best, untested, */
+  mgChromosome answer;
+  mgPolicy_answer(&p, &best, &answer);                /* is not the answer */
+  ENSURE(memcmp(answer.bit, start.bit, (size_t)answer.nbits) == 0);
   /* the budget: 6 moves x 200 x P(rate < 98.5 % | 84 of 86), clamped */
   mgStopBudgetDef b = {MG_POLICY_PER_MOVE, MG_POLICY_SIMULATIONS_MIN, MG_POLICY_SIMULATIONS,
                        f.codec.moves, 4 + 82, 2 + 82, 0.985, MG_POLICY_HOPELESS};
@@ -253,16 +255,25 @@ static void testConfirmStart(void) {
   ENSURE(mgPolicy_budget(&p) == MG_POLICY_SIMULATIONS_MIN);
   mgCache_free(cache);
 
-  /* a best with one failure of its K is tested; accepted, the start is not */
+  /* a start rejected: then a best with one failure of its K is tested, on
+   * the next range, and accepted; a best with two is not */
   setup(&f, &def, &cache);
   p = mgPolicy_make(&def, &f.codec, cache, (mgSampler){fakeSample, &f});
+  put(cache, &f.codec, 3, K, K, 0.02);
   put(cache, &f.codec, 1, K, K - 1, 0.03);
-  put(cache, &f.codec, 0, K, K, 0.02);
-  best = chromosome(&f.codec, 1);
+  put(cache, &f.codec, 5, K, K - 2, 0.01);
+  start = chromosome(&f.codec, 3);
   p.start = &start;
-  ENSURE(mgPolicy_confirm(&p, &best, &err) == 0);
-  checkTest(&f, 0, cache, 1, K, K, 116, 1);
-  ENSURE(get(cache, &f.codec, 0)->test_samples == 0);
+  mgChromosome two = chromosome(&f.codec, 5);
+  ENSURE(mgPolicy_confirm(&p, &two, &err) == 0);
+  checkTest(&f, 0, cache, 3, K, K, 3, 3);
+  ENSURE(mgPolicy_decision(&p, &start) == MG_STOP_REJECT && !mgPolicy_stopRule(&p, &two));
+  ENSURE(get(cache, &f.codec, 5)->test_samples == 0);
+  int before = f.ncalls;
+  best = chromosome(&f.codec, 1);
+  ENSURE(mgPolicy_confirm(&p, &best, &err) == 0); /* the start is not tested twice */
+  checkTest(&f, before, cache, 1, K, K + MG_STOPRULE_N_DEFAULT, 116, 1);
+  ENSURE(mgPolicy_decision(&p, &best) == MG_STOP_ACCEPT && mgPolicy_stopRule(&p, &best));
   mgCache_free(cache);
 }
 

@@ -196,8 +196,9 @@ int mgPolicy_moves(const mgWorld *world, const double goal[2], const mgCodec *co
                    int max_moves, const mgSampler *sampler, int robust_k, const mgPolicyKin *kin,
                    mgPolicyMoves *out, mgError *err);
 
-/* after each generation: confirms best when it passed all K scored samples
- * and was not tried yet, and the start after the first; -1 only when the
+/* after each generation: confirms the start first (whatever its K scored
+ * samples), then best when the start was not accepted, best passed all but
+ * MG_POLICY_TEST_SLACK of its K and was not tried yet; -1 only when the
  * sampler fails */
 int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err);
 /* THE STOP RULE: 1 when the test of best, or of a plan tried before it,

@@ -502,13 +502,14 @@ static int confirmPlan(mgPolicy *p, const mgChromosome *c, const mgEvaluation *f
 }
 
 int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err) {
-  const mgEvaluation *found = untested(p, best, 0);
-  if (found && confirmPlan(p, best, found, err) != 0) return -1;
-  /* then the start, whatever its K, when best was not accepted: its test
-   * sets the budget */
-  if (mgPolicy_stopRule(p, best)) return 0;
-  found = p->start ? untested(p, p->start, 1) : NULL;
+  /* the start first, whatever its K: it was built, not selected on its
+   * samples, and a best that beat it on them is as often worse
+   * (docs/optimiser.md); its test sets the budget */
+  const mgEvaluation *found = p->start ? untested(p, p->start, 1) : NULL;
   if (found && confirmPlan(p, p->start, found, err) != 0) return -1;
+  if (p->start && mgPolicy_decision(p, p->start) == MG_STOP_ACCEPT) return 0;
+  found = untested(p, best, 0);
+  if (found && confirmPlan(p, best, found, err) != 0) return -1;
   return 0;
 }
 
