@@ -184,7 +184,7 @@ static void testLegs(void) {
   mgCodec roomy = codec;
   roomy.moves = 12;
   mgDistfield *f7 = inflated(&m, 0.07), *w7 = inflated(&m, 0.11);
-  const mgRouteLegsDef legs_first = {NULL, NULL, 0, NULL, NULL, 0, 1};
+  const mgRouteLegsDef legs_first = {NULL, NULL, 0, NULL, NULL, 0, 1, NULL};
   const mgRouteLegsDef *cuts[2] = {NULL, &legs_first};
   int want_moves[2] = {6, 7}, want_legs[2] = {4, 3};
   for (int k = 0; k < 2; k++) {
@@ -199,6 +199,19 @@ static void testLegs(void) {
     ENSURE(driveIn(&m, f7, &roomy, &legs, end) == 0);
     ENSURE(hypot(end[0] - m.world->goal[0], end[1] - m.world->goal[1]) <= 0.03);
   }
+  /* the field's own clearance map skips chord points, not legs: both cuts
+   * come out bit for bit as without it */
+  mgClearmap *f7_clear;
+  mgError err = {0};
+  ENSURE(mgClearmap_build(f7, &f7_clear, &err) == 0);
+  for (int k = 0; k < 2; k++) {
+    mgRouteLegsDef with = {NULL, NULL, 0, NULL, NULL, 0, k, f7_clear};
+    mgChromosome read_all, skipped;
+    int n = mgRoute_legs(w7, f7, cuts[k], s[0], s[1], s[5], 0.02, &roomy, &read_all, NULL);
+    ENSURE(mgRoute_legs(w7, f7, &with, s[0], s[1], s[5], 0.02, &roomy, &skipped, NULL) == n);
+    ENSURE(memcmp(&read_all, &skipped, sizeof read_all) == 0);
+  }
+  mgClearmap_free(f7_clear);
   mgDistfield_free(f7);
   mgDistfield_free(w7);
   /* without short turns no gene decodes to exactly 0 deg: the nearest */
@@ -217,6 +230,15 @@ static void testLegs(void) {
   mgDistfield_free(field);
   mgDistfield_free(wide);
   freeMaze(&m);
+}
+
+/* (x, y) lies on field's grid */
+static int onGrid(const mgDistfield *field, const double *p) {
+  double h, x0, y0;
+  int nx, ny;
+  mgDistfield_size(field, &h, &nx, &ny);
+  mgDistfield_origin(field, &x0, &y0);
+  return p[0] > x0 && p[1] > y0 && p[0] < x0 + nx * h && p[1] < y0 + ny * h;
 }
 
 /* the clearance map (clearmap.h) against a brute-force search of the
@@ -246,6 +268,33 @@ static void testClearmap(void) {
   ENSURE(checked > 100);
   /* off the grid: no clearance */
   ENSURE(mgClearmap_at(map, x0 - 1.0, y0) == 0.0);
+  ENSURE(mgClearmap_cell(map, x0 - 1.0, y0) == 0.0);
+  /* a cell's clearance less its diagonal vouches for the points that near
+   * any point of it (what the cuts' chords skip on): 20000 random pairs,
+   * none of them blocked, and a vouch of the cell's full clearance would
+   * reach a blocked cell */
+  mgRng rng;
+  mgRng_seed(&rng, 9);
+  int vouched = 0, overreach = 0;
+  for (int k = 0; k < 20000; k++) {
+    double p[2] = {x0 + nx * h * mgRng_double(&rng), y0 + ny * h * mgRng_double(&rng)};
+    double c = mgClearmap_cell(map, p[0], p[1]), a = 2.0 * MG_PI * mgRng_double(&rng);
+    if (mgDistfield_blocked(m.field, p[0], p[1])) {
+      ENSURE(c == 0.0);
+      continue;
+    }
+    double safe = (c - 1.5 * h) * mgRng_double(&rng), full = c * (0.9 + 0.1 * mgRng_double(&rng));
+    double q[2] = {p[0] + safe * cos(a), p[1] + safe * sin(a)};
+    if (safe > 0 && onGrid(m.field, q)) {
+      ENSURE(!mgDistfield_blocked(m.field, q[0], q[1]));
+      vouched++;
+    }
+    double r[2] = {p[0] + full * cos(a), p[1] + full * sin(a)};
+    overreach += onGrid(m.field, r) && mgDistfield_blocked(m.field, r[0], r[1]);
+  }
+  printf("clearance map: %d points vouched for, none blocked; %d reached at the full clearance\n",
+         vouched, overreach);
+  ENSURE(vouched > 5000 && overreach > 0);
   mgClearmap_free(map);
   freeMaze(&m);
 }
@@ -341,7 +390,7 @@ static void testWiden(void) {
   ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
   mgChromosome cut, widened;
   const double cap = 0.15;
-  mgRouteLegsDef def = {map, &cap, 1, NULL, NULL, 0, 0};
+  mgRouteLegsDef def = {map, &cap, 1, NULL, NULL, 0, 0, NULL};
   ENSURE(mgRoute_legs(wide, field, NULL, s[0], s[1], s[5], 0.02, &codec, &cut, NULL) == 6);
   ENSURE(mgRoute_legs(wide, field, &def, s[0], s[1], s[5], 0.02, &codec, &widened, NULL) == 6);
   mgPlan pc, pw;
@@ -372,7 +421,7 @@ static void testWiden(void) {
   double yaw = s[5] + pw.cmd[0].value * MG_RAD_PER_DEG, d = pw.cmd[1].value / 100.0 - 0.04;
   double to[2] = {s[0] + cos(yaw) * d, s[1] + sin(yaw) * d};
   Pull pl = {&codec, s, to};
-  mgRouteLegsDef polish = {map, &cap, 1, pullScore, &pl, 1000, 0};
+  mgRouteLegsDef polish = {map, &cap, 1, pullScore, &pl, 1000, 0, NULL};
   mgChromosome polished;
   ENSURE(mgRoute_legs(wide, field, &polish, s[0], s[1], s[5], 0.02, &codec, &polished, NULL) == 6);
   printf("polished: the first move ends %.4f m from the pull, %.4f m widened\n",

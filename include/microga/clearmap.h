@@ -34,6 +34,10 @@ void mgClearmap_free(mgClearmap *map);
 /* the clearance (m) at (x, y): bilinear between the four nearest cell
  * centres, 0 off the grid */
 double mgClearmap_at(const mgClearmap *map, double x_m, double y_m);
+/* the clearance (m) of the cell holding (x, y), its centre's: no point of
+ * that cell is nearer a blocked cell than this less a cell's diagonal; 0
+ * off the grid (a cell as mgDistfield_blocked finds it) */
+double mgClearmap_cell(const mgClearmap *map, double x_m, double y_m);
 /* the least clearance (m) along the segment a -> b, read every half cell */
 double mgClearmap_segment(const mgClearmap *map, const double a[2], const double b[2]);
 /* the least clearance (m) along plan's nominal way from (x, y) facing

@@ -74,6 +74,10 @@ typedef struct mgRouteLegsDef {
   /* the cut: 0, the fewest moves, then the fewest legs; 1, the fewest legs,
    * then the fewest moves (longer straight runs, often a move or two more) */
   int legs_first;
+  /* unless NULL, the clearance map of mgRoute_legs' field itself
+   * (mgClearmap_build(field)): the cut's chords skip the points a free
+   * cell's clearance vouches for, with the outcome of reading them all */
+  const mgClearmap *field_clear;
 } mgRouteLegsDef;
 
 /* which cap mgRoute_legs kept (an index into caps_m) and its score, polished */

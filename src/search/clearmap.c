@@ -90,6 +90,12 @@ double mgClearmap_at(const mgClearmap *map, double x_m, double y_m) {
   return (1 - fw) * ((1 - fu) * c[0] + fu * c[di]) + fw * ((1 - fu) * c[dj] + fu * c[dj + di]);
 }
 
+double mgClearmap_cell(const mgClearmap *map, double x_m, double y_m) {
+  double u = (x_m - map->x0) / map->h, w = (y_m - map->y0) / map->h;
+  if (!(u >= 0 && w >= 0 && u < map->nx && w < map->ny)) return 0.0;
+  return map->c[(long)floor(w) * map->nx + (long)floor(u)];
+}
+
 double mgClearmap_segment(const mgClearmap *map, const double a[2], const double b[2]) {
   double dx = b[0] - a[0], dy = b[1] - a[1];
   int n = (int)ceil(hypot(dx, dy) / (0.5 * map->h));

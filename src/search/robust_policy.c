@@ -23,6 +23,7 @@ typedef struct LegFields {
   int n;
   double inflate_m[LEGS_FIELDS_MAX];
   mgDistfield *field[LEGS_FIELDS_MAX];
+  mgClearmap *field_clear[LEGS_FIELDS_MAX]; /* field i's own clearance, once a cut needs it */
   const mgClearmap *clear; /* the clearance of the fitness's inflation, which the legs are widened on */
   mgClearmap *own;          /* clear when built here, not the caller's (mgPolicyKin.clear) */
 } LegFields;
@@ -36,8 +37,19 @@ static const mgDistfield *legField(LegFields *lf, const mgWorld *world, const do
   mgDistfield *f;
   if (lf->n == LEGS_FIELDS_MAX || mgDistfield_build(world, goal, &fdef, &f, err) != 0) return NULL;
   lf->inflate_m[lf->n] = fdef.inflate_m;
+  lf->field_clear[lf->n] = NULL;
   lf->field[lf->n++] = f;
   return f;
+}
+
+/* the clearance map of f, one of lf's fields, built once */
+static const mgClearmap *fieldClear(LegFields *lf, const mgDistfield *f, mgError *err) {
+  for (int i = 0; i < lf->n; i++)
+    if (lf->field[i] == f) {
+      if (!lf->field_clear[i] && mgClearmap_build(f, &lf->field_clear[i], err) != 0) return NULL;
+      return lf->field_clear[i];
+    }
+  return NULL;
 }
 
 int mgPolicy_kinSuccesses(const mgPolicyKin *kin, const mgClearmap *clear, const mgWorld *world,
@@ -120,12 +132,13 @@ static int legsAt(LegFields *lf, const mgWorld *world, const double goal[2],
   const mgDistfield *wide =
       narrow ? legField(lf, world, goal, fields_codec, mm / 1000.0 + MG_POLICY_LEGS_CUT_M, err)
              : NULL;
-  if (!wide) return -1;
+  const mgClearmap *narrow_clear = wide ? fieldClear(lf, narrow, err) : NULL;
+  if (!narrow_clear) return -1;
   const double *s = world->start_xyzrpy;
   KinScore ks = {lf->clear, world, goal, legs_codec, kin, kinSamples(legs_codec->moves), 0, step,
                  steps};
   mgRouteLegsDef def = {lf->clear, caps, kin ? n_caps : 1, kin ? kinScore : NULL, &ks,
-                        kin && polish ? MG_POLICY_POLISH_SCORES : 0, legs_first};
+                        kin && polish ? MG_POLICY_POLISH_SCORES : 0, legs_first, narrow_clear};
   mgRouteLegsPick pick = {0, 0.0};
   int moves = mgRoute_legs(wide, narrow, &def, s[0], s[1], s[5], MG_POLICY_LEGS_STOP_M, legs_codec,
                            out, &pick);
@@ -144,7 +157,10 @@ static double legsClearance(const LegFields *lf, const mgWorld *world, const mgC
 }
 
 static void freeFields(LegFields *lf) {
-  for (int i = 0; i < lf->n; i++) mgDistfield_free(lf->field[i]);
+  for (int i = 0; i < lf->n; i++) {
+    mgDistfield_free(lf->field[i]);
+    mgClearmap_free(lf->field_clear[i]);
+  }
   mgClearmap_free(lf->own);
   lf->n = 0;
   lf->clear = lf->own = NULL;

@@ -30,14 +30,28 @@
 #define ROUTE_POLISH_PASSES 10
 
 /* 1 when the chord a -> b crosses no blocked cell (the part within
- * ROUTE_START_FREE_M of a is skipped when a itself is blocked) */
-static int chordClear(const mgDistfield *f, const double *a, const double *b) {
-  double dx = b[0] - a[0], dy = b[1] - a[1], len = hypot(dx, dy);
-  int n = (int)ceil(len / ROUTE_CHECK_M), skip = mgDistfield_blocked(f, a[0], a[1]);
-  for (int k = 1; k <= n; k++) {
-    double t = (double)k / n;
-    if (skip && t * len < ROUTE_START_FREE_M) continue;
-    if (mgDistfield_blocked(f, a[0] + t * dx, a[1] + t * dy)) return 0;
+ * ROUTE_START_FREE_M of a is skipped when a itself is blocked), read every
+ * ROUTE_CHECK_M. With fc (f's clearance map), a point in a free cell
+ * vouches for the points nearer than its cell's clearance less a cell's
+ * diagonal, which are not read: a point off the grid counts as blocked,
+ * and the grid is convex, so a skipped point lies on it when the next
+ * point read does, and the last point is always read */
+static int chordClear(const mgDistfield *f, const mgClearmap *fc, const double *a,
+                      const double *b) {
+  double dx = b[0] - a[0], dy = b[1] - a[1], len = hypot(dx, dy), h;
+  int n = (int)ceil(len / ROUTE_CHECK_M), skip = mgDistfield_blocked(f, a[0], a[1]), nx, ny;
+  mgDistfield_size(f, &h, &nx, &ny);
+  for (int k = 1; k <= n;) {
+    double t = (double)k / n, x = a[0] + t * dx, y = a[1] + t * dy;
+    if (skip && t * len < ROUTE_START_FREE_M) {
+      k++;
+      continue;
+    }
+    if (mgDistfield_blocked(f, x, y)) return 0;
+    /* points past k (a diagonal and a margin for rounding) */
+    double vouched = fc ? floor((mgClearmap_cell(fc, x, y) - 1.5 * h) / (len / n)) : 0.0;
+    if (k == n || vouched < 1.0) k++;
+    else k = vouched >= n - k ? n : k + (int)vouched + 1;
   }
   return 1;
 }
@@ -133,7 +147,7 @@ static int traceChords(const mgDistfield *check, const double *pts, int n, doubl
     for (int k = i + 2; k < n; k++) {
       const double *a = &pts[2 * i], *b = &pts[2 * k];
       if (hypot(b[0] - a[0], b[1] - a[1]) > reach_m) break;
-      if (chordClear(check, a, b)) j = k;
+      if (chordClear(check, NULL, a, b)) j = k;
     }
     v[2 * nv] = pts[2 * j], v[2 * nv + 1] = pts[2 * j + 1], nv++;
     i = j;
@@ -266,10 +280,10 @@ static int legPieces(double len_m, double reach_m) { return (int)ceil(len_m / re
 /* the vertices (into v, the start first) of the polyline on the trace with
  * the fewest moves of at most reach_m (each leg split evenly), then the
  * fewest legs (legs_first: the fewest legs, then the fewest moves), its
- * legs clear of check's blocked cells and at most max_leg_m long; returns
- * them, or 0 (out of memory) */
-static int fewestLegs(const mgDistfield *check, const double *pts, int n, double reach_m,
-                      double max_leg_m, int legs_first, double *v) {
+ * legs clear of check's blocked cells (check_clear: check's clearance map,
+ * or NULL) and at most max_leg_m long; returns them, or 0 (out of memory) */
+static int fewestLegs(const mgDistfield *check, const mgClearmap *check_clear, const double *pts,
+                      int n, double reach_m, double max_leg_m, int legs_first, double *v) {
   /* to each point: moves * n + legs, or legs * n + moves (either below n a point) */
   long *cost = malloc(sizeof *cost * (size_t)n);
   int *pred = malloc(sizeof *pred * (size_t)n), nv = 0;
@@ -283,7 +297,7 @@ static int fewestLegs(const mgDistfield *check, const double *pts, int n, double
         double len = hypot(b[0] - a[0], b[1] - a[1]);
         if (len > max_leg_m) break;
         /* the trace's own steps are clear or it is stuck in the inflation anyway */
-        if (k > i + 1 && !chordClear(check, a, b)) continue;
+        if (k > i + 1 && !chordClear(check, check_clear, a, b)) continue;
         long pieces = legPieces(len, reach_m);
         long c = cost[i] + (legs_first ? n + pieces : pieces * n + 1);
         if (c < cost[k]) cost[k] = c, pred[k] = i;
@@ -430,7 +444,8 @@ int mgRoute_legs(const mgDistfield *wide, const mgDistfield *field, const mgRout
   int moves = 0;
   if (n >= 2 && end_m <= stop_m) {
     const double reach_m = codec->advance_max_cm / 100.0;
-    int nv = fewestLegs(field, pts, n, reach_m, codec->moves * reach_m, def && def->legs_first, v),
+    int nv = fewestLegs(field, def ? def->field_clear : NULL, pts, n, reach_m,
+                        codec->moves * reach_m, def && def->legs_first, v),
         total = 0;
     for (int i = 0; i + 1 < nv && total <= codec->moves; i++) {
       pieces[i] = legPieces(hypot(v[2 * i + 2] - v[2 * i], v[2 * i + 3] - v[2 * i + 1]), reach_m);
