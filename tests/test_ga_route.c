@@ -232,27 +232,43 @@ static void testLegs(void) {
   freeMaze(&m);
 }
 
-/* (x, y) lies on field's grid */
-static int onGrid(const mgDistfield *field, const double *p) {
+/* a field's grid: its cell (m), cells and corner */
+typedef struct Grid {
   double h, x0, y0;
   int nx, ny;
-  mgDistfield_size(field, &h, &nx, &ny);
-  mgDistfield_origin(field, &x0, &y0);
-  return p[0] > x0 && p[1] > y0 && p[0] < x0 + nx * h && p[1] < y0 + ny * h;
+} Grid;
+
+/* maze2, its fitness field's clearance map into *map and its grid */
+static void loadMapped(Maze *m, mgClearmap **map, Grid *g) {
+  loadMaze2(m);
+  mgError err = {0};
+  ENSURE(mgClearmap_build(m->field, map, &err) == 0);
+  mgDistfield_size(m->field, &g->h, &g->nx, &g->ny);
+  mgDistfield_origin(m->field, &g->x0, &g->y0);
+}
+
+/* a random point of the grid */
+static void anyPoint(const Grid *g, mgRng *rng, double *p) {
+  p[0] = g->x0 + g->nx * g->h * mgRng_double(rng);
+  p[1] = g->y0 + g->ny * g->h * mgRng_double(rng);
+}
+
+/* p lies on the grid */
+static int onGrid(const Grid *g, const double *p) {
+  return p[0] > g->x0 && p[1] > g->y0 && p[0] < g->x0 + g->nx * g->h &&
+         p[1] < g->y0 + g->ny * g->h;
 }
 
 /* the clearance map (clearmap.h) against a brute-force search of the
  * nearest blocked cell, at every 7th cell of maze2's field */
 static void testClearmap(void) {
   Maze m;
-  loadMaze2(&m);
   mgClearmap *map;
-  mgError err = {0};
-  ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
-  double h, x0, y0;
-  int nx, ny, checked = 0;
-  mgDistfield_size(m.field, &h, &nx, &ny);
-  mgDistfield_origin(m.field, &x0, &y0);
+  Grid g;
+  loadMapped(&m, &map, &g);
+  const double h = g.h, x0 = g.x0, y0 = g.y0;
+  const int nx = g.nx, ny = g.ny;
+  int checked = 0;
   for (int j = 0; j < ny; j += 7)
     for (int i = 0; i < nx; i += 7) {
       double best = hypot(nx, ny);
@@ -277,7 +293,8 @@ static void testClearmap(void) {
   mgRng_seed(&rng, 9);
   int vouched = 0, overreach = 0;
   for (int k = 0; k < 20000; k++) {
-    double p[2] = {x0 + nx * h * mgRng_double(&rng), y0 + ny * h * mgRng_double(&rng)};
+    double p[2];
+    anyPoint(&g, &rng, p);
     double c = mgClearmap_cell(map, p[0], p[1]), a = 2.0 * MG_PI * mgRng_double(&rng);
     if (mgDistfield_blocked(m.field, p[0], p[1])) {
       ENSURE(c == 0.0);
@@ -285,12 +302,12 @@ static void testClearmap(void) {
     }
     double safe = (c - 1.5 * h) * mgRng_double(&rng), full = c * (0.9 + 0.1 * mgRng_double(&rng));
     double q[2] = {p[0] + safe * cos(a), p[1] + safe * sin(a)};
-    if (safe > 0 && onGrid(m.field, q)) {
+    if (safe > 0 && onGrid(&g, q)) {
       ENSURE(!mgDistfield_blocked(m.field, q[0], q[1]));
       vouched++;
     }
     double r[2] = {p[0] + full * cos(a), p[1] + full * sin(a)};
-    overreach += onGrid(m.field, r) && mgDistfield_blocked(m.field, r[0], r[1]);
+    overreach += onGrid(&g, r) && mgDistfield_blocked(m.field, r[0], r[1]);
   }
   printf("clearance map: %d points vouched for, none blocked; %d reached at the full clearance\n",
          vouched, overreach);
@@ -325,21 +342,17 @@ static int everyCell(const mgClearmap *map, const double start[3], const mgPlan 
  * of twice the safe length fails this) */
 static void testSpreadSkips(void) {
   Maze m;
-  loadMaze2(&m);
   mgClearmap *map;
-  mgError err = {0};
-  ENSURE(mgClearmap_build(m.field, &map, &err) == 0);
-  double h, x0, y0;
-  int nx, ny;
-  mgDistfield_size(m.field, &h, &nx, &ny);
-  mgDistfield_origin(m.field, &x0, &y0);
+  Grid g;
+  loadMapped(&m, &map, &g);
   mgRng rng;
   mgRng_seed(&rng, 5);
   mgSpread none = {0, 0, 0, 0};
   int outcomes[2] = {0, 0};
   for (int k = 0; k < 20000; k++) {
-    double start[3] = {x0 + nx * h * mgRng_double(&rng), y0 + ny * h * mgRng_double(&rng),
-                       2.0 * MG_PI * mgRng_double(&rng)};
+    double start[3];
+    anyPoint(&g, &rng, start);
+    start[2] = 2.0 * MG_PI * mgRng_double(&rng);
     double len_cm = 80.0 * mgRng_double(&rng);
     mgPlan p = {.n = 2};
     p.cmd[0] = (mgCommand){MG_CMD_TURN, 0.0};
@@ -347,7 +360,7 @@ static void testSpreadSkips(void) {
     /* the goal at the move's end: the outcome is the way's */
     double goal[2] = {start[0] + cos(start[2]) * len_cm / 100.0,
                       start[1] + sin(start[2]) * len_cm / 100.0};
-    int want = everyCell(map, start, &p, h, goal);
+    int want = everyCell(map, start, &p, g.h, goal);
     ENSURE(mgClearmap_spread(map, start, &p, &none, 0, 0, 1, goal, 0.2) == want);
     outcomes[want]++;
   }
