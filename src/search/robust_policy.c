@@ -519,7 +519,7 @@ static int confirmPlan(mgPolicy *p, const mgChromosome *c, const mgEvaluation *f
 
 int mgPolicy_confirm(mgPolicy *p, const mgChromosome *best, mgError *err) {
   /* the start first, whatever its K: it was built, not selected on its
-   * samples, and a best that beat it on them is as often worse
+   * samples, and a best that beat it on them is seldom better
    * (docs/optimiser.md); its test sets the budget */
   const mgEvaluation *found = p->start ? untested(p, p->start, 1) : NULL;
   if (found && confirmPlan(p, p->start, found, err) != 0) return -1;
