@@ -38,6 +38,12 @@ double mgClearmap_at(const mgClearmap *map, double x_m, double y_m);
  * that cell is nearer a blocked cell than this less a cell's diagonal; 0
  * off the grid (a cell as mgDistfield_blocked finds it) */
 double mgClearmap_cell(const mgClearmap *map, double x_m, double y_m);
+/* reading points 1..n of a segment, step_m apart, to the first blocked
+ * one: the next to read after point k, which vouches that the next
+ * vouched_m are clear. Past them, but never past n, which is always read:
+ * a point off the grid counts as blocked, and the grid is convex, so a
+ * skipped point lies on it when the next point read does */
+int mgClearmap_nextPoint(int k, int n, double vouched_m, double step_m);
 /* the least clearance (m) along the segment a -> b, read every half cell */
 double mgClearmap_segment(const mgClearmap *map, const double a[2], const double b[2]);
 /* the least clearance (m) along plan's nominal way from (x, y) facing

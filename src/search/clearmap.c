@@ -96,6 +96,12 @@ double mgClearmap_cell(const mgClearmap *map, double x_m, double y_m) {
   return map->c[(long)floor(w) * map->nx + (long)floor(u)];
 }
 
+int mgClearmap_nextPoint(int k, int n, double vouched_m, double step_m) {
+  double points = floor(vouched_m / step_m); /* past k */
+  if (k >= n || !(points >= 1.0)) return k + 1;
+  return points >= n - k ? n : k + (int)points + 1;
+}
+
 double mgClearmap_segment(const mgClearmap *map, const double a[2], const double b[2]) {
   double dx = b[0] - a[0], dy = b[1] - a[1];
   int n = (int)ceil(hypot(dx, dy) / (0.5 * map->h));
@@ -146,17 +152,13 @@ int mgClearmap_spread(const mgClearmap *map, const double start[3], const mgPlan
       /* the points a cell apart, to the first contact. A point of
        * clearance c vouches for every point closer than c / sqrt(2) (the
        * bilinear map's steepest slope), so those are not read: the
-       * outcome is that of reading them all. A point off the grid reads
-       * 0, and the grid is convex, so a skipped point lies on it when the
-       * next point read does. */
+       * outcome is that of reading them all */
       const int steps = (int)ceil(cmd->value / 100.0 / map->h);
       const double step_m = cmd->value / 100.0 / (steps > 0 ? steps : 1);
       for (int s = 1; s <= steps && clear;) {
         const double c = mgClearmap_at(map, at[0] + dx * s / steps, at[1] + dy * s / steps);
         clear = c > 0;
-        const double vouched = floor(c * kVouch / step_m); /* points past s */
-        if (s == steps || vouched < 1.0) s++;
-        else s = vouched >= steps - s ? steps : s + (int)vouched + 1;
+        s = mgClearmap_nextPoint(s, steps, c * kVouch, step_m);
       }
       at[0] += dx, at[1] += dy;
     }

@@ -33,14 +33,12 @@
  * ROUTE_START_FREE_M of a is skipped when a itself is blocked), read every
  * ROUTE_CHECK_M. With fc (f's clearance map), a point in a free cell
  * vouches for the points nearer than its cell's clearance less a cell's
- * diagonal, which are not read: a point off the grid counts as blocked,
- * and the grid is convex, so a skipped point lies on it when the next
- * point read does, and the last point is always read */
+ * diagonal, which are not read (mgClearmap_nextPoint) */
 static int chordClear(const mgDistfield *f, const mgClearmap *fc, const double *a,
                       const double *b) {
-  double dx = b[0] - a[0], dy = b[1] - a[1], len = hypot(dx, dy), h;
+  double dx = b[0] - a[0], dy = b[1] - a[1], len = hypot(dx, dy), h = 0.0;
   int n = (int)ceil(len / ROUTE_CHECK_M), skip = mgDistfield_blocked(f, a[0], a[1]), nx, ny;
-  mgDistfield_size(f, &h, &nx, &ny);
+  if (fc) mgDistfield_size(f, &h, &nx, &ny);
   for (int k = 1; k <= n;) {
     double t = (double)k / n, x = a[0] + t * dx, y = a[1] + t * dy;
     if (skip && t * len < ROUTE_START_FREE_M) {
@@ -48,10 +46,8 @@ static int chordClear(const mgDistfield *f, const mgClearmap *fc, const double *
       continue;
     }
     if (mgDistfield_blocked(f, x, y)) return 0;
-    /* points past k (a diagonal and a margin for rounding) */
-    double vouched = fc ? floor((mgClearmap_cell(fc, x, y) - 1.5 * h) / (len / n)) : 0.0;
-    if (k == n || vouched < 1.0) k++;
-    else k = vouched >= n - k ? n : k + (int)vouched + 1;
+    /* a diagonal and a margin for rounding */
+    k = fc ? mgClearmap_nextPoint(k, n, mgClearmap_cell(fc, x, y) - 1.5 * h, len / n) : k + 1;
   }
   return 1;
 }
